@@ -1,0 +1,1 @@
+# Benchmarks: results as CSV under bench/results/ (see README). Not tests.

@@ -1,0 +1,11 @@
+# ff_set_warnings(target): the project's warning set; errors when FF_WARNINGS_AS_ERRORS is on (CI).
+add_library(ff_warnings INTERFACE)
+target_compile_options(ff_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
+if(FF_WARNINGS_AS_ERRORS)
+  target_compile_options(ff_warnings INTERFACE -Werror)
+endif()
+if(FF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()

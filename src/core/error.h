@@ -1,0 +1,60 @@
+// Two error channels (see STYLE.md): InputError for bad input (file, line, message), caught once in
+// main with exit code 2; FF_CHECK for broken invariants, which are bugs and abort with both sides printed.
+#pragma once
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace ff {
+
+class InputError : public std::runtime_error {
+public:
+    // line <= 0 means "no line" (a command-line value, a whole file).
+    InputError(std::string file, int line, const std::string& message)
+        : std::runtime_error(format(file, line, message)), file_(std::move(file)), line_(line),
+          message_(message) {}
+    explicit InputError(const std::string& message) : InputError("", 0, message) {}
+
+    const std::string& file() const { return file_; }
+    int line() const { return line_; }
+    const std::string& message() const { return message_; }
+
+private:
+    static std::string format(const std::string& file, int line, const std::string& message) {
+        std::ostringstream s;
+        if (!file.empty()) {
+            s << file;
+            if (line > 0) s << ':' << line;
+            s << ": ";
+        }
+        s << message;
+        return s.str();
+    }
+    std::string file_;
+    int line_;
+    std::string message_;
+};
+
+namespace detail {
+template <class A, class B>
+[[noreturn]] void checkFailed(const char* expr, const A& a, const B& b, const char* file, int line) {
+    std::ostringstream s;
+    s.precision(17);
+    s << file << ':' << line << ": FF_CHECK(" << expr << ") failed: " << a << " vs " << b;
+    std::fprintf(stderr, "%s\n", s.str().c_str());
+    std::abort();
+}
+}  // namespace detail
+
+}  // namespace ff
+
+// FF_CHECK(a, op, b): e.g. FF_CHECK(n, >=, 3). Prints both sides and aborts on failure.
+#define FF_CHECK(a, op, b)                                                                   \
+    do {                                                                                     \
+        const auto& ffCheckA_ = (a);                                                         \
+        const auto& ffCheckB_ = (b);                                                         \
+        if (!(ffCheckA_ op ffCheckB_))                                                       \
+            ::ff::detail::checkFailed(#a " " #op " " #b, ffCheckA_, ffCheckB_, __FILE__, __LINE__); \
+    } while (0)

@@ -1,0 +1,29 @@
+// Planar polygons: vertices counter-clockwise seen from the front (the side the normal points to).
+// Lengths in scene units (metres by convention); every routine is double precision.
+#pragma once
+#include <span>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace ff {
+
+// Newell's area vector: direction = front normal, length = area. Exact for planar polygons,
+// convex or concave, and the least-squares normal for slightly non-planar ones.
+Vec3 areaVector(std::span<const Vec3> polygon);
+
+// Area centroid (not the vertex average). Computed relative to the first vertex to keep digits.
+Vec3 polygonCentroid(std::span<const Vec3> polygon);
+
+// Largest distance from `centre` to a vertex: a bounding sphere for the polygon.
+double boundingRadius(std::span<const Vec3> polygon, const Vec3& centre);
+
+// Sutherland–Hodgman against one plane: keeps the part with dot(normal, x - point) >= 0.
+// Vertices within `tolerance` (absolute, scene units) of the plane count as on it. For a concave
+// polygon that crosses the plane several times the result is one chain with doubled edges along
+// the plane; contour and area integrals over it are still exact (the doubled edges cancel).
+// Returns an empty vector when nothing (of positive area) is left.
+std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal,
+                                  double tolerance = 0.0);
+
+}  // namespace ff

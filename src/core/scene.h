@@ -1,0 +1,69 @@
+// A scene: planar polygonal patches in double precision, stored relative to the scene's own origin
+// (the centre of its bounding box unless a builder fixed it), so a scene translated by 1e6 keeps its
+// digits. Absolute position of a vertex = origin + vertices[k].
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace ff {
+
+struct Patch {
+    std::vector<Vec3> vertices;  // counter-clockwise seen from the front; relative to Scene::origin
+    std::vector<int> vertexIds;  // indices into Scene::vertices (shared vertices share an id)
+    Vec3 normal{0.0};            // unit front normal
+    double area = 0.0;
+    Vec3 centroid{0.0};          // area centroid, relative to Scene::origin
+    double radius = 0.0;         // bounding sphere radius around the centroid
+    int surface = 0;             // index into Scene::surfaces
+    int line = 0;                // source line of the face (0 for built-in scenes)
+};
+
+struct Scene {
+    std::string source;  // file path or the builtin:... spec, used in messages
+    Vec3 origin{0.0};
+    std::vector<Vec3> vertices;         // relative to origin
+    std::vector<Patch> patches;         // numbered 0.. in file order
+    std::vector<std::string> surfaces;  // surface labels (OBJ o/g names); Patch::surface indexes here
+};
+
+// Builds a Scene and validates every polygon (core/validate.h). Throws InputError naming the source
+// and the line of the offending face.
+class SceneBuilder {
+public:
+    explicit SceneBuilder(std::string source);
+
+    // Coordinates added from now on are relative to `origin` (exact for built-in scenes far from 0).
+    // Without it, build() picks the bounding-box centre and subtracts it.
+    void fixOrigin(const Vec3& origin);
+
+    // Returns the surface index; an existing name is reused.
+    int surface(const std::string& name);
+    // Throws on NaN/Inf. Returns the vertex id.
+    int addVertex(const Vec3& position, int line = 0);
+    // ids index the vertices added so far; throws on fewer than 3 ids or an id out of range.
+    void addPatch(const std::vector<int>& ids, int surface, int line = 0);
+
+    size_t vertexCount() const { return vertices_.size(); }
+    size_t patchCount() const { return faces_.size(); }
+
+    // Validates all patches (planarity, area, repeated vertices, self-intersection) and computes
+    // normals, areas, centroids. Throws InputError for a scene with no patches.
+    Scene build();
+
+private:
+    struct Face {
+        std::vector<int> ids;
+        int surface;
+        int line;
+    };
+    std::string source_;
+    bool originFixed_ = false;
+    Vec3 origin_{0.0};
+    std::vector<Vec3> vertices_;
+    std::vector<Face> faces_;
+    std::vector<std::string> surfaces_;
+};
+
+}  // namespace ff
