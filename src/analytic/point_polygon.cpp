@@ -1,0 +1,151 @@
+#include "analytic/point_polygon.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/polygon.h"
+#include "core/quadrature.h"
+
+namespace ff {
+
+namespace {
+
+constexpr double kInvPi = std::numbers::inv_pi;
+
+// Clipped copy of a polygon without heap traffic for the common small case.
+struct SmallPolygon {
+    std::array<Vec3, 16> fixed;
+    std::vector<Vec3> heap;
+    size_t n = 0;
+    std::span<const Vec3> view() const {
+        return heap.empty() ? std::span<const Vec3>(fixed.data(), n) : std::span<const Vec3>(heap);
+    }
+};
+
+// Keeps the part of `polygon` with dot(normal, x - point) >= 0 (see clipToHalfSpace); returns false
+// when nothing is left.
+bool clipAbove(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal, SmallPolygon& out,
+               bool& clipped) {
+    const size_t n = polygon.size();
+    bool anyAbove = false, anyBelow = false;
+    for (const Vec3& v : polygon) {
+        const double d = dot(normal, v - point);
+        anyAbove |= d > 0.0;
+        anyBelow |= d < 0.0;
+    }
+    clipped = anyBelow;
+    if (!anyAbove) return false;
+    if (!anyBelow) return true;
+    if (n + 2 <= out.fixed.size()) {
+        // Same arithmetic as clipToHalfSpace, into the fixed buffer.
+        size_t m = 0;
+        for (size_t k = 0; k < n; ++k) {
+            const Vec3& a = polygon[k];
+            const Vec3& b = polygon[(k + 1) % n];
+            const double da = dot(normal, a - point), db = dot(normal, b - point);
+            if (da >= 0.0) out.fixed[m++] = a;
+            if ((da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0)) {
+                const double t = da / (da - db);
+                out.fixed[m++] = a + t * (b - a);
+            }
+        }
+        out.n = m;
+    } else {
+        out.heap = clipToHalfSpace(polygon, point, normal);
+        out.n = out.heap.size();
+    }
+    return out.n >= 3;
+}
+
+// Cheap bounding sphere: vertex average and the largest distance to it.
+void boundingSphere(std::span<const Vec3> polygon, Vec3& centre, double& radius) {
+    Vec3 c{0.0};
+    for (const Vec3& v : polygon) c += v;
+    c /= double(polygon.size());
+    double r2 = 0.0;
+    for (const Vec3& v : polygon) {
+        const Vec3 d = v - c;
+        r2 = std::max(r2, dot(d, d));
+    }
+    centre = c;
+    radius = std::sqrt(r2);
+}
+
+double kernelQuadrature(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                        const Vec3& polygonNormal, int order) {
+    thread_local std::vector<AreaSample> samples;
+    samples.clear();
+    polygonQuadrature(polygon, polygonNormal, order, samples);
+    double sum = 0.0;
+    for (const AreaSample& s : samples) {
+        const Vec3 a = s.point - point;
+        const double r2 = dot(a, a);
+        if (r2 == 0.0) continue;
+        const double cosP = dot(normal, a), cosQ = -dot(polygonNormal, a);
+        if (cosP <= 0.0 || cosQ <= 0.0) continue;
+        sum += s.weight * cosP * cosQ / (r2 * r2);
+    }
+    return sum * kInvPi;
+}
+
+}  // namespace
+
+int gaussOrderForSeparation(double gapOverRadius) {
+    const double d = std::max(gapOverRadius, 1e-3);
+    const double rho = d + std::sqrt(d * d + 1.0);
+    const double n = 17.0 * std::numbers::ln10 / (2.0 * std::log(rho));
+    return std::clamp(int(std::ceil(n)) + 1, 2, 64);
+}
+
+double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
+    const size_t n = polygon.size();
+    double sum = 0.0;
+    Vec3 a = polygon[0] - point;
+    for (size_t k = 0; k < n; ++k) {
+        const Vec3& vNext = polygon[(k + 1) % n];
+        const Vec3 aNext = vNext - point;
+        const Vec3 c = cross(a, vNext - polygon[k]);
+        const double cLen = length(c);
+        if (cLen > 0.0) {  // an edge through the point spans no solid angle
+            const double gamma = std::atan2(cLen, dot(a, aNext));
+            sum += gamma * dot(normal, c) / cLen;
+        }
+        a = aNext;
+    }
+    return -0.5 * kInvPi * sum;
+}
+
+double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                                const Vec3& polygonNormal) {
+    if (polygon.size() < 3) return 0.0;
+    // The point must be strictly in front of the polygon's plane; on the plane every cosθ_q is 0.
+    if (dot(polygonNormal, point - polygon[0]) <= 0.0) return 0.0;
+    SmallPolygon buffer;
+    bool clipped = false;
+    if (!clipAbove(polygon, point, normal, buffer, clipped)) return 0.0;
+    const std::span<const Vec3> visible = clipped ? buffer.view() : polygon;
+    Vec3 centre;
+    double radius;
+    boundingSphere(visible, centre, radius);
+    const double distance = length(centre - point);
+    if (distance > kFarRatio * radius) {
+        const int order = gaussOrderForSeparation((distance - radius) / radius);
+        return kernelQuadrature(point, normal, visible, polygonNormal, order);
+    }
+    return std::max(0.0, lambertContour(point, normal, visible));
+}
+
+double pointToPolygonQuadrature(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                                const Vec3& polygonNormal, int order) {
+    if (polygon.size() < 3) return 0.0;
+    if (dot(polygonNormal, point - polygon[0]) <= 0.0) return 0.0;
+    SmallPolygon buffer;
+    bool clipped = false;
+    if (!clipAbove(polygon, point, normal, buffer, clipped)) return 0.0;
+    return kernelQuadrature(point, normal, clipped ? buffer.view() : polygon, polygonNormal, order);
+}
+
+}  // namespace ff

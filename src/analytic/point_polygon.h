@@ -1,0 +1,40 @@
+// Form factor from a differential area to a polygon, unoccluded.
+//
+// Lambert (1760) in the contour form of Baum, Rushmeier & Winget (SIGGRAPH 1989):
+//   F(dA -> P) = -1/(2π) Σ_k γ_k n·ĉ_k,  c_k = a_k × (v_{k+1} - v_k),  γ_k = atan2(|c_k|, a_k·a_{k+1}),
+// a_k = v_k - p, vertices counter-clockwise seen from the polygon's front.
+// Differences from the textbook form, each for precision: the edge vector (not a_{k+1}) in the cross
+// product, atan2 instead of acos, the polygon first clipped to the receiver's tangent plane, and for a
+// polygon more than kFarRatio of its radii away (where the contour sum cancels to ε·D/R) the
+// point-to-point kernel integrated by a Gauss rule whose order is chosen from the separation so that
+// its error is below 1e-16 relative.
+#pragma once
+#include <span>
+
+#include "core/vec.h"
+
+namespace ff {
+
+// point, normal (unit): the receiving differential area. polygon: counter-clockwise seen from its
+// front, whose unit normal is polygonNormal. Returns 0 when the point is not in front of the polygon.
+double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                                const Vec3& polygonNormal);
+
+// The contour sum alone: no clipping, no back-face test. The polygon must lie in the receiver's
+// upper half-space and face the receiver.
+double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon);
+
+// The point-to-point kernel cosθ_p cosθ_q / (π r²) integrated over the polygon (clipped to the
+// receiver's tangent plane) with a Gauss rule of `order` points per direction.
+double pointToPolygonQuadrature(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                                const Vec3& polygonNormal, int order);
+
+// Gauss order per direction that integrates a kernel analytic in a Bernstein ellipse of
+// parameter ρ = δ + sqrt(δ² + 1) to ρ^{-2n} <= 1e-17, where δ = gap / radius.
+int gaussOrderForSeparation(double gapOverRadius);
+
+// Beyond this distance (in bounding radii of the polygon) the point-to-polygon kernel switches from
+// the contour sum to quadrature.
+inline constexpr double kFarRatio = 1000.0;
+
+}  // namespace ff

@@ -1,0 +1,29 @@
+// Gauss–Legendre rules and area quadrature over planar polygons.
+#pragma once
+#include <span>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace ff {
+
+// n-point Gauss–Legendre rule on [-1, 1] (exact for polynomials of degree 2n-1). 1 <= n <= 256.
+struct GaussRule {
+    std::vector<double> nodes;
+    std::vector<double> weights;
+};
+const GaussRule& gaussLegendre(int n);
+
+struct AreaSample {
+    Vec3 point;     // on the polygon
+    double weight;  // area weight (scene units squared); the weights sum to the polygon's area
+};
+
+// Product Gauss rule of `order` points per direction over a planar polygon (counter-clockwise about
+// `normal`). A convex quadrilateral uses the bilinear map of the quad itself; anything else is a fan of
+// triangles from vertex 0, each through the collapsed (Duffy) square, with signed weights so that concave
+// polygons and the doubled-edge chains of clipToHalfSpace integrate exactly. Appends to `out`.
+void polygonQuadrature(std::span<const Vec3> polygon, const Vec3& normal, int order,
+                       std::vector<AreaSample>& out);
+
+}  // namespace ff
