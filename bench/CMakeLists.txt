@@ -1,1 +1,3 @@
-# Benchmarks: results as CSV under bench/results/ (see README). Not tests.
+# Benchmarks: each writes CSV under bench/results/ (quoted in the README). Not tests: no timed asserts.
+add_executable(ff_bench_kernels bench_kernels.cpp)
+target_link_libraries(ff_bench_kernels PRIVATE ff::core ff_warnings)

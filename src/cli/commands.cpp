@@ -1,0 +1,293 @@
+// The formfactor command line: option parsing and output only; the work is in ff::core.
+#include "cli/commands.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "analytic/pair_matrix.h"
+#include "analytic/point_polygon.h"
+#include "core/builtin_scenes.h"
+#include "core/error.h"
+#include "core/matrix.h"
+#include "io/matrix_writer.h"
+#include "io/scene_loader.h"
+
+namespace ff::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+Vec3 parseVector(const std::string& text, const std::string& option) {
+    std::vector<double> v;
+    std::stringstream s(text);
+    std::string item;
+    while (std::getline(s, item, ',')) {
+        try {
+            size_t used = 0;
+            const double x = std::stod(item, &used);
+            while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+            if (used != item.size()) throw std::invalid_argument(item);
+            v.push_back(x);
+        } catch (const std::exception&) {
+            throw InputError(option, 0, "expected X,Y,Z with three numbers, got '" + text + "'");
+        }
+    }
+    if (v.size() != 3) throw InputError(option, 0, "expected X,Y,Z with three numbers, got '" + text + "'");
+    for (double x : v) {
+        if (!std::isfinite(x)) throw InputError(option, 0, "coordinates must be finite, got '" + text + "'");
+    }
+    return {v[0], v[1], v[2]};
+}
+
+// Progress on a terminal only: rows done, rate, time left.
+class Progress {
+public:
+    Progress(bool enabled, const char* what) : enabled_(enabled && isatty(STDERR_FILENO)), what_(what) {}
+    void operator()(size_t done, size_t total) {
+        if (!enabled_) return;
+        const double t = secondsSince(start_);
+        if (done < total && t - last_ < 0.5) return;
+        last_ = t;
+        const double rate = done / std::max(t, 1e-9);
+        const double left = rate > 0 ? (total - done) / rate : 0.0;
+        std::fprintf(stderr, "\r%s: %zu/%zu rows, %.1f rows/s, %.0f s left   ", what_, done, total, rate, left);
+        if (done == total) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    }
+
+private:
+    bool enabled_;
+    const char* what_;
+    Clock::time_point start_ = Clock::now();
+    double last_ = -1.0;
+};
+
+nlohmann::json sceneJson(const Scene& scene) {
+    double area = 0.0;
+    for (const Patch& p : scene.patches) area += p.area;
+    return {{"source", scene.source},
+            {"patches", scene.patches.size()},
+            {"surfaces", scene.surfaces},
+            {"origin", {scene.origin.x, scene.origin.y, scene.origin.z}},
+            {"total_area", area}};
+}
+
+std::vector<double> patchAreas(const Scene& scene) {
+    std::vector<double> a;
+    for (const Patch& p : scene.patches) a.push_back(p.area);
+    return a;
+}
+
+struct ComputeArgs {
+    std::string scene = "builtin:cornell";
+    std::string method = "exact";
+    int order = 8;
+    std::string output;
+    std::string report;
+    bool bySurface = false;
+    int threads = 0;
+    bool quiet = false;
+};
+
+int runCompute(const ComputeArgs& a) {
+    const auto t0 = Clock::now();
+    nlohmann::json report;
+    std::vector<std::string> warnings;
+    if (!a.output.empty()) matrixFormatForPath(a.output);  // fail before the work, not after
+    const Scene scene = loadScene(a.scene);
+    const double tLoad = secondsSince(t0);
+
+    PairOptions options;
+    options.method = a.method == "exact" ? PairMethod::Exact
+                     : a.method == "contour" ? PairMethod::Contour
+                                             : PairMethod::Quadrature;
+    options.order = a.order;
+    options.threads = a.threads;
+    Progress progress(!a.quiet, "compute");
+    options.progress = [&](size_t done, size_t total) { progress(done, total); };
+
+    bool occlusionChecked = false;
+    const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
+    if (mayOcclude) {
+        warnings.push_back(occlusionChecked
+                               ? "some patches may block others; --method " + a.method +
+                                     " ignores visibility (unoccluded factors)"
+                               : "scene too large for the occlusion check; --method " + a.method +
+                                     " ignores visibility");
+    }
+    const auto t1 = Clock::now();
+    const Matrix f = computePairMatrix(scene, options);
+    const double tCompute = secondsSince(t1);
+
+    const std::vector<double> areas = patchAreas(scene);
+    const MatrixStats stats = matrixStats(f, areas);
+    const auto t2 = Clock::now();
+    Matrix written = f;
+    if (a.bySurface) {
+        std::vector<int> group;
+        for (const Patch& p : scene.patches) group.push_back(p.surface);
+        written = groupMatrix(f, areas, group, scene.surfaces.size());
+    }
+    if (!a.output.empty()) writeMatrix(a.output, written);
+    const double tWrite = secondsSince(t2);
+
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    if (!a.report.empty()) {
+        report["formfactor_version"] = FF_VERSION;
+        report["command"] = "compute";
+        report["scene"] = sceneJson(scene);
+        report["method"] = a.method;
+        nlohmann::json params = {{"threads", a.threads > 0 ? a.threads : int(std::thread::hardware_concurrency())}};
+        if (options.method != PairMethod::Exact) params["order"] = a.order;
+        report["parameters"] = params;
+        report["visibility"] = "none";
+        report["occlusion_check"] = {{"checked", occlusionChecked}, {"may_occlude", mayOcclude}};
+        report["patch_count"] = scene.patches.size();
+        report["timings_s"] = {{"load", tLoad}, {"compute", tCompute}, {"write", tWrite}, {"total", secondsSince(t0)}};
+        report["row_sum"] = {{"min", stats.minRowSum}, {"max", stats.maxRowSum}};
+        report["reciprocity_error"] = stats.reciprocityError;
+        report["min_entry"] = stats.minEntry;
+        report["nonzeros"] = stats.nonzeros;
+        report["by_surface"] = a.bySurface;
+        report["output"] = a.output;
+        report["warnings"] = warnings;
+        writeFileAtomically(a.report, report.dump(2) + "\n");
+    }
+    if (!a.quiet) {
+        std::printf("scene      %s (%zu patches, %zu surfaces)\n", scene.source.c_str(), scene.patches.size(),
+                    scene.surfaces.size());
+        std::printf("method     %s%s\n", a.method.c_str(),
+                    options.method == PairMethod::Exact ? "" : (" (order " + std::to_string(a.order) + ")").c_str());
+        std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
+        std::printf("row sums   min %.17g  max %.17g\n", stats.minRowSum, stats.maxRowSum);
+        std::printf("reciprocity max |A_i F_ij - A_j F_ji| / max A_i F_ij = %.3g\n", stats.reciprocityError);
+        if (!a.output.empty())
+            std::printf("matrix     %s (%zux%zu%s)\n", a.output.c_str(), written.n, written.n,
+                        a.bySurface ? ", per surface" : "");
+        if (!a.report.empty()) std::printf("report     %s\n", a.report.c_str());
+    }
+    return 0;
+}
+
+struct PointArgs {
+    std::string scene = "builtin:cornell";
+    std::string at, normal;
+    std::string method = "exact";
+    int order = 8;
+};
+
+int runPoint(const PointArgs& a) {
+    const Vec3 at = parseVector(a.at, "--at");
+    Vec3 n = parseVector(a.normal, "--normal");
+    const double len = length(n);
+    if (!(len > 0.0)) throw InputError("--normal", 0, "the normal must not be the zero vector");
+    n /= len;
+    const Scene scene = loadScene(a.scene);
+    const Vec3 p = at - scene.origin;
+    std::vector<double> row;
+    row.reserve(scene.patches.size());
+    for (const Patch& patch : scene.patches) {
+        row.push_back(a.method == "exact"
+                          ? pointToPolygonFormFactor(p, n, patch.vertices, patch.normal)
+                          : pointToPolygonQuadrature(p, n, patch.vertices, patch.normal, a.order));
+    }
+    std::printf("%s\n", csvLine(row.data(), row.size()).c_str());
+    return 0;
+}
+
+int runScenes() {
+    for (const BuiltinSceneInfo& info : builtinScenes()) {
+        std::printf("builtin:%s\n    %s\n", info.name.c_str(), info.description.c_str());
+        for (const auto& [key, meaning] : info.params) std::printf("    %-8s %s\n", key.c_str(), meaning.c_str());
+    }
+    return 0;
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+    CLI::App app{"formfactor: radiosity form factors (view factors) between the polygons of a scene.\n"
+                 "F[i][j] is the fraction of the energy leaving patch i that reaches patch j."};
+    app.set_version_flag("--version", std::string("formfactor ") + FF_VERSION + " (layers: core)");
+    app.require_subcommand(1);
+
+    ComputeArgs compute;
+    CLI::App* c = app.add_subcommand("compute", "Compute the N×N form-factor matrix of a scene");
+    c->add_option("scene", compute.scene, "OBJ file or builtin:NAME[?k=v&...] (see `formfactor scenes`)")
+        ->capture_default_str();
+    c->add_option("--method", compute.method,
+                  "exact: closed-form double contour integral (near pairs) / exact area rule (far pairs); "
+                  "contour: Gauss rule over patch i of the analytic point-to-polygon factor; "
+                  "quadrature: Gauss rules over both patches of the point-to-point kernel")
+        ->check(CLI::IsMember({"exact", "contour", "quadrature"}))
+        ->capture_default_str();
+    c->add_option("--order", compute.order, "Gauss points per direction for contour and quadrature")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    c->add_option("--output", compute.output, "Write the matrix: F.csv (17 digits), F.mtx (Matrix Market), F.npy");
+    c->add_option("--report", compute.report, "Write a JSON report (method, timings, row sums, reciprocity)");
+    c->add_flag("--by-surface", compute.bySurface,
+                "Sum the matrix per surface label (OBJ o/g names): area-weighted rows, K×K output");
+    c->add_option("--threads", compute.threads, "Worker threads (0: all cores); results do not depend on it")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+    c->add_flag("--quiet", compute.quiet, "No summary and no progress");
+
+    PointArgs point;
+    CLI::App* p = app.add_subcommand("point", "Form factors from a differential area to every patch (one CSV line)");
+    p->add_option("scene", point.scene, "OBJ file or builtin:NAME[?k=v&...]")->capture_default_str();
+    p->add_option("--at", point.at, "Position X,Y,Z of the differential area (scene coordinates)")->required();
+    p->add_option("--normal", point.normal, "Normal X,Y,Z of the differential area (normalised here)")->required();
+    p->add_option("--method", point.method,
+                  "exact: clipped Lambert contour integral; quadrature: Gauss rule of the point-to-point kernel")
+        ->check(CLI::IsMember({"exact", "quadrature"}))
+        ->capture_default_str();
+    p->add_option("--order", point.order, "Gauss points per direction for quadrature")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+
+    app.add_subcommand("scenes", "List the built-in scenes and their parameters");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+    try {
+        if (c->parsed()) return runCompute(compute);
+        if (p->parsed()) return runPoint(point);
+        return runScenes();
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "formfactor: error: %s\n", e.what());
+        return 2;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "formfactor: error: out of memory\n");
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "formfactor: internal error: %s\n", e.what());
+        return 1;
+    }
+}
+
+}  // namespace ff::cli

@@ -1,0 +1,111 @@
+#include "analytic/pair_matrix.h"
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "analytic/polygon_polygon.h"
+#include "core/error.h"
+
+namespace ff {
+
+const char* pairMethodName(PairMethod m) {
+    switch (m) {
+        case PairMethod::Exact: return "exact";
+        case PairMethod::Contour: return "contour";
+        case PairMethod::Quadrature: return "quadrature";
+    }
+    return "?";
+}
+
+namespace {
+
+// True when no vertex of `other` is in front of `patch`'s plane (beyond a rounding-sized margin):
+// then the pair exchanges nothing and the kernels need not run.
+bool entirelyBehind(const Patch& patch, const Patch& other) {
+    const double tolerance = 1e-13 * std::max(patch.radius, other.radius);
+    for (const Vec3& v : other.vertices) {
+        if (dot(patch.normal, v - patch.centroid) > tolerance) return false;
+    }
+    return true;
+}
+
+template <class RowFn>
+void forEachRow(size_t n, int threads, const std::function<void(size_t, size_t)>& progress, RowFn&& rowFn) {
+    unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const size_t workers = std::min<size_t>(threads > 0 ? size_t(threads) : hw, std::max<size_t>(n, 1));
+    std::atomic<size_t> next{0};
+    std::atomic<size_t> done{0};
+    std::mutex progressMutex;
+    auto work = [&] {
+        for (;;) {
+            const size_t i = next.fetch_add(1);
+            if (i >= n) return;
+            rowFn(i);
+            const size_t d = done.fetch_add(1) + 1;
+            if (progress) {
+                std::lock_guard<std::mutex> lock(progressMutex);
+                progress(d, n);
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+Matrix computePairMatrix(const Scene& scene, const PairOptions& options) {
+    const size_t n = scene.patches.size();
+    Matrix f(n);
+    const auto& p = scene.patches;
+    if (options.method == PairMethod::Exact) {
+        // Row i owns the unordered pairs (i, j > i); big rows first keeps the threads balanced.
+        forEachRow(n, options.threads, options.progress, [&](size_t i) {
+            for (size_t j = i + 1; j < n; ++j) {
+                if (entirelyBehind(p[i], p[j]) || entirelyBehind(p[j], p[i])) continue;
+                const double g = exactAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal);
+                f(i, j) = g / p[i].area;
+                f(j, i) = g / p[j].area;
+            }
+        });
+        return f;
+    }
+    FF_CHECK(options.order, >=, 1);
+    forEachRow(n, options.threads, options.progress, [&](size_t i) {
+        for (size_t j = 0; j < n; ++j) {
+            if (j == i || entirelyBehind(p[i], p[j]) || entirelyBehind(p[j], p[i])) continue;
+            const double g =
+                options.method == PairMethod::Contour
+                    ? contourAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal, options.order)
+                    : quadratureAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal,
+                                               options.order);
+            f(i, j) = g / p[i].area;
+        }
+    });
+    return f;
+}
+
+bool sceneMayOcclude(const Scene& scene, bool* checked, size_t maxPatches) {
+    const auto& p = scene.patches;
+    if (p.size() > maxPatches) {
+        if (checked) *checked = false;
+        return true;
+    }
+    if (checked) *checked = true;
+    double size = 0.0;
+    for (const Patch& q : p) size = std::max(size, length(q.centroid) + q.radius);
+    const double tolerance = 1e-9 * size;  // planarity slack of the patches themselves
+    for (const Patch& a : p) {
+        for (const Vec3& v : scene.vertices) {
+            if (dot(a.normal, v - a.centroid) < -tolerance) return true;
+        }
+    }
+    return false;
+}
+
+}  // namespace ff

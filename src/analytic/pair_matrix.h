@@ -1,0 +1,35 @@
+// Patch-to-patch matrices from the PairIntegrators (see DESIGN.md): exact, contour, quadrature.
+// All three are unoccluded: they assume every patch sees every other one whole (after clipping to
+// each other's front half-spaces). sceneMayOcclude() tells whether that is true of a scene.
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "core/matrix.h"
+#include "core/scene.h"
+
+namespace ff {
+
+enum class PairMethod { Exact, Contour, Quadrature };
+
+const char* pairMethodName(PairMethod m);
+
+struct PairOptions {
+    PairMethod method = PairMethod::Exact;
+    int order = 8;    // Gauss points per direction (contour, quadrature)
+    int threads = 0;  // 0: all hardware threads. Results do not depend on it.
+    // Called from worker threads, serialised: (rows done, total rows).
+    std::function<void(size_t, size_t)> progress;
+};
+
+// Exact computes each unordered pair once, so A_i F_ij == A_j F_ji to the last bit; contour and
+// quadrature compute both directions (their reciprocity error is part of what they show).
+Matrix computePairMatrix(const Scene& scene, const PairOptions& options);
+
+// Conservative: false only when every patch has the whole scene on or in front of its plane (the
+// patches lie on the boundary of a convex region), in which case no patch can block another.
+// `checked` tells whether the test ran (it is skipped above maxPatches, returning true).
+bool sceneMayOcclude(const Scene& scene, bool* checked = nullptr, size_t maxPatches = 20000);
+
+}  // namespace ff

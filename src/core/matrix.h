@@ -1,0 +1,35 @@
+// A dense N×N form-factor matrix, row-major: F[i][j] = fraction of the energy leaving patch i that
+// reaches patch j (heat-transfer convention).
+#pragma once
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace ff {
+
+struct Matrix {
+    size_t n = 0;
+    std::vector<double> values;  // n*n, row-major
+
+    explicit Matrix(size_t size = 0) : n(size), values(size * size, 0.0) {}
+    double& operator()(size_t i, size_t j) { return values[i * n + j]; }
+    double operator()(size_t i, size_t j) const { return values[i * n + j]; }
+    std::span<const double> row(size_t i) const { return {values.data() + i * n, n}; }
+};
+
+struct MatrixStats {
+    double minRowSum = 0.0;
+    double maxRowSum = 0.0;
+    // max_ij |A_i F_ij - A_j F_ji| / max_ij A_i F_ij (0 for an all-zero matrix)
+    double reciprocityError = 0.0;
+    double minEntry = 0.0;
+    size_t nonzeros = 0;
+};
+
+MatrixStats matrixStats(const Matrix& f, std::span<const double> areas);
+
+// Sums a patch matrix per group: G[a][b] = Σ_{i∈a} A_i Σ_{j∈b} F_ij / Σ_{i∈a} A_i.
+// group[i] in [0, groups). Groups without area get zero rows.
+Matrix groupMatrix(const Matrix& f, std::span<const double> areas, std::span<const int> group, size_t groups);
+
+}  // namespace ff

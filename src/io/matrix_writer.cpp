@@ -1,0 +1,178 @@
+#include "io/matrix_writer.h"
+
+#include <bit>
+#include <charconv>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "core/error.h"
+
+namespace ff {
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void appendNumber(std::string& out, double v) {
+    char buf[32];
+    const int len = std::snprintf(buf, sizeof buf, "%.17g", v);
+    out.append(buf, size_t(len));
+}
+
+std::string npyHeader(size_t n) {
+    std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(n) + ", " +
+                       std::to_string(n) + "), }";
+    // magic(6) + version(2) + header length(2) + dict + padding + '\n' is a multiple of 64.
+    size_t total = 10 + dict.size() + 1;
+    dict.append((64 - total % 64) % 64, ' ');
+    dict.push_back('\n');
+    std::string header("\x93NUMPY\x01\x00", 8);
+    const auto len = static_cast<uint16_t>(dict.size());
+    header.push_back(static_cast<char>(len & 0xff));
+    header.push_back(static_cast<char>(len >> 8));
+    return header + dict;
+}
+
+}  // namespace
+
+MatrixFormat matrixFormatForPath(const std::string& path) {
+    if (endsWith(path, ".csv")) return MatrixFormat::Csv;
+    if (endsWith(path, ".mtx")) return MatrixFormat::MatrixMarket;
+    if (endsWith(path, ".npy")) return MatrixFormat::Npy;
+    throw InputError(path, 0, "unknown matrix format: the output must end in .csv, .mtx or .npy");
+}
+
+std::string csvLine(const double* values, size_t count) {
+    std::string line;
+    line.reserve(count * 24);
+    for (size_t j = 0; j < count; ++j) {
+        if (j) line.push_back(',');
+        appendNumber(line, values[j]);
+    }
+    return line;
+}
+
+void writeMatrix(const std::string& path, const Matrix& m) {
+    const MatrixFormat format = matrixFormatForPath(path);
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw InputError(path, 0, std::string("cannot write output file: ") + std::strerror(errno));
+        if (format == MatrixFormat::Csv) {
+            for (size_t i = 0; i < m.n; ++i) {
+                std::string line = csvLine(m.values.data() + i * m.n, m.n);
+                line.push_back('\n');
+                out.write(line.data(), std::streamsize(line.size()));
+            }
+        } else if (format == MatrixFormat::MatrixMarket) {
+            size_t nnz = 0;
+            for (double v : m.values) nnz += v != 0.0;
+            out << "%%MatrixMarket matrix coordinate real general\n";
+            out << "% form factors F[i][j], heat-transfer convention, written by formfactor\n";
+            out << m.n << ' ' << m.n << ' ' << nnz << '\n';
+            std::string line;
+            for (size_t i = 0; i < m.n; ++i) {
+                for (size_t j = 0; j < m.n; ++j) {
+                    const double v = m(i, j);
+                    if (v == 0.0) continue;
+                    line = std::to_string(i + 1) + ' ' + std::to_string(j + 1) + ' ';
+                    appendNumber(line, v);
+                    line.push_back('\n');
+                    out.write(line.data(), std::streamsize(line.size()));
+                }
+            }
+        } else {
+            const std::string header = npyHeader(m.n);
+            out.write(header.data(), std::streamsize(header.size()));
+            static_assert(std::endian::native == std::endian::little, "npy writer assumes little-endian");
+            out.write(reinterpret_cast<const char*>(m.values.data()), std::streamsize(m.values.size() * sizeof(double)));
+        }
+        out.flush();
+        if (!out) {
+            std::filesystem::remove(tmp);
+            throw InputError(path, 0, "error while writing output file");
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::filesystem::remove(tmp);
+        throw InputError(path, 0, "cannot move output into place: " + ec.message());
+    }
+}
+
+Matrix readMatrix(const std::string& path) {
+    const MatrixFormat format = matrixFormatForPath(path);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "cannot open matrix file");
+    if (format == MatrixFormat::Npy) {
+        char pre[10];
+        in.read(pre, 10);
+        if (!in || std::memcmp(pre, "\x93NUMPY", 6) != 0) throw InputError(path, 0, "not a .npy file");
+        const size_t hlen = size_t(static_cast<unsigned char>(pre[8])) | (size_t(static_cast<unsigned char>(pre[9])) << 8);
+        std::string dict(hlen, '\0');
+        in.read(dict.data(), std::streamsize(hlen));
+        const auto shape = dict.find("'shape': (");
+        if (shape == std::string::npos) throw InputError(path, 0, "npy header has no shape");
+        const size_t n = std::stoul(dict.substr(shape + 10));
+        Matrix m(n);
+        in.read(reinterpret_cast<char*>(m.values.data()), std::streamsize(m.values.size() * sizeof(double)));
+        if (!in) throw InputError(path, 0, "npy data is truncated");
+        return m;
+    }
+    std::string line;
+    int lineNo = 0;
+    if (format == MatrixFormat::MatrixMarket) {
+        size_t rows = 0, cols = 0, nnz = 0;
+        while (std::getline(in, line)) {
+            ++lineNo;
+            if (line.empty() || line[0] == '%') continue;
+            std::istringstream s(line);
+            if (!(s >> rows >> cols >> nnz) || rows != cols) throw InputError(path, lineNo, "bad size line");
+            break;
+        }
+        Matrix m(rows);
+        for (size_t k = 0; k < nnz; ++k) {
+            if (!std::getline(in, line)) throw InputError(path, lineNo, "truncated Matrix Market file");
+            ++lineNo;
+            std::istringstream s(line);
+            size_t i = 0, j = 0;
+            double v = 0.0;
+            if (!(s >> i >> j >> v) || i < 1 || j < 1 || i > rows || j > rows)
+                throw InputError(path, lineNo, "bad entry");
+            m(i - 1, j - 1) = v;
+        }
+        return m;
+    }
+    std::vector<std::vector<double>> rows;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        std::vector<double> row;
+        const char* p = line.data();
+        const char* end = p + line.size();
+        while (p < end) {
+            double v = 0.0;
+            auto [next, ec] = std::from_chars(p, end, v);
+            if (ec != std::errc()) throw InputError(path, lineNo, "expected a number");
+            row.push_back(v);
+            p = next;
+            if (p < end && *p == ',') ++p;
+        }
+        rows.push_back(std::move(row));
+    }
+    Matrix m(rows.size());
+    for (size_t i = 0; i < rows.size(); ++i) {
+        if (rows[i].size() != rows.size()) throw InputError(path, int(i + 1), "row length differs from row count");
+        for (size_t j = 0; j < rows.size(); ++j) m(i, j) = rows[i][j];
+    }
+    return m;
+}
+
+}  // namespace ff

@@ -1,0 +1,39 @@
+#include "io/scene_loader.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "core/builtin_scenes.h"
+#include "core/error.h"
+#include "io/obj_reader.h"
+
+namespace ff {
+
+Scene loadScene(const std::string& spec) {
+    if (spec.rfind("builtin:", 0) == 0) return makeBuiltinScene(spec);
+    return readObj(spec);
+}
+
+void writeFileAtomically(const std::string& path, const std::string& content) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw InputError(path, 0, std::string("cannot write file: ") + std::strerror(errno));
+        out << content;
+        out.flush();
+        if (!out) {
+            std::filesystem::remove(tmp);
+            throw InputError(path, 0, "error while writing file");
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::filesystem::remove(tmp);
+        throw InputError(path, 0, "cannot move file into place: " + ec.message());
+    }
+}
+
+}  // namespace ff

@@ -1,0 +1,272 @@
+// The exact kernels against the closed-form catalogue (evaluated in binary128, so the oracle is good to
+// far better than the tolerance). Every configuration is run as given and again translated by ~1e6.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "analytic/catalogue.h"
+#include "analytic/point_polygon.h"
+#include "analytic/polygon_polygon.h"
+#include "core/polygon.h"
+#include "support/test_support.h"
+
+namespace ff {
+namespace {
+
+using Poly = std::vector<Vec3>;
+namespace cat = catalogue;
+
+// Issue 2 requires 1e-10; we measured 1e-16..2e-14 on these cases (binary64 rounding of edge sums),
+// so 1e-12 leaves two orders of margin and still catches any formula or branch error.
+constexpr double kTolerance = 1e-12;
+
+Poly rect(Vec3 origin, Vec3 u, Vec3 v) { return {origin, origin + u, origin + u + v, origin + v}; }
+Poly reversed(Poly p) { return {p.rbegin(), p.rend()}; }
+Vec3 unitNormal(const Poly& p) { return glm::normalize(areaVector(p)); }
+double area(const Poly& p) { return length(areaVector(p)); }
+
+Poly translated(const Poly& p, const Vec3& t) {
+    Poly q;
+    for (const Vec3& v : p) q.push_back(v + t);
+    return q;
+}
+
+// A translation of about 1e6 that keeps the rectangles' coordinates on the binary64 grid used by the
+// oracle: the oracle is evaluated on the geometry actually stored (see storedExtent).
+const Vec3 kFarOffset{1048576.0, -1048576.0, 2097152.0};
+
+struct PairCase {
+    std::string name;
+    Poly i, j;
+    std::function<double(const Poly&, const Poly&)> oracle;  // F_ij of the stored geometry
+};
+
+// Extent of a coordinate range as stored: (offset + b) - (offset + a), exact by Sterbenz.
+double stored(double offset, double a, double b) { return (offset + b) - (offset + a); }
+
+std::vector<PairCase> pairCases() {
+    std::vector<PairCase> cases;
+    // C-11: identical opposed squares/rectangles a×b at distance d (i at z=0 facing +z, j at z=d).
+    auto opposed = [&](const std::string& name, double a, double b, double d) {
+        Poly i = rect({0, 0, 0}, {a, 0, 0}, {0, b, 0});
+        Poly j = reversed(rect({0, 0, d}, {a, 0, 0}, {0, b, 0}));
+        cases.push_back({name, i, j, [](const Poly& pi, const Poly& pj) {
+                             const double a2 = pi[1].x - pi[0].x, b2 = pi[3].y - pi[0].y;
+                             return cat::parallelAlignedRectangles(a2, b2, pj[0].z - pi[0].z);
+                         }});
+    };
+    for (double d : {1e-6, 1e-4, 1e-2, 0.1, 0.5, 1.0, 2.0, 5.0, 10.0, 100.0, 1000.0})
+        opposed("parallel_squares_d" + std::to_string(d), 1.0, 1.0, d);
+    opposed("parallel_aspect_1e4", 1e4, 1.0, 1.0);
+    opposed("parallel_aspect_1e3_close", 1e3, 1.0, 0.1);
+    opposed("parallel_thin_1e-4", 1.0, 1e-4, 0.5);
+    // C-13: parallel rectangles offset in their planes.
+    auto offset = [&](const std::string& name, double x1, double x2, double y1, double y2, double xi1, double xi2,
+                      double eta1, double eta2, double c) {
+        Poly i = rect({x1, y1, 0}, {x2 - x1, 0, 0}, {0, y2 - y1, 0});
+        Poly j = reversed(rect({xi1, eta1, c}, {xi2 - xi1, 0, 0}, {0, eta2 - eta1, 0}));
+        cases.push_back({name, i, j, [](const Poly& pi, const Poly& pj) {
+                             // pj is reversed: pj[0] = corner (xi1, eta2), pj[3] = (xi1+..).
+                             double xs[2] = {pi[0].x, pi[1].x}, ys[2] = {pi[0].y, pi[3].y};
+                             double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
+                             for (const Vec3& v : pj) {
+                                 minX = std::min(minX, v.x), maxX = std::max(maxX, v.x);
+                                 minY = std::min(minY, v.y), maxY = std::max(maxY, v.y);
+                             }
+                             const double o = pi[0].x, oy = pi[0].y, oz = pi[0].z;
+                             return cat::parallelRectangles(0, xs[1] - o, 0, ys[1] - oy, minX - o, maxX - o,
+                                                            minY - oy, maxY - oy, pj[0].z - oz);
+                         }});
+    };
+    offset("parallel_offset_half", 0, 1, 0, 1, 0.5, 1.5, 0.25, 1.25, 1.0);
+    offset("parallel_offset_disjoint", 0, 1, 0, 2, 3, 4, -1, 0.5, 0.75);
+    offset("parallel_offset_close", 0, 2, 0, 1, 1, 3, 0.5, 1.5, 1e-3);
+    // Perpendicular: i in z=0 (x along the common line, y >= 0), normal +z; j in y=0 (z >= 0), normal +y.
+    auto perpendicular = [&](const std::string& name, double x1, double x2, double y1, double y2, double xi1,
+                             double xi2, double eta1, double eta2) {
+        Poly i = rect({x1, y1, 0}, {x2 - x1, 0, 0}, {0, y2 - y1, 0});
+        Poly j = rect({xi1, 0, eta1}, {0, 0, eta2 - eta1}, {xi2 - xi1, 0, 0});
+        cases.push_back({name, i, j, [](const Poly& pi, const Poly& pj) {
+                             const double ox = pi[0].x, oy = pj[0].y, oz = pi[0].z;
+                             return cat::perpendicularRectangles(pi[0].x - ox, pi[1].x - ox, pi[0].y - oy,
+                                                                 pi[3].y - oy, pj[0].x - ox, pj[3].x - ox,
+                                                                 pj[0].z - oz, pj[1].z - oz);
+                         }});
+    };
+    perpendicular("perpendicular_shared_1x1", 0, 1, 0, 1, 0, 1, 0, 1);
+    perpendicular("perpendicular_shared_w0.1_h10", 0, 1, 0, 0.1, 0, 1, 0, 10);
+    perpendicular("perpendicular_shared_w10_h0.1", 0, 1, 0, 10, 0, 1, 0, 0.1);
+    perpendicular("perpendicular_shared_long_edge_1e4", 0, 1e4, 0, 1, 0, 1e4, 0, 1);
+    perpendicular("perpendicular_shared_short_edge_1e-4", 0, 1e-4, 0, 1, 0, 1e-4, 0, 1);
+    for (double gap : {1e-8, 1e-3, 0.1, 1.0})
+        perpendicular("perpendicular_gap_" + std::to_string(gap), 0, 1, gap, 1 + gap, 0, 1, 0, 1);
+    perpendicular("perpendicular_wall_gap_1e-6", 0, 1, 0, 1, 0, 1, 1e-6, 1);
+    perpendicular("perpendicular_shifted_half_edge", 0, 1, 0, 1, 0.5, 1.5, 0, 1);
+    perpendicular("perpendicular_disjoint_along_edge", 0, 1, 0, 1, 1, 2, 0, 1);
+    // Partly behind the receiver's plane: the wall reaches below the floor; only z >= 0 counts.
+    {
+        Poly i = rect({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+        Poly j = rect({0, 0, -0.5}, {0, 0, 1.5}, {1, 0, 0});
+        cases.push_back({"wall_partly_behind_floor", i, j, [](const Poly& pi, const Poly& pj) {
+                             const double ox = pi[0].x, oz = pi[0].z;
+                             return cat::perpendicularRectangles(0, pi[1].x - ox, 0, pi[3].y - pi[0].y, 0,
+                                                                 pj[3].x - ox, 0, pj[1].z - oz);
+                         }});
+    }
+    // The floor reaches behind the wall's plane (y < 0): that part sees the wall's back.
+    {
+        Poly i = rect({0, -1, 0}, {1, 0, 0}, {0, 2, 0});
+        Poly j = rect({0, 0, 0}, {0, 0, 1}, {1, 0, 0});
+        cases.push_back({"floor_partly_behind_wall", i, j, [](const Poly& pi, const Poly& pj) {
+                             const double w = pi[1].x - pi[0].x, front = pi[3].y - pj[0].y,
+                                          total = pi[3].y - pi[0].y;
+                             return front / total *
+                                    cat::perpendicularRectangles(0, w, 0, front, 0, w, 0, pj[1].z - pj[0].z);
+                         }});
+    }
+    return cases;
+}
+
+class ExactPair : public ::testing::TestWithParam<std::tuple<PairCase, bool>> {};
+
+TEST_P(ExactPair, MatchesClosedForm) {
+    const auto& [c, far] = GetParam();
+    const Poly i = far ? translated(c.i, kFarOffset) : c.i;
+    const Poly j = far ? translated(c.j, kFarOffset) : c.j;
+    const double expected = c.oracle(i, j);
+    const double g = exactAreaFormFactor(i, unitNormal(i), j, unitNormal(j));
+    const double fij = g / area(i);
+    EXPECT_LE(test::relativeError(fij, expected), kTolerance) << "F=" << fij << " expected " << expected;
+}
+
+std::string pairName(const ::testing::TestParamInfo<std::tuple<PairCase, bool>>& info) {
+    std::string n = std::get<0>(info.param).name + (std::get<1>(info.param) ? "_at_1e6" : "");
+    for (char& ch : n) {
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    }
+    return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, ExactPair, ::testing::Combine(::testing::ValuesIn(pairCases()), ::testing::Bool()),
+                         pairName);
+
+// Regular n-gons (circumradius r) at z = 0 facing +z and z = h facing -z.
+Poly ngon(int n, double r, double z, bool up) {
+    Poly p;
+    for (int k = 0; k < n; ++k) {
+        const double t = 2.0 * std::numbers::pi * k / n;
+        p.push_back({r * std::cos(t), r * std::sin(t), z});
+    }
+    return up ? p : reversed(p);
+}
+
+// The n-gon is not a disk: F(n) = F_disk + c2/n² + c4/n⁴ + ... Two Richardson steps over n, 2n, 4n
+// remove c2 and c4; what is left is O(n⁻⁶) and the rounding of the exact values.
+TEST(ExactPolygons, CoaxialPolygonsExtrapolateToDiskFormula) {
+    for (auto [r1, r2, h] : {std::tuple{1.0, 1.0, 1.0}, std::tuple{0.5, 2.0, 0.7}}) {
+        double f[3];
+        int k = 0;
+        for (int n : {64, 128, 256}) {
+            const Poly a = ngon(n, r1, 0, true), b = ngon(n, r2, h, false);
+            f[k++] = exactAreaFormFactor(a, unitNormal(a), b, unitNormal(b)) / area(a);
+        }
+        const double g1 = (4 * f[1] - f[0]) / 3, g2 = (4 * f[2] - f[1]) / 3;
+        const double extrapolated = (16 * g2 - g1) / 15;
+        const double disk = cat::coaxialDisks(r1, r2, h);
+        // The 256-gon itself differs from the disk by ~5e-5 relative: it is not the disk.
+        EXPECT_GT(test::relativeError(f[2], disk), 1e-6);
+        // After extrapolation the residual is O(64^-6 c6) ~ 1e-11 (measured 2e-12 and 4e-13).
+        EXPECT_LE(test::relativeError(extrapolated, disk), 1e-10) << "r1=" << r1 << " r2=" << r2 << " h=" << h;
+    }
+}
+
+// ---- point to polygon ----------------------------------------------------------------------------
+
+// The receiver has normal +z. Oracles read their parameters from the geometry as stored, relative to
+// the receiver (differences of nearby binary64 values are exact), so a translated copy is checked
+// against the closed form of exactly the geometry it holds.
+enum class PointOracle { ParallelRectangle, PerpendicularRectangle };
+
+struct PointCase {
+    std::string name;
+    Vec3 p;
+    Poly poly;
+    PointOracle oracle;
+};
+
+double pointOracle(const PointCase& c, const Vec3& p, const Poly& poly) {
+    Vec3 lo{1e300}, hi{-1e300};
+    for (const Vec3& v : poly) {
+        lo = glm::min(lo, v - p);
+        hi = glm::max(hi, v - p);
+    }
+    if (c.oracle == PointOracle::ParallelRectangle) return cat::pointToParallelRectangle(lo.x, hi.x, lo.y, hi.y, lo.z);
+    return cat::pointToPerpendicularRectangle(lo.x, hi.x, std::max(lo.z, 0.0), hi.z, lo.y);
+}
+
+std::vector<PointCase> pointCases() {
+    std::vector<PointCase> c;
+    // B-3: corner of a 1×2 rectangle at height h on the normal, facing down (-z).
+    for (double h : {1e-6, 1e-3, 1.0, 1e3, 1e6})
+        c.push_back({"corner_h" + std::to_string(h), {0, 0, 0}, reversed(rect({0, 0, h}, {1, 0, 0}, {0, 2, 0})),
+                     PointOracle::ParallelRectangle});
+    c.push_back({"offset_rectangle", {0, 0, 0}, reversed(rect({-0.5, 0.25, 0.75}, {2, 0, 0}, {0, 1, 0})),
+                 PointOracle::ParallelRectangle});
+    c.push_back({"tiny_far", {0, 0, 0}, reversed(rect({5, -1e-3, 5}, {1e-3, 0, 0}, {0, 2e-3, 0})),
+                 PointOracle::ParallelRectangle});
+    c.push_back({"huge_close", {0, 0, 0}, reversed(rect({-1e6, -2e6, 1e-3}, {3e6, 0, 0}, {0, 3e6, 0})),
+                 PointOracle::ParallelRectangle});
+    // A rectangle in the plane y = c facing -y, spanning x and z.
+    c.push_back({"perpendicular_corner", {0, 0, 0}, rect({0, 1, 0}, {1, 0, 0}, {0, 0, 2}),
+                 PointOracle::PerpendicularRectangle});
+    // Partly below the tangent plane: z in [-1, 1]; only z >= 0 is seen.
+    c.push_back({"perpendicular_half_below", {0, 0, 0}, rect({-1, 0.5, -1}, {2, 0, 0}, {0, 0, 2}),
+                 PointOracle::PerpendicularRectangle});
+    // Grazing: a tall thin wall far away along the tangent plane.
+    c.push_back({"perpendicular_grazing", {0, 0, 0}, rect({-1, 100, 0}, {2, 0, 0}, {0, 0, 1e-3}),
+                 PointOracle::PerpendicularRectangle});
+    // The receiver lies on the line of the wall's bottom edge, outside the wall.
+    c.push_back({"point_on_wall_base_line", {0.5, 0, 0}, rect({1, 0.25, 0}, {1, 0, 0}, {0, 0, 1}),
+                 PointOracle::PerpendicularRectangle});
+    return c;
+}
+
+class ExactPoint : public ::testing::TestWithParam<std::tuple<PointCase, bool>> {};
+
+TEST_P(ExactPoint, MatchesClosedForm) {
+    const auto& [c, far] = GetParam();
+    const Vec3 t = far ? Vec3{1048576.0, 1048576.0, -1048576.0} : Vec3{0.0};
+    const Poly poly = translated(c.poly, t);
+    const Vec3 p = c.p + t;
+    const double expected = pointOracle(c, p, poly);
+    const double f = pointToPolygonFormFactor(p, {0, 0, 1}, poly, unitNormal(poly));
+    EXPECT_LE(test::relativeError(f, expected), kTolerance) << "F=" << f << " expected " << expected;
+}
+
+std::string pointName(const ::testing::TestParamInfo<std::tuple<PointCase, bool>>& info) {
+    std::string n = std::get<0>(info.param).name + (std::get<1>(info.param) ? "_at_1e6" : "");
+    for (char& ch : n) {
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    }
+    return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, ExactPoint, ::testing::Combine(::testing::ValuesIn(pointCases()), ::testing::Bool()),
+                         pointName);
+
+// Regular 256-gon on its axis: the polygon's own exact value, and the disk's r²/(r²+h²) only in the limit.
+TEST(ExactPoint, RegularPolygonOnAxis) {
+    for (double h : {0.01, 1.0, 100.0}) {
+        const Poly poly = ngon(256, 1.0, h, false);
+        const double f = pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, poly, unitNormal(poly));
+        EXPECT_LE(test::relativeError(f, cat::pointToRegularPolygonOnAxis(256, 1.0, h)), kTolerance) << "h=" << h;
+        EXPECT_GT(test::relativeError(f, cat::pointToCoaxialDisk(1.0, h)), 1e-6) << "h=" << h;
+    }
+}
+
+}  // namespace
+}  // namespace ff

@@ -1,0 +1,150 @@
+// Physical invariants of the exact matrix: closure in closed convex enclosures, reciprocity, F >= 0,
+// coplanar patches exchange nothing, invariance under rigid motion and uniform scale; and the
+// quadrature baseline's convergence to the exact value.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "analytic/catalogue.h"
+#include "analytic/pair_matrix.h"
+#include "analytic/polygon_polygon.h"
+#include "core/builtin_scenes.h"
+#include "core/matrix.h"
+#include "core/polygon.h"
+#include "support/test_support.h"
+
+namespace ff {
+namespace {
+
+std::vector<double> areas(const Scene& s) {
+    std::vector<double> a;
+    for (const Patch& p : s.patches) a.push_back(p.area);
+    return a;
+}
+
+Matrix exactMatrix(const Scene& s) {
+    PairOptions o;
+    o.method = PairMethod::Exact;
+    return computePairMatrix(s, o);
+}
+
+class ClosedEnclosure : public ::testing::TestWithParam<std::string> {};
+
+// Closed convex enclosures: every row sums to 1. Each entry is exact to ~1e-15, and a row adds up to a
+// few hundred of them, so 1e-12 is the bound with the rounding of the sum well inside it.
+TEST_P(ClosedEnclosure, RowsSumToOne) {
+    const Scene s = makeBuiltinScene(GetParam());
+    const Matrix f = exactMatrix(s);
+    const MatrixStats st = matrixStats(f, areas(s));
+    EXPECT_NEAR(st.minRowSum, 1.0, 1e-12);
+    EXPECT_NEAR(st.maxRowSum, 1.0, 1e-12);
+    EXPECT_GE(st.minEntry, 0.0);
+    // Exact computes each unordered pair once: reciprocity holds to the rounding of one division.
+    EXPECT_LE(st.reciprocityError, 1e-15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtins, ClosedEnclosure,
+                         ::testing::Values("builtin:cube", "builtin:cube?n=3", "builtin:cube?n=6", "builtin:tetrahedron",
+                                           "builtin:prism?n=6&h=1", "builtin:prism?n=5&h=0.1",
+                                           "builtin:cube?n=2&tx=1e6&ty=-1e6&tz=3e6", "builtin:cube?n=2&scale=1e-6",
+                                           "builtin:cube?n=2&scale=1e6"),
+                         [](const auto& info) {
+                             std::string n = info.param.substr(8);
+                             for (char& c : n)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return n;
+                         });
+
+TEST(Invariants, CoplanarPatchesExchangeNothing) {
+    const Scene s = makeBuiltinScene("builtin:cube?n=4");
+    const Matrix f = exactMatrix(s);
+    for (size_t i = 0; i < f.n; ++i) {
+        for (size_t j = 0; j < f.n; ++j) {
+            if (std::abs(dot(s.patches[i].normal, s.patches[j].normal) - 1.0) < 1e-12 &&
+                std::abs(dot(s.patches[i].normal, s.patches[j].centroid - s.patches[i].centroid)) < 1e-12)
+                EXPECT_EQ(f(i, j), 0.0) << i << "," << j;
+        }
+    }
+}
+
+// Rotates and translates a scene (normals too) by a fixed rigid motion, optionally scaling.
+Scene moved(const Scene& s, double scale) {
+    const double a = 0.7, b = -1.3;  // rotation about z then x
+    auto rot = [&](Vec3 v) {
+        v = {std::cos(a) * v.x - std::sin(a) * v.y, std::sin(a) * v.x + std::cos(a) * v.y, v.z};
+        return Vec3{v.x, std::cos(b) * v.y - std::sin(b) * v.z, std::sin(b) * v.y + std::cos(b) * v.z};
+    };
+    Scene m = s;
+    const Vec3 t{0.3, -2.0, 5.5};
+    for (Patch& p : m.patches) {
+        for (Vec3& v : p.vertices) v = scale * rot(v) + t;
+        p.normal = glm::normalize(areaVector(p.vertices));
+        p.area = length(areaVector(p.vertices));
+        p.centroid = polygonCentroid(p.vertices);
+        p.radius = scale * p.radius;
+    }
+    for (Vec3& v : m.vertices) v = scale * rot(v) + t;
+    return m;
+}
+
+// Rounding in the moved geometry (≈1e-16 relative per coordinate) is all that may change:
+// entries agree to 1e-12 of the largest entry.
+TEST(Invariants, RigidMotionAndUniformScale) {
+    const Scene s = makeBuiltinScene("builtin:cornell?n=3");
+    const Matrix f = exactMatrix(s);
+    for (double scale : {1.0, 1e-3, 1e4}) {
+        const Matrix g = exactMatrix(moved(s, scale));
+        double maxDiff = 0.0, maxEntry = 0.0;
+        for (size_t k = 0; k < f.values.size(); ++k) {
+            maxDiff = std::max(maxDiff, std::abs(f.values[k] - g.values[k]));
+            maxEntry = std::max(maxEntry, f.values[k]);
+        }
+        EXPECT_LE(maxDiff, 1e-12 * maxEntry) << "scale " << scale;
+    }
+}
+
+TEST(Invariants, OpenCornellRowsBelowOneAndReciprocal) {
+    const Scene s = makeBuiltinScene("builtin:cornell?n=4");
+    const Matrix f = exactMatrix(s);
+    const MatrixStats st = matrixStats(f, areas(s));
+    EXPECT_GE(st.minEntry, 0.0);
+    EXPECT_LT(st.maxRowSum, 1.0);  // the open front lets energy out
+    EXPECT_GT(st.minRowSum, 0.0);
+    EXPECT_LE(st.reciprocityError, 1e-15);
+}
+
+// Quadrature of the point-to-point kernel converges to the exact value: exponentially for separated
+// patches, only algebraically for patches with a common edge (the kernel is singular there).
+TEST(Quadrature, ConvergesToExact) {
+    auto pairF = [](const Scene& s, int order) {
+        const Patch &a = s.patches[0], &b = s.patches[1];
+        return quadratureAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal, order) / a.area;
+    };
+    {
+        const Scene s = makeBuiltinScene("builtin:parallel-squares?d=1");
+        const double exact = catalogue::parallelAlignedRectangles(1, 1, 1);
+        const double e2 = test::relativeError(pairF(s, 2), exact), e4 = test::relativeError(pairF(s, 4), exact),
+                     e8 = test::relativeError(pairF(s, 8), exact);
+        // Measured: 1.2e-2, 4.4e-5, 7.8e-11: each doubling of the order squares the error.
+        EXPECT_LT(e4, e2 * 1e-2);
+        EXPECT_LT(e8, 1e-9);
+    }
+    {
+        const Scene s = makeBuiltinScene("builtin:perpendicular-squares");
+        const double exact = catalogue::perpendicularSharedEdge(1, 1, 1);
+        double previous = 1.0;
+        for (int order : {4, 8, 16, 32}) {
+            const double e = test::relativeError(pairF(s, order), exact);
+            // Measured: the error falls about 3.5x per doubling (rate ~ order^-1.8) and stays above 1e-5.
+            EXPECT_LT(e, previous / 2.5) << "order " << order;
+            previous = e;
+        }
+        EXPECT_GT(previous, 1e-7);  // still far from exact: the shared edge needs the closed form
+    }
+}
+
+}  // namespace
+}  // namespace ff

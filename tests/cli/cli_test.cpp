@@ -1,0 +1,189 @@
+// End-to-end tests of the formfactor executable: the CLI contract later checks rely on.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "analytic/catalogue.h"
+#include "io/matrix_writer.h"
+#include "support/test_support.h"
+
+namespace ff {
+namespace {
+
+const std::string kExe = FF_FORMFACTOR_EXE;
+
+test::CommandResult ff(const std::string& args) { return test::runCommand(kExe + " " + args); }
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override { dir_ = test::makeTempDir("ff-cli"); }
+    void TearDown() override { std::filesystem::remove_all(dir_); }
+    std::string path(const std::string& name) const { return dir_ + "/" + name; }
+    std::string dir_;
+};
+
+// The exact method reproduces C-11 (relative 1e-12: see exact_kernels_test for the measured error);
+// CSV carries 17 significant digits, enough to round-trip binary64.
+TEST_F(Cli, ComputeParallelSquaresCsv) {
+    const auto r = ff("compute 'builtin:parallel-squares?d=0.5' --method exact --output " + path("F.csv") +
+                      " --report " + path("r.json"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const Matrix m = readMatrix(path("F.csv"));
+    ASSERT_EQ(m.n, 2u);
+    const double expected = catalogue::parallelAlignedRectangles(1, 1, 0.5);
+    EXPECT_LE(test::relativeError(m(0, 1), expected), 1e-12);
+    EXPECT_EQ(m(0, 0), 0.0);
+    EXPECT_EQ(m(0, 1), m(1, 0));
+    // Exactly N lines of N values.
+    const std::string text = slurp(path("F.csv"));
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2);
+    EXPECT_EQ(std::count(text.begin(), text.end(), ','), 2);
+
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    EXPECT_EQ(report["method"], "exact");
+    EXPECT_EQ(report["visibility"], "none");
+    EXPECT_EQ(report["patch_count"], 2);
+    EXPECT_TRUE(report["timings_s"].contains("compute"));
+    EXPECT_DOUBLE_EQ(report["row_sum"]["max"].get<double>(), m(0, 1));
+    EXPECT_EQ(report["reciprocity_error"].get<double>(), 0.0);
+}
+
+TEST_F(Cli, MatrixFormatsAgree) {
+    for (const char* ext : {"csv", "mtx", "npy"}) {
+        const auto r = ff("compute 'builtin:cube?n=2' --quiet --output " + path(std::string("F.") + ext));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+    }
+    const Matrix csv = readMatrix(path("F.csv")), mtx = readMatrix(path("F.mtx")), npy = readMatrix(path("F.npy"));
+    ASSERT_EQ(csv.n, 24u);
+    EXPECT_EQ(csv.values, mtx.values);
+    EXPECT_EQ(csv.values, npy.values);
+    // Matrix Market omits zeros: coplanar patches of one face exchange nothing.
+    const std::string text = slurp(path("F.mtx"));
+    EXPECT_EQ(text.rfind("%%MatrixMarket matrix coordinate real general", 0), 0u);
+}
+
+TEST_F(Cli, ThreadCountDoesNotChangeResults) {
+    ASSERT_EQ(ff("compute 'builtin:cube?n=3' --quiet --threads 1 --output " + path("a.csv")).exitCode, 0);
+    ASSERT_EQ(ff("compute 'builtin:cube?n=3' --quiet --threads 2 --output " + path("b.csv")).exitCode, 0);
+    EXPECT_EQ(slurp(path("a.csv")), slurp(path("b.csv")));
+}
+
+TEST_F(Cli, BySurfaceSumsPerLabel) {
+    ASSERT_EQ(ff("compute 'builtin:cube?n=2' --quiet --by-surface --output " + path("S.csv")).exitCode, 0);
+    const Matrix s = readMatrix(path("S.csv"));
+    ASSERT_EQ(s.n, 6u);  // six faces
+    for (size_t i = 0; i < 6; ++i) {
+        double sum = 0.0;
+        for (size_t j = 0; j < 6; ++j) sum += s(i, j);
+        EXPECT_NEAR(sum, 1.0, 1e-12);  // closed cube, exact factors
+        EXPECT_EQ(s(i, i), 0.0);       // a flat face does not see itself
+    }
+    // Opposite unit-cube faces: C-11 with X = Y = 1.
+    EXPECT_LE(test::relativeError(s(0, 1), catalogue::parallelAlignedRectangles(1, 1, 1)), 1e-12);
+}
+
+TEST_F(Cli, PointPrintsOneCsvLine) {
+    const auto r = ff("point builtin:parallel-squares --at 0.5,0.5,0 --normal 0,0,1 --method exact");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::istringstream s(r.out);
+    std::string line, rest;
+    std::getline(s, line);
+    EXPECT_FALSE(std::getline(s, rest)) << "more than one line";
+    const auto comma = line.find(',');
+    ASSERT_NE(comma, std::string::npos);
+    EXPECT_EQ(std::stod(line.substr(0, comma)), 0.0);  // its own plane
+    const double expected = catalogue::pointToParallelRectangle(-0.5, 0.5, -0.5, 0.5, 1.0);
+    EXPECT_LE(test::relativeError(std::stod(line.substr(comma + 1)), expected), 1e-12);
+    const auto q = ff("point builtin:parallel-squares --at 0.5,0.5,0 --normal 0,0,2 --method quadrature --order 12");
+    ASSERT_EQ(q.exitCode, 0) << q.err;
+    EXPECT_LE(test::relativeError(std::stod(q.out.substr(q.out.find(',') + 1)), expected), 1e-6);
+}
+
+TEST_F(Cli, HelpExplainsEveryOption) {
+    const auto top = ff("--help");
+    EXPECT_EQ(top.exitCode, 0);
+    for (const char* cmd : {"compute", "point", "scenes"}) EXPECT_NE(top.out.find(cmd), std::string::npos) << cmd;
+    const auto c = ff("compute --help");
+    EXPECT_EQ(c.exitCode, 0);
+    for (const char* opt : {"--method", "--order", "--output", "--report", "--by-surface", "--threads"})
+        EXPECT_NE(c.out.find(opt), std::string::npos) << opt;
+    const auto p = ff("point --help");
+    for (const char* opt : {"--at", "--normal", "--method"}) EXPECT_NE(p.out.find(opt), std::string::npos) << opt;
+    const auto s = ff("scenes");
+    EXPECT_EQ(s.exitCode, 0);
+    for (const char* name : {"cornell", "cube", "parallel-squares", "perpendicular-squares", "coaxial-disks"})
+        EXPECT_NE(s.out.find(std::string("builtin:") + name), std::string::npos) << name;
+}
+
+struct BadCall {
+    std::string args, message;
+};
+
+class CliRejects : public Cli, public ::testing::WithParamInterface<BadCall> {};
+
+// Every bad call exits 2 with a message that says what was wrong, and writes no output file.
+TEST_P(CliRejects, WithExitCode2) {
+    const auto r = ff(GetParam().args + " --output " + path("F.csv"));
+    EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(path("F.csv")));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, CliRejects,
+    ::testing::Values(BadCall{"compute --no-such-option", "no-such-option"},
+                      BadCall{"compute --method hemicubez", "hemicubez"},
+                      BadCall{"compute --order 0", "order"},
+                      BadCall{"compute --order x", "order"},
+                      BadCall{"compute /no/such/file.obj", "/no/such/file.obj"},
+                      BadCall{"compute builtin:no-such-scene", "no-such-scene"},
+                      BadCall{"compute 'builtin:cube?n=0'", "n"},
+                      BadCall{"frobnicate", "frobnicate"}));
+
+TEST_F(Cli, RejectsBadPointArguments) {
+    for (const std::string args : {"point --at 1,2 --normal 0,0,1", "point --at 1,2,x --normal 0,0,1",
+                                   "point --at 0,0,0 --normal 0,0,0", "point --at nan,0,0 --normal 0,0,1",
+                                   "point --normal 0,0,1"}) {
+        const auto r = ff(args);
+        EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.err;
+        EXPECT_FALSE(r.err.empty()) << args;
+    }
+}
+
+TEST_F(Cli, RejectsUnknownOutputFormatBeforeComputing) {
+    const auto r = ff("compute builtin:cube --output " + path("F.txt"));
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find(".csv, .mtx or .npy"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(path("F.txt")));
+}
+
+TEST_F(Cli, UnwritableOutputIsAnError) {
+    const auto r = ff("compute builtin:cube --output /no/such/dir/F.csv");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("/no/such/dir/F.csv"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, WarnsWhenUnoccludedMethodMeetsPossibleOccluders) {
+    const auto r = ff("compute 'builtin:cornell?n=1&blocks=1' --quiet --report " + path("r.json"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("ignores visibility"), std::string::npos) << r.err;
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    EXPECT_TRUE(report["occlusion_check"]["may_occlude"].get<bool>());
+    EXPECT_EQ(report["warnings"].size(), 1u);
+    const auto convex = ff("compute builtin:cube --quiet --report " + path("c.json"));
+    EXPECT_TRUE(convex.err.empty()) << convex.err;
+}
+
+}  // namespace
+}  // namespace ff
