@@ -1,0 +1,28 @@
+// Validation of one planar patch before anything integrates over it. Every check is relative to the
+// polygon's own size (its diameter: the largest distance between two vertices), so a scene means the
+// same thing in millimetres or kilometres.
+#pragma once
+#include <span>
+#include <string>
+
+#include "core/vec.h"
+
+namespace ff {
+
+// Relative tolerances, as multiples of the polygon's diameter d.
+inline constexpr double kCoincidentTolerance = 1e-9;  // vertices, or non-adjacent edges, closer than this·d
+inline constexpr double kZeroAreaTolerance = 1e-12;   // area <= this·d² is zero
+inline constexpr double kPlanarityTolerance = 1e-6;   // a vertex farther than this·d from the plane
+
+// Throws InputError(source, line, message) for the first problem found, checked in this order:
+//   fewer than 3 vertices; a NaN or infinite coordinate; a repeated vertex (two vertices within
+//   kCoincidentTolerance·d); zero area; non-planar (a vertex more than kPlanarityTolerance·d from the
+//   plane through the vertices' mean with Newell's normal); self-intersecting (two non-adjacent
+//   edges that cross or come within kCoincidentTolerance·d, or two adjacent edges that fold back onto
+//   each other), tested in 2-D in the polygon's plane. Concave simple polygons are valid, and so are
+//   collinear consecutive edges (a vertex in the middle of a straight side).
+// Vertex numbers in messages are 1-based positions in the polygon (the order of an OBJ `f` line).
+// O(n²) in the vertex count.
+void validatePolygon(std::span<const Vec3> vertices, const std::string& source, int line);
+
+}  // namespace ff
