@@ -3,6 +3,7 @@
 // digits. Absolute position of a vertex = origin + vertices[k].
 #pragma once
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/vec.h"
@@ -64,6 +65,7 @@ private:
     std::vector<Vec3> vertices_;
     std::vector<Face> faces_;
     std::vector<std::string> surfaces_;
+    std::unordered_map<std::string, int> surfaceIndex_;
 };
 
 }  // namespace ff

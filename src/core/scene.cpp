@@ -1,0 +1,105 @@
+#include "core/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/polygon.h"
+#include "core/validate.h"
+
+namespace ff {
+
+SceneBuilder::SceneBuilder(std::string source) : source_(std::move(source)) {}
+
+void SceneBuilder::fixOrigin(const Vec3& origin) {
+    // Vertices added before were relative to the previous origin (0 unless fixed before): re-express
+    // them, so every stored vertex is relative to the one origin.
+    for (Vec3& v : vertices_) v += origin_ - origin;
+    origin_ = origin;
+    originFixed_ = true;
+}
+
+int SceneBuilder::surface(const std::string& name) {
+    const auto found = surfaceIndex_.find(name);
+    if (found != surfaceIndex_.end()) return found->second;
+    const int index = static_cast<int>(surfaces_.size());
+    surfaces_.push_back(name);
+    surfaceIndex_.emplace(name, index);
+    return index;
+}
+
+int SceneBuilder::addVertex(const Vec3& position, int line) {
+    if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z)) {
+        std::ostringstream s;
+        s << "vertex has a non-finite coordinate (" << position.x << ", " << position.y << ", " << position.z
+          << ")";
+        throw InputError(source_, line, s.str());
+    }
+    vertices_.push_back(position);
+    return static_cast<int>(vertices_.size() - 1);
+}
+
+void SceneBuilder::addPatch(const std::vector<int>& ids, int surface, int line) {
+    FF_CHECK(surface, >=, 0);
+    FF_CHECK(static_cast<size_t>(surface), <, surfaces_.size());
+    if (ids.size() < 3) {
+        throw InputError(source_, line,
+                         "face has " + std::to_string(ids.size()) +
+                             (ids.size() == 1 ? " vertex" : " vertices") + "; at least 3 are needed");
+    }
+    for (const int id : ids) {
+        if (id < 0 || static_cast<size_t>(id) >= vertices_.size()) {
+            throw InputError(source_, line,
+                             "vertex id " + std::to_string(id) + " is out of range (" +
+                                 std::to_string(vertices_.size()) + " vertices defined so far)");
+        }
+    }
+    faces_.push_back({ids, surface, line});
+}
+
+Scene SceneBuilder::build() {
+    if (faces_.empty()) throw InputError(source_, 0, "scene has no patches");
+
+    Scene scene;
+    scene.source = source_;
+    scene.surfaces = surfaces_;
+    scene.origin = origin_;
+    scene.vertices = vertices_;
+    if (!originFixed_) {
+        // The centre of the bounding box of the vertices that faces use (an unused outlier in an OBJ
+        // file should not move the origin away from the geometry).
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        Vec3 lo{inf}, hi{-inf};
+        for (const Face& face : faces_) {
+            for (const int id : face.ids) {
+                lo = glm::min(lo, vertices_[static_cast<size_t>(id)]);
+                hi = glm::max(hi, vertices_[static_cast<size_t>(id)]);
+            }
+        }
+        const Vec3 centre = 0.5 * (lo + hi);
+        scene.origin = origin_ + centre;
+        for (Vec3& v : scene.vertices) v -= centre;
+    }
+
+    scene.patches.reserve(faces_.size());
+    for (const Face& face : faces_) {
+        Patch patch;
+        patch.vertexIds = face.ids;
+        patch.vertices.reserve(face.ids.size());
+        for (const int id : face.ids) patch.vertices.push_back(scene.vertices[static_cast<size_t>(id)]);
+        validatePolygon(patch.vertices, source_, face.line);
+        const Vec3 a = areaVector(patch.vertices);
+        patch.area = length(a);
+        patch.normal = a / patch.area;
+        patch.centroid = polygonCentroid(patch.vertices);
+        patch.radius = boundingRadius(patch.vertices, patch.centroid);
+        patch.surface = face.surface;
+        patch.line = face.line;
+        scene.patches.push_back(std::move(patch));
+    }
+    return scene;
+}
+
+}  // namespace ff
