@@ -8,6 +8,7 @@
 
 #include "analytic/polygon_polygon.h"
 #include "core/error.h"
+#include "core/polygon.h"
 
 namespace ff {
 
@@ -25,7 +26,7 @@ namespace {
 // True when no vertex of `other` is in front of `patch`'s plane (beyond a rounding-sized margin):
 // then the pair exchanges nothing and the kernels need not run.
 bool entirelyBehind(const Patch& patch, const Patch& other) {
-    const double tolerance = 1e-13 * std::max(patch.radius, other.radius);
+    const double tolerance = planeTolerance(patch.vertices, patch.radius, other.vertices, other.radius);
     for (const Vec3& v : other.vertices) {
         if (dot(patch.normal, v - patch.centroid) > tolerance) return false;
     }

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "analytic/extended.h"
 #include "core/polygon.h"
 #include "core/quadrature.h"
 
@@ -100,22 +101,44 @@ int gaussOrderForSeparation(double gapOverRadius) {
     return std::clamp(int(std::ceil(n)) + 1, 2, 64);
 }
 
-double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
+namespace {
+
+// The contour sum in precision T, with the sum of the absolute terms for the conditioning test.
+template <class T>
+xp::Conditioned lambertContourIn(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
+    using V = xp::V3<T>;
     const size_t n = polygon.size();
-    double sum = 0.0;
-    Vec3 a = polygon[0] - point;
+    const V nn = V::from(normal);
+    T sum = 0, absSum = 0;
+    // Differences of the double inputs are formed in T, so nothing is lost before the sum.
+    const V p = V::from(point);
+    V a = V::from(polygon[0]) - p;
     for (size_t k = 0; k < n; ++k) {
-        const Vec3& vNext = polygon[(k + 1) % n];
-        const Vec3 aNext = vNext - point;
-        const Vec3 c = cross(a, vNext - polygon[k]);
-        const double cLen = length(c);
-        if (cLen > 0.0) {  // an edge through the point spans no solid angle
-            const double gamma = std::atan2(cLen, dot(a, aNext));
-            sum += gamma * dot(normal, c) / cLen;
+        const V vNext = V::from(polygon[(k + 1) % n]);
+        const V aNext = vNext - p;
+        const V c = xp::cross(a, vNext - V::from(polygon[k]));
+        const T cLen = xp::length(c);
+        if (cLen > T(0)) {  // an edge through the point spans no solid angle
+            const T term = xp::atan2(cLen, xp::dot(a, aNext)) * xp::dot(nn, c) / cLen;
+            sum += term;
+            absSum += xp::abs(term);
         }
         a = aNext;
     }
-    return -0.5 * kInvPi * sum;
+    const T scale = T(-0.5) * T(std::numbers::inv_pi);
+    return {double(sum * scale), double(absSum * -scale)};
+}
+
+}  // namespace
+
+double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
+    // Relative accuracy asked of each precision before the next is tried.
+    constexpr double kTarget = 1e-13;
+    const xp::Conditioned d = lambertContourIn<double>(point, normal, polygon);
+    if (d.accurateTo<double>(kTarget)) return d.value;
+    const xp::Conditioned l = lambertContourIn<long double>(point, normal, polygon);
+    if (l.accurateTo<long double>(kTarget)) return l.value;
+    return lambertContourIn<xp::quad>(point, normal, polygon).value;
 }
 
 double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,

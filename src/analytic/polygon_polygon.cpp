@@ -4,8 +4,10 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
+#include "analytic/extended.h"
 #include "analytic/point_polygon.h"
 #include "core/polygon.h"
 #include "core/quadrature.h"
@@ -14,7 +16,6 @@ namespace ff {
 
 namespace {
 
-constexpr double kInvTwoPi = 0.5 * std::numbers::inv_pi;
 // Edges whose directions differ by less than this sine are treated as parallel: the error of doing so
 // is of the order of the sine times the pair integral, far below 1e-12 relative.
 constexpr double kParallelSine = 1e-13;
@@ -27,137 +28,266 @@ constexpr double kCoplanarReach = 8.0;
 // ---- parallel edges ------------------------------------------------------------------------------
 
 // K(z) with K''(z) = ln(z² + h²), K(0) = 0 when h = 0.
-double secondAntiderivativeLog(double z, double h) {
-    if (h == 0.0) return z == 0.0 ? 0.0 : z * z * std::log(std::abs(z)) - 1.5 * z * z;
-    const double r2 = z * z + h * h;
-    return 0.5 * (z * z - h * h) * std::log(r2) - 1.5 * z * z + 2.0 * h * z * std::atan(z / h);
+template <class T>
+T secondAntiderivativeLog(T z, T h) {
+    if (h == T(0)) return z == T(0) ? T(0) : z * z * xp::log(xp::abs(z)) - T(1.5) * z * z;
+    const T r2 = z * z + h * h;
+    return T(0.5) * (z * z - h * h) * xp::log(r2) - T(1.5) * z * z + T(2) * h * z * xp::atan(z / h);
 }
 
-double parallelEdgePair(const Vec3& p, const Vec3& dirE, double lengthE, const Vec3& q, const Vec3& dirF,
-                        double lengthF) {
+// An edge-pair integral with the size of the terms it was computed from (for the conditioning test:
+// the closed forms are differences of antiderivatives that can be much larger than their result).
+template <class T>
+struct PairValue {
+    T value, magnitude;
+};
+
+template <class T>
+PairValue<T> parallelEdgePair(const xp::V3<T>& p, const xp::V3<T>& dirE, T lengthE, const xp::V3<T>& q,
+                              const xp::V3<T>& dirF, T lengthF) {
     // Parametrise f along dirE: t' = (q + t dirF - p)·dirE, h = distance between the lines.
-    const Vec3 r = q - p;
-    const double t0 = dot(r, dirE);
-    const double h = length(r - t0 * dirE);
-    const double along = dot(dirF, dirE) > 0.0 ? lengthF : -lengthF;
-    const double b1 = std::min(t0, t0 + along), b2 = std::max(t0, t0 + along);
-    const double a1 = 0.0, a2 = lengthE;
+    const xp::V3<T> r = q - p;
+    const T t0 = xp::dot(r, dirE);
+    const T h = xp::length(r - dirE * t0);
+    const T along = xp::dot(dirF, dirE) > T(0) ? lengthF : -lengthF;
+    const T b1 = std::min(t0, t0 + along), b2 = std::max(t0, t0 + along);
+    const T a1 = 0, a2 = lengthE;
     // ∫∫ ln sqrt((s - t')² + h²) = ½ [K(a2-b1) - K(a1-b1) - K(a2-b2) + K(a1-b2)].
-    return 0.5 * (secondAntiderivativeLog(a2 - b1, h) - secondAntiderivativeLog(a1 - b1, h) -
-                  secondAntiderivativeLog(a2 - b2, h) + secondAntiderivativeLog(a1 - b2, h));
+    const T k1 = secondAntiderivativeLog(a2 - b1, h), k2 = secondAntiderivativeLog(a1 - b1, h),
+            k3 = secondAntiderivativeLog(a2 - b2, h), k4 = secondAntiderivativeLog(a1 - b2, h);
+    return {T(0.5) * (k1 - k2 - k3 + k4), T(0.5) * (xp::abs(k1) + xp::abs(k2) + xp::abs(k3) + xp::abs(k4))};
 }
 
 // ---- coplanar edges ------------------------------------------------------------------------------
 
 // Q(Λ) = ∫_0^Λ ln(λ² - 2cλ + 1) dλ, with sine = sqrt(1 - c²) > 0.
-double logQuadraticIntegral(double lambda, double c, double sine) {
-    const auto prim = [&](double y) {
-        return y * std::log(y * y + sine * sine) - 2.0 * y + 2.0 * sine * std::atan(y / sine);
+template <class T>
+T logQuadraticIntegral(T lambda, T c, T sine) {
+    const auto prim = [&](T y) {
+        return y * xp::log(y * y + sine * sine) - T(2) * y + T(2) * sine * xp::atan(y / sine);
     };
     return prim(lambda - c) - prim(-c);
 }
 
 // V(S,T) = ∫_0^S ∫_0^T ln(σ² - 2cστ + τ²) dτ dσ for S, T > 0: split at the diagonal, where the
 // integrand is 2 ln σ + ln q(τ/σ) (and symmetrically), each part elementary.
-double cornerLogIntegral(double S, double T, double c, double sine) {
-    if (S == 0.0 || T == 0.0) return 0.0;
-    return S * T * (std::log(S * T) - 1.0) +
-           0.5 * (S * S * logQuadraticIntegral(T / S, c, sine) + T * T * logQuadraticIntegral(S / T, c, sine));
+template <class T>
+T cornerLogIntegral(T S, T U, T c, T sine) {
+    if (S == T(0) || U == T(0)) return T(0);
+    return S * U * (xp::log(S * U) - T(1)) +
+           T(0.5) * (S * S * logQuadraticIntegral(U / S, c, sine) + U * U * logQuadraticIntegral(S / U, c, sine));
 }
 
 // W(S,T) for signed S, T: the integral over the rectangle from the origin (the lines' intersection).
-double signedCornerLogIntegral(double S, double T, double c, double sine) {
-    const double sign = (S < 0.0) != (T < 0.0) ? -1.0 : 1.0;
-    return sign * cornerLogIntegral(std::abs(S), std::abs(T), sign * c, sine);
+template <class T>
+T signedCornerLogIntegral(T S, T U, T c, T sine) {
+    const T sign = (S < T(0)) != (U < T(0)) ? T(-1) : T(1);
+    return sign * cornerLogIntegral(xp::abs(S), xp::abs(U), sign * c, sine);
+}
+
+template <class T>
+PairValue<T> coplanarEdgePair(const xp::V3<T>& p, const xp::V3<T>& dirE, T lengthE, const xp::V3<T>& q,
+                   const xp::V3<T>& dirF, T lengthF) {
+    // Intersection of the lines: p + s0 dirE = q + t0 dirF (least squares).
+    const xp::V3<T> r = q - p;
+    const T c = xp::dot(dirE, dirF);
+    const T sine = xp::length(xp::cross(dirE, dirF));
+    const T re = xp::dot(r, dirE), rf = xp::dot(r, dirF);
+    const T det = sine * sine;
+    const T s0 = (re - c * rf) / det, t0 = (c * re - rf) / det;
+    const T s1 = -s0, s2 = lengthE - s0, t1 = -t0, t2 = lengthF - t0;
+    const T w1 = signedCornerLogIntegral(s2, t2, c, sine), w2 = signedCornerLogIntegral(s1, t2, c, sine),
+            w3 = signedCornerLogIntegral(s2, t1, c, sine), w4 = signedCornerLogIntegral(s1, t1, c, sine);
+    return {T(0.5) * (w1 - w2 - w3 + w4), T(0.5) * (xp::abs(w1) + xp::abs(w2) + xp::abs(w3) + xp::abs(w4))};
 }
 
 // ---- skew edges ----------------------------------------------------------------------------------
 
 // Φ(z) = ∫ ln sqrt(z² + h²) dz = ½ z ln(z² + h²) - z + h atan(z/h).
-double logAntiderivative(double z, double h) {
-    if (h == 0.0) return z == 0.0 ? 0.0 : z * std::log(std::abs(z)) - z;
-    return 0.5 * z * std::log(z * z + h * h) - z + h * std::atan(z / h);
+template <class T>
+T logAntiderivative(T z, T h) {
+    if (h == T(0)) return z == T(0) ? T(0) : z * xp::log(xp::abs(z)) - z;
+    return T(0.5) * z * xp::log(z * z + h * h) - z + h * xp::atan(z / h);
 }
 
 // ∫_0^L ln|x - q - t d| dt (d unit).
-double pointEdgeLogIntegral(const Vec3& x, const Vec3& q, const Vec3& dir, double lengthF) {
-    const Vec3 r = x - q;
-    const double t0 = dot(r, dir);
-    const double h = length(r - t0 * dir);
+template <class T>
+T pointEdgeLogIntegral(const xp::V3<T>& x, const xp::V3<T>& q, const xp::V3<T>& dir, T lengthF) {
+    const xp::V3<T> r = x - q;
+    const T t0 = xp::dot(r, dir);
+    const T h = xp::length(r - dir * t0);
     return logAntiderivative(lengthF - t0, h) - logAntiderivative(-t0, h);
 }
 
-// Gauss–Kronrod 7/15 (QUADPACK qk15 abscissae and weights).
-constexpr std::array<double, 8> kKronrodNodes = {
-    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-    0.207784955007898467600689403773245, 0.0};
-constexpr std::array<double, 8> kKronrodWeights = {
-    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-constexpr std::array<double, 4> kGaussWeights = {  // at Kronrod nodes 1, 3, 5, 7
-    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
-
-struct Interval {
-    double a, b, value, error;
+// Gauss–Kronrod 7/15 (QUADPACK qk15 abscissae and weights) to 33 digits, parsed once into binary128 so
+// the long double and binary128 evaluations get nodes as accurate as their arithmetic.
+struct KronrodTable {
+    xp::quad nodes[8], weights[8], gaussWeights[4];  // Gauss weights at Kronrod nodes 1, 3, 5, 7
 };
 
-template <class F>
-Interval kronrod15(const F& f, double a, double b) {
-    const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-    const double fc = f(mid);
-    double k = fc * kKronrodWeights[7], g = fc * kGaussWeights[3];
+const KronrodTable& kronrodTable() {
+    static const KronrodTable table = [] {
+        const char* text[20] = {"0.991455371120812639206854697526329",
+                                "0.949107912342758524526189684047851",
+                                "0.864864423359769072789712788640926",
+                                "0.741531185599394439863864773280788",
+                                "0.586087235467691130294144845693013",
+                                "0.405845151377397166906606412076961",
+                                "0.207784955007898467600689403773245",
+                                "0.0",
+                                "0.022935322010529224963732008058970",
+                                "0.063092092629978553290700663189204",
+                                "0.104790010322250183839876322541518",
+                                "0.140653259715525918745189590510238",
+                                "0.169004726639267902826583426598550",
+                                "0.190350578064785409913256402421014",
+                                "0.204432940075298892414161999234649",
+                                "0.209482141084727828012999174891714",
+                                "0.129484966168869693270611432679082",
+                                "0.279705391489276667901467771423780",
+                                "0.381830050505118944950369775488975",
+                                "0.417959183673469387755102040816327"};
+        KronrodTable t;
+        for (int i = 0; i < 8; ++i) t.nodes[i] = strtoflt128(text[i], nullptr);
+        for (int i = 0; i < 8; ++i) t.weights[i] = strtoflt128(text[8 + i], nullptr);
+        for (int i = 0; i < 4; ++i) t.gaussWeights[i] = strtoflt128(text[16 + i], nullptr);
+        return t;
+    }();
+    return table;
+}
+
+template <class T>
+struct Interval {
+    T a, b, value, error;
+};
+
+template <class T, class F>
+Interval<T> kronrod15(const F& f, T a, T b) {
+    const T mid = T(0.5) * (a + b), half = T(0.5) * (b - a);
+    const KronrodTable& kt = kronrodTable();
+    const T fc = f(mid);
+    T k = fc * T(kt.weights[7]), g = fc * T(kt.gaussWeights[3]);
     for (int i = 0; i < 7; ++i) {
-        const double dx = half * kKronrodNodes[i];
-        const double sum = f(mid - dx) + f(mid + dx);
-        k += kKronrodWeights[i] * sum;
-        if (i % 2 == 1) g += kGaussWeights[i / 2] * sum;
+        const T dx = half * T(kt.nodes[i]);
+        const T sum = f(mid - dx) + f(mid + dx);
+        k += T(kt.weights[i]) * sum;
+        if (i % 2 == 1) g += T(kt.gaussWeights[i / 2]) * sum;
     }
-    return {a, b, k * half, std::abs((k - g) * half)};
+    return {a, b, k * half, xp::abs((k - g) * half)};
 }
 
 // Globally adaptive: bisect the interval with the largest error estimate until the total estimate is
 // below `tolerance` or `maxIntervals` are in use. |K15 - G7| overestimates the K15 error by orders of
 // magnitude on smooth pieces, so the value returned is far better than the estimate.
-template <class F>
-double adaptiveIntegral(const F& f, double a, double b, double tolerance, int maxIntervals = 400) {
-    thread_local std::vector<Interval> heap;
-    heap.clear();
-    const auto less = [](const Interval& x, const Interval& y) { return x.error < y.error; };
+template <class T, class F>
+T adaptiveIntegral(const F& f, T a, T b, T tolerance, int maxIntervals = 400) {
+    std::vector<Interval<T>> heap;
+    heap.reserve(16);
+    const auto less = [](const Interval<T>& x, const Interval<T>& y) { return x.error < y.error; };
     heap.push_back(kronrod15(f, a, b));
-    double total = heap[0].value, error = heap[0].error;
+    T error = heap[0].error;
     while (error > tolerance && int(heap.size()) < maxIntervals) {
         std::pop_heap(heap.begin(), heap.end(), less);
-        const Interval worst = heap.back();
+        const Interval<T> worst = heap.back();
         heap.pop_back();
-        const double mid = 0.5 * (worst.a + worst.b);
-        if (!(mid > worst.a && mid < worst.b)) {  // cannot split further in double
+        const T mid = T(0.5) * (worst.a + worst.b);
+        if (!(mid > worst.a && mid < worst.b)) {  // cannot split further
             heap.push_back(worst);
             std::push_heap(heap.begin(), heap.end(), less);
             break;
         }
-        const Interval left = kronrod15(f, worst.a, mid), right = kronrod15(f, mid, worst.b);
-        total += left.value + right.value - worst.value;
+        const Interval<T> left = kronrod15(f, worst.a, mid), right = kronrod15(f, mid, worst.b);
         error += left.error + right.error - worst.error;
         heap.push_back(left);
         std::push_heap(heap.begin(), heap.end(), less);
         heap.push_back(right);
         std::push_heap(heap.begin(), heap.end(), less);
     }
-    // Re-sum to shed the drift of the running updates.
-    double sum = 0.0;
-    for (const Interval& i : heap) sum += i.value;
+    T sum = 0;
+    for (const Interval<T>& i : heap) sum += i.value;
     return sum;
 }
 
-double skewEdgePair(const Vec3& p, const Vec3& dirE, double lengthE, const Vec3& q, const Vec3& dirF,
-                    double lengthF) {
-    const auto inner = [&](double s) { return pointEdgeLogIntegral(p + s * dirE, q, dirF, lengthF); };
-    return adaptiveIntegral(inner, 0.0, lengthE, 1e-15 * lengthE * std::max(lengthF, 1e-300));
+template <class T>
+PairValue<T> skewEdgePair(const xp::V3<T>& p, const xp::V3<T>& dirE, T lengthE, const xp::V3<T>& q,
+                          const xp::V3<T>& dirF, T lengthF) {
+    const auto inner = [&](T s) { return pointEdgeLogIntegral(p + dirE * s, q, dirF, lengthF); };
+    // Size of the antiderivative values the inner integral subtracts, at the edge's midpoint.
+    const xp::V3<T> r = p + dirE * (T(0.5) * lengthE) - q;
+    const T t0 = xp::dot(r, dirF), h = xp::length(r - dirF * t0);
+    const T magnitude = lengthE * (xp::abs(logAntiderivative(lengthF - t0, h)) + xp::abs(logAntiderivative(-t0, h)));
+    // 1e-15 of L_e L_f in double; in the wider types as far as their roundoff allows.
+    const T relative = T(std::max(16.0 * xp::epsilon<T>(), std::is_same_v<T, double> ? 1e-15 : 1e-30));
+    return {adaptiveIntegral<T>(inner, T(0), lengthE, relative * lengthE * lengthF), magnitude};
+}
+
+enum class EdgePairKind { Perpendicular, Parallel, Coplanar, Skew };
+
+// The classification is made once, in double, so every precision evaluates the same formula.
+EdgePairKind classifyEdgePair(const Vec3& p, const Vec3& dirE, double lengthE, const Vec3& q, const Vec3& dirF,
+                              double lengthF) {
+    if (dot(dirE, dirF) == 0.0) return EdgePairKind::Perpendicular;
+    const Vec3 n = cross(dirE, dirF);
+    const double sine = length(n);
+    if (sine <= kParallelSine) return EdgePairKind::Parallel;
+    const Vec3 r = q - p;
+    if (std::abs(dot(r, n)) / sine > kCoplanarDistance) return EdgePairKind::Skew;
+    const double c = dot(dirE, dirF);
+    const double re = dot(r, dirE), rf = dot(r, dirF);
+    const double s0 = (re - c * rf) / (sine * sine), t0 = (c * re - rf) / (sine * sine);
+    const double reach = kCoplanarReach * std::max(lengthE, lengthF);
+    const double farthest = std::max({std::abs(s0), std::abs(s0 - lengthE), std::abs(t0), std::abs(t0 - lengthF)});
+    return farthest <= reach ? EdgePairKind::Coplanar : EdgePairKind::Skew;
+}
+
+template <class T>
+PairValue<T> edgePairIn(EdgePairKind kind, const Vec3& p, const Vec3& dirE, double lengthE, const Vec3& q, const Vec3& dirF,
+             double lengthF) {
+    using V = xp::V3<T>;
+    const V tp = V::from(p), tq = V::from(q), te = V::from(dirE), tf = V::from(dirF);
+    switch (kind) {
+        case EdgePairKind::Perpendicular: return {T(0), T(0)};
+        case EdgePairKind::Parallel: return parallelEdgePair<T>(tp, te, T(lengthE), tq, tf, T(lengthF));
+        case EdgePairKind::Coplanar: return coplanarEdgePair<T>(tp, te, T(lengthE), tq, tf, T(lengthF));
+        case EdgePairKind::Skew: return skewEdgePair<T>(tp, te, T(lengthE), tq, tf, T(lengthF));
+    }
+    return {T(0), T(0)};
+}
+
+struct Edge {
+    Vec3 start, dir;
+    double length;
+};
+
+std::vector<Edge> edgesOf(std::span<const Vec3> polygon) {
+    std::vector<Edge> edges;
+    for (size_t k = 0; k < polygon.size(); ++k) {
+        const Vec3 d = polygon[(k + 1) % polygon.size()] - polygon[k];
+        const double len = length(d);
+        if (len > 0.0) edges.push_back({polygon[k], d / len, len});
+    }
+    return edges;
+}
+
+// Σ_e Σ_f (d_e·d_f) ∫∫ ln r / (2π), in precision T, with the absolute sum for the conditioning test.
+template <class T>
+xp::Conditioned contourSumIn(const std::vector<Edge>& ei, const std::vector<Edge>& ej,
+                             const std::vector<EdgePairKind>& kinds) {
+    T sum = 0, absSum = 0;
+    size_t k = 0;
+    for (const Edge& e : ei) {
+        for (const Edge& f : ej) {
+            const EdgePairKind kind = kinds[k++];
+            if (kind == EdgePairKind::Perpendicular) continue;
+            // The cosine in T too: for nearly perpendicular pairs it is the small factor.
+            const T cosine = xp::dot(xp::V3<T>::from(e.dir), xp::V3<T>::from(f.dir));
+            const PairValue<T> pair = edgePairIn<T>(kind, e.start, e.dir, e.length, f.start, f.dir, f.length);
+            sum += cosine * pair.value;
+            absSum += xp::abs(cosine) * std::max(xp::abs(pair.value), pair.magnitude);
+        }
+    }
+    const T scale = T(0.5) * T(std::numbers::inv_pi);
+    return {double(sum * scale), double(absSum * scale)};
 }
 
 // ---- polygons ------------------------------------------------------------------------------------
@@ -206,10 +336,10 @@ double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::
     const double scale = std::max(si.radius, sj.radius);
     if (!(scale > 0.0)) return 0.0;
     // Coplanar or touching-plane vertices within this distance count as on the plane.
-    const double planeTolerance = 1e-13 * scale;
-    const std::vector<Vec3> clippedJ = clipToHalfSpace(polygonJ, polygonI[0], normalI, planeTolerance);
+    const double tolerance = planeTolerance(polygonI, si.radius, polygonJ, sj.radius);
+    const std::vector<Vec3> clippedJ = clipToHalfSpace(polygonJ, polygonI[0], normalI, tolerance);
     if (clippedJ.size() < 3) return 0.0;
-    const std::vector<Vec3> clippedI = clipToHalfSpace(polygonI, polygonJ[0], normalJ, planeTolerance);
+    const std::vector<Vec3> clippedI = clipToHalfSpace(polygonI, polygonJ[0], normalJ, tolerance);
     if (clippedI.size() < 3) return 0.0;
 
     // Pair-normalised coordinates: centred between the polygons, unit = the larger radius.
@@ -238,52 +368,24 @@ double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::
 double edgePairLogIntegral(const Vec3& p, const Vec3& dirE, double lengthE, const Vec3& q, const Vec3& dirF,
                            double lengthF) {
     if (lengthE == 0.0 || lengthF == 0.0) return 0.0;
-    const Vec3 n = cross(dirE, dirF);
-    const double sine = length(n);
-    if (sine <= kParallelSine) return parallelEdgePair(p, dirE, lengthE, q, dirF, lengthF);
-    const Vec3 r = q - p;
-    const double lineDistance = std::abs(dot(r, n)) / sine;
-    if (lineDistance <= kCoplanarDistance) {
-        // Intersection of the lines: p + s0 dirE = q + t0 dirF (least squares).
-        const double c = dot(dirE, dirF);
-        const double re = dot(r, dirE), rf = dot(r, dirF);
-        const double det = sine * sine;
-        const double s0 = (re - c * rf) / det, t0 = (c * re - rf) / det;
-        const double reach = kCoplanarReach * std::max(lengthE, lengthF);
-        if (std::max({std::abs(s0), std::abs(s0 - lengthE), std::abs(t0), std::abs(t0 - lengthF)}) <= reach) {
-            const double s1 = -s0, s2 = lengthE - s0, t1 = -t0, t2 = lengthF - t0;
-            return 0.5 * (signedCornerLogIntegral(s2, t2, c, sine) - signedCornerLogIntegral(s1, t2, c, sine) -
-                          signedCornerLogIntegral(s2, t1, c, sine) + signedCornerLogIntegral(s1, t1, c, sine));
-        }
-    }
-    return skewEdgePair(p, dirE, lengthE, q, dirF, lengthF);
+    EdgePairKind kind = classifyEdgePair(p, dirE, lengthE, q, dirF, lengthF);
+    if (kind == EdgePairKind::Perpendicular) kind = EdgePairKind::Skew;  // the integral itself is not 0
+    return edgePairIn<double>(kind, p, dirE, lengthE, q, dirF, lengthF).value;
 }
 
 double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec3> polygonJ) {
-    const size_t m = polygonI.size(), n = polygonJ.size();
-    thread_local std::vector<Vec3> dirJ;
-    thread_local std::vector<double> lenJ;
-    dirJ.resize(n);
-    lenJ.resize(n);
-    for (size_t f = 0; f < n; ++f) {
-        const Vec3 d = polygonJ[(f + 1) % n] - polygonJ[f];
-        lenJ[f] = length(d);
-        dirJ[f] = lenJ[f] > 0.0 ? d / lenJ[f] : Vec3{0.0};
-    }
-    double sum = 0.0;
-    for (size_t e = 0; e < m; ++e) {
-        const Vec3 d = polygonI[(e + 1) % m] - polygonI[e];
-        const double lenE = length(d);
-        if (lenE == 0.0) continue;
-        const Vec3 dirE = d / lenE;
-        for (size_t f = 0; f < n; ++f) {
-            if (lenJ[f] == 0.0) continue;
-            const double cosine = dot(dirE, dirJ[f]);
-            if (cosine == 0.0) continue;  // perpendicular edges contribute nothing
-            sum += cosine * edgePairLogIntegral(polygonI[e], dirE, lenE, polygonJ[f], dirJ[f], lenJ[f]);
-        }
-    }
-    return kInvTwoPi * sum;
+    // Relative accuracy asked of each precision before the next is tried.
+    constexpr double kTarget = 1e-13;
+    const std::vector<Edge> ei = edgesOf(polygonI), ej = edgesOf(polygonJ);
+    std::vector<EdgePairKind> kinds;
+    kinds.reserve(ei.size() * ej.size());
+    for (const Edge& e : ei)
+        for (const Edge& f : ej) kinds.push_back(classifyEdgePair(e.start, e.dir, e.length, f.start, f.dir, f.length));
+    const xp::Conditioned d = contourSumIn<double>(ei, ej, kinds);
+    if (d.accurateTo<double>(kTarget)) return d.value;
+    const xp::Conditioned l = contourSumIn<long double>(ei, ej, kinds);
+    if (l.accurateTo<long double>(kTarget)) return l.value;
+    return contourSumIn<xp::quad>(ei, ej, kinds).value;
 }
 
 double exactAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,

@@ -62,8 +62,8 @@ public:
         const double t = secondsSince(start_);
         if (done < total && t - last_ < 0.5) return;
         last_ = t;
-        const double rate = done / std::max(t, 1e-9);
-        const double left = rate > 0 ? (total - done) / rate : 0.0;
+        const double rate = double(done) / std::max(t, 1e-9);
+        const double left = rate > 0 ? double(total - done) / rate : 0.0;
         std::fprintf(stderr, "\r%s: %zu/%zu rows, %.1f rows/s, %.0f s left   ", what_, done, total, rate, left);
         if (done == total) std::fprintf(stderr, "\n");
         std::fflush(stderr);
@@ -262,6 +262,14 @@ int run(int argc, char** argv) {
 
     app.add_subcommand("scenes", "List the built-in scenes and their parameters");
 
+    if (argc > 1 && argv[1][0] != '-') {
+        const std::string command = argv[1];
+        if (command != "compute" && command != "point" && command != "scenes") {
+            std::fprintf(stderr, "formfactor: error: unknown command '%s' (expected compute, point or scenes; see --help)\n",
+                         command.c_str());
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -45,6 +45,14 @@ double boundingRadius(std::span<const Vec3> polygon, const Vec3& centre) {
     return r;
 }
 
+double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const Vec3> b, double radiusB) {
+    double coordinate = 0.0;
+    for (const Vec3& v : a) coordinate = std::max({coordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    for (const Vec3& v : b) coordinate = std::max({coordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    constexpr double kUnitRoundoff = 1.1102230246251565e-16;
+    return std::max(1e-13 * std::max(radiusA, radiusB), 64.0 * kUnitRoundoff * coordinate);
+}
+
 std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal,
                                   double tolerance) {
     const size_t n = polygon.size();

@@ -26,4 +26,9 @@ double boundingRadius(std::span<const Vec3> polygon, const Vec3& centre);
 std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal,
                                   double tolerance = 0.0);
 
+// Absolute distance below which a vertex of one polygon counts as lying on the other's plane: 1e-13 of
+// the larger polygon's radius, or 64 units of roundoff of the largest coordinate, whichever is larger
+// (coordinates far from the origin carry absolute rounding noise that no relative test can see).
+double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const Vec3> b, double radiusB);
+
 }  // namespace ff

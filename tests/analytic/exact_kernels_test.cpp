@@ -45,9 +45,6 @@ struct PairCase {
     std::function<double(const Poly&, const Poly&)> oracle;  // F_ij of the stored geometry
 };
 
-// Extent of a coordinate range as stored: (offset + b) - (offset + a), exact by Sterbenz.
-double stored(double offset, double a, double b) { return (offset + b) - (offset + a); }
-
 std::vector<PairCase> pairCases() {
     std::vector<PairCase> cases;
     // C-11: identical opposed squares/rectangles a×b at distance d (i at z=0 facing +z, j at z=d).
@@ -130,6 +127,8 @@ std::vector<PairCase> pairCases() {
     }
     return cases;
 }
+
+void PrintTo(const PairCase& c, std::ostream* os) { *os << c.name; }
 
 class ExactPair : public ::testing::TestWithParam<std::tuple<PairCase, bool>> {};
 
@@ -235,6 +234,8 @@ std::vector<PointCase> pointCases() {
     return c;
 }
 
+void PrintTo(const PointCase& c, std::ostream* os) { *os << c.name; }
+
 class ExactPoint : public ::testing::TestWithParam<std::tuple<PointCase, bool>> {};
 
 TEST_P(ExactPoint, MatchesClosedForm) {
@@ -264,7 +265,11 @@ TEST(ExactPoint, RegularPolygonOnAxis) {
         const Poly poly = ngon(256, 1.0, h, false);
         const double f = pointToPolygonFormFactor({0, 0, 0}, {0, 0, 1}, poly, unitNormal(poly));
         EXPECT_LE(test::relativeError(f, cat::pointToRegularPolygonOnAxis(256, 1.0, h)), kTolerance) << "h=" << h;
-        EXPECT_GT(test::relativeError(f, cat::pointToCoaxialDisk(1.0, h)), 1e-6) << "h=" << h;
+        // Away from the polygon the area deficit (1e-4) shows; at h = 0.01 the point sees almost the whole
+        // hemisphere either way (measured 1e-8).
+        if (h >= 1.0) {
+            EXPECT_GT(test::relativeError(f, cat::pointToCoaxialDisk(1.0, h)), 1e-5) << "h=" << h;
+        }
     }
 }
 

@@ -51,8 +51,8 @@ INSTANTIATE_TEST_SUITE_P(Builtins, ClosedEnclosure,
                                            "builtin:prism?n=6&h=1", "builtin:prism?n=5&h=0.1",
                                            "builtin:cube?n=2&tx=1e6&ty=-1e6&tz=3e6", "builtin:cube?n=2&scale=1e-6",
                                            "builtin:cube?n=2&scale=1e6"),
-                         [](const auto& info) {
-                             std::string n = info.param.substr(8);
+                         [](const ::testing::TestParamInfo<std::string>& param) {
+                             std::string n = param.param.substr(8);
                              for (char& c : n)
                                  if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                              return n;
@@ -61,13 +61,19 @@ INSTANTIATE_TEST_SUITE_P(Builtins, ClosedEnclosure,
 TEST(Invariants, CoplanarPatchesExchangeNothing) {
     const Scene s = makeBuiltinScene("builtin:cube?n=4");
     const Matrix f = exactMatrix(s);
+    size_t coplanarPairs = 0;
     for (size_t i = 0; i < f.n; ++i) {
         for (size_t j = 0; j < f.n; ++j) {
-            if (std::abs(dot(s.patches[i].normal, s.patches[j].normal) - 1.0) < 1e-12 &&
-                std::abs(dot(s.patches[i].normal, s.patches[j].centroid - s.patches[i].centroid)) < 1e-12)
+            const bool coplanar =
+                std::abs(dot(s.patches[i].normal, s.patches[j].normal) - 1.0) < 1e-12 &&
+                std::abs(dot(s.patches[i].normal, s.patches[j].centroid - s.patches[i].centroid)) < 1e-12;
+            if (coplanar) {
                 EXPECT_EQ(f(i, j), 0.0) << i << "," << j;
+                ++coplanarPairs;
+            }
         }
     }
+    EXPECT_EQ(coplanarPairs, 6u * 16u * 16u);  // each face's 16 patches, self pairs included
 }
 
 // Rotates and translates a scene (normals too) by a fixed rigid motion, optionally scaling.
@@ -78,7 +84,9 @@ Scene moved(const Scene& s, double scale) {
         return Vec3{v.x, std::cos(b) * v.y - std::sin(b) * v.z, std::sin(b) * v.y + std::cos(b) * v.z};
     };
     Scene m = s;
-    const Vec3 t{0.3, -2.0, 5.5};
+    // The translation scales with the scene, so the rounding of the moved coordinates stays at ~1e-16 of
+    // the patch size (a translation large against the patches is the large-coordinates test's job).
+    const Vec3 t = scale * Vec3{0.3, -2.0, 5.5};
     for (Patch& p : m.patches) {
         for (Vec3& v : p.vertices) v = scale * rot(v) + t;
         p.normal = glm::normalize(areaVector(p.vertices));
@@ -117,33 +125,48 @@ TEST(Invariants, OpenCornellRowsBelowOneAndReciprocal) {
 }
 
 // Quadrature of the point-to-point kernel converges to the exact value: exponentially for separated
-// patches, only algebraically for patches with a common edge (the kernel is singular there).
-TEST(Quadrature, ConvergesToExact) {
-    auto pairF = [](const Scene& s, int order) {
-        const Patch &a = s.patches[0], &b = s.patches[1];
-        return quadratureAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal, order) / a.area;
-    };
-    {
-        const Scene s = makeBuiltinScene("builtin:parallel-squares?d=1");
-        const double exact = catalogue::parallelAlignedRectangles(1, 1, 1);
-        const double e2 = test::relativeError(pairF(s, 2), exact), e4 = test::relativeError(pairF(s, 4), exact),
-                     e8 = test::relativeError(pairF(s, 8), exact);
-        // Measured: 1.2e-2, 4.4e-5, 7.8e-11: each doubling of the order squares the error.
-        EXPECT_LT(e4, e2 * 1e-2);
-        EXPECT_LT(e8, 1e-9);
+// patches, only slowly for patches with a common edge (the kernel is singular there). The contour method
+// (Gauss over i, exact inner factor) converges exponentially in both.
+double pairF(const Scene& s, PairMethod method, int order) {
+    const Patch &a = s.patches[0], &b = s.patches[1];
+    const double g = method == PairMethod::Quadrature
+                         ? quadratureAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal, order)
+                         : contourAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal, order);
+    return g / a.area;
+}
+
+TEST(Quadrature, ConvergesExponentiallyForSeparatedPatches) {
+    const Scene s = makeBuiltinScene("builtin:parallel-squares?d=1");
+    const double exact = catalogue::parallelAlignedRectangles(1, 1, 1);
+    const double e2 = test::relativeError(pairF(s, PairMethod::Quadrature, 2), exact);
+    const double e4 = test::relativeError(pairF(s, PairMethod::Quadrature, 4), exact);
+    const double e8 = test::relativeError(pairF(s, PairMethod::Quadrature, 8), exact);
+    // Measured: 1.0e-2, 1.9e-5, 7.8e-11 at orders 2, 4, 8: each doubling of the order squares the error.
+    EXPECT_LT(e4, e2 * 1e-2);
+    EXPECT_LT(e8, 1e-9);
+    EXPECT_LT(test::relativeError(pairF(s, PairMethod::Quadrature, 16), exact), 1e-13);  // measured 3.6e-15
+}
+
+TEST(Quadrature, ConvergesSlowlyAtASharedEdge) {
+    const Scene s = makeBuiltinScene("builtin:perpendicular-squares");
+    const double exact = catalogue::perpendicularSharedEdge(1, 1, 1);
+    double previous = test::relativeError(pairF(s, PairMethod::Quadrature, 4), exact);
+    for (int order : {8, 16, 32, 64}) {
+        const double e = test::relativeError(pairF(s, PairMethod::Quadrature, order), exact);
+        // Measured 0.42, 0.30, 0.20, 0.12, 0.071 at orders 4..64: 1.4x to 1.7x per doubling (~order^-0.7).
+        EXPECT_LT(e, previous / 1.3) << "order " << order;
+        previous = e;
     }
-    {
-        const Scene s = makeBuiltinScene("builtin:perpendicular-squares");
-        const double exact = catalogue::perpendicularSharedEdge(1, 1, 1);
-        double previous = 1.0;
-        for (int order : {4, 8, 16, 32}) {
-            const double e = test::relativeError(pairF(s, order), exact);
-            // Measured: the error falls about 3.5x per doubling (rate ~ order^-1.8) and stays above 1e-5.
-            EXPECT_LT(e, previous / 2.5) << "order " << order;
-            previous = e;
-        }
-        EXPECT_GT(previous, 1e-7);  // still far from exact: the shared edge needs the closed form
-    }
+    EXPECT_GT(previous, 1e-2);  // still 7% off at order 64: the shared edge needs the closed form
+}
+
+TEST(Contour, ConvergesExponentiallyEvenAtASharedEdge) {
+    const Scene shared = makeBuiltinScene("builtin:perpendicular-squares");
+    const double exact = catalogue::perpendicularSharedEdge(1, 1, 1);
+    // Measured 1.9e-6 at order 4, 1.0e-11 at 8, 1.2e-15 at 16: the inner factor is exact and bounded.
+    EXPECT_LT(test::relativeError(pairF(shared, PairMethod::Contour, 4), exact), 1e-5);
+    EXPECT_LT(test::relativeError(pairF(shared, PairMethod::Contour, 8), exact), 1e-10);
+    EXPECT_LT(test::relativeError(pairF(shared, PairMethod::Contour, 16), exact), 1e-13);
 }
 
 }  // namespace

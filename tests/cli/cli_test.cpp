@@ -130,6 +130,8 @@ struct BadCall {
     std::string args, message;
 };
 
+void PrintTo(const BadCall& c, std::ostream* os) { *os << c.args; }
+
 class CliRejects : public Cli, public ::testing::WithParamInterface<BadCall> {};
 
 // Every bad call exits 2 with a message that says what was wrong, and writes no output file.
@@ -149,7 +151,13 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCall{"compute /no/such/file.obj", "/no/such/file.obj"},
                       BadCall{"compute builtin:no-such-scene", "no-such-scene"},
                       BadCall{"compute 'builtin:cube?n=0'", "n"},
-                      BadCall{"frobnicate", "frobnicate"}));
+                      BadCall{"frobnicate", "frobnicate"}),
+    [](const ::testing::TestParamInfo<BadCall>& param) {
+        std::string n = param.param.args;
+        for (char& c : n)
+            if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+        return n;
+    });
 
 TEST_F(Cli, RejectsBadPointArguments) {
     for (const std::string args : {"point --at 1,2 --normal 0,0,1", "point --at 1,2,x --normal 0,0,1",
