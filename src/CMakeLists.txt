@@ -10,5 +10,12 @@ target_link_libraries(ff_core PUBLIC glm::glm nlohmann_json::nlohmann_json Threa
   PRIVATE ff_warnings)
 target_compile_definitions(ff_core PUBLIC FF_VERSION="${PROJECT_VERSION}")
 
+# ff::itembuffer: item-buffer layouts, delta form-factor tables, reduction and the CPU reference
+# rasterizer. No GL: the GL renderers fill its buffers, everything else reads them.
+file(GLOB FF_ITEMBUFFER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/raster/*.cpp)
+add_library(ff_itembuffer STATIC ${FF_ITEMBUFFER_SOURCES})
+add_library(ff::itembuffer ALIAS ff_itembuffer)
+target_link_libraries(ff_itembuffer PUBLIC ff::core PRIVATE ff_warnings)
+
 add_executable(formfactor cli/main.cpp cli/commands.cpp)
-target_link_libraries(formfactor PRIVATE ff::core CLI11::CLI11 ff_warnings)
+target_link_libraries(formfactor PRIVATE ff::core ff::itembuffer CLI11::CLI11 ff_warnings)
