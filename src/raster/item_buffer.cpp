@@ -1,0 +1,61 @@
+#include "raster/item_buffer.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace ff {
+
+ItemBufferLayout ItemBufferLayout::hemicube(int n) {
+    FF_CHECK(n, >=, 2);
+    FF_CHECK(n % 2, ==, 0);
+    ItemBufferLayout l;
+    l.method = ProjectionMethod::Hemicube;
+    l.resolution = n;
+    l.width = n;
+    l.height = 3 * n;
+    const Vec3 u{1, 0, 0}, v{0, 1, 0}, w{0, 0, 1};
+    l.faces.push_back({0, 0, n, n, w, -u, v, -1.0, 1.0, 1.0});
+    const Vec3 forwards[4] = {u, -u, v, -v};
+    for (int k = 0; k < 4; ++k) {
+        const Vec3 f = forwards[k];
+        l.faces.push_back({0, n + k * (n / 2), n, n / 2, f, cross(f, w), w, 0.0, 1.0, 1.0});
+    }
+    return l;
+}
+
+ItemBufferLayout ItemBufferLayout::plane(int n, double halfWidth) {
+    FF_CHECK(n, >=, 2);
+    FF_CHECK(halfWidth, >, 0.0);
+    ItemBufferLayout l;
+    l.method = ProjectionMethod::Plane;
+    l.resolution = n;
+    l.planeHalfWidth = halfWidth;
+    l.width = n;
+    l.height = n;
+    l.faces.push_back({0, 0, n, n, {0, 0, 1}, {-1, 0, 0}, {0, 1, 0}, -halfWidth, halfWidth, halfWidth});
+    return l;
+}
+
+std::string ItemBufferLayout::describe() const {
+    std::ostringstream s;
+    if (method == ProjectionMethod::Hemicube) {
+        s << "hemicube atlas " << width << "x" << height << ": top, +u, -u, +v, -v (rows bottom-up)";
+    } else {
+        s << "single plane " << width << "x" << height << ", half-width " << planeHalfWidth << " at distance 1";
+    }
+    return s.str();
+}
+
+void tangentFrame(const Vec3& n, Vec3& u, Vec3& v) {
+    // Duff, Burgess, Christensen, Hery, Kensler, Liani, Villemin: "Building an Orthonormal Basis,
+    // Revisited" (JCGT 2017).
+    const double sign = std::copysign(1.0, n.z);
+    const double a = -1.0 / (sign + n.z);
+    const double b = n.x * n.y * a;
+    u = {1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
+    v = {b, sign + n.y * n.y * a, -n.y};
+}
+
+}  // namespace ff
