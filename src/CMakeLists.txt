@@ -17,5 +17,35 @@ add_library(ff_itembuffer STATIC ${FF_ITEMBUFFER_SOURCES})
 add_library(ff::itembuffer ALIAS ff_itembuffer)
 target_link_libraries(ff_itembuffer PUBLIC ff::core PRIVATE ff_warnings)
 
+# ff::raster: headless GL (EGL, OSMesa, both opened at run time) and the item-buffer renderer. The
+# only target that includes GL headers; built when the headers are present (scripts/setup.sh installs them).
+include(EmbedShaders)
+find_path(FF_GLCOREARB_INCLUDE GL/glcorearb.h)
+find_path(FF_EGL_INCLUDE EGL/egl.h)
+find_path(FF_OSMESA_INCLUDE GL/osmesa.h)
+if(FF_GLCOREARB_INCLUDE AND FF_EGL_INCLUDE AND FF_OSMESA_INCLUDE)
+  set(FF_WITH_GL ON CACHE BOOL "Build the GL rasterizers")
+else()
+  set(FF_WITH_GL OFF CACHE BOOL "Build the GL rasterizers")
+  message(WARNING "GL headers not found: building without the hemicube and single-plane methods")
+endif()
+if(FF_WITH_GL)
+  set(FF_SHADER_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/ff_shaders.h)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  ff_embed_shaders(${FF_SHADER_HEADER} NAMES
+    kItemBufferVert ${PROJECT_SOURCE_DIR}/shaders/item_buffer.vert
+    kItemBufferFrag ${PROJECT_SOURCE_DIR}/shaders/item_buffer.frag)
+  file(GLOB FF_RASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/raster/gl/*.cpp)
+  add_library(ff_raster STATIC ${FF_RASTER_SOURCES})
+  add_library(ff::raster ALIAS ff_raster)
+  target_include_directories(ff_raster PUBLIC ${FF_GLCOREARB_INCLUDE} ${FF_EGL_INCLUDE}
+    PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(ff_raster PUBLIC ff::itembuffer ${CMAKE_DL_LIBS} PRIVATE ff_warnings)
+  target_compile_definitions(ff_raster PUBLIC FF_WITH_GL=1)
+endif()
+
 add_executable(formfactor cli/main.cpp cli/commands.cpp)
 target_link_libraries(formfactor PRIVATE ff::core ff::itembuffer CLI11::CLI11 ff_warnings)
+if(FF_WITH_GL)
+  target_link_libraries(formfactor PRIVATE ff::raster)
+endif()

@@ -45,6 +45,61 @@ double boundingRadius(std::span<const Vec3> polygon, const Vec3& centre) {
     return r;
 }
 
+std::vector<std::array<int, 3>> triangulatePolygon(std::span<const Vec3> polygon, const Vec3& normal) {
+    const int n = int(polygon.size());
+    std::vector<std::array<int, 3>> triangles;
+    if (n < 3) return triangles;
+    // 2-D coordinates in the polygon's plane, counter-clockwise.
+    Vec3 axisU = cross(std::abs(normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}, normal);
+    axisU /= length(axisU);
+    const Vec3 axisV = cross(normal, axisU);
+    std::vector<double> x(n), y(n);
+    for (int k = 0; k < n; ++k) {
+        const Vec3 d = polygon[k] - polygon[0];
+        x[k] = dot(d, axisU);
+        y[k] = dot(d, axisV);
+    }
+    const auto orient = [&](int a, int b, int c) {
+        return (x[b] - x[a]) * (y[c] - y[a]) - (y[b] - y[a]) * (x[c] - x[a]);
+    };
+    bool convex = true;
+    for (int k = 0; k < n && convex; ++k) convex = orient(k, (k + 1) % n, (k + 2) % n) >= 0.0;
+    if (convex) {
+        for (int k = 1; k + 1 < n; ++k) triangles.push_back({0, k, k + 1});
+        return triangles;
+    }
+    std::vector<int> ring(n);
+    for (int k = 0; k < n; ++k) ring[k] = k;
+    const auto inside = [&](int p, int a, int b, int c) {
+        return orient(a, b, p) >= 0.0 && orient(b, c, p) >= 0.0 && orient(c, a, p) >= 0.0;
+    };
+    int guard = 0;
+    while (ring.size() > 3 && guard < 4 * n * n) {
+        ++guard;
+        const int m = int(ring.size());
+        bool clipped = false;
+        for (int k = 0; k < m; ++k) {
+            const int a = ring[(k + m - 1) % m], b = ring[k], c = ring[(k + 1) % m];
+            if (orient(a, b, c) <= 0.0) continue;  // reflex or flat corner: not an ear
+            bool empty = true;
+            for (int q : ring) {
+                if (q != a && q != b && q != c && inside(q, a, b, c)) {
+                    empty = false;
+                    break;
+                }
+            }
+            if (!empty) continue;
+            triangles.push_back({a, b, c});
+            ring.erase(ring.begin() + k);
+            clipped = true;
+            break;
+        }
+        if (!clipped) break;  // only flat corners left: a fan finishes them
+    }
+    for (size_t k = 1; k + 1 < ring.size(); ++k) triangles.push_back({ring[0], ring[k], ring[k + 1]});
+    return triangles;
+}
+
 double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const Vec3> b, double radiusB) {
     double coordinate = 0.0;
     for (const Vec3& v : a) coordinate = std::max({coordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});

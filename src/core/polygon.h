@@ -1,6 +1,7 @@
 // Planar polygons: vertices counter-clockwise seen from the front (the side the normal points to).
 // Lengths in scene units (metres by convention); every routine is double precision.
 #pragma once
+#include <array>
 #include <span>
 #include <vector>
 
@@ -25,6 +26,10 @@ double boundingRadius(std::span<const Vec3> polygon, const Vec3& centre);
 // Returns an empty vector when nothing (of positive area) is left.
 std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal,
                                   double tolerance = 0.0);
+
+// Triangles (indices into the polygon) covering a simple planar polygon, convex or concave, counter-
+// clockwise about `normal`: ear clipping in the polygon's plane (a fan when the polygon is convex).
+std::vector<std::array<int, 3>> triangulatePolygon(std::span<const Vec3> polygon, const Vec3& normal);
 
 // Absolute distance below which a vertex of one polygon counts as lying on the other's plane: 1e-13 of
 // the larger polygon's radius, or 64 units of roundoff of the largest coordinate, whichever is larger

@@ -1,0 +1,10 @@
+#version 330 core
+// Item buffer: positions relative to the scene's centre (float), one patch ID per vertex.
+layout(location = 0) in vec3 position;
+layout(location = 1) in uint patchId;
+uniform mat4 viewProjection;  // double on the CPU, rounded once
+flat out uint vPatchId;
+void main() {
+    vPatchId = patchId;
+    gl_Position = viewProjection * vec4(position, 1.0);
+}

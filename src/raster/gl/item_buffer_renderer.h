@@ -1,0 +1,66 @@
+// Renders receivers' item buffers (hemicube atlas or single plane, see raster/item_buffer.h) with a
+// headless OpenGL context. Cohen & Greenberg 1985 (hemicube), Sillion & Puech 1989 (single plane).
+// Differences from the papers: patch IDs through a flat vertex attribute into an R32UI target; all
+// faces in one framebuffer with one readback; reversed-Z float depth (GL 4.5 clip control) so the near
+// plane can sit close to the receiver; back faces occlude and are marked kBackFace; triangles are
+// culled on the CPU per receiver (behind the tangent plane) and per face (clusters outside the frustum),
+// and faces with nothing in view are not drawn.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/scene.h"
+#include "raster/gl/offscreen_context.h"
+#include "raster/item_buffer.h"
+
+namespace ff {
+
+struct RenderStats {
+    size_t receivers = 0;            // item buffers rendered (hemicubes or planes)
+    size_t trianglesSubmitted = 0;   // triangles sent to GL, all faces
+    size_t trianglesCulled = 0;      // triangles the CPU culling kept from GL, all faces
+    size_t facesDrawn = 0, facesSkipped = 0;
+    double drawSeconds = 0, readSeconds = 0;  // CPU wall time in draw calls and in glReadPixels
+};
+
+class ItemBufferRenderer {
+public:
+    // Uploads the scene once: positions relative to the scene's origin as float (so positions carry
+    // ~6e-8 of the scene's size), one patch ID per vertex.
+    ItemBufferRenderer(OffscreenContext& context, const Scene& scene, const ItemBufferLayout& layout);
+    ~ItemBufferRenderer();
+    ItemBufferRenderer(const ItemBufferRenderer&) = delete;
+    ItemBufferRenderer& operator=(const ItemBufferRenderer&) = delete;
+
+    // One receiver: point relative to the scene's origin, unit normal. The eye sits `eyeOffset()`
+    // above the point along the normal, so the receiver's own plane is just below the horizon.
+    // ids: layout.width × layout.height, rows bottom-up.
+    void render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids);
+
+    const ItemBufferLayout& layout() const { return layout_; }
+    const RenderStats& stats() const { return stats_; }
+    double eyeOffset() const { return eyeOffset_; }
+    double nearPlane() const { return near_; }
+    bool reversedDepth() const { return reversedDepth_; }
+
+private:
+    struct Cluster {
+        Vec3 lo, hi;  // bounding box, relative to the scene's origin
+        GLint first;
+        GLsizei count;  // vertices
+    };
+    OffscreenContext& context_;
+    const gl::Functions& gl_;
+    ItemBufferLayout layout_;
+    std::vector<Cluster> clusters_;
+    double sceneSize_ = 1.0;
+    double eyeOffset_ = 0.0, near_ = 0.0, far_ = 0.0;
+    bool reversedDepth_ = false;
+    GLuint program_ = 0, vao_ = 0, vbo_ = 0, fbo_ = 0, colour_ = 0, depth_ = 0;
+    GLint viewProjectionLocation_ = -1;
+    RenderStats stats_;
+    std::vector<GLint> firsts_;
+    std::vector<GLsizei> counts_;
+};
+
+}  // namespace ff
