@@ -42,8 +42,7 @@ const quad kHalf = toQuad(0.5);
 [[noreturn]] void reject(const char* function, const char* argument, double value, const char* rule) {
     std::ostringstream s;
     s.precision(17);
-    s << "ff::catalogue::" << function << ": " << argument << " must be " << rule << " (got " << value
-      << ")";
+    s << "ff::catalogue::" << function << ": " << argument << " must be " << rule << " (got " << value << ")";
     throw std::invalid_argument(s.str());
 }
 
@@ -68,8 +67,8 @@ void requireInterval(const char* function, const char* lowName, double low, cons
     if (!(low < high)) {
         std::ostringstream s;
         s.precision(17);
-        s << "ff::catalogue::" << function << ": need " << lowName << " < " << highName << " (got "
-          << low << ", " << high << ")";
+        s << "ff::catalogue::" << function << ": need " << lowName << " < " << highName << " (got " << low
+          << ", " << high << ")";
         throw std::invalid_argument(s.str());
     }
 }
@@ -200,8 +199,8 @@ void addParallelGrazing(Sum& sum, int sign, quad u, quad v, quad c, quad r02) {
     // p·atan(u/p) − q·atan(u/q) with p = √(v² + c²), q = |v|, p − q = c²/(p + q).
     const TwoParts a = pAtanDifference(u, pv, av, c2 / (pv + av));
     const TwoParts b = pAtanDifference(v, pu, au, c2 / (pu + au));
-    for (const quad part : {u * a.first, u * a.second, v * b.first, v * b.second,
-                            -c2 / 2 * logq((u2 + v2 + c2) / r02)})
+    for (const quad part :
+         {u * a.first, u * a.second, v * b.first, v * b.second, -c2 / 2 * logq((u2 + v2 + c2) / r02)})
         sum.add(part, sign);
 }
 
@@ -226,8 +225,8 @@ void addPerpendicularMixed(Sum& sum, int sign, quad u, quad c) {
 void addPerpendicularFarAlongU(Sum& sum, int sign, quad u, quad c) {
     if (c == 0) return;
     const quad c2 = c * c, t2 = c2 / (u * u);
-    for (const quad part : {u * u / 8 * log1pMinusIdentity(t2), -c2 / 8 * log1pq(t2),
-                            c2 / 2 * oneMinusAtanRatio(c / u)})
+    for (const quad part :
+         {u * u / 8 * log1pMinusIdentity(t2), -c2 / 8 * log1pq(t2), c2 / 2 * oneMinusAtanRatio(c / u)})
         sum.add(part, sign);
 }
 
@@ -252,7 +251,7 @@ quad perpendicularCorner(quad a, quad b, quad c) {
 constexpr int kGaussOrder = 20;
 
 struct GaussRule {
-    std::array<quad, kGaussOrder> node{};    // on [−1, 1]
+    std::array<quad, kGaussOrder> node{};  // on [−1, 1]
     std::array<quad, kGaussOrder> weight{};
 };
 
@@ -342,8 +341,8 @@ double parallelAlignedRectangles(double a, double b, double c) {
     return toDouble(2 / (kPi * x * y) * (logTerm + termX + termY));
 }
 
-double parallelRectangles(double x1, double x2, double y1, double y2, double xi1, double xi2,
-                          double eta1, double eta2, double c) {
+double parallelRectangles(double x1, double x2, double y1, double y2, double xi1, double xi2, double eta1,
+                          double eta2, double c) {
     const char* name = "parallelRectangles";
     requireInterval(name, "x1", x1, "x2", x2);
     requireInterval(name, "y1", y1, "y2", y2);
@@ -357,7 +356,8 @@ double parallelRectangles(double x1, double x2, double y1, double y2, double xi1
     const Offsets u = offsets(x, xi), v = offsets(y, eta);
     quad r02 = cq * cq;
     for (const quad ui : u.value)
-        for (const quad vj : v.value) r02 = fmaxq(r02, ui * ui + vj * vj + cq * cq);
+        for (const quad vj : v.value)
+            r02 = fmaxq(r02, ui * ui + vj * vj + cq * cq);
 
     Sum mixed, grazing, farU, farV;
     for (std::size_t ik = 0; ik < 4; ++ik)
@@ -520,12 +520,12 @@ double pointToRegularPolygonOnAxis(int n, double r, double h) {
     requirePositive("pointToRegularPolygonOnAxis", "h", h);
     const quad rq = toQuad(r), hq = toQuad(h);
     const quad halfAngle = kPi / n;
-    const quad m = rq * cosq(halfAngle);                     // axis to the edge's line
-    const quad edgeToPoint = sqrtq(m * m + hq * hq);         // point to the edge's line
+    const quad m = rq * cosq(halfAngle);              // axis to the edge's line
+    const quad edgeToPoint = sqrtq(m * m + hq * hq);  // point to the edge's line
     // Adjacent vertices a, b seen from the point: |a × b| = 2r·sin(π/n)·√(m² + h²),
     // a·b = r²cos(2π/n) + h²; atan2 keeps γ accurate when it is small (acos would not).
-    const quad gamma = atan2q(2 * rq * sinq(halfAngle) * edgeToPoint,
-                              rq * rq * cosq(2 * halfAngle) + hq * hq);
+    const quad gamma =
+        atan2q(2 * rq * sinq(halfAngle) * edgeToPoint, rq * rq * cosq(2 * halfAngle) + hq * hq);
     return toDouble(n / (2 * kPi) * gamma * m / edgeToPoint);
 }
 
@@ -550,8 +550,7 @@ double hingedRectangles(double phiDegrees, double a, double b, double l) {
     const quad halfSin = sinq(phi / 2);
     const quad farDistance = sqrtq((aq - bq) * (aq - bq) + 4 * aq * bq * halfSin * halfSin);
     const quad alongEdges = parallelSegmentsLogIntegral(1, aq) + parallelSegmentsLogIntegral(1, bq) -
-                            parallelSegmentsLogIntegral(1, farDistance) -
-                            parallelSegmentsLogIntegral(1, 0);
+                            parallelSegmentsLogIntegral(1, farDistance) - parallelSegmentsLogIntegral(1, 0);
     // J(D) = ∫0^a ∫0^b ln √(D² + s² + t² − 2st cos Φ) dt ds; we need J(1) − J(0).
     // Inner integral over t in closed form (distance of the point to the line of the other edge:
     // h² = D² + s²sin²Φ, foot at t0 = s cos Φ). For D = 0 it is

@@ -33,8 +33,8 @@ double parallelAlignedRectangles(double a, double b, double c);
 // precision (measured ≤ 1.1e-16) while every corner offset |x_i − ξ_k|, |y_j − η_l| is at most 1e4
 // times the smallest side, for any c from 1e-6 to 1e3 times the sides; past that, nearly coplanar
 // pairs (c ≪ sides) far apart along one axis lose digits: ~1e-13 at 1e5, ~3e-10 at 1e6.
-double parallelRectangles(double x1, double x2, double y1, double y2, double xi1, double xi2,
-                          double eta1, double eta2, double c);
+double parallelRectangles(double x1, double x2, double y1, double y2, double xi1, double xi2, double eta1,
+                          double eta2, double c);
 
 // Howell C-14: perpendicular rectangles with a common edge of length l at 90°. Surface 1 is w × l,
 // surface 2 is h × l (w, h measured away from the common edge). w, h, l > 0. Returns F12.
