@@ -281,32 +281,40 @@ GaussRule makeGaussRule() {
     return rule;
 }
 
+// f returns a Sum (value and magnitude of its parts); the panel integrates both.
 template <class F>
-quad gaussPanel(const F& f, quad a, quad b) {
+Sum gaussPanel(const F& f, quad a, quad b) {
     static const GaussRule rule = makeGaussRule();
     const quad mid = (a + b) / 2, half = (b - a) / 2;
-    quad sum = 0;
-    for (int i = 0; i < kGaussOrder; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        sum += rule.weight[k] * f(mid + half * rule.node[k]);
+    Sum panel;
+    for (std::size_t k = 0; k < rule.node.size(); ++k) {
+        const Sum point = f(mid + half * rule.node[k]);
+        panel.value += rule.weight[k] * point.value * half;
+        panel.size += rule.weight[k] * point.size * half;
     }
-    return sum * half;
+    return panel;
 }
 
-// Bisects until a panel and its two halves agree to tolerance (absolute, scaled by the panel's share
-// of the interval). The integrands here are analytic on the closed interval, so few levels suffice.
+// Bisects until a panel and its two halves agree to the tolerance (halved with the panel) or to
+// 1e3 times the rounding noise of the integrand (1e-34 of the magnitude of its parts), whichever is
+// larger, so that it stops even where the tolerance is below the noise. The panel budget is a
+// safeguard only: the integrands here are analytic on the closed interval.
 template <class F>
-quad integrateAdaptive(const F& f, quad a, quad b, quad whole, quad tolerance, int depth) {
+quad integrateAdaptive(const F& f, quad a, quad b, const Sum& whole, quad tolerance, int& panelsLeft) {
     const quad mid = (a + b) / 2;
-    const quad left = gaussPanel(f, a, mid), right = gaussPanel(f, mid, b);
-    if (depth <= 0 || fabsq(left + right - whole) <= tolerance) return left + right;
-    return integrateAdaptive(f, a, mid, left, tolerance / 2, depth - 1) +
-           integrateAdaptive(f, mid, b, right, tolerance / 2, depth - 1);
+    const Sum left = gaussPanel(f, a, mid), right = gaussPanel(f, mid, b);
+    panelsLeft -= 2;
+    const quad noise = toQuad(1e-31) * (left.size + right.size);
+    if (panelsLeft <= 0 || fabsq(left.value + right.value - whole.value) <= fmaxq(tolerance, noise))
+        return left.value + right.value;
+    return integrateAdaptive(f, a, mid, left, tolerance / 2, panelsLeft) +
+           integrateAdaptive(f, mid, b, right, tolerance / 2, panelsLeft);
 }
 
 template <class F>
 quad integrate(const F& f, quad a, quad b, quad tolerance) {
-    return integrateAdaptive(f, a, b, gaussPanel(f, a, b), tolerance, 60);
+    int panelsLeft = 4000;
+    return integrateAdaptive(f, a, b, gaussPanel(f, a, b), tolerance, panelsLeft);
 }
 
 // ∫0^l ∫0^l ln √((s − t)² + d²) dt ds for two parallel segments of length l side by side at
@@ -317,9 +325,19 @@ quad parallelSegmentsLogIntegral(quad l, quad d) {
     return r;
 }
 
-// ∫ ln √(σ² + h²) dσ = ½σ ln(σ² + h²) − σ + h·atan(σ/h), h > 0.
-quad lineLogAntiderivative(quad sigma, quad h) {
-    return sigma / 2 * logq(sigma * sigma + h * h) - sigma + h * atanq(sigma / h);
+// ∫_{σ1}^{σ2} ln √(σ² + h²) dσ, h > 0, σ1 < σ2, added to sum. The antiderivative
+// ½σ ln(σ² + h²) − σ + h·atan(σ/h) differenced directly cancels when the interval Δ = σ2 − σ1 is short
+// against |σ1|; regrouped, every part is O(Δ):
+// ½Δ·ln(σ2² + h²) + ½σ1·ln[(σ2² + h²)/(σ1² + h²)] − Δ + h·[atan(σ2/h) − atan(σ1/h)],
+// the log ratio as log1p(Δ(σ1 + σ2)/(σ1² + h²)) unless that argument is near −1.
+void addLineLogIntegral(Sum& sum, quad sigma1, quad sigma2, quad h, int sign) {
+    const quad delta = sigma2 - sigma1, h2 = h * h;
+    const quad r1 = sigma1 * sigma1 + h2, r2 = sigma2 * sigma2 + h2;
+    const quad x = delta * (sigma1 + sigma2) / r1;
+    const quad logRatio = x > -kHalf ? log1pq(x) : logq(r2 / r1);
+    for (const quad part :
+         {delta / 2 * logq(r2), sigma1 / 2 * logRatio, -delta, h * atanDifference(sigma1, sigma2, h)})
+        sum.add(part, sign);
 }
 
 }  // namespace
@@ -552,24 +570,39 @@ double hingedRectangles(double phiDegrees, double a, double b, double l) {
     const quad alongEdges = parallelSegmentsLogIntegral(1, aq) + parallelSegmentsLogIntegral(1, bq) -
                             parallelSegmentsLogIntegral(1, farDistance) - parallelSegmentsLogIntegral(1, 0);
     // J(D) = ∫0^a ∫0^b ln √(D² + s² + t² − 2st cos Φ) dt ds; we need J(1) − J(0).
-    // Inner integral over t in closed form (distance of the point to the line of the other edge:
-    // h² = D² + s²sin²Φ, foot at t0 = s cos Φ). For D = 0 it is
-    // R(s) + s cos Φ ln s, R(s) = ½(b − s cos Φ) ln ρ² − b + s sin Φ·ψ(s), ρ² = b² − 2bs cos Φ + s²,
-    // ψ = angle the edge [0, b·e2] subtends at s·e1; R is analytic on [0, a] and the s ln s part is
-    // integrated exactly: ∫0^a s ln s ds = a²/2·ln a − a²/4.
-    const auto integrand = [&](quad s) {
+    // Inner integral over t in closed form: the point (D, s·e1) sees the line of the edge t·e2 at
+    // distance h, h² = D² + s²sin²Φ, with its foot at t0 = s cos Φ, so it is ∫ ln √(σ² + h²) over
+    // σ ∈ [−t0, b − t0]. For D = 0 that is singular like s·cos Φ·ln s at s = 0: below s* = min(a, 2b) it is
+    // written R(s) + s cos Φ ln s, R(s) = ½(b − s cos Φ) ln ρ² − b + s sin Φ·ψ(s), ρ² = b² − 2bs cos Φ + s²,
+    // ψ = angle the edge [0, b·e2] subtends at s·e1 (R is analytic), and the s ln s part is integrated
+    // exactly: ∫0^s* s ln s ds = s*²/2·ln s* − s*²/4. Above s*, R would be O(s ln s) for an integrand of
+    // O(b ln s), so the closed form is used directly there.
+    const quad split = fminq(aq, 2 * bq);
+    const auto farEdges = [&](Sum& sum, quad s) {
         const quad t0 = s * cosPhi;
-        const quad hFar = sqrtq(1 + s * s * sinPhi * sinPhi);
-        const quad far = lineLogAntiderivative(bq - t0, hFar) - lineLogAntiderivative(-t0, hFar);
+        addLineLogIntegral(sum, -t0, bq - t0, sqrtq(1 + s * s * sinPhi * sinPhi), 1);
+    };
+    const auto nearIntegrand = [&](quad s) {
+        Sum sum;
+        farEdges(sum, s);
+        const quad t0 = s * cosPhi;
         const quad rho2 = bq * bq - 2 * bq * s * cosPhi + s * s;
         const quad psi = atan2q(bq * sinPhi, s - bq * cosPhi);
-        const quad nearRegular = (bq - t0) / 2 * logq(rho2) - bq + s * sinPhi * psi;
-        return far - nearRegular;
+        for (const quad part : {(bq - t0) / 2 * logq(rho2), -bq, s * sinPhi * psi})
+            sum.add(-part);
+        return sum;
+    };
+    const auto outerIntegrand = [&](quad s) {
+        Sum sum;
+        farEdges(sum, s);
+        addLineLogIntegral(sum, -s * cosPhi, bq - s * cosPhi, s * sinPhi, -1);
+        return sum;
     };
     const quad scale = aq * bq * (1 + fabsq(logq(aq)) + fabsq(logq(bq)));
-    const quad regular = integrate(integrand, 0, aq, toQuad(1e-30) * scale);
-    const quad sLogS = aq * aq / 2 * logq(aq) - aq * aq / 4;
-    const quad jDifference = regular - cosPhi * sLogS;
+    const quad tolerance = toQuad(1e-30) * scale;
+    quad jDifference = integrate(nearIntegrand, 0, split, tolerance) -
+                       cosPhi * (split * split / 2 * logq(split) - split * split / 4);
+    if (split < aq) jDifference += integrate(outerIntegrand, split, aq, tolerance);
     return toDouble((alongEdges + 2 * cosPhi * jDifference) / (2 * kPi * aq));
 }
 

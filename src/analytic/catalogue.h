@@ -94,11 +94,12 @@ double pointToRegularPolygonOnAxis(int n, double r, double h);
 // Howell C-16: two rectangles with a common edge of length l and included angle phiDegrees between
 // them. Surface 1 is a × l, surface 2 is b × l (a, b measured away from the common edge), each facing
 // the other. 0 < phiDegrees < 180 (90 is C-14), a, b, l > 0. Returns F12.
-// Evaluated from the double contour integral (research/reference.md 3.1): every edge pair in closed
-// form except the pairs of edges perpendicular to the common edge at opposite ends, whose outer
-// integral is not elementary (Howell's closed form also keeps one integral); that one is done by
-// adaptive Gauss-Legendre in quad precision. Full precision (measured for phiDegrees in [0.01, 179.99]
-// and a/l, b/l in [1e-4, 1e4]); a few milliseconds per call.
+// Evaluated from the double contour integral (research/reference.md 3.1), not from Howell's printed
+// closed form (which was not at hand to check against): the edge pairs along the common edge are in
+// closed form; for the pairs across it the inner integral is closed form and the outer one is done by
+// adaptive Gauss-Legendre in quad precision. Checked against the C-16 table value (Φ = 120°), C-14
+// (Φ = 90°) and the 2-D limit. Full precision (measured for phiDegrees in [0.01, 179.99] and
+// a/l, b/l in [1e-4, 1e4]); a few milliseconds per call.
 double hingedRectangles(double phiDegrees, double a, double b, double l);
 
 }  // namespace ff::catalogue

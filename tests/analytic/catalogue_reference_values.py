@@ -124,9 +124,18 @@ def hinge(phideg, a, b, l):
             return sig * log(abs(sig)) - sig if sig != 0 else mpf(0)
         return sig / 2 * log(sig * sig + h * h) - sig + h * atan(sig / h)
 
+    # Breakpoints from min(a, b)/64 geometrically up to a, so that quad resolves the near-singular
+    # start when a and b differ by orders of magnitude.
+    points = [mpf(0)]
+    x = min(a, b) / 64
+    while x < a:
+        points.append(x)
+        x *= 4
+    points.append(a)
+
     def J(D):
         return quad(lambda s: line(b - s * cos(phi), sqrt(D * D + (s * sin(phi)) ** 2))
-                    - line(-s * cos(phi), sqrt(D * D + (s * sin(phi)) ** 2)), [0, a])
+                    - line(-s * cos(phi), sqrt(D * D + (s * sin(phi)) ** 2)), points)
 
     c = sqrt(a * a + b * b - 2 * a * b * cos(phi))
     r = (ipar(a) + ipar(b) - ipar(c) - ipar(0) + 2 * cos(phi) * (J(l) - J(0))) / (2 * pi * a * l)
@@ -164,6 +173,8 @@ CASES = [
     ("C-16 179 degrees", "hinge", (179, 1, 1, 1)),
     ("C-16 60 degrees, 2 x 0.5 x 1.5", "hinge", (60, 2, 0.5, 1.5)),
     ("C-16 30 degrees, a = 1e-4", "hinge", (30, 1e-4, 1, 1)),
+    ("C-16 wide to narrow, a/b = 1e8", "hinge", (30, 1e4, 1e-4, 1)),
+    ("C-16 narrow to wide at 0.01 degree", "hinge", (0.01, 1e-4, 1e4, 1)),
 ]
 
 ENUM = {"c11": "kC11", "c13": "kC13", "c14": "kC14", "perp": "kPerpendicular", "ptpar": "kPointToParallel",

@@ -245,6 +245,8 @@ const HighPrecisionCase kHighPrecision[] = {
     {"C-16 179 degrees", Oracle::kHinged, {179.0, 1.0, 1.0, 1.0}, 2.36087831149833615821e-5},
     {"C-16 60 degrees, 2 x 0.5 x 1.5", Oracle::kHinged, {60.0, 2.0, 0.5, 1.5}, 0.147295922037875294825},
     {"C-16 30 degrees, a = 1e-4", Oracle::kHinged, {30.0, 0.0001, 1.0, 1.0}, 0.932950298512912852716},
+    {"C-16 wide to narrow, a/b = 1e8", Oracle::kHinged, {30.0, 10000.0, 0.0001, 1.0}, 9.3295204478640099737e-9},
+    {"C-16 narrow to wide at 0.01 degree", Oracle::kHinged, {0.01, 0.0001, 10000.0, 1.0}, 0.999999983653210761477},
 };
 // clang-format on
 
