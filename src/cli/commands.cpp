@@ -22,6 +22,9 @@
 #include "core/matrix.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
+#ifdef FF_WITH_GL
+#include "raster/gl/hemicube_estimator.h"
+#endif
 
 namespace ff::cli {
 
@@ -92,10 +95,39 @@ std::vector<double> patchAreas(const Scene& scene) {
     return a;
 }
 
+// Options of the item-buffer methods, shared by compute and point.
+struct ProjectionArgs {
+    int resolution = 128;
+    std::string backend = "auto";
+    double planeExtent = 3.0;
+    std::string delta = "exact";
+};
+
+bool isProjectionMethod(const std::string& m) { return m == "hemicube" || m == "plane"; }
+
+#ifdef FF_WITH_GL
+ProjectionOptions projectionOptions(const std::string& method, const ProjectionArgs& a) {
+    ProjectionOptions o;
+    o.method = method == "plane" ? ProjectionMethod::Plane : ProjectionMethod::Hemicube;
+    o.resolution = a.resolution;
+    o.planeHalfWidth = a.planeExtent;
+    o.rule = a.delta == "exact" ? DeltaRule::Exact : DeltaRule::CentrePoint;
+    o.backend = parseGlBackend(a.backend);
+    return o;
+}
+#endif
+
+[[noreturn]] void noGl(const std::string& method) {
+    throw InputError("--method", 0, "this formfactor was built without the GL rasterizers, so --method " + method +
+                                        " is not available (install the GL headers: scripts/setup.sh)");
+}
+
 struct ComputeArgs {
     std::string scene = "builtin:cornell";
     std::string method = "exact";
     int order = 8;
+    std::string receivers = "centroid";
+    ProjectionArgs projection;
     std::string output;
     std::string report;
     bool bySurface = false;
@@ -111,18 +143,19 @@ int runCompute(const ComputeArgs& a) {
     const Scene scene = loadScene(a.scene);
     const double tLoad = secondsSince(t0);
 
+    const bool projection = isProjectionMethod(a.method);
     PairOptions options;
     options.method = a.method == "exact" ? PairMethod::Exact
                      : a.method == "contour" ? PairMethod::Contour
                                              : PairMethod::Quadrature;
     options.order = a.order;
     options.threads = a.threads;
-    Progress progress(!a.quiet, "compute");
+    Progress progress(!a.quiet, projection ? "receivers" : "rows");
     options.progress = [&](size_t done, size_t total) { progress(done, total); };
 
     bool occlusionChecked = false;
     const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
-    if (mayOcclude) {
+    if (mayOcclude && !projection) {
         warnings.push_back(occlusionChecked
                                ? "some patches may block others; --method " + a.method +
                                      " ignores visibility (unoccluded factors)"
@@ -130,7 +163,24 @@ int runCompute(const ComputeArgs& a) {
                                      " ignores visibility");
     }
     const auto t1 = Clock::now();
-    const Matrix f = computePairMatrix(scene, options);
+    Matrix f;
+    nlohmann::json rasterReport;
+    size_t receiverCount = 0;
+    ReceiverRule rule;
+    if (projection) {
+        rule = parseReceiverRule(a.receivers);
+#ifdef FF_WITH_GL
+        const std::vector<Receiver> receivers = makeReceivers(scene, rule);
+        receiverCount = receivers.size();
+        ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
+        f = assembleFromReceivers(scene, receivers, estimator, options.progress);
+        rasterReport = estimator.report();
+#else
+        noGl(a.method);
+#endif
+    } else {
+        f = computePairMatrix(scene, options);
+    }
     const double tCompute = secondsSince(t1);
 
     const std::vector<double> areas = patchAreas(scene);
@@ -151,10 +201,20 @@ int runCompute(const ComputeArgs& a) {
         report["command"] = "compute";
         report["scene"] = sceneJson(scene);
         report["method"] = a.method;
-        nlohmann::json params = {{"threads", a.threads > 0 ? a.threads : int(std::thread::hardware_concurrency())}};
-        if (options.method != PairMethod::Exact) params["order"] = a.order;
+        nlohmann::json params;
+        if (projection) {
+            params = {{"resolution", a.projection.resolution}, {"receivers", rule.describe()},
+                      {"backend", a.projection.backend}, {"delta", a.projection.delta}};
+            if (a.method == "plane") params["plane_extent"] = a.projection.planeExtent;
+            report["receiver_count"] = receiverCount;
+            report["raster"] = rasterReport;
+            report["visibility"] = "item-buffer";
+        } else {
+            params = {{"threads", a.threads > 0 ? a.threads : int(std::thread::hardware_concurrency())}};
+            if (options.method != PairMethod::Exact) params["order"] = a.order;
+            report["visibility"] = "none";
+        }
         report["parameters"] = params;
-        report["visibility"] = "none";
         report["occlusion_check"] = {{"checked", occlusionChecked}, {"may_occlude", mayOcclude}};
         report["patch_count"] = scene.patches.size();
         report["timings_s"] = {{"load", tLoad}, {"compute", tCompute}, {"write", tWrite}, {"total", secondsSince(t0)}};
@@ -170,8 +230,14 @@ int runCompute(const ComputeArgs& a) {
     if (!a.quiet) {
         std::printf("scene      %s (%zu patches, %zu surfaces)\n", scene.source.c_str(), scene.patches.size(),
                     scene.surfaces.size());
-        std::printf("method     %s%s\n", a.method.c_str(),
-                    options.method == PairMethod::Exact ? "" : (" (order " + std::to_string(a.order) + ")").c_str());
+        std::string detail;
+        if (projection) {
+            detail = " (N=" + std::to_string(a.projection.resolution) + ", receivers " + rule.describe() + ", " +
+                     std::to_string(receiverCount) + " rendered, " + rasterReport.value("backend", "?") + ")";
+        } else if (options.method != PairMethod::Exact) {
+            detail = " (order " + std::to_string(a.order) + ")";
+        }
+        std::printf("method     %s%s\n", a.method.c_str(), detail.c_str());
         std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
         std::printf("row sums   min %.17g  max %.17g\n", stats.minRowSum, stats.maxRowSum);
         std::printf("reciprocity max |A_i F_ij - A_j F_ji| / max A_i F_ij = %.3g\n", stats.reciprocityError);
@@ -188,6 +254,7 @@ struct PointArgs {
     std::string at, normal;
     std::string method = "exact";
     int order = 8;
+    ProjectionArgs projection;
 };
 
 int runPoint(const PointArgs& a) {
@@ -200,10 +267,20 @@ int runPoint(const PointArgs& a) {
     const Vec3 p = at - scene.origin;
     std::vector<double> row;
     row.reserve(scene.patches.size());
-    for (const Patch& patch : scene.patches) {
-        row.push_back(a.method == "exact"
-                          ? pointToPolygonFormFactor(p, n, patch.vertices, patch.normal)
-                          : pointToPolygonQuadrature(p, n, patch.vertices, patch.normal, a.order));
+    if (isProjectionMethod(a.method)) {
+#ifdef FF_WITH_GL
+        row.assign(scene.patches.size(), 0.0);
+        ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
+        estimator.addRow(p, n, row);
+#else
+        noGl(a.method);
+#endif
+    } else {
+        for (const Patch& patch : scene.patches) {
+            row.push_back(a.method == "exact"
+                              ? pointToPolygonFormFactor(p, n, patch.vertices, patch.normal)
+                              : pointToPolygonQuadrature(p, n, patch.vertices, patch.normal, a.order));
+        }
     }
     std::printf("%s\n", csvLine(row.data(), row.size()).c_str());
     return 0;
@@ -222,7 +299,12 @@ int runScenes() {
 int run(int argc, char** argv) {
     CLI::App app{"formfactor: radiosity form factors (view factors) between the polygons of a scene.\n"
                  "F[i][j] is the fraction of the energy leaving patch i that reaches patch j."};
-    app.set_version_flag("--version", std::string("formfactor ") + FF_VERSION + " (layers: core)");
+    #ifdef FF_WITH_GL
+    const char* layers = " (layers: core, itembuffer, raster: EGL + OSMesa)";
+#else
+    const char* layers = " (layers: core, itembuffer; built without GL)";
+#endif
+    app.set_version_flag("--version", std::string("formfactor ") + FF_VERSION + layers);
     app.require_subcommand(1);
 
     ComputeArgs compute;
@@ -232,8 +314,10 @@ int run(int argc, char** argv) {
     c->add_option("--method", compute.method,
                   "exact: closed-form double contour integral (near pairs) / exact area rule (far pairs); "
                   "contour: Gauss rule over patch i of the analytic point-to-polygon factor; "
-                  "quadrature: Gauss rules over both patches of the point-to-point kernel")
-        ->check(CLI::IsMember({"exact", "contour", "quadrature"}))
+                  "quadrature: Gauss rules over both patches of the point-to-point kernel; "
+                  "hemicube / plane: item buffers rendered with headless OpenGL at receiving points (visibility "
+                  "included), reduced on the CPU")
+        ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane"}))
         ->capture_default_str();
     c->add_option("--order", compute.order, "Gauss points per direction for contour and quadrature")
         ->check(CLI::Range(1, 64))
@@ -246,6 +330,30 @@ int run(int argc, char** argv) {
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
     c->add_flag("--quiet", compute.quiet, "No summary and no progress");
+    c->add_option("--receivers", compute.receivers,
+                  "Receiving points of hemicube/plane: vertices (shared vertices render once), centroid, or "
+                  "gauss:K (K×K Gauss points per patch); rows are area-weighted")
+        ->capture_default_str();
+    const auto addProjectionOptions = [](CLI::App* cmd, ProjectionArgs& pa) {
+        cmd->add_option("--resolution", pa.resolution,
+                        "N: hemicube top face N×N and four N×N/2 half sides, or the single plane N×N (even)")
+            ->check(CLI::Range(2, 4096))
+            ->capture_default_str();
+        cmd->add_option("--backend", pa.backend, "Headless GL: auto (EGL, then OSMesa), egl or osmesa")
+            ->check(CLI::IsMember({"auto", "egl", "osmesa"}))
+            ->capture_default_str();
+        cmd->add_option("--plane-extent", pa.planeExtent,
+                        "Single plane: half-width a of the plane at distance 1 (it sees 4F_corner(a,a,1) of the "
+                        "hemisphere: a=3 misses 8.3%)")
+            ->check(CLI::Range(1e-3, 1e3))
+            ->capture_default_str();
+        cmd->add_option("--delta", pa.delta,
+                        "Per-pixel delta form factors: exact (each pixel's analytic factor; the hemicube sums to 1) "
+                        "or centre (Cohen & Greenberg's centre-point table)")
+            ->check(CLI::IsMember({"exact", "centre"}))
+            ->capture_default_str();
+    };
+    addProjectionOptions(c, compute.projection);
 
     PointArgs point;
     CLI::App* p = app.add_subcommand("point", "Form factors from a differential area to every patch (one CSV line)");
@@ -253,12 +361,14 @@ int run(int argc, char** argv) {
     p->add_option("--at", point.at, "Position X,Y,Z of the differential area (scene coordinates)")->required();
     p->add_option("--normal", point.normal, "Normal X,Y,Z of the differential area (normalised here)")->required();
     p->add_option("--method", point.method,
-                  "exact: clipped Lambert contour integral; quadrature: Gauss rule of the point-to-point kernel")
-        ->check(CLI::IsMember({"exact", "quadrature"}))
+                  "exact: clipped Lambert contour integral; quadrature: Gauss rule of the point-to-point kernel; "
+                  "hemicube / plane: one item buffer (visibility included)")
+        ->check(CLI::IsMember({"exact", "quadrature", "hemicube", "plane"}))
         ->capture_default_str();
     p->add_option("--order", point.order, "Gauss points per direction for quadrature")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
+    addProjectionOptions(p, point.projection);
 
     app.add_subcommand("scenes", "List the built-in scenes and their parameters");
 

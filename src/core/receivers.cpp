@@ -1,0 +1,81 @@
+#include "core/receivers.h"
+
+#include <map>
+#include <tuple>
+
+#include "core/error.h"
+#include "core/quadrature.h"
+
+namespace ff {
+
+std::string ReceiverRule::describe() const {
+    switch (kind) {
+        case Vertices: return "vertices";
+        case Centroid: return "centroid";
+        case Gauss: return "gauss:" + std::to_string(order);
+    }
+    return "?";
+}
+
+ReceiverRule parseReceiverRule(const std::string& text) {
+    ReceiverRule r;
+    if (text == "vertices") {
+        r.kind = ReceiverRule::Vertices;
+    } else if (text == "centroid") {
+        r.kind = ReceiverRule::Centroid;
+    } else if (text.rfind("gauss:", 0) == 0) {
+        r.kind = ReceiverRule::Gauss;
+        size_t used = 0;
+        int k = 0;
+        try {
+            k = std::stoi(text.substr(6), &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != text.size() - 6 || k < 1 || k > 16)
+            throw InputError("--receivers", 0, "gauss:K needs an integer K from 1 to 16, got '" + text + "'");
+        r.order = k;
+    } else {
+        throw InputError("--receivers", 0, "expected vertices, centroid or gauss:K, got '" + text + "'");
+    }
+    return r;
+}
+
+std::vector<Receiver> makeReceivers(const Scene& scene, const ReceiverRule& rule) {
+    std::vector<Receiver> out;
+    const auto& patches = scene.patches;
+    if (rule.kind == ReceiverRule::Centroid) {
+        for (size_t i = 0; i < patches.size(); ++i)
+            out.push_back({patches[i].centroid, patches[i].normal, {{int(i), patches[i].area}}});
+    } else if (rule.kind == ReceiverRule::Gauss) {
+        std::vector<AreaSample> samples;
+        for (size_t i = 0; i < patches.size(); ++i) {
+            samples.clear();
+            polygonQuadrature(patches[i].vertices, patches[i].normal, rule.order, samples);
+            for (const AreaSample& s : samples) out.push_back({s.point, patches[i].normal, {{int(i), s.weight}}});
+        }
+    } else {
+        // Shared only between patches whose normals are bitwise equal (coplanar neighbours): a corner
+        // of a room is three receivers, one per wall.
+        std::map<std::tuple<int, double, double, double>, size_t> index;
+        for (size_t i = 0; i < patches.size(); ++i) {
+            const Patch& p = patches[i];
+            const double w = p.area / double(p.vertices.size());
+            for (size_t k = 0; k < p.vertices.size(); ++k) {
+                const int id = k < p.vertexIds.size() ? p.vertexIds[k] : -1;
+                const auto key = std::make_tuple(id, p.normal.x, p.normal.y, p.normal.z);
+                auto it = id >= 0 ? index.find(key) : index.end();
+                if (it == index.end()) {
+                    out.push_back({p.vertices[k], p.normal, {}});
+                    if (id >= 0) index.emplace(key, out.size() - 1);
+                    it = id >= 0 ? index.find(key) : index.end();
+                }
+                Receiver& r = it != index.end() ? out[it->second] : out.back();
+                r.uses.push_back({int(i), w});
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace ff

@@ -1,0 +1,32 @@
+// Receiving points of the point-based methods (DESIGN.md: ReceiverRule), with the area weights that turn
+// their differential rows F(dA_r -> A_j) into patch rows: F_ij = Σ_r w_ir F(dA_r -> A_j) / A_i.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/scene.h"
+
+namespace ff {
+
+struct ReceiverRule {
+    enum Kind { Vertices, Centroid, Gauss } kind = Centroid;
+    int order = 1;  // Gauss points per direction (gauss:K)
+    std::string describe() const;  // "vertices", "centroid", "gauss:3"
+};
+
+// "vertices", "centroid" or "gauss:K" (1 <= K <= 16); throws InputError naming --receivers.
+ReceiverRule parseReceiverRule(const std::string& text);
+
+struct Receiver {
+    Vec3 point;   // relative to the scene's origin
+    Vec3 normal;  // unit
+    std::vector<std::pair<int, double>> uses;  // (patch, area weight): the patches this point serves
+};
+
+// vertices: each patch's vertices with weight A_i/m (m vertices); a vertex shared by patches with the
+// same normal is one receiver serving all of them. centroid: one per patch, weight A_i. gauss:K: the
+// K×K Gauss rule of core/quadrature.h over each patch (weights sum to A_i).
+std::vector<Receiver> makeReceivers(const Scene& scene, const ReceiverRule& rule);
+
+}  // namespace ff

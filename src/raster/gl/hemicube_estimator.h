@@ -1,0 +1,44 @@
+// RowEstimator for the hemicube and the single plane: render the receiver's item buffer with GL, reduce
+// it on the CPU with the delta form-factor table (double accumulators).
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "core/row_estimator.h"
+#include "raster/delta_form_factors.h"
+#include "raster/gl/item_buffer_renderer.h"
+
+namespace ff {
+
+struct ProjectionOptions {
+    ProjectionMethod method = ProjectionMethod::Hemicube;
+    int resolution = 128;          // N (even)
+    double planeHalfWidth = 3.0;   // single plane: half-width at distance 1
+    DeltaRule rule = DeltaRule::Exact;
+    GlBackend backend = GlBackend::Auto;
+};
+
+class ProjectionRowEstimator final : public RowEstimator {
+public:
+    // Creates the context (throws InputError when none can be had) and uploads the scene.
+    ProjectionRowEstimator(const Scene& scene, const ProjectionOptions& options);
+    void addRow(const Vec3& point, const Vec3& normal, std::span<double> row) override;
+    nlohmann::json report() const override;
+
+    // The last receiver's item buffer (for dumps and tests).
+    const std::vector<uint32_t>& lastItemBuffer() const { return ids_; }
+    const DeltaFormFactorTable& table() const { return table_; }
+    ItemBufferRenderer& renderer() { return *renderer_; }
+    OffscreenContext& context() { return *context_; }
+
+private:
+    ProjectionOptions options_;
+    std::unique_ptr<OffscreenContext> context_;
+    std::unique_ptr<ItemBufferRenderer> renderer_;
+    const DeltaFormFactorTable& table_;
+    std::vector<uint32_t> ids_;
+    double reduceSeconds_ = 0.0;
+    double coveredSum_ = 0.0;
+};
+
+}  // namespace ff
