@@ -48,6 +48,18 @@ std::string ItemBufferLayout::describe() const {
     return s.str();
 }
 
+namespace {
+double faceCoordinate(double lo, double hi, int count, double x) {
+    // 2x - count is exact for the half-integers used (|x| < 2^51), so the symmetric form is exactly odd.
+    const double n = static_cast<double>(count);
+    if (lo == -hi) return hi * (2.0 * x - n) / n;
+    return lo + (hi - lo) * x / n;
+}
+}  // namespace
+
+double faceS(const FaceRect& face, double x) { return faceCoordinate(-face.sMax, face.sMax, face.width, x); }
+double faceT(const FaceRect& face, double y) { return faceCoordinate(face.tMin, face.tMax, face.height, y); }
+
 void tangentFrame(const Vec3& n, Vec3& u, Vec3& v) {
     // Duff, Burgess, Christensen, Hery, Kensler, Liani, Villemin: "Building an Orthonormal Basis,
     // Revisited" (JCGT 2017).

@@ -22,6 +22,9 @@ enum class ProjectionMethod { Hemicube, Plane };
 
 // One reserved ID: the pixel saw nothing (clear value of the R32UI target).
 inline constexpr uint32_t kNoPatch = 0xffffffffu;
+// The other: the nearest surface along the pixel's ray was seen from its back. It occludes what lies
+// behind it but belongs to no patch (one-sided patches: a back face receives and emits nothing).
+inline constexpr uint32_t kBackFace = 0xfffffffeu;
 
 struct FaceRect {
     int x0, y0, width, height;  // pixels in the atlas
@@ -37,10 +40,16 @@ struct ItemBufferLayout {
     int width = 0, height = 0;  // atlas size in pixels
     std::vector<FaceRect> faces;  // 5 for the hemicube (top, +u, -u, +v, -v), 1 for the plane
 
-    static ItemBufferLayout hemicube(int n);
+    static ItemBufferLayout hemicube(int n);  // n even, >= 2
     static ItemBufferLayout plane(int n, double halfWidth);
     std::string describe() const;  // e.g. "hemicube atlas 128x384: top, +u, -u, +v, -v"
 };
+
+// Face coordinates of a position x ∈ [0, width] (columns) or y ∈ [0, height] (rows) in pixels: boundary k
+// at x = k, the centre of pixel i at x = i + 0.5. A range symmetric about 0 is mapped antisymmetrically
+// (s(width - x) = -s(x) exactly), so that mirrored pixels get bit-identical weights.
+double faceS(const FaceRect& face, double x);
+double faceT(const FaceRect& face, double y);
 
 // An orthonormal tangent frame for a unit normal (Duff et al. 2017, branchless and continuous
 // except at n.z = -1's seam): u × v = n.
