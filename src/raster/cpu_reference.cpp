@@ -6,9 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-
 #include <glm/vec2.hpp>
+#include <limits>
 
 #include "core/error.h"
 
@@ -27,9 +26,12 @@ struct PreparedPatch {
 
 Vec2 project(const Vec3& p, int dropAxis) {
     switch (dropAxis) {
-        case 0: return {p.y, p.z};
-        case 1: return {p.z, p.x};
-        default: return {p.x, p.y};
+        case 0:
+            return {p.y, p.z};
+        case 1:
+            return {p.z, p.x};
+        default:
+            return {p.x, p.y};
     }
 }
 

@@ -66,9 +66,7 @@ std::vector<double> exactFaceWeights(const FaceRect& face) {
     const bool oddInT = kind == FaceKind::Parallel && face.tMin == -face.tMax;
 
     std::vector<Real> g(stride * t.size());
-    auto node = [&](int i, int j) -> Real& {
-        return g[static_cast<size_t>(j) * stride + static_cast<size_t>(i)];
-    };
+    auto node = [&](int i, int j) -> Real& { return g[static_cast<size_t>(j) * stride + static_cast<size_t>(i)]; };
     for (int j = 0; j <= h; ++j) {
         if (oddInT && 2 * j < h) continue;
         const Real tj = t[static_cast<size_t>(j)];
@@ -113,8 +111,8 @@ std::vector<double> centrePointFaceWeights(const FaceRect& face) {
 }
 
 bool sameShape(const FaceRect& a, const FaceRect& b) {
-    return a.width == b.width && a.height == b.height && a.sMax == b.sMax && a.tMin == b.tMin &&
-           a.tMax == b.tMax && faceKind(a) == faceKind(b);
+    return a.width == b.width && a.height == b.height && a.sMax == b.sMax && a.tMin == b.tMin && a.tMax == b.tMax &&
+           faceKind(a) == faceKind(b);
 }
 
 }  // namespace
@@ -169,8 +167,8 @@ DeltaFormFactorTable DeltaFormFactorTable::build(const ItemBufferLayout& layout,
         }
         for (int j = 0; j < face.height; ++j) {
             const size_t src = static_cast<size_t>(j) * static_cast<size_t>(face.width);
-            const size_t dst = static_cast<size_t>(face.y0 + j) * static_cast<size_t>(layout.width) +
-                               static_cast<size_t>(face.x0);
+            const size_t dst =
+                static_cast<size_t>(face.y0 + j) * static_cast<size_t>(layout.width) + static_cast<size_t>(face.x0);
             for (int i = 0; i < face.width; ++i)
                 table.weights[dst + static_cast<size_t>(i)] = (*faceWeights)[src + static_cast<size_t>(i)];
         }

@@ -7,6 +7,8 @@
 // rectangle with its edges moved to the nearest pixel boundaries (no pixel centre lies on an edge in
 // these tests). That checks the renderer and the reduction to rounding; the remaining error against
 // the true factor is then pure geometry: an edge moved by up to half a pixel (1/N in face units).
+#include "raster/cpu_reference.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +18,6 @@
 
 #include "analytic/point_polygon.h"
 #include "core/polygon.h"
-#include "raster/cpu_reference.h"
 #include "raster/point_rows.h"
 #include "raster/test_scenes.h"
 #include "support/test_support.h"
@@ -137,7 +138,8 @@ TEST(CpuReference, CeilingErrorIsFirstOrderInOnePixel) {
     std::printf("axis point: predicted N*error %.4f\n", predicted);
     double previous = 0.0;
     for (int n : {32, 64, 128, 256}) {
-        const double f = itemBufferRow(scene, p, kUp, ItemBufferLayout::hemicube(n), DeltaRule::Exact, kFloor)[kCeiling];
+        const double f =
+            itemBufferRow(scene, p, kUp, ItemBufferLayout::hemicube(n), DeltaRule::Exact, kFloor)[kCeiling];
         const double err = f - exact;
         std::printf("axis point N=%3d: error %.4g, N*error %.4f\n", n, err, err * n);
         EXPECT_NEAR(f, snappedRectangleFactor(-2.0 / 3, 2.0 / 3, -2.0 / 3, 2.0 / 3, 1.0, n), kSumTolerance);
@@ -163,7 +165,8 @@ TEST(CpuReference, CeilingFromAGenericPoint) {
     const double c = edgeSensitivity(x0, x1, y0, y1);
     std::printf("generic point: bound constant C = %.4f\n", c);
     for (int n : {32, 64, 128, 256}) {
-        const double f = itemBufferRow(scene, p, kUp, ItemBufferLayout::hemicube(n), DeltaRule::Exact, kFloor)[kCeiling];
+        const double f =
+            itemBufferRow(scene, p, kUp, ItemBufferLayout::hemicube(n), DeltaRule::Exact, kFloor)[kCeiling];
         std::printf("generic point N=%3d: error %.4g, N*|error| %.4f\n", n, f - exact, std::abs(f - exact) * n);
         // The top face's s runs along -x: snapping is symmetric, so x can be snapped directly.
         EXPECT_NEAR(f, snappedRectangleFactor(x0, x1, y0, y1, 1.0, n), kSumTolerance) << n;
@@ -213,7 +216,8 @@ struct Occluded {
     Occluded(const Vec3& shift, bool blockerFacesUp = false) {
         target = scene.add(quad(Vec3(-1, -1, 2) + shift, {0, 2, 0}, {2, 0, 0}));
         const Vec3 b = Vec3(-0.25, -0.25, 1) + 0.5 * shift;
-        blocker = blockerFacesUp ? scene.add(quad(b, {0.5, 0, 0}, {0, 0.5, 0})) : scene.add(quad(b, {0, 0.5, 0}, {0.5, 0, 0}));
+        blocker = blockerFacesUp ? scene.add(quad(b, {0.5, 0, 0}, {0, 0.5, 0}))
+                                 : scene.add(quad(b, {0, 0.5, 0}, {0.5, 0, 0}));
         shadow = quad(Vec3(-0.5, -0.5, 2) + shift, {0, 1, 0}, {1, 0, 0});
     }
     double visibleExact() const {
@@ -257,14 +261,15 @@ TEST(CpuReference, OccludedTargetShifted) {
     const Scene scene = o.scene.build();
     const double exact = o.visibleExact();
     const double tx0 = (-1 + shift.x) / 2, tx1 = (1 + shift.x) / 2, ty0 = (-1 + shift.y) / 2, ty1 = (1 + shift.y) / 2;
-    const double sx0 = (-0.5 + shift.x) / 2, sx1 = (0.5 + shift.x) / 2, sy0 = (-0.5 + shift.y) / 2, sy1 = (0.5 + shift.y) / 2;
+    const double sx0 = (-0.5 + shift.x) / 2, sx1 = (0.5 + shift.x) / 2, sy0 = (-0.5 + shift.y) / 2,
+                 sy1 = (0.5 + shift.y) / 2;
     const double c = edgeSensitivity(tx0, tx1, ty0, ty1) + edgeSensitivity(sx0, sx1, sy0, sy1);
     std::printf("occluded shifted: bound constant C = %.4f\n", c);
     for (int n : {32, 64, 128, 256}) {
-        const double f = itemBufferRow(scene, Vec3(0.0), kUp, ItemBufferLayout::hemicube(n), DeltaRule::Exact)
-                             [static_cast<size_t>(o.target)];
-        const double snapped = snappedRectangleFactor(tx0, tx1, ty0, ty1, 1.0, n) -
-                               snappedRectangleFactor(sx0, sx1, sy0, sy1, 1.0, n);
+        const double f = itemBufferRow(scene, Vec3(0.0), kUp, ItemBufferLayout::hemicube(n),
+                                       DeltaRule::Exact)[static_cast<size_t>(o.target)];
+        const double snapped =
+            snappedRectangleFactor(tx0, tx1, ty0, ty1, 1.0, n) - snappedRectangleFactor(sx0, sx1, sy0, sy1, 1.0, n);
         std::printf("occluded shifted N=%3d: error %.4g, N*|error| %.4g\n", n, f - exact, std::abs(f - exact) * n);
         EXPECT_NEAR(f, snapped, kSumTolerance) << n;
         EXPECT_LE(std::abs(f - exact), c / n + 8.0 / (std::numbers::pi * n * n)) << n;
@@ -322,7 +327,8 @@ TEST(CpuReference, ConcavePatch) {
         const double f = itemBufferRow(scene, Vec3(0.0), kUp, ItemBufferLayout::hemicube(n), DeltaRule::Exact)[0];
         const double snapped = snappedRectangleFactor(x0 / z, x1 / z, y0 / z, ym / z, 1.0, n) +
                                snappedRectangleFactor(x0 / z, xm / z, ym / z, y1 / z, 1.0, n);
-        std::printf("concave N=%3d: error %.4g, N*|error| %.4f (bound C %.4f)\n", n, f - exact, std::abs(f - exact) * n, c);
+        std::printf("concave N=%3d: error %.4g, N*|error| %.4f (bound C %.4f)\n", n, f - exact, std::abs(f - exact) * n,
+                    c);
         EXPECT_NEAR(f, snapped, kSumTolerance) << n;
         EXPECT_LE(std::abs(f - exact), c / n + 8.0 / (std::numbers::pi * n * n)) << n;
     }

@@ -1,8 +1,11 @@
 // Delta form-factor tables: the corner formulas against direct quadrature of the kernel, the exact
 // table's totals (telescoping to the closed forms), its symmetries, the centre-point table's known
 // excess, and the cache.
+#include "raster/delta_form_factors.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -11,7 +14,6 @@
 #include <vector>
 
 #include "core/quadrature.h"
-#include "raster/delta_form_factors.h"
 #include "support/test_support.h"
 
 namespace ff {
@@ -41,8 +43,8 @@ double integrateKernel(const FaceRect& f, double s0, double s1, double t0, doubl
 }
 
 double weightAt(const DeltaFormFactorTable& t, const FaceRect& f, int i, int j) {
-    return t.weights[static_cast<size_t>(f.y0 + j) * static_cast<size_t>(t.layout.width) +
-                     static_cast<size_t>(f.x0 + i)];
+    return t
+        .weights[static_cast<size_t>(f.y0 + j) * static_cast<size_t>(t.layout.width) + static_cast<size_t>(f.x0 + i)];
 }
 
 double exactPlaneTotal(double a) {
@@ -60,14 +62,14 @@ TEST(CornerFormulas, MatchDirectQuadrature) {
     struct Box {
         double s0, s1, t0, t1;
     };
-    for (const Box& b : {Box{0, 0.5, 0, 0.5}, Box{0.3, 0.7, -0.2, 0.1}, Box{-0.9, -0.4, 0.6, 1.0},
-                         Box{-1.0, -0.5, -1.0, -0.5}}) {
+    for (const Box& b :
+         {Box{0, 0.5, 0, 0.5}, Box{0.3, 0.7, -0.2, 0.1}, Box{-0.9, -0.4, 0.6, 1.0}, Box{-1.0, -0.5, -1.0, -0.5}}) {
         EXPECT_LE(relativeError(parallelRectangleFactor(b.s0, b.s1, b.t0, b.t1),
                                 integrateKernel(top, b.s0, b.s1, b.t0, b.t1)),
                   kTolerance);
     }
-    for (const Box& b : {Box{0, 0.5, 0, 0.5}, Box{0.3, 0.7, 0.1, 0.4}, Box{-0.9, -0.4, 0.5, 1.0},
-                         Box{-0.25, 0.25, 0.0, 0.02}}) {
+    for (const Box& b :
+         {Box{0, 0.5, 0, 0.5}, Box{0.3, 0.7, 0.1, 0.4}, Box{-0.9, -0.4, 0.5, 1.0}, Box{-0.25, 0.25, 0.0, 0.02}}) {
         EXPECT_LE(relativeError(perpendicularRectangleFactor(b.s0, b.s1, b.t0, b.t1),
                                 integrateKernel(side, b.s0, b.s1, b.t0, b.t1)),
                   kTolerance);
@@ -103,13 +105,17 @@ TEST(ExactTable, PixelsMatchQuadratureOfTheKernel) {
         for (const ItemBufferLayout& l : {ItemBufferLayout::hemicube(n), ItemBufferLayout::plane(n, 2.5)}) {
             const DeltaFormFactorTable table = DeltaFormFactorTable::build(l, DeltaRule::Exact);
             for (const FaceRect& f : l.faces) {
-                std::vector<std::pair<int, int>> pixels = {
-                    {0, 0}, {f.width - 1, 0}, {0, f.height - 1}, {f.width - 1, f.height - 1},
-                    {f.width / 2, f.height / 2}, {f.width / 2 - 1, 0}};
+                std::vector<std::pair<int, int>> pixels = {{0, 0},
+                                                           {f.width - 1, 0},
+                                                           {0, f.height - 1},
+                                                           {f.width - 1, f.height - 1},
+                                                           {f.width / 2, f.height / 2},
+                                                           {f.width / 2 - 1, 0}};
                 std::uniform_int_distribution<int> col(0, f.width - 1), row(0, f.height - 1);
                 for (int k = 0; k < 10; ++k) pixels.emplace_back(col(rng), row(rng));
                 for (const auto& [i, j] : pixels) {
-                    const double expected = integrateKernel(f, faceS(f, i), faceS(f, i + 1), faceT(f, j), faceT(f, j + 1));
+                    const double expected =
+                        integrateKernel(f, faceS(f, i), faceS(f, i + 1), faceT(f, j), faceT(f, j + 1));
                     const double e = relativeError(weightAt(table, f, i, j), expected);
                     worst = std::max(worst, e);
                     EXPECT_LE(e, kTolerance) << l.describe() << " pixel " << i << "," << j;
@@ -124,7 +130,8 @@ TEST(ExactTable, HemicubeSumsToOne) {
     // Faces telescope to their corner values; the sum of N² + 2N² weights rounded to double then
     // deviates by at most ~3N² · 1.1e-16 · (1/N²) ~ 3e-16 relative. 1e-13 (the specification) leaves room.
     constexpr double kTolerance = 1e-13;
-    const long double topExact = 4.0L * std::atan(std::sqrt(0.5L)) / (std::numbers::pi_v<long double> * std::sqrt(2.0L));
+    const long double topExact =
+        4.0L * std::atan(std::sqrt(0.5L)) / (std::numbers::pi_v<long double> * std::sqrt(2.0L));
     for (int n : {2, 16, 128, 1024}) {
         const DeltaFormFactorTable t = DeltaFormFactorTable::build(ItemBufferLayout::hemicube(n), DeltaRule::Exact);
         long double sum = 0.0L;
@@ -136,8 +143,8 @@ TEST(ExactTable, HemicubeSumsToOne) {
             faceSum.push_back(s);
             sum += s;
         }
-        std::printf("N=%4d exact: total-1 = %.3g, top-exact = %.3g, side-exact = %.3g\n", n,
-                    t.total - 1.0, static_cast<double>(faceSum[0] - topExact),
+        std::printf("N=%4d exact: total-1 = %.3g, top-exact = %.3g, side-exact = %.3g\n", n, t.total - 1.0,
+                    static_cast<double>(faceSum[0] - topExact),
                     static_cast<double>(faceSum[1] - (1.0L - topExact) / 4));
         EXPECT_LE(std::abs(t.total - 1.0), kTolerance) << n;
         EXPECT_LE(std::abs(static_cast<double>(sum - 1.0L)), kTolerance) << n;
@@ -199,7 +206,8 @@ TEST(CentrePointTable, ExcessOverOneAsPublished) {
     // reference.md 4.1: Σ - 1 for the Cohen & Greenberg table, 3 digits; 1% covers that rounding (<=0.2%).
     const std::pair<int, double> cases[] = {{32, 5.30e-4}, {64, 1.32e-4}, {128, 3.31e-5}, {256, 8.27e-6}};
     for (const auto& [n, excess] : cases) {
-        const DeltaFormFactorTable t = DeltaFormFactorTable::build(ItemBufferLayout::hemicube(n), DeltaRule::CentrePoint);
+        const DeltaFormFactorTable t =
+            DeltaFormFactorTable::build(ItemBufferLayout::hemicube(n), DeltaRule::CentrePoint);
         std::printf("N=%4d centre-point: total-1 = %.4g (N² (total-1) = %.4f)\n", n, t.total - 1.0,
                     (t.total - 1.0) * n * n);
         EXPECT_LE(relativeError(t.total - 1.0, excess), 0.01) << n;

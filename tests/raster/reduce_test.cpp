@@ -1,15 +1,16 @@
 // Item-buffer reduction: the run-length loop against a pixel-by-pixel one, reserved IDs, the covered
 // weight, the out-of-range check, and its speed.
+#include "raster/reduce.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include "raster/reduce.h"
 
 namespace ff {
 namespace {
@@ -90,7 +91,8 @@ TEST(ReduceItemBufferDeathTest, IdOutOfRangeIsABug) {
     std::vector<uint32_t> ids(t.weights.size(), 0u);
     ids[100] = 5;
     std::vector<double> row(5, 0.0);
-    EXPECT_DEATH(reduceItemBuffer(ids, t, row), "FF_CHECK\\(static_cast<size_t>\\(current\\) < rowSize\\) failed: 5 vs 5");
+    EXPECT_DEATH(reduceItemBuffer(ids, t, row),
+                 "FF_CHECK\\(static_cast<size_t>\\(current\\) < rowSize\\) failed: 5 vs 5");
     std::vector<uint32_t> shortBuffer(10, 0u);
     EXPECT_DEATH(reduceItemBuffer(shortBuffer, t, row), "ids.size\\(\\) == table.weights.size\\(\\)");
 }
