@@ -117,7 +117,7 @@ ProjectionOptions projectionOptions(const std::string& method, const ProjectionA
 }
 #endif
 
-[[noreturn]] void noGl(const std::string& method) {
+[[maybe_unused]] [[noreturn]] void noGl(const std::string& method) {
     throw InputError("--method", 0, "this formfactor was built without the GL rasterizers, so --method " + method +
                                         " is not available (install the GL headers: scripts/setup.sh)");
 }

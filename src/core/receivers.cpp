@@ -74,6 +74,18 @@ std::vector<Receiver> makeReceivers(const Scene& scene, const ReceiverRule& rule
                 r.uses.push_back({int(i), w});
             }
         }
+        // A vertex on the edge where walls meet has those walls in its tangent plane: seen edge-on, they
+        // would vanish from its row. Each vertex receiver moves 1e-3 of the way to the mean centroid of
+        // the patches it serves (zero for an interior vertex of a flat subdivided wall), the limit value
+        // that the vertex rule is meant to sample.
+        for (Receiver& r : out) {
+            Vec3 mean{0.0};
+            for (const auto& use : r.uses) mean += patches[size_t(use.first)].centroid;
+            mean /= double(r.uses.size());
+            Vec3 toward = mean - r.point;
+            toward -= dot(toward, r.normal) * r.normal;  // stay in the patch's plane
+            r.point += kVertexNudge * toward;
+        }
     }
     return out;
 }

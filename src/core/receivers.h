@@ -18,6 +18,8 @@ struct ReceiverRule {
 // "vertices", "centroid" or "gauss:K" (1 <= K <= 16); throws InputError naming --receivers.
 ReceiverRule parseReceiverRule(const std::string& text);
 
+inline constexpr double kVertexNudge = 1e-3;
+
 struct Receiver {
     Vec3 point;   // relative to the scene's origin
     Vec3 normal;  // unit
@@ -25,7 +27,8 @@ struct Receiver {
 };
 
 // vertices: each patch's vertices with weight A_i/m (m vertices); a vertex shared by patches with the
-// same normal is one receiver serving all of them. centroid: one per patch, weight A_i. gauss:K: the
+// same normal is one receiver serving all of them, moved kVertexNudge of the way toward the mean
+// centroid of those patches so that walls meeting at the vertex are not seen edge-on. centroid: one per patch, weight A_i. gauss:K: the
 // K×K Gauss rule of core/quadrature.h over each patch (weights sum to A_i).
 std::vector<Receiver> makeReceivers(const Scene& scene, const ReceiverRule& rule);
 

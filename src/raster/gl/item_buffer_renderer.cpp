@@ -62,7 +62,9 @@ Mat4 multiply(const Mat4& a, const Mat4& b) {
     return r;
 }
 
-constexpr size_t kClusterTriangles = 64;
+// Triangles per culling cluster: fine enough that small scenes cull, coarse enough that the per-face
+// CPU test stays far below the draw cost of big ones.
+size_t clusterSize(size_t triangles) { return std::clamp<size_t>(triangles / 256, 1, 64); }
 
 }  // namespace
 
@@ -104,9 +106,10 @@ ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& s
     };
     std::vector<Vertex> vertices;
     vertices.reserve(tris.size() * 3);
-    for (size_t k = 0; k < tris.size(); k += kClusterTriangles) {
+    const size_t perCluster = clusterSize(tris.size());
+    for (size_t k = 0; k < tris.size(); k += perCluster) {
         Cluster c{Vec3{1e300}, Vec3{-1e300}, GLint(3 * k), 0};
-        for (size_t t = k; t < std::min(tris.size(), k + kClusterTriangles); ++t) {
+        for (size_t t = k; t < std::min(tris.size(), k + perCluster); ++t) {
             for (const Vec3& v : tris[t].v) {
                 c.lo = glm::min(c.lo, v);
                 c.hi = glm::max(c.hi, v);
