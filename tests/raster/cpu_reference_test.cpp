@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -77,11 +78,16 @@ size_t countIds(const std::vector<uint32_t>& ids, uint32_t id) {
 TEST(CpuReference, UnitCubeIsClosed) {
     // Every pixel of every face hits a wall, so the row sums to the table's total: 1 to rounding. The
     // sum of ~2N² pixel weights in double adds < 2N² · 1.1e-16 ≈ 1.4e-11 at N = 256 in the worst case;
-    // measured <= 1.1e-14, so 1e-12 has margin yet fails for a single missed pixel (>= 1e-7 at N = 256).
+    // measured <= 1.2e-14, so 1e-12 has margin yet fails for a single missed pixel (>= 1e-7 at N = 256).
     constexpr double kTolerance = 1e-12;
+    // Receivers on a diagonal of the floor at non-dyadic positions cast rays through the cube's vertical
+    // edges whose hit points round to just outside both walls; without the renderer's edge tolerance
+    // one of these leaves a hole (checked: it does).
     test::TestScene cube = test::unitCube();
     const Scene scene = cube.build();
-    for (const Vec3& p : {Vec3(0.5, 0.5, 1e-6), Vec3(0.5, 0.5, 0.25), Vec3(0.3587, 0.6732, 1e-6)}) {
+    double worst = 0.0;
+    for (const Vec3& p : {Vec3(0.5, 0.5, 1e-6), Vec3(0.5, 0.5, 0.25), Vec3(0.3587, 0.6732, 1e-6), Vec3(0.3, 0.3, 0.1),
+                          Vec3(0.7, 0.3, 0.3), Vec3(0.1, 0.9, 0.7)}) {
         for (int n : {32, 64, 128, 256}) {
             const ItemBufferLayout layout = ItemBufferLayout::hemicube(n);
             const std::vector<uint32_t> ids = renderItemBufferCpu(scene, p, kUp, layout, kFloor);
@@ -90,8 +96,10 @@ TEST(CpuReference, UnitCubeIsClosed) {
             ASSERT_EQ(countIds(ids, kFloor), 0u) << n;
             const std::vector<double> row = itemBufferRow(scene, p, kUp, layout, DeltaRule::Exact, kFloor);
             EXPECT_LE(std::abs(rowSum(row) - 1.0), kTolerance) << "N=" << n << " z=" << p.z;
+            worst = std::max(worst, std::abs(rowSum(row) - 1.0));
         }
     }
+    std::printf("unit cube closure: worst |row sum - 1| = %.3g\n", worst);
 }
 
 TEST(CpuReference, CeilingFromTheFloorCentre) {
