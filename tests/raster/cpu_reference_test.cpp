@@ -33,7 +33,8 @@ using test::relativeError;
 
 const Vec3 kUp{0, 0, 1};
 // A row entry is a double sum of up to ~N²/4 weights (16k at N = 256) of a value < 1: random-walk
-// rounding ~1e-15 (measured <= 2.4e-15); 1e-14 is well above it and far below one pixel's weight (> 1e-7).
+// rounding ~1e-15 (measured <= 2.4e-15); 1e-14 is well above it and far below one pixel's weight (> 1e-7 on the
+// parallel faces used).
 constexpr double kSumTolerance = 1e-14;
 
 double exactFactor(const Vec3& p, const Vec3& n, const std::vector<Vec3>& polygon) {
@@ -77,8 +78,9 @@ size_t countIds(const std::vector<uint32_t>& ids, uint32_t id) {
 
 TEST(CpuReference, UnitCubeIsClosed) {
     // Every pixel of every face hits a wall, so the row sums to the table's total: 1 to rounding. The
-    // sum of ~2N² pixel weights in double adds < 2N² · 1.1e-16 ≈ 1.4e-11 at N = 256 in the worst case;
-    // measured <= 1.2e-14, so 1e-12 has margin yet fails for a single missed pixel (>= 1e-7 at N = 256).
+    // sum of 3N² pixel weights in double adds < 3N² · 1.1e-16 ≈ 2.2e-11 at N = 256 in the worst case;
+    // measured <= 1.2e-14, so 1e-12 has margin yet fails for a single missed pixel (the smallest weight at N = 256
+    // is 9.5e-9).
     constexpr double kTolerance = 1e-12;
     // Receivers on a diagonal of the floor at non-dyadic positions cast rays through the cube's vertical
     // edges whose hit points round to just outside both walls; without the renderer's edge tolerance
