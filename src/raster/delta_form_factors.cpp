@@ -176,6 +176,15 @@ DeltaFormFactorTable DeltaFormFactorTable::build(const ItemBufferLayout& layout,
     Real total = 0.0L;
     for (double w : table.weights) total += w;
     table.total = static_cast<double>(total);
+    const size_t width = static_cast<size_t>(layout.width);
+    table.rowPrefix.assign((width + 1) * static_cast<size_t>(layout.height), 0.0);
+    for (size_t y = 0; y < static_cast<size_t>(layout.height); ++y) {
+        Real running = 0.0L;
+        for (size_t x = 0; x < width; ++x) {
+            running += table.weights[y * width + x];
+            table.rowPrefix[y * (width + 1) + x + 1] = static_cast<double>(running);
+        }
+    }
     return table;
 }
 

@@ -27,6 +27,9 @@ struct DeltaFormFactorTable {
     DeltaRule rule = DeltaRule::Exact;
     std::vector<double> weights;  // layout.width × layout.height, row-major, row 0 = bottom; 0 off faces
     double total = 0.0;           // sum of weights, accumulated in long double
+    // Per atlas row y, (width + 1) running sums of that row's weights (long double, then rounded):
+    // a run of pixels [a, b) in row y weighs rowPrefix[y (width+1) + b] - rowPrefix[y (width+1) + a].
+    std::vector<double> rowPrefix;
 
     // Faces must be the kinds ItemBufferLayout makes: parallel to the receiver (forward = +z) or
     // perpendicular to it with up = +z and t >= 0, all at distance 1.

@@ -195,3 +195,82 @@ TEST_F(Cli, WarnsWhenUnoccludedMethodMeetsPossibleOccluders) {
 
 }  // namespace
 }  // namespace ff
+
+namespace ff {
+namespace {
+
+// The item-buffer methods through the CLI (GL through Mesa llvmpipe; scripts/setup.sh installs it).
+class CliProjection : public Cli {};
+
+TEST_F(CliProjection, HemicubeComputeReportsBackendAndCounts) {
+    const auto r = ff("compute 'builtin:cube?n=2' --method hemicube --resolution 32 --receivers gauss:2 --quiet "
+                      "--output " + path("F.csv") + " --report " + path("r.json"));
+    if (r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos) {
+        const char* ci = std::getenv("CI");
+        if (ci && std::string(ci) == "true") FAIL() << "CI must run the GL tests: " << r.err;
+        GTEST_SKIP() << r.err;
+    }
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    EXPECT_EQ(report["method"], "hemicube");
+    EXPECT_EQ(report["visibility"], "item-buffer");
+    EXPECT_EQ(report["receiver_count"], 24 * 4);  // gauss:2 on 24 patches
+    const auto& raster = report["raster"];
+    EXPECT_EQ(raster["hemicubes_rendered"], 96);
+    EXPECT_FALSE(raster["gl_renderer"].get<std::string>().empty());
+    EXPECT_NE(raster["gl_version"].get<std::string>().find("Core Profile"), std::string::npos);
+    EXPECT_TRUE(raster.contains("triangles_culled"));
+    // Closed cube, exact pixel weights: rows sum to 1 (the bound is 1e-6).
+    EXPECT_NEAR(report["row_sum"]["min"].get<double>(), 1.0, 1e-12);
+    EXPECT_NEAR(report["row_sum"]["max"].get<double>(), 1.0, 1e-12);
+}
+
+TEST_F(CliProjection, PlaneReportsMissedFraction) {
+    const auto r = ff("compute builtin:cube --method plane --resolution 32 --plane-extent 2 --quiet --report " +
+                      path("r.json"));
+    if (r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos) GTEST_SKIP() << r.err;
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    // 1 - 4 F_corner(2, 2, 1): the plane of half-width 2 misses 16.9% of the cosine-weighted hemisphere.
+    EXPECT_NEAR(report["raster"]["plane_missed_fraction"].get<double>(), 0.16898, 1e-4);
+}
+
+TEST_F(CliProjection, PointMatchesExactWhereEdgesFallOnPixelBoundaries) {
+    // From the floor centre the ceiling's edges lie on hemicube pixel boundaries (N divisible by 4), so
+    // exact pixel weights give the ceiling's factor up to the 5e-7 sliver above the raised eye.
+    const auto r = ff("point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method hemicube --resolution 64");
+    if (r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos) GTEST_SKIP() << r.err;
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto e = ff("point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method exact");
+    const double hemicubeCeiling = std::stod(r.out.substr(r.out.rfind(',') + 1));
+    const double exactCeiling = std::stod(e.out.substr(e.out.rfind(',') + 1));
+    EXPECT_NEAR(hemicubeCeiling, exactCeiling, 2e-6);
+}
+
+TEST_F(CliProjection, RejectsBadProjectionOptions) {
+    for (const std::string args : {"point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method hemicube --resolution 63",
+                                   "compute builtin:cube --method hemicube --backend vulkan",
+                                   "compute builtin:cube --method hemicube --receivers gauss:0",
+                                   "compute builtin:cube --method hemicube --receivers corners",
+                                   "compute builtin:cube --method plane --plane-extent 0"}) {
+        const auto r = ff(args);
+        EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.err;
+        EXPECT_FALSE(r.err.empty()) << args;
+    }
+}
+
+// No GL at all (both libraries made unloadable): a clear error and exit code 2, never a crash.
+TEST_F(CliProjection, MissingGlIsAClearError) {
+    const auto r = test::runCommand("FF_EGL_LIBRARY=/nonexistent/libEGL.so FF_OSMESA_LIBRARY=/nonexistent/libOSMesa.so " +
+                                    kExe + " point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method hemicube");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find("no headless OpenGL"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("EGL: cannot load /nonexistent/libEGL.so"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("OSMesa: cannot load /nonexistent/libOSMesa.so"), std::string::npos) << r.err;
+    const auto o = test::runCommand("FF_OSMESA_LIBRARY=/nonexistent/libOSMesa.so " + kExe +
+                                    " point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method hemicube --backend osmesa");
+    EXPECT_EQ(o.exitCode, 2) << o.err;
+}
+
+}  // namespace
+}  // namespace ff

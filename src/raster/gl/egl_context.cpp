@@ -1,12 +1,13 @@
 // EGL headless context. libEGL is opened at run time (dlopen), so formfactor runs where it is absent
 // and says why. Display: eglGetPlatformDisplayEXT on the device platform when a device other than
 // Mesa's software one is offered (a GPU), else the Mesa surfaceless platform; never a bare
-// eglGetDisplay (which fails headless). Context: OpenGL 3.3 core, no config and no surface where
+// eglGetDisplay (which fails headless). FF_EGL_LIBRARY overrides the library's name. Context: OpenGL 3.3 core, no config and no surface where
 // EGL_KHR_no_config_context / EGL_KHR_surfaceless_context allow, a 16×16 pbuffer otherwise.
 #include <dlfcn.h>
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -62,8 +63,11 @@ F symbol(void* lib, const char* name) {
 
 EglApi loadEgl() {
     EglApi api;
-    api.lib = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
-    if (!api.lib) throw std::runtime_error(std::string("cannot load libEGL.so.1: ") + dlerror());
+    // FF_EGL_LIBRARY names another libEGL (a vendor's, or a missing one to test the error path).
+    const char* override = std::getenv("FF_EGL_LIBRARY");
+    const char* name = override && *override ? override : "libEGL.so.1";
+    api.lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+    if (!api.lib) throw std::runtime_error(std::string("cannot load ") + name + ": " + dlerror());
     api.getProcAddress = symbol<PFNEGLGETPROCADDRESSPROC>(api.lib, "eglGetProcAddress");
     api.queryString = symbol<PFNEGLQUERYSTRINGPROC>(api.lib, "eglQueryString");
     api.getError = symbol<PFNEGLGETERRORPROC>(api.lib, "eglGetError");

@@ -300,6 +300,7 @@ void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vect
         gl_.Scissor(face.x0, face.y0, face.width, face.height);
         gl_.MultiDrawArrays(GL_TRIANGLES, firsts_.data(), counts_.data(), GLsizei(counts_.size()));
     }
+    if (synchronousTiming_) gl_.Finish();
     const auto t1 = Clock::now();
     ids.resize(size_t(layout_.width) * size_t(layout_.height));
     gl_.ReadPixels(0, 0, layout_.width, layout_.height, GL_RED_INTEGER, GL_UNSIGNED_INT, ids.data());

@@ -37,6 +37,10 @@ public:
     // ids: layout.width × layout.height, rows bottom-up.
     void render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids);
 
+    // With synchronous timing, glFinish ends the draw stage so that drawSeconds holds the rasterisation
+    // and readSeconds the transfer alone (for benchmarks; it costs the CPU/GPU overlap).
+    void setSynchronousTiming(bool on) { synchronousTiming_ = on; }
+
     const ItemBufferLayout& layout() const { return layout_; }
     const RenderStats& stats() const { return stats_; }
     double eyeOffset() const { return eyeOffset_; }
@@ -56,6 +60,7 @@ private:
     double sceneSize_ = 1.0;
     double eyeOffset_ = 0.0, near_ = 0.0, far_ = 0.0;
     bool reversedDepth_ = false;
+    bool synchronousTiming_ = false;
     GLuint program_ = 0, vao_ = 0, vbo_ = 0, fbo_ = 0, colour_ = 0, depth_ = 0;
     GLint viewProjectionLocation_ = -1;
     RenderStats stats_;

@@ -4,6 +4,7 @@
 // backs the context, all rendering goes to our own framebuffer objects.
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -35,9 +36,12 @@ using GetProcAddress = OSMESAproc (*)(const char*);
 class OsMesaContextImpl final : public OffscreenContext {
 public:
     OsMesaContextImpl() {
-        lib_ = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_LOCAL);
-        if (!lib_) lib_ = dlopen("libOSMesa.so", RTLD_NOW | RTLD_LOCAL);
-        if (!lib_) throw std::runtime_error(std::string("cannot load libOSMesa.so.8: ") + dlerror());
+        // FF_OSMESA_LIBRARY names another libOSMesa (or a missing one, to test the error path).
+        const char* override = std::getenv("FF_OSMESA_LIBRARY");
+        const char* library = override && *override ? override : "libOSMesa.so.8";
+        lib_ = dlopen(library, RTLD_NOW | RTLD_LOCAL);
+        if (!lib_ && !override) lib_ = dlopen("libOSMesa.so", RTLD_NOW | RTLD_LOCAL);
+        if (!lib_) throw std::runtime_error(std::string("cannot load ") + library + ": " + dlerror());
         create_ = reinterpret_cast<CreateContextAttribs>(dlsym(lib_, "OSMesaCreateContextAttribs"));
         make_ = reinterpret_cast<MakeCurrent>(dlsym(lib_, "OSMesaMakeCurrent"));
         destroy_ = reinterpret_cast<DestroyContext>(dlsym(lib_, "OSMesaDestroyContext"));

@@ -1,0 +1,165 @@
+// Item-buffer throughput and accuracy (issue 3). Not a test: nothing here asserts a time.
+//   ff_bench_hemicube throughput [out.csv]   hemicubes/s at N = 64..512 for ~12, ~1,000 and ~100,000
+//                                            triangles, with the split draw / readback / reduction
+//   ff_bench_hemicube error [out.csv]        max |F - exact| against N for hemicube and plane on three
+//                                            unoccluded configurations, with the time per row
+// Backend: FF_BENCH_BACKEND=egl|osmesa (default egl). One GL thread.
+#include <malloc.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "analytic/point_polygon.h"
+#include "core/builtin_scenes.h"
+#include "raster/gl/hemicube_estimator.h"
+#include "raster/reduce.h"
+
+using namespace ff;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+GlBackend benchBackend() {
+    const char* b = std::getenv("FF_BENCH_BACKEND");
+    return b && std::string(b) == "osmesa" ? GlBackend::OsMesa : GlBackend::Egl;
+}
+
+FILE* openOut(int argc, char** argv, const char* fallback) {
+    const char* path = argc > 2 ? argv[2] : fallback;
+    FILE* f = std::fopen(path, "w");
+    if (!f) std::fprintf(stderr, "cannot write %s\n", path);
+    return f;
+}
+
+void emit(FILE* f, const char* fmt, auto... args) {
+    std::printf(fmt, args...);
+    if (f) std::fprintf(f, fmt, args...);
+}
+
+int throughput(int argc, char** argv) {
+    FILE* f = openOut(argc, argv, "bench/results/hemicube_throughput.csv");
+    auto ctx = createOffscreenContext(benchBackend());
+    std::fprintf(stderr, "%s | %s | %s\n", ctx->backend().c_str(), ctx->renderer().c_str(), ctx->version().c_str());
+    emit(f, "scene,triangles,N,hemicubes_per_s,ms_per_hemicube,draw_ms,readback_ms,reduce_ms,readback_reduce_share,"
+            "triangles_culled_share\n");
+    // Closed rooms: the unit cube split n×n per face, 12·n² triangles.
+    for (int n : {1, 9, 91}) {
+        const std::string spec = "builtin:cube?n=" + std::to_string(n);
+        const Scene scene = makeBuiltinScene(spec);
+        const size_t triangles = 12 * size_t(n) * size_t(n);
+        for (int res : {64, 128, 256, 512}) {
+            const ItemBufferLayout layout = ItemBufferLayout::hemicube(res);
+            const DeltaFormFactorTable& table = cachedTable(layout, DeltaRule::Exact);
+            std::mt19937_64 rng(7);
+            std::uniform_real_distribution<double> u(0.05, 0.95);
+            std::vector<double> row(scene.patches.size());
+            std::vector<uint32_t> ids;
+            // Pipelined loop (what `compute` runs): render, read back, reduce.
+            double seconds = 0;
+            size_t count = 0;
+            {
+                ItemBufferRenderer r(*ctx, scene, layout);
+                const double budget = n == 91 ? 3.0 : 1.5;
+                const auto t0 = Clock::now();
+                while (since(t0) < budget || count < 8) {
+                    const Vec3 p = Vec3{u(rng), u(rng), 0.0} - scene.origin;
+                    r.render(p, {0, 0, 1}, ids);
+                    std::fill(row.begin(), row.end(), 0.0);
+                    reduceItemBuffer(ids, table, row);
+                    ++count;
+                }
+                seconds = since(t0);
+            }
+            // Split: glFinish after the draws, so readback is the transfer alone.
+            ItemBufferRenderer r(*ctx, scene, layout);
+            r.setSynchronousTiming(true);
+            double reduceSeconds = 0;
+            const size_t splitCount = std::max<size_t>(4, count / 2);
+            for (size_t k = 0; k < splitCount; ++k) {
+                const Vec3 p = Vec3{u(rng), u(rng), 0.0} - scene.origin;
+                r.render(p, {0, 0, 1}, ids);
+                const auto t0 = Clock::now();
+                std::fill(row.begin(), row.end(), 0.0);
+                reduceItemBuffer(ids, table, row);
+                reduceSeconds += since(t0);
+            }
+            const RenderStats& s = r.stats();
+            const double draw = 1e3 * s.drawSeconds / double(splitCount), read = 1e3 * s.readSeconds / double(splitCount),
+                         reduce = 1e3 * reduceSeconds / double(splitCount);
+            const double culled = double(s.trianglesCulled) / double(s.trianglesCulled + s.trianglesSubmitted);
+            emit(f, "%s,%zu,%d,%.1f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", spec.c_str(), triangles, res, double(count) / seconds,
+                 1e3 * seconds / double(count), draw, read, reduce, (read + reduce) / (draw + read + reduce), culled);
+        }
+    }
+    if (f) std::fclose(f);
+    return 0;
+}
+
+int error(int argc, char** argv) {
+    FILE* f = openOut(argc, argv, "bench/results/hemicube_error.csv");
+    struct Case {
+        const char* name;
+        const char* spec;
+        Vec3 at, normal;
+    };
+    const Case cases[] = {
+        {"cube_floor_off_centre", "builtin:cube", {0.3, 0.6, 0}, {0, 0, 1}},
+        {"perpendicular_floor_point", "builtin:perpendicular-squares", {0.5, 0.3, 0}, {0, 0, 1}},
+        {"cube_interior_tilted", "builtin:cube", {0.5, 0.5, 0.5}, {0.2672612419124244, 0.5345224838248488, 0.8017837257372732}},
+    };
+    emit(f, "case,method,N,plane_half_width,max_abs_error,ms_per_row\n");
+    for (const Case& c : cases) {
+        const Scene scene = makeBuiltinScene(c.spec);
+        const Vec3 p = c.at - scene.origin;
+        std::vector<double> exact;
+        for (const Patch& q : scene.patches) exact.push_back(pointToPolygonFormFactor(p, c.normal, q.vertices, q.normal));
+        for (ProjectionMethod m : {ProjectionMethod::Hemicube, ProjectionMethod::Plane}) {
+            for (int res : {16, 32, 64, 128, 256, 512, 1024}) {
+                ProjectionOptions o;
+                o.method = m;
+                o.resolution = res;
+                o.backend = benchBackend();
+                ProjectionRowEstimator e(scene, o);
+                std::vector<double> row(scene.patches.size());
+                const int reps = res <= 256 ? 20 : 4;
+                const auto t0 = Clock::now();
+                for (int k = 0; k < reps; ++k) {
+                    std::fill(row.begin(), row.end(), 0.0);
+                    e.addRow(p, c.normal, row);
+                }
+                const double ms = 1e3 * since(t0) / reps;
+                double err = 0;
+                for (size_t j = 0; j < row.size(); ++j) err = std::max(err, std::abs(row[j] - exact[j]));
+                emit(f, "%s,%s,%d,%g,%.4e,%.3f\n", c.name, m == ProjectionMethod::Hemicube ? "hemicube" : "plane", res,
+                     m == ProjectionMethod::Plane ? o.planeHalfWidth : 0.0, err, ms);
+            }
+        }
+    }
+    if (f) std::fclose(f);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);  // as in formfactor's main (glprobe.md §4.4)
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    mallopt(M_TOP_PAD, 64 << 20);
+    const std::string what = argc > 1 ? argv[1] : "throughput";
+    try {
+        if (what == "throughput") return throughput(argc, argv);
+        if (what == "error") return error(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ff_bench_hemicube: %s\n", e.what());
+        return 2;
+    }
+    std::fprintf(stderr, "usage: ff_bench_hemicube throughput|error [out.csv]\n");
+    return 2;
+}
