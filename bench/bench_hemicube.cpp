@@ -3,6 +3,8 @@
 //                                            triangles, with the split draw / readback / reduction
 //   ff_bench_hemicube error [out.csv]        max |F - exact| against N for hemicube and plane on three
 //                                            unoccluded configurations, with the time per row
+//   ff_bench_hemicube extent [out.csv]       the single plane's worst error over four configurations
+//                                            against its half-width a (how the default a was chosen)
 // Backend: FF_BENCH_BACKEND=egl|osmesa (default egl). One GL thread.
 #include <malloc.h>
 
@@ -146,6 +148,44 @@ int error(int argc, char** argv) {
     return 0;
 }
 
+int extent(int argc, char** argv) {
+    FILE* f = openOut(argc, argv, "bench/results/plane_extent.csv");
+    struct Case {
+        const char* spec;
+        Vec3 at, normal;
+    };
+    const Case cases[] = {{"builtin:cube", {0.3, 0.6, 0}, {0, 0, 1}},
+                          {"builtin:perpendicular-squares", {0.5, 0.3, 0}, {0, 0, 1}},
+                          {"builtin:cube", {0.5, 0.5, 0.5}, {0.2672612419124244, 0.5345224838248488, 0.8017837257372732}},
+                          {"builtin:cube?n=4", {0.4, 0.45, 0}, {0, 0, 1}}};
+    emit(f, "N,plane_half_width,missed_fraction,worst_max_abs_error\n");
+    for (int res : {128, 256, 512}) {
+        for (double a : {1.5, 2.0, 3.0, 4.0, 6.0, 10.0, 20.0}) {
+            double worst = 0, missed = 0;
+            for (const Case& c : cases) {
+                const Scene scene = makeBuiltinScene(c.spec);
+                const Vec3 p = c.at - scene.origin;
+                ProjectionOptions o;
+                o.method = ProjectionMethod::Plane;
+                o.resolution = res;
+                o.planeHalfWidth = a;
+                o.backend = benchBackend();
+                ProjectionRowEstimator e(scene, o);
+                std::vector<double> row(scene.patches.size());
+                e.addRow(p, c.normal, row);
+                missed = 1.0 - e.table().total;
+                for (size_t j = 0; j < row.size(); ++j) {
+                    const Patch& q = scene.patches[j];
+                    worst = std::max(worst, std::abs(row[j] - pointToPolygonFormFactor(p, c.normal, q.vertices, q.normal)));
+                }
+            }
+            emit(f, "%d,%g,%.4f,%.4e\n", res, a, missed, worst);
+        }
+    }
+    if (f) std::fclose(f);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -156,10 +196,11 @@ int main(int argc, char** argv) {
     try {
         if (what == "throughput") return throughput(argc, argv);
         if (what == "error") return error(argc, argv);
+        if (what == "extent") return extent(argc, argv);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ff_bench_hemicube: %s\n", e.what());
         return 2;
     }
-    std::fprintf(stderr, "usage: ff_bench_hemicube throughput|error [out.csv]\n");
+    std::fprintf(stderr, "usage: ff_bench_hemicube throughput|error|extent [out.csv]\n");
     return 2;
 }

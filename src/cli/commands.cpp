@@ -99,7 +99,7 @@ std::vector<double> patchAreas(const Scene& scene) {
 struct ProjectionArgs {
     int resolution = 128;
     std::string backend = "auto";
-    double planeExtent = 3.0;
+    double planeExtent = 10.0;  // measured: the smallest worst-case error at N = 128..512 (README)
     std::string delta = "exact";
 };
 
@@ -344,7 +344,7 @@ int run(int argc, char** argv) {
             ->capture_default_str();
         cmd->add_option("--plane-extent", pa.planeExtent,
                         "Single plane: half-width a of the plane at distance 1 (it sees 4F_corner(a,a,1) of the "
-                        "hemisphere: a=3 misses 8.3%)")
+                        "hemisphere: the default a=10 misses 0.8%, a=3 misses 8.3%)")
             ->check(CLI::Range(1e-3, 1e3))
             ->capture_default_str();
         cmd->add_option("--delta", pa.delta,

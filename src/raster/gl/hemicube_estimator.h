@@ -13,7 +13,7 @@ namespace ff {
 struct ProjectionOptions {
     ProjectionMethod method = ProjectionMethod::Hemicube;
     int resolution = 128;          // N (even)
-    double planeHalfWidth = 3.0;   // single plane: half-width at distance 1
+    double planeHalfWidth = 10.0;  // single plane: half-width at distance 1 (measured default, README)
     DeltaRule rule = DeltaRule::Exact;
     GlBackend backend = GlBackend::Auto;
 };
