@@ -61,35 +61,14 @@ bool clipAbove(std::span<const Vec3> polygon, const Vec3& point, const Vec3& nor
     return out.n >= 3;
 }
 
-// Cheap bounding sphere: vertex average and the largest distance to it.
-void boundingSphere(std::span<const Vec3> polygon, Vec3& centre, double& radius) {
-    Vec3 c{0.0};
-    for (const Vec3& v : polygon) c += v;
-    c /= double(polygon.size());
-    double r2 = 0.0;
-    for (const Vec3& v : polygon) {
-        const Vec3 d = v - c;
-        r2 = std::max(r2, dot(d, d));
-    }
-    centre = c;
-    radius = std::sqrt(r2);
-}
-
 double kernelQuadrature(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
                         const Vec3& polygonNormal, int order) {
-    thread_local std::vector<AreaSample> samples;
-    samples.clear();
-    polygonQuadrature(polygon, polygonNormal, order, samples);
-    double sum = 0.0;
-    for (const AreaSample& s : samples) {
-        const Vec3 a = s.point - point;
-        const double r2 = dot(a, a);
-        if (r2 == 0.0) continue;
-        const double cosP = dot(normal, a), cosQ = -dot(polygonNormal, a);
-        if (cosP <= 0.0 || cosQ <= 0.0) continue;
-        sum += s.weight * cosP * cosQ / (r2 * r2);
-    }
-    return sum * kInvPi;
+    return kInvPi * integrateOverPolygon(polygon, polygonNormal, order, [&](const Vec3& q) {
+               const Vec3 a = q - point;
+               const double r2 = dot(a, a);
+               const double cosP = dot(normal, a), cosQ = -dot(polygonNormal, a);
+               return r2 == 0.0 || cosP <= 0.0 || cosQ <= 0.0 ? 0.0 : cosP * cosQ / (r2 * r2);
+           });
 }
 
 }  // namespace
@@ -150,12 +129,10 @@ double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span
     bool clipped = false;
     if (!clipAbove(polygon, point, normal, buffer, clipped)) return 0.0;
     const std::span<const Vec3> visible = clipped ? buffer.view() : polygon;
-    Vec3 centre;
-    double radius;
-    boundingSphere(visible, centre, radius);
-    const double distance = length(centre - point);
-    if (distance > kFarRatio * radius) {
-        const int order = gaussOrderForSeparation((distance - radius) / radius);
+    const BoundingSphere sphere = vertexBoundingSphere(visible);
+    const double distance = length(sphere.centre - point);
+    if (distance > kFarRatio * sphere.radius) {
+        const int order = gaussOrderForSeparation((distance - sphere.radius) / sphere.radius);
         return kernelQuadrature(point, normal, visible, polygonNormal, order);
     }
     return std::max(0.0, lambertContour(point, normal, visible));

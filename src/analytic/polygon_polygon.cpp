@@ -292,20 +292,6 @@ xp::Conditioned contourSumIn(const std::vector<Edge>& ei, const std::vector<Edge
 
 // ---- polygons ------------------------------------------------------------------------------------
 
-struct Sphere {
-    Vec3 centre;
-    double radius;
-};
-
-Sphere vertexSphere(std::span<const Vec3> polygon) {
-    Vec3 c{0.0};
-    for (const Vec3& v : polygon) c += v;
-    c /= double(polygon.size());
-    double r = 0.0;
-    for (const Vec3& v : polygon) r = std::max(r, length(v - c));
-    return {c, r};
-}
-
 // True when (a, na) should be the first argument of the canonical evaluation: it makes
 // exactAreaFormFactor symmetric to the bit.
 bool canonicalFirst(std::span<const Vec3> a, std::span<const Vec3> b) {
@@ -320,19 +306,14 @@ bool canonicalFirst(std::span<const Vec3> a, std::span<const Vec3> b) {
 
 double areaRule(std::span<const Vec3> outer, const Vec3& outerNormal, std::span<const Vec3> inner,
                 const Vec3& innerNormal, int order) {
-    thread_local std::vector<AreaSample> samples;
-    samples.clear();
-    polygonQuadrature(outer, outerNormal, order, samples);
-    double sum = 0.0;
-    for (const AreaSample& s : samples) {
-        sum += s.weight * pointToPolygonFormFactor(s.point, outerNormal, inner, innerNormal);
-    }
-    return sum;
+    return integrateOverPolygon(outer, outerNormal, order, [&](const Vec3& x) {
+        return pointToPolygonFormFactor(x, outerNormal, inner, innerNormal);
+    });
 }
 
 double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,
                       const Vec3& normalJ) {
-    const Sphere si = vertexSphere(polygonI), sj = vertexSphere(polygonJ);
+    const BoundingSphere si = vertexBoundingSphere(polygonI), sj = vertexBoundingSphere(polygonJ);
     const double scale = std::max(si.radius, sj.radius);
     if (!(scale > 0.0)) return 0.0;
     // Coplanar or touching-plane vertices within this distance count as on the plane.
@@ -349,7 +330,7 @@ double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::
     for (size_t k = 0; k < clippedI.size(); ++k) ni[k] = (clippedI[k] - centre) * inv;
     for (size_t k = 0; k < clippedJ.size(); ++k) nj[k] = (clippedJ[k] - centre) * inv;
 
-    const Sphere ci = vertexSphere(ni), cj = vertexSphere(nj);
+    const BoundingSphere ci = vertexBoundingSphere(ni), cj = vertexBoundingSphere(nj);
     const double gap = length(ci.centre - cj.centre) - ci.radius - cj.radius;
     double value;
     const bool iOuter = ci.radius <= cj.radius;

@@ -39,6 +39,13 @@ Vec3 polygonCentroid(std::span<const Vec3> polygon) {
     return o + weighted / total;
 }
 
+BoundingSphere vertexBoundingSphere(std::span<const Vec3> polygon) {
+    Vec3 c{0.0};
+    for (const Vec3& v : polygon) c += v;
+    c /= double(polygon.size());
+    return {c, boundingRadius(polygon, c)};
+}
+
 double boundingRadius(std::span<const Vec3> polygon, const Vec3& centre) {
     double r = 0.0;
     for (const Vec3& v : polygon) r = std::max(r, length(v - centre));

@@ -16,6 +16,13 @@ Vec3 areaVector(std::span<const Vec3> polygon);
 // Area centroid (not the vertex average). Computed relative to the first vertex to keep digits.
 Vec3 polygonCentroid(std::span<const Vec3> polygon);
 
+// Vertex average and the largest distance from it to a vertex: a cheap bounding sphere.
+struct BoundingSphere {
+    Vec3 centre;
+    double radius;
+};
+BoundingSphere vertexBoundingSphere(std::span<const Vec3> polygon);
+
 // Largest distance from `centre` to a vertex: a bounding sphere for the polygon.
 double boundingRadius(std::span<const Vec3> polygon, const Vec3& centre);
 

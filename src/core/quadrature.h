@@ -26,4 +26,15 @@ struct AreaSample {
 void polygonQuadrature(std::span<const Vec3> polygon, const Vec3& normal, int order,
                        std::vector<AreaSample>& out);
 
+// ∫ f over the polygon with polygonQuadrature's rule: Σ weight · f(point).
+template <class F>
+double integrateOverPolygon(std::span<const Vec3> polygon, const Vec3& normal, int order, F&& f) {
+    thread_local std::vector<AreaSample> samples;
+    samples.clear();
+    polygonQuadrature(polygon, normal, order, samples);
+    double sum = 0.0;
+    for (const AreaSample& s : samples) sum += s.weight * f(s.point);
+    return sum;
+}
+
 }  // namespace ff

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/scene_loader.h"
 
 namespace ff {
 
@@ -61,10 +62,7 @@ std::string csvLine(const double* values, size_t count) {
 
 void writeMatrix(const std::string& path, const Matrix& m) {
     const MatrixFormat format = matrixFormatForPath(path);
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw InputError(path, 0, std::string("cannot write output file: ") + std::strerror(errno));
+    writeFileAtomically(path, [&](std::ostream& out) {
         if (format == MatrixFormat::Csv) {
             for (size_t i = 0; i < m.n; ++i) {
                 std::string line = csvLine(m.values.data() + i * m.n, m.n);
@@ -94,18 +92,7 @@ void writeMatrix(const std::string& path, const Matrix& m) {
             static_assert(std::endian::native == std::endian::little, "npy writer assumes little-endian");
             out.write(reinterpret_cast<const char*>(m.values.data()), std::streamsize(m.values.size() * sizeof(double)));
         }
-        out.flush();
-        if (!out) {
-            std::filesystem::remove(tmp);
-            throw InputError(path, 0, "error while writing output file");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::filesystem::remove(tmp);
-        throw InputError(path, 0, "cannot move output into place: " + ec.message());
-    }
+    });
 }
 
 Matrix readMatrix(const std::string& path) {

@@ -16,12 +16,12 @@ Scene loadScene(const std::string& spec) {
     return readObj(spec);
 }
 
-void writeFileAtomically(const std::string& path, const std::string& content) {
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
     const std::string tmp = path + ".tmp";
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw InputError(path, 0, std::string("cannot write file: ") + std::strerror(errno));
-        out << content;
+        write(out);
         out.flush();
         if (!out) {
             std::filesystem::remove(tmp);
@@ -34,6 +34,10 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
         std::filesystem::remove(tmp);
         throw InputError(path, 0, "cannot move file into place: " + ec.message());
     }
+}
+
+void writeFileAtomically(const std::string& path, const std::string& content) {
+    writeFileAtomically(path, [&](std::ostream& out) { out << content; });
 }
 
 }  // namespace ff

@@ -1,5 +1,7 @@
 // One entry point for every scene source: "builtin:NAME[?k=v&...]" or a Wavefront OBJ path.
 #pragma once
+#include <functional>
+#include <ostream>
 #include <string>
 
 #include "core/scene.h"
@@ -9,7 +11,9 @@ namespace ff {
 // Throws InputError (file, line, problem) for anything it cannot turn into a valid scene.
 Scene loadScene(const std::string& spec);
 
-// Writes `content` to a temporary file beside `path` and renames it into place; throws InputError.
+// Runs `write` on a temporary file beside `path` and renames it into place, so a failed or interrupted
+// write leaves no output file; throws InputError naming `path`.
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 void writeFileAtomically(const std::string& path, const std::string& content);
 
 }  // namespace ff
