@@ -9,6 +9,8 @@ packages=(
   googletest libgtest-dev libbenchmark-dev       # tests and benchmarks
   libegl-dev libgl-dev libosmesa6-dev            # GL headers (EGL, glcorearb.h, OSMesa)
   libegl-mesa0 libgl1-mesa-dri libosmesa6        # Mesa llvmpipe: headless GL for the hemicube and CI
+  libopenexr-dev openexr                         # EXR item-buffer dumps (and exrheader for people)
+  libembree-dev                                  # Embree 3 ray casting (Monte Carlo, visibility)
 )
 
 missing=()

@@ -259,3 +259,27 @@ TEST(Context, ReportsBackendRendererAndVersion) {
 
 }  // namespace
 }  // namespace ff
+
+namespace ff {
+namespace {
+
+// Depth readback: the distance along each face's forward axis. From the floor centre of the unit cube
+// the ceiling is 1 - eyeOffset away along the top face's axis; the side faces see walls 0.5 away.
+TEST(ItemBuffer, DepthIsDistanceAlongTheFaceAxis) {
+    FF_GL_CONTEXT_OR_SKIP(ctx, GlBackend::Auto);
+    const Scene s = makeBuiltinScene("builtin:cube");
+    const ItemBufferLayout layout = ItemBufferLayout::hemicube(32);
+    ItemBufferRenderer r(*ctx, s, layout);
+    std::vector<uint32_t> ids;
+    std::vector<float> depth;
+    r.render(Vec3{0.5, 0.5, 0.0} - s.origin, {0, 0, 1}, ids, depth);
+    ASSERT_EQ(depth.size(), ids.size());
+    const size_t centre = 16 * 32 + 16;  // a top-face pixel next to the centre
+    // Float depth: 2^-24 relative, and the float positions: 6e-8 of the scene's size.
+    EXPECT_NEAR(depth[centre], 1.0 - r.eyeOffset(), 1e-6);
+    const size_t side = size_t(32 + 4) * 32 + 16;  // the +u side face, near the horizon
+    EXPECT_NEAR(depth[side], 0.5, 1e-6);
+}
+
+}  // namespace
+}  // namespace ff

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -199,6 +200,23 @@ ItemBufferRenderer::~ItemBufferRenderer() {
     if (vbo_) gl_.DeleteBuffers(1, &vbo_);
     if (vao_) gl_.DeleteVertexArrays(1, &vao_);
     if (program_) gl_.DeleteProgram(program_);
+}
+
+void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids,
+                                std::vector<float>& depth) {
+    render(point, normal, ids);
+    depth.resize(ids.size());
+    gl_.ReadPixels(0, 0, layout_.width, layout_.height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+    check(gl_, "reading back depth");
+    for (float& d : depth) {
+        if (reversedDepth_) {  // d = near / distance, 0 = cleared
+            d = d > 0.0f ? float(near_ / double(d)) : std::numeric_limits<float>::infinity();
+        } else {  // window depth of a perspective frustum, 1 = cleared
+            const double z = 2.0 * double(d) - 1.0;
+            d = d < 1.0f ? float(2.0 * near_ * far_ / (far_ + near_ - z * (far_ - near_)))
+                         : std::numeric_limits<float>::infinity();
+        }
+    }
 }
 
 void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids) {

@@ -36,6 +36,9 @@ public:
     // above the point along the normal, so the receiver's own plane is just below the horizon.
     // ids: layout.width × layout.height, rows bottom-up.
     void render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids);
+    // The same, also reading back each pixel's depth as the distance from the eye along its face's
+    // forward axis (scene units; +inf where nothing was hit). For dumps: it costs a second readback.
+    void render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids, std::vector<float>& depth);
 
     // With synchronous timing, glFinish ends the draw stage so that drawSeconds holds the rasterisation
     // and readSeconds the transfer alone (for benchmarks; it costs the CPU/GPU overlap).
