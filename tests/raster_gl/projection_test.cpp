@@ -283,3 +283,25 @@ TEST(ItemBuffer, DepthIsDistanceAlongTheFaceAxis) {
 
 }  // namespace
 }  // namespace ff
+
+namespace ff {
+namespace {
+
+// A receiver very close to a wall it touches (the perpendicular squares share an edge): the near plane
+// (1e-9 of the scene with reversed-Z) does not lose the wall. Measured at N = 256: |error| 3.1e-4 at a
+// distance of 1e-4, 4.2e-4 at 1e-6, 3.2e-3 at 1e-7 (float positions: 6e-8 of the scene's size).
+TEST(Hemicube, NearPlaneKeepsAWallTouchingTheReceiver) {
+    FF_GL_CONTEXT_OR_SKIP(ctx, GlBackend::Auto);
+    const Scene s = makeBuiltinScene("builtin:perpendicular-squares");
+    for (auto [distance, bound] : {std::pair{1e-4, 2e-3}, std::pair{1e-6, 2e-3}, std::pair{1e-7, 1e-2}}) {
+        const Vec3 p = Vec3{0.5, distance, 0.0} - s.origin, n{0, 0, 1};
+        const double exact = pointToPolygonFormFactor(p, n, s.patches[1].vertices, s.patches[1].normal);
+        ProjectionOptions o;
+        o.resolution = 256;
+        const std::vector<double> row = projectionRow(s, p, n, o);
+        EXPECT_NEAR(row[1], exact, bound) << "distance " << distance;
+    }
+}
+
+}  // namespace
+}  // namespace ff

@@ -127,12 +127,14 @@ ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& s
 
     // Eye offset and near plane from the scene's size: the eye sits 1e-6 of the scene above the
     // receiver (≈16 float ulps of positions relative to the centre, so the receiver's own plane is
-    // reliably below the horizon), and the near plane at half of that, so a patch touching the
-    // receiver is clipped only within 5e-7 of the scene's size of the eye.
+    // reliably below the horizon). With reversed-Z float depth the precision of depth is relative to
+    // distance whatever the near plane, so the near plane sits at 1e-3 of the eye offset (1e-9 of the
+    // scene): a wall 1e-7 of the scene from the receiver is still seen. Without clip control (GL < 4.5)
+    // a standard depth range needs the near plane at half the eye offset.
     eyeOffset_ = 1e-6 * sceneSize_;
-    near_ = 0.5 * eyeOffset_;
     far_ = 4.0 * sceneSize_;
     reversedDepth_ = gl_.ClipControl != nullptr;
+    near_ = reversedDepth_ ? 1e-3 * eyeOffset_ : 0.5 * eyeOffset_;
 
     const GLuint vs = compile(gl_, GL_VERTEX_SHADER, shaders::kItemBufferVert, "shaders/item_buffer.vert");
     const GLuint fs = compile(gl_, GL_FRAGMENT_SHADER, shaders::kItemBufferFrag, "shaders/item_buffer.frag");
