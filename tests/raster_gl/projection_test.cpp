@@ -288,7 +288,7 @@ namespace ff {
 namespace {
 
 // A receiver very close to a wall it touches (the perpendicular squares share an edge): the near plane
-// (1e-9 of the scene with reversed-Z) does not lose the wall. Measured at N = 256: |error| 3.1e-4 at a
+// (1e-9 of the scene with reversed-Z) does not lose the wall. Measured at N = 256: |error| 7.8e-5 at a
 // distance of 1e-4, 4.2e-4 at 1e-6, 3.2e-3 at 1e-7 (float positions: 6e-8 of the scene's size).
 TEST(Hemicube, NearPlaneKeepsAWallTouchingTheReceiver) {
     FF_GL_CONTEXT_OR_SKIP(ctx, GlBackend::Auto);
