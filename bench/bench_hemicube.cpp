@@ -49,8 +49,8 @@ int throughput(int argc, char** argv) {
     FILE* f = openOut(argc, argv, "bench/results/hemicube_throughput.csv");
     auto ctx = createOffscreenContext(benchBackend());
     std::fprintf(stderr, "%s | %s | %s\n", ctx->backend().c_str(), ctx->renderer().c_str(), ctx->version().c_str());
-    emit(f, "scene,triangles,N,hemicubes_per_s,ms_per_hemicube,draw_ms,readback_ms,reduce_ms,readback_reduce_share,"
-            "triangles_culled_share\n");
+    emit(f, "scene,triangles,N,hemicubes_per_s,batch16_hemicubes_per_s,ms_per_hemicube,draw_ms,readback_ms,reduce_ms,"
+            "readback_reduce_share,triangles_culled_share\n");
     // Closed rooms: the unit cube split n×n per face, 12·n² triangles.
     for (int n : {1, 9, 91}) {
         const std::string spec = "builtin:cube?n=" + std::to_string(n);
@@ -79,6 +79,30 @@ int throughput(int argc, char** argv) {
                 }
                 seconds = since(t0);
             }
+            // 16 receivers side by side in one framebuffer, one readback.
+            double batchRate = 0;
+            {
+                constexpr size_t kBatch = 16;
+                ItemBufferRenderer r(*ctx, scene, layout, int(kBatch));
+                std::vector<std::vector<uint32_t>> batchIds(kBatch);
+                Vec3 points[kBatch], normals[kBatch];
+                const double budget = n == 91 ? 3.0 : 1.5;
+                size_t done = 0;
+                const auto t0 = Clock::now();
+                while (since(t0) < budget || done < 16) {
+                    for (size_t k = 0; k < kBatch; ++k) {
+                        points[k] = Vec3{u(rng), u(rng), 0.0} - scene.origin;
+                        normals[k] = {0, 0, 1};
+                    }
+                    r.renderBatch(points, normals, kBatch, batchIds.data());
+                    for (size_t k = 0; k < kBatch; ++k) {
+                        std::fill(row.begin(), row.end(), 0.0);
+                        reduceItemBuffer(batchIds[k], table, row);
+                    }
+                    done += kBatch;
+                }
+                batchRate = double(done) / since(t0);
+            }
             // Split: glFinish after the draws, so readback is the transfer alone.
             ItemBufferRenderer r(*ctx, scene, layout);
             r.setSynchronousTiming(true);
@@ -96,8 +120,9 @@ int throughput(int argc, char** argv) {
             const double draw = 1e3 * s.drawSeconds / double(splitCount), read = 1e3 * s.readSeconds / double(splitCount),
                          reduce = 1e3 * reduceSeconds / double(splitCount);
             const double culled = double(s.trianglesCulled) / double(s.trianglesCulled + s.trianglesSubmitted);
-            emit(f, "%s,%zu,%d,%.1f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", spec.c_str(), triangles, res, double(count) / seconds,
-                 1e3 * seconds / double(count), draw, read, reduce, (read + reduce) / (draw + read + reduce), culled);
+            emit(f, "%s,%zu,%d,%.1f,%.1f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", spec.c_str(), triangles, res,
+                 double(count) / seconds, batchRate, 1e3 * seconds / double(count), draw, read, reduce,
+                 (read + reduce) / (draw + read + reduce), culled);
         }
     }
     if (f) std::fclose(f);

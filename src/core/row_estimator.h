@@ -2,6 +2,7 @@
 // its differential row F(dA -> A_j) out. The analytic contour integral, the hemicube and the single
 // plane sit behind it, so the CLI and the study treat them alike.
 #pragma once
+#include <algorithm>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -20,12 +21,20 @@ public:
     // point relative to the scene's origin, unit normal; row has one entry per patch, zeroed by the
     // caller; the estimator adds F(dA -> A_j).
     virtual void addRow(const Vec3& point, const Vec3& normal, std::span<double> row) = 0;
+    // Receivers the estimator prefers to take at once (the item-buffer methods draw several into one
+    // framebuffer); addRows takes up to that many.
+    virtual size_t batchSize() const { return 1; }
+    // count receivers; rows holds count rows of one entry per patch, zeroed by the caller.
+    virtual void addRows(const Vec3* points, const Vec3* normals, size_t count, std::span<double> rows) {
+        const size_t n = rows.size() / std::max<size_t>(count, 1);
+        for (size_t r = 0; r < count; ++r) addRow(points[r], normals[r], rows.subspan(r * n, n));
+    }
     // Method-specific facts for the report (backend, counts, timings).
     virtual nlohmann::json report() const { return nlohmann::json::object(); }
 };
 
-// F_ij = Σ_r w_ir F(dA_r -> A_j) / A_i over the receivers; one row per receiver, in order, on the
-// calling thread. progress(done, total) after each receiver.
+// F_ij = Σ_r w_ir F(dA_r -> A_j) / A_i over the receivers, in order, on the calling thread, in batches
+// of estimator.batchSize(). progress(done, total) after each batch.
 Matrix assembleFromReceivers(const Scene& scene, const std::vector<Receiver>& receivers, RowEstimator& estimator,
                              const std::function<void(size_t, size_t)>& progress = {});
 

@@ -305,3 +305,35 @@ TEST(Hemicube, NearPlaneKeepsAWallTouchingTheReceiver) {
 
 }  // namespace
 }  // namespace ff
+
+namespace ff {
+namespace {
+
+// Receivers batched 16 to a framebuffer give the rows of one-at-a-time rendering except for edge-tie
+// pixels (snapping depends on the tile's offset): entries agree to a few pixel weights (one pixel at
+// N = 64 weighs at most (2/64)²/π = 3.1e-4; measured max difference 0 here and 1.1e-4 on cube n=9 at N=128).
+TEST(Hemicube, BatchedReceiversMatchOneAtATime) {
+    FF_GL_CONTEXT_OR_SKIP(ctx, GlBackend::Auto);
+    const Scene s = makeBuiltinScene("builtin:cube?n=4");
+    const std::vector<Receiver> receivers = makeReceivers(s, parseReceiverRule("gauss:2"));
+    Matrix f[2];
+    for (int k = 0; k < 2; ++k) {
+        ProjectionOptions o;
+        o.resolution = 64;
+        o.batch = k == 0 ? 1 : 16;
+        ProjectionRowEstimator e(s, o);
+        EXPECT_EQ(e.batchSize(), size_t(o.batch));
+        f[k] = assembleFromReceivers(s, receivers, e);
+    }
+    double maxDiff = 0;
+    for (size_t i = 0; i < f[0].values.size(); ++i) maxDiff = std::max(maxDiff, std::abs(f[0].values[i] - f[1].values[i]));
+    EXPECT_LE(maxDiff, 4 * 3.1e-4);
+    for (size_t i = 0; i < f[1].n; ++i) {
+        double sum = 0;
+        for (size_t j = 0; j < f[1].n; ++j) sum += f[1](i, j);
+        EXPECT_NEAR(sum, 1.0, 1e-12);
+    }
+}
+
+}  // namespace
+}  // namespace ff

@@ -18,13 +18,35 @@ ItemBufferLayout layoutFor(const ProjectionOptions& o) {
                                                   : ItemBufferLayout::plane(o.resolution, o.planeHalfWidth);
 }
 
+int batchFor(const ProjectionOptions& o, const Scene& scene) {
+    if (o.batch > 0) return o.batch;
+    size_t triangles = 0;
+    for (const Patch& p : scene.patches) triangles += p.vertices.size() - 2;
+    // Measured (README): 1.2-1.6x at N <= 128 for up to 1k triangles, a loss from N = 256 on.
+    return o.resolution <= 128 && triangles <= 20000 ? 16 : 1;
+}
+
 }  // namespace
 
 ProjectionRowEstimator::ProjectionRowEstimator(const Scene& scene, const ProjectionOptions& options)
     : options_(options),
       context_(createOffscreenContext(options.backend)),
-      renderer_(std::make_unique<ItemBufferRenderer>(*context_, scene, layoutFor(options))),
+      renderer_(std::make_unique<ItemBufferRenderer>(*context_, scene, layoutFor(options), batchFor(options, scene))),
       table_(cachedTable(renderer_->layout(), options.rule)) {}
+
+void ProjectionRowEstimator::addRows(const Vec3* points, const Vec3* normals, size_t count, std::span<double> rows) {
+    if (count == 1) {
+        addRow(points[0], normals[0], rows);
+        return;
+    }
+    batchIds_.resize(size_t(renderer_->batchCapacity()));
+    renderer_->renderBatch(points, normals, count, batchIds_.data());
+    const auto t0 = std::chrono::steady_clock::now();
+    const size_t n = rows.size() / count;
+    for (size_t r = 0; r < count; ++r) coveredSum_ += reduceItemBuffer(batchIds_[r], table_, rows.subspan(r * n, n));
+    reduceSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ids_.swap(batchIds_[count - 1]);  // the last receiver's buffer, for dumps and tests
+}
 
 void ProjectionRowEstimator::addRow(const Vec3& point, const Vec3& normal, std::span<double> row) {
     renderer_->render(point, normal, ids_);
@@ -41,6 +63,7 @@ nlohmann::json ProjectionRowEstimator::report() const {
     j["gl_version"] = context_->version();
     j["platform"] = context_->platformInfo();
     j["layout"] = renderer_->layout().describe();
+    j["receivers_per_framebuffer"] = renderer_->batchCapacity();
     j["resolution"] = options_.resolution;
     j["delta_form_factors"] = options_.rule == DeltaRule::Exact ? "exact" : "centre-point";
     j["table_total"] = table_.total;

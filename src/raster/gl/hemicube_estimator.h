@@ -16,6 +16,9 @@ struct ProjectionOptions {
     double planeHalfWidth = 10.0;  // single plane: half-width at distance 1 (measured default, README)
     DeltaRule rule = DeltaRule::Exact;
     GlBackend backend = GlBackend::Auto;
+    // Receivers per framebuffer: 0 picks from the measured gain (16 for N <= 128 and scenes up to 20k
+    // triangles, else 1); 1 renders one at a time.
+    int batch = 0;
 };
 
 class ProjectionRowEstimator final : public RowEstimator {
@@ -23,6 +26,8 @@ public:
     // Creates the context (throws InputError when none can be had) and uploads the scene.
     ProjectionRowEstimator(const Scene& scene, const ProjectionOptions& options);
     void addRow(const Vec3& point, const Vec3& normal, std::span<double> row) override;
+    size_t batchSize() const override { return size_t(renderer_->batchCapacity()); }
+    void addRows(const Vec3* points, const Vec3* normals, size_t count, std::span<double> rows) override;
     nlohmann::json report() const override;
 
     // The last receiver's item buffer (for dumps and tests).
@@ -37,6 +42,7 @@ private:
     std::unique_ptr<ItemBufferRenderer> renderer_;
     const DeltaFormFactorTable& table_;
     std::vector<uint32_t> ids_;
+    std::vector<std::vector<uint32_t>> batchIds_;
     double reduceSeconds_ = 0.0;
     double coveredSum_ = 0.0;
 };

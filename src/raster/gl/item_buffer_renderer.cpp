@@ -69,8 +69,12 @@ size_t clusterSize(size_t triangles) { return std::clamp<size_t>(triangles / 256
 
 }  // namespace
 
-ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& scene, const ItemBufferLayout& layout)
-    : context_(context), gl_(context.gl()), layout_(layout) {
+ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& scene, const ItemBufferLayout& layout,
+                                       int batchCapacity)
+    : context_(context),
+      gl_(context.gl()),
+      layout_(layout),
+      batchCapacity_(std::clamp(batchCapacity, 1, std::max(1, 16384 / std::max(1, layout.width)))) {
     context_.makeCurrent();
     // Triangles in Morton order of their centroids, so consecutive runs are compact clusters.
     struct Tri {
@@ -168,11 +172,11 @@ ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& s
     gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo_);
     gl_.GenRenderbuffers(1, &colour_);
     gl_.BindRenderbuffer(GL_RENDERBUFFER, colour_);
-    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_R32UI, layout_.width, layout_.height);
+    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_R32UI, layout_.width * batchCapacity_, layout_.height);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
     gl_.GenRenderbuffers(1, &depth_);
     gl_.BindRenderbuffer(GL_RENDERBUFFER, depth_);
-    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, layout_.width, layout_.height);
+    gl_.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, layout_.width * batchCapacity_, layout_.height);
     gl_.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
     const GLenum status = gl_.CheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
@@ -221,17 +225,20 @@ void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vect
     }
 }
 
-void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids) {
+void ItemBufferRenderer::clear(int tiles) {
+    const GLuint clearValue[4] = {kNoPatch, 0, 0, 0};
+    const float clearDepth = reversedDepth_ ? 0.0f : 1.0f;
+    // One clear of the whole region: llvmpipe clears whole bins fast, scissored sub-rectangles slowly.
+    gl_.Scissor(0, 0, layout_.width * tiles, layout_.height);
+    gl_.ClearBufferuiv(GL_COLOR, 0, clearValue);
+    gl_.ClearBufferfv(GL_DEPTH, 0, &clearDepth);
+}
+
+void ItemBufferRenderer::drawReceiver(const Vec3& point, const Vec3& normal, int tileX) {
     Vec3 u, v;
     tangentFrame(normal, u, v);
     const Vec3 eye = point + eyeOffset_ * normal;
     const auto toWorld = [&](const Vec3& a) { return a.x * u + a.y * v + a.z * normal; };
-
-    const GLuint clearValue[4] = {kNoPatch, 0, 0, 0};
-    const float clearDepth = reversedDepth_ ? 0.0f : 1.0f;
-    gl_.Scissor(0, 0, layout_.width, layout_.height);
-    gl_.ClearBufferuiv(GL_COLOR, 0, clearValue);
-    gl_.ClearBufferfv(GL_DEPTH, 0, &clearDepth);
 
     // Clusters entirely behind the tangent plane (or on it) are invisible from every face.
     std::vector<char> ahead(clusters_.size());
@@ -316,10 +323,18 @@ void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vect
         std::array<float, 16> m;
         for (int k = 0; k < 16; ++k) m[k] = float(vp[k]);
         gl_.UniformMatrix4fv(viewProjectionLocation_, 1, GL_FALSE, m.data());
-        gl_.Viewport(face.x0, face.y0, face.width, face.height);
-        gl_.Scissor(face.x0, face.y0, face.width, face.height);
+        gl_.Viewport(tileX + face.x0, face.y0, face.width, face.height);
+        gl_.Scissor(tileX + face.x0, face.y0, face.width, face.height);
         gl_.MultiDrawArrays(GL_TRIANGLES, firsts_.data(), counts_.data(), GLsizei(counts_.size()));
     }
+    stats_.drawSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    ++stats_.receivers;
+}
+
+void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids) {
+    clear(1);
+    drawReceiver(point, normal, 0);
+    const auto t0 = Clock::now();
     if (synchronousTiming_) gl_.Finish();
     const auto t1 = Clock::now();
     ids.resize(size_t(layout_.width) * size_t(layout_.height));
@@ -328,7 +343,29 @@ void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vect
     const auto t2 = Clock::now();
     stats_.drawSeconds += std::chrono::duration<double>(t1 - t0).count();
     stats_.readSeconds += std::chrono::duration<double>(t2 - t1).count();
-    ++stats_.receivers;
+}
+
+void ItemBufferRenderer::renderBatch(const Vec3* points, const Vec3* normals, size_t count,
+                                     std::vector<uint32_t>* ids) {
+    FF_CHECK(count, <=, size_t(batchCapacity_));
+    if (count == 0) return;
+    clear(int(count));
+    for (size_t r = 0; r < count; ++r) drawReceiver(points[r], normals[r], int(r) * layout_.width);
+    const auto t0 = Clock::now();
+    if (synchronousTiming_) gl_.Finish();
+    const auto t1 = Clock::now();
+    const size_t w = size_t(layout_.width), h = size_t(layout_.height), stride = w * count;
+    staging_.resize(stride * h);
+    gl_.ReadPixels(0, 0, GLsizei(stride), layout_.height, GL_RED_INTEGER, GL_UNSIGNED_INT, staging_.data());
+    check(gl_, "rendering a batch of item buffers");
+    for (size_t r = 0; r < count; ++r) {
+        ids[r].resize(w * h);
+        for (size_t y = 0; y < h; ++y)
+            std::copy_n(staging_.data() + y * stride + r * w, w, ids[r].data() + y * w);
+    }
+    const auto t2 = Clock::now();
+    stats_.drawSeconds += std::chrono::duration<double>(t1 - t0).count();
+    stats_.readSeconds += std::chrono::duration<double>(t2 - t1).count();
 }
 
 }  // namespace ff

@@ -27,7 +27,10 @@ class ItemBufferRenderer {
 public:
     // Uploads the scene once: positions relative to the scene's origin as float (so positions carry
     // ~6e-8 of the scene's size), one patch ID per vertex.
-    ItemBufferRenderer(OffscreenContext& context, const Scene& scene, const ItemBufferLayout& layout);
+    // batchCapacity: how many receivers renderBatch() can draw side by side into one framebuffer (one
+    // readback for all); clamped so the framebuffer stays within 16384 pixels wide.
+    ItemBufferRenderer(OffscreenContext& context, const Scene& scene, const ItemBufferLayout& layout,
+                       int batchCapacity = 1);
     ~ItemBufferRenderer();
     ItemBufferRenderer(const ItemBufferRenderer&) = delete;
     ItemBufferRenderer& operator=(const ItemBufferRenderer&) = delete;
@@ -43,6 +46,12 @@ public:
     // With synchronous timing, glFinish ends the draw stage so that drawSeconds holds the rasterisation
     // and readSeconds the transfer alone (for benchmarks; it costs the CPU/GPU overlap).
     void setSynchronousTiming(bool on) { synchronousTiming_ = on; }
+
+    // Several receivers in one framebuffer, one readback: ids[r] gets receiver r's buffer (as render()).
+    // count <= batchCapacity(). Edge-tie pixels may differ from render() (rasteriser snapping depends
+    // on the tile's offset).
+    void renderBatch(const Vec3* points, const Vec3* normals, size_t count, std::vector<uint32_t>* ids);
+    int batchCapacity() const { return batchCapacity_; }
 
     const ItemBufferLayout& layout() const { return layout_; }
     const RenderStats& stats() const { return stats_; }
@@ -64,6 +73,10 @@ private:
     double eyeOffset_ = 0.0, near_ = 0.0, far_ = 0.0;
     bool reversedDepth_ = false;
     bool synchronousTiming_ = false;
+    int batchCapacity_ = 1;
+    std::vector<uint32_t> staging_;
+    void clear(int tiles);
+    void drawReceiver(const Vec3& point, const Vec3& normal, int tileX);
     GLuint program_ = 0, vao_ = 0, vbo_ = 0, fbo_ = 0, colour_ = 0, depth_ = 0;
     GLint viewProjectionLocation_ = -1;
     RenderStats stats_;
