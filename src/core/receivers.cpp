@@ -1,5 +1,6 @@
 #include "core/receivers.h"
 
+#include <algorithm>
 #include <map>
 #include <tuple>
 
@@ -87,6 +88,36 @@ std::vector<Receiver> makeReceivers(const Scene& scene, const ReceiverRule& rule
             r.point += kVertexNudge * toward;
         }
     }
+    return out;
+}
+
+std::vector<size_t> parseIndexList(const std::string& text, const std::string& option) {
+    const auto bad = [&](const std::string& why) {
+        return InputError(option, 0, "expected indices and ranges like 0,5,10-12, got '" + text + "': " + why);
+    };
+    const auto number = [&](const std::string& item) {
+        if (item.empty() || item.size() > 12 || item.find_first_not_of("0123456789") != std::string::npos)
+            throw bad("'" + item + "' is not a non-negative integer");
+        return size_t(std::stoull(item));
+    };
+    std::vector<size_t> out;
+    size_t start = 0;
+    while (start <= text.size()) {
+        const size_t comma = std::min(text.find(',', start), text.size());
+        const std::string item = text.substr(start, comma - start);
+        const size_t dash = item.find('-');
+        if (dash == std::string::npos) {
+            out.push_back(number(item));
+        } else {
+            const size_t lo = number(item.substr(0, dash)), hi = number(item.substr(dash + 1));
+            if (hi < lo) throw bad("range " + item + " runs backwards");
+            if (hi - lo >= 10'000'000) throw bad("range " + item + " is too long");
+            for (size_t k = lo; k <= hi; ++k) out.push_back(k);
+        }
+        start = comma + 1;
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
 }
 

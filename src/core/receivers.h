@@ -32,4 +32,8 @@ struct Receiver {
 // K×K Gauss rule of core/quadrature.h over each patch (weights sum to A_i).
 std::vector<Receiver> makeReceivers(const Scene& scene, const ReceiverRule& rule);
 
+// A selection of receivers by index, e.g. "0,5,10-12" (single indices and inclusive ranges, comma-
+// separated): sorted, without repeats. Throws InputError naming `option` for anything else.
+std::vector<size_t> parseIndexList(const std::string& text, const std::string& option);
+
 }  // namespace ff
