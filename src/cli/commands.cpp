@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,10 +21,14 @@
 #include "core/builtin_scenes.h"
 #include "core/error.h"
 #include "core/matrix.h"
+#include "core/scene_hash.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
+#endif
+#ifdef FF_WITH_EXR
+#include "io/exr/item_buffer_exr.h"
 #endif
 
 namespace ff::cli {
@@ -122,6 +127,24 @@ ProjectionOptions projectionOptions(const std::string& method, const ProjectionA
                                         " is not available (install the GL headers: scripts/setup.sh)");
 }
 
+[[maybe_unused]] [[noreturn]] void noExr(const std::string& what) {
+    throw InputError(what, 0, "this formfactor was built without OpenEXR, so item-buffer dumps are not available "
+                              "(install libopenexr-dev: scripts/setup.sh)");
+}
+
+// --at and --normal (normalised), shared by point and dump.
+struct PointReceiver {
+    Vec3 at, normal;
+};
+
+PointReceiver parsePointReceiver(const std::string& at, const std::string& normal) {
+    PointReceiver r{parseVector(at, "--at"), parseVector(normal, "--normal")};
+    const double len = length(r.normal);
+    if (!(len > 0.0)) throw InputError("--normal", 0, "the normal must not be the zero vector");
+    r.normal /= len;
+    return r;
+}
+
 struct ComputeArgs {
     std::string scene = "builtin:cornell";
     std::string method = "exact";
@@ -133,6 +156,8 @@ struct ComputeArgs {
     bool bySurface = false;
     int threads = 0;
     bool quiet = false;
+    std::string dumpDir;        // --dump-item-buffers
+    std::string dumpReceivers;  // --dump-receivers; empty: receiver 0
 };
 
 int runCompute(const ComputeArgs& a) {
@@ -140,10 +165,22 @@ int runCompute(const ComputeArgs& a) {
     nlohmann::json report;
     std::vector<std::string> warnings;
     if (!a.output.empty()) matrixFormatForPath(a.output);  // fail before the work, not after
+    const bool projection = isProjectionMethod(a.method);
+    std::vector<size_t> dumpList;
+    if (!a.dumpReceivers.empty() && a.dumpDir.empty())
+        throw InputError("--dump-receivers", 0, "needs --dump-item-buffers DIR");
+    if (!a.dumpDir.empty()) {
+        if (!projection)
+            throw InputError("--dump-item-buffers", 0, "item buffers exist only for --method hemicube or plane");
+        dumpList = parseIndexList(a.dumpReceivers.empty() ? "0" : a.dumpReceivers, "--dump-receivers");
+#ifdef FF_WITH_EXR
+        prepareDumpDirectory(a.dumpDir);
+#else
+        noExr("--dump-item-buffers");
+#endif
+    }
     const Scene scene = loadScene(a.scene);
     const double tLoad = secondsSince(t0);
-
-    const bool projection = isProjectionMethod(a.method);
     PairOptions options;
     options.method = a.method == "exact" ? PairMethod::Exact
                      : a.method == "contour" ? PairMethod::Contour
@@ -172,7 +209,20 @@ int runCompute(const ComputeArgs& a) {
 #ifdef FF_WITH_GL
         const std::vector<Receiver> receivers = makeReceivers(scene, rule);
         receiverCount = receivers.size();
+        if (!dumpList.empty() && dumpList.back() >= receiverCount) {
+            throw InputError("--dump-receivers", 0,
+                             "there is no receiver " + std::to_string(dumpList.back()) + ": " + a.scene + " with --receivers " +
+                                 rule.describe() + " has " + std::to_string(receiverCount) + " (0 to " +
+                                 std::to_string(receiverCount - 1) + ")");
+        }
         ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
+#ifdef FF_WITH_EXR
+        if (!dumpList.empty()) {
+            estimator.setDumpSink(
+                [&](size_t r) { return std::binary_search(dumpList.begin(), dumpList.end(), r); },
+                [&](ItemBufferDump& d) { writeItemBufferExr(receiverDumpPath(a.dumpDir, size_t(d.receiverIndex)), d); });
+        }
+#endif
         f = assembleFromReceivers(scene, receivers, estimator, options.progress);
         rasterReport = estimator.report();
 #else
@@ -207,6 +257,8 @@ int runCompute(const ComputeArgs& a) {
                       {"backend", a.projection.backend}, {"delta", a.projection.delta}};
             if (a.method == "plane") params["plane_extent"] = a.projection.planeExtent;
             report["receiver_count"] = receiverCount;
+            if (!a.dumpDir.empty())
+                report["item_buffer_dumps"] = {{"directory", a.dumpDir}, {"receivers", dumpList}};
             report["raster"] = rasterReport;
             report["visibility"] = "item-buffer";
         } else {
@@ -245,6 +297,8 @@ int runCompute(const ComputeArgs& a) {
             std::printf("matrix     %s (%zux%zu%s)\n", a.output.c_str(), written.n, written.n,
                         a.bySurface ? ", per surface" : "");
         if (!a.report.empty()) std::printf("report     %s\n", a.report.c_str());
+        if (!a.dumpDir.empty())
+            std::printf("dumps      %zu item buffers in %s\n", dumpList.size(), a.dumpDir.c_str());
     }
     return 0;
 }
@@ -258,11 +312,7 @@ struct PointArgs {
 };
 
 int runPoint(const PointArgs& a) {
-    const Vec3 at = parseVector(a.at, "--at");
-    Vec3 n = parseVector(a.normal, "--normal");
-    const double len = length(n);
-    if (!(len > 0.0)) throw InputError("--normal", 0, "the normal must not be the zero vector");
-    n /= len;
+    const auto [at, n] = parsePointReceiver(a.at, a.normal);
     const Scene scene = loadScene(a.scene);
     const Vec3 p = at - scene.origin;
     std::vector<double> row;
@@ -286,6 +336,70 @@ int runPoint(const PointArgs& a) {
     return 0;
 }
 
+struct DumpArgs {
+    std::string scene = "builtin:cornell";
+    std::string at, normal;
+    std::string method = "hemicube";
+    ProjectionArgs projection;
+    std::string output;
+};
+
+// One receiver's item buffer, rendered exactly as `point` renders it, written as OpenEXR.
+int runDump(const DumpArgs& a) {
+    const auto [at, n] = parsePointReceiver(a.at, a.normal);
+    const std::string ext = a.output.size() >= 4 ? a.output.substr(a.output.size() - 4) : "";
+    if (ext != ".exr" && ext != ".EXR") throw InputError(a.output, 0, "the dump is OpenEXR: --output must end in .exr");
+#if defined(FF_WITH_GL) && defined(FF_WITH_EXR)
+    const Scene scene = loadScene(a.scene);
+    ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
+    ItemBufferDump dump;
+    estimator.setDumpSink({}, [&](ItemBufferDump& d) {
+        d.point = at;  // as given, not origin + (at - origin)
+        d.receiverIndex = -1;
+        dump = std::move(d);
+    });
+    std::vector<double> row(scene.patches.size(), 0.0);
+    estimator.addRow(at - scene.origin, n, row);
+    writeItemBufferExr(a.output, dump);
+    size_t seen = 0;
+    for (double f : row) seen += f > 0.0;
+    std::printf("item buffer %s: %s, %s, %zu of %zu patches seen\n", a.output.c_str(), dump.layout.describe().c_str(),
+                dump.backend.c_str(), seen, row.size());
+    return 0;
+#elif defined(FF_WITH_EXR)
+    noGl(a.method);
+#else
+    noExr("dump");
+#endif
+}
+
+struct ReduceArgs {
+    std::string input;
+    std::string scene;  // optional: checked against the dump's scene hash
+};
+
+// The row of a dump from its IDs alone: the same reduction as `point`, so the same CSV line.
+int runReduce(const ReduceArgs& a) {
+#ifdef FF_WITH_EXR
+    const ItemBufferDump dump = readItemBufferExr(a.input);
+    if (!a.scene.empty()) {
+        const Scene scene = loadScene(a.scene);
+        const std::string hash = sceneHashString(scene);
+        if (hash != dump.sceneHash || scene.patches.size() != dump.patchCount) {
+            throw InputError(a.input, 0,
+                             "was rendered from another scene: the dump's scene (" + dump.sceneSource + ", " +
+                                 std::to_string(dump.patchCount) + " patches) has hash " + dump.sceneHash + ", " +
+                                 a.scene + " (" + std::to_string(scene.patches.size()) + " patches) has " + hash);
+        }
+    }
+    const std::vector<double> row = reduceItemBufferDump(dump);
+    std::printf("%s\n", csvLine(row.data(), row.size()).c_str());
+    return 0;
+#else
+    noExr("reduce");
+#endif
+}
+
 int runScenes() {
     for (const BuiltinSceneInfo& info : builtinScenes()) {
         std::printf("builtin:%s\n    %s\n", info.name.c_str(), info.description.c_str());
@@ -299,10 +413,20 @@ int runScenes() {
 int run(int argc, char** argv) {
     CLI::App app{"formfactor: radiosity form factors (view factors) between the polygons of a scene.\n"
                  "F[i][j] is the fraction of the energy leaving patch i that reaches patch j."};
-    #ifdef FF_WITH_GL
-    const char* layers = " (layers: core, itembuffer, raster: EGL + OSMesa)";
-#else
-    const char* layers = " (layers: core, itembuffer; built without GL)";
+    std::string layers = " (layers: core, itembuffer";
+#ifdef FF_WITH_GL
+    layers += ", raster: EGL + OSMesa";
+#endif
+#ifdef FF_WITH_EXR
+    layers += ", exr: OpenEXR ";
+    layers += openExrVersion();
+#endif
+    layers += ")";
+#ifndef FF_WITH_GL
+    layers += "; built without GL";
+#endif
+#ifndef FF_WITH_EXR
+    layers += "; built without OpenEXR";
 #endif
     app.set_version_flag("--version", std::string("formfactor ") + FF_VERSION + layers);
     app.require_subcommand(1);
@@ -354,6 +478,12 @@ int run(int argc, char** argv) {
             ->capture_default_str();
     };
     addProjectionOptions(c, compute.projection);
+    c->add_option("--dump-item-buffers", compute.dumpDir,
+                  "hemicube/plane: write the item buffers of the receivers chosen by --dump-receivers as OpenEXR to "
+                  "DIR/receiver-NNNNNN.exr (DIR is created if missing; see `formfactor dump`)");
+    c->add_option("--dump-receivers", compute.dumpReceivers,
+                  "Receivers to dump, by index in rendering order (patch order; --receivers gauss:K gives K×K per "
+                  "patch): indices and ranges like 0,5,10-12. Default: receiver 0 only");
 
     PointArgs point;
     CLI::App* p = app.add_subcommand("point", "Form factors from a differential area to every patch (one CSV line)");
@@ -370,12 +500,34 @@ int run(int argc, char** argv) {
         ->capture_default_str();
     addProjectionOptions(p, point.projection);
 
+    DumpArgs dump;
+    CLI::App* d = app.add_subcommand(
+        "dump", "Write one receiver's item buffer as OpenEXR (IDs, delta form factors, depth, colour preview)");
+    d->add_option("scene", dump.scene, "OBJ file or builtin:NAME[?k=v&...]")->capture_default_str();
+    d->add_option("--at", dump.at, "Position X,Y,Z of the receiver (scene coordinates)")->required();
+    d->add_option("--normal", dump.normal, "Normal X,Y,Z of the receiver (normalised here)")->required();
+    d->add_option("--method", dump.method, "hemicube (N×3N atlas) or plane (N×N)")
+        ->check(CLI::IsMember({"hemicube", "plane"}))
+        ->capture_default_str();
+    addProjectionOptions(d, dump.projection);
+    d->add_option("--output", dump.output, "FILE.exr to write")->required();
+
+    ReduceArgs reduce;
+    CLI::App* rd = app.add_subcommand(
+        "reduce", "Recompute the row of an item-buffer dump from its IDs (the same CSV line as `point`)");
+    rd->add_option("file", reduce.input, "FILE.exr written by `dump` or `compute --dump-item-buffers`")->required();
+    rd->add_option("scene", reduce.scene,
+                   "Optional: the scene it was rendered from, checked against the dump's scene hash");
+
     app.add_subcommand("scenes", "List the built-in scenes and their parameters");
 
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
-        if (command != "compute" && command != "point" && command != "scenes") {
-            std::fprintf(stderr, "formfactor: error: unknown command '%s' (expected compute, point or scenes; see --help)\n",
+        if (command != "compute" && command != "point" && command != "dump" && command != "reduce" &&
+            command != "scenes") {
+            std::fprintf(stderr,
+                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce or scenes; "
+                         "see --help)\n",
                          command.c_str());
             return 2;
         }
@@ -395,6 +547,8 @@ int run(int argc, char** argv) {
     try {
         if (c->parsed()) return runCompute(compute);
         if (p->parsed()) return runPoint(point);
+        if (d->parsed()) return runDump(dump);
+        if (rd->parsed()) return runReduce(reduce);
         return runScenes();
     } catch (const InputError& e) {
         std::fprintf(stderr, "formfactor: error: %s\n", e.what());

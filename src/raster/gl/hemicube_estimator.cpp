@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/error.h"
+#include "core/scene_hash.h"
 #include "raster/reduce.h"
 
 namespace ff {
@@ -24,13 +25,44 @@ ProjectionRowEstimator::ProjectionRowEstimator(const Scene& scene, const Project
     : options_(options),
       context_(createOffscreenContext(options.backend)),
       renderer_(std::make_unique<ItemBufferRenderer>(*context_, scene, layoutFor(options))),
-      table_(cachedTable(renderer_->layout(), options.rule)) {}
+      table_(cachedTable(renderer_->layout(), options.rule)),
+      sceneOrigin_(scene.origin),
+      sceneSource_(scene.source),
+      sceneHash_(sceneHashString(scene)),
+      patchCount_(scene.patches.size()) {}
+
+void ProjectionRowEstimator::setDumpSink(DumpSelect select, DumpSink sink) {
+    dumpSelect_ = std::move(select);
+    dumpSink_ = std::move(sink);
+}
 
 void ProjectionRowEstimator::addRow(const Vec3& point, const Vec3& normal, std::span<double> row) {
-    renderer_->render(point, normal, ids_);
+    const size_t receiver = receiversSeen_++;
+    const bool dump = dumpSink_ && (!dumpSelect_ || dumpSelect_(receiver));
+    if (dump) {
+        renderer_->render(point, normal, ids_, depth_);
+    } else {
+        renderer_->render(point, normal, ids_);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     coveredSum_ += reduceItemBuffer(ids_, table_, row);
     reduceSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!dump) return;
+    ItemBufferDump d;
+    d.layout = renderer_->layout();
+    d.rule = options_.rule;
+    d.ids = ids_;
+    d.depth = depth_;
+    d.point = sceneOrigin_ + point;
+    d.normal = normal;
+    d.eyeOffset = renderer_->eyeOffset();
+    d.backend = context_->backend();
+    d.renderer = context_->renderer();
+    d.sceneSource = sceneSource_;
+    d.sceneHash = sceneHash_;
+    d.patchCount = patchCount_;
+    d.receiverIndex = int(receiver);
+    dumpSink_(d);
 }
 
 nlohmann::json ProjectionRowEstimator::report() const {

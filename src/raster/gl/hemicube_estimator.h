@@ -1,11 +1,14 @@
 // RowEstimator for the hemicube and the single plane: render the receiver's item buffer with GL, reduce
 // it on the CPU with the delta form-factor table (double accumulators).
 #pragma once
+#include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/row_estimator.h"
 #include "raster/delta_form_factors.h"
+#include "raster/item_buffer_dump.h"
 #include "raster/gl/item_buffer_renderer.h"
 
 namespace ff {
@@ -25,6 +28,14 @@ public:
     void addRow(const Vec3& point, const Vec3& normal, std::span<double> row) override;
     nlohmann::json report() const override;
 
+    // Item-buffer dumps: addRow counts receivers from 0; for each receiver that `select` accepts, the
+    // item buffer is rendered with depth (a second readback) and, after its row is reduced, handed to
+    // `sink` with the point in absolute scene coordinates and receiverIndex set to that count. Without a
+    // sink (the default) addRow renders the IDs alone.
+    using DumpSelect = std::function<bool(size_t receiver)>;
+    using DumpSink = std::function<void(ItemBufferDump& dump)>;
+    void setDumpSink(DumpSelect select, DumpSink sink);
+
     // The last receiver's item buffer (for dumps and tests).
     const std::vector<uint32_t>& lastItemBuffer() const { return ids_; }
     const DeltaFormFactorTable& table() const { return table_; }
@@ -37,6 +48,13 @@ private:
     std::unique_ptr<ItemBufferRenderer> renderer_;
     const DeltaFormFactorTable& table_;
     std::vector<uint32_t> ids_;
+    std::vector<float> depth_;
+    DumpSelect dumpSelect_;
+    DumpSink dumpSink_;
+    size_t receiversSeen_ = 0;
+    Vec3 sceneOrigin_;
+    std::string sceneSource_, sceneHash_;
+    size_t patchCount_ = 0;
     double reduceSeconds_ = 0.0;
     double coveredSum_ = 0.0;
 };
