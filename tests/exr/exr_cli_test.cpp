@@ -38,7 +38,10 @@ std::vector<std::string> lines(const std::string& text) {
     return out;
 }
 
-bool noGl(const test::CommandResult& r) { return r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos; }
+bool noGl(const test::CommandResult& r) {
+    return r.exitCode == 2 && (r.err.find("no headless OpenGL") != std::string::npos ||
+                               r.err.find("built without the GL rasterizers") != std::string::npos);
+}
 
 // Like the GL tests: skip without a context, fail in CI.
 #define FF_SKIP_WITHOUT_GL(r)                                                                      \

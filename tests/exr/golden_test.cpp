@@ -155,6 +155,11 @@ TEST_P(Golden, ReferenceAgreesWithTableAndCpuRayCaster) {
 }
 
 #ifdef FF_WITH_GL
+}  // namespace
+// For test names and messages (found by argument-dependent lookup, so in ff itself).
+void PrintTo(GlBackend b, std::ostream* os) { *os << test::backendName(b); }
+namespace {
+
 class GoldenGl : public ::testing::TestWithParam<std::tuple<GoldenCase, GlBackend>> {};
 
 TEST_P(GoldenGl, MatchesReference) {

@@ -5,14 +5,16 @@
 //   depth  FLOAT  distance from the eye along the face's forward axis, scene units; +inf: nothing
 //   R,G,B  HALF   preview: IDs hashed to colours, nothing black, back faces dark grey
 // Rows are flipped (EXR row y = atlas row height-1-y), so the atlas shows upright with the top face at
-// the bottom of the image. Header attributes (all prefixed ff): format, version, receiver point and normal,
-// method, resolution, plane half-width, delta rule, face layout, row order, backend, GL renderer, scene
-// source and hash, patch count, receiver index. `reduce` uses the IDs and the attributes only (the dff
-// channel is float; the row is rebuilt from the exact double table).
+// the bottom of the image. Header attributes, all prefixed ff: Format ("formfactor item buffer", what
+// marks a dump), FormatVersion, Version, ReceiverPoint and ReceiverNormal (v3d, absolute), Receiver (the
+// same as text), ReceiverIndex, EyeOffset, Method, Resolution, PlaneHalfWidth, DeltaRule, FaceLayout,
+// RowOrder, Id and Depth (meanings), Backend, GlRenderer, SceneSource, SceneHash, PatchCount. `reduce`
+// uses the IDs and the attributes only: the dff channel is float, the row comes from the double table.
 #pragma once
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "raster/item_buffer_dump.h"
 
