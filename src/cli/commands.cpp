@@ -21,6 +21,8 @@
 #include "core/builtin_scenes.h"
 #include "core/error.h"
 #include "core/matrix.h"
+#include "core/receivers.h"
+#include "core/row_estimator.h"
 #include "core/scene_hash.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
@@ -346,7 +348,7 @@ struct DumpArgs {
 
 // One receiver's item buffer, rendered exactly as `point` renders it, written as OpenEXR.
 int runDump(const DumpArgs& a) {
-    const auto [at, n] = parsePointReceiver(a.at, a.normal);
+    const PointReceiver receiver = parsePointReceiver(a.at, a.normal);
     const std::string ext = a.output.size() >= 4 ? a.output.substr(a.output.size() - 4) : "";
     if (ext != ".exr" && ext != ".EXR") throw InputError(a.output, 0, "the dump is OpenEXR: --output must end in .exr");
 #if defined(FF_WITH_GL) && defined(FF_WITH_EXR)
@@ -354,12 +356,12 @@ int runDump(const DumpArgs& a) {
     ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
     ItemBufferDump dump;
     estimator.setDumpSink({}, [&](ItemBufferDump& d) {
-        d.point = at;  // as given, not origin + (at - origin)
+        d.point = receiver.at;  // as given, not origin + (at - origin)
         d.receiverIndex = -1;
         dump = std::move(d);
     });
     std::vector<double> row(scene.patches.size(), 0.0);
-    estimator.addRow(at - scene.origin, n, row);
+    estimator.addRow(receiver.at - scene.origin, receiver.normal, row);
     writeItemBufferExr(a.output, dump);
     size_t seen = 0;
     for (double f : row) seen += f > 0.0;
@@ -367,8 +369,10 @@ int runDump(const DumpArgs& a) {
                 dump.backend.c_str(), seen, row.size());
     return 0;
 #elif defined(FF_WITH_EXR)
+    static_cast<void>(receiver);
     noGl(a.method);
 #else
+    static_cast<void>(receiver);
     noExr("dump");
 #endif
 }
@@ -396,6 +400,7 @@ int runReduce(const ReduceArgs& a) {
     std::printf("%s\n", csvLine(row.data(), row.size()).c_str());
     return 0;
 #else
+    static_cast<void>(a);
     noExr("reduce");
 #endif
 }

@@ -221,8 +221,9 @@ TEST_F(ExrCli, BadPathsAndFilesExitWith2) {
         const bool compute = args.rfind("compute", 0) == 0;
         const auto r = ff(args + (compute ? " --output " + path("F.csv") : ""));
         EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.err;
-        EXPECT_NE(r.err.find(expand(c.message, dir_)), std::string::npos) << args << "\n" << r.err;
         EXPECT_FALSE(std::filesystem::exists(path("F.csv"))) << args;
+        if (noGl(r) && r.err.find("built without") != std::string::npos) continue;  // a GL-less build stops there
+        EXPECT_NE(r.err.find(expand(c.message, dir_)), std::string::npos) << args << "\n" << r.err;
         EXPECT_FALSE(std::filesystem::exists(path("d.exr"))) << args;
     }
 }

@@ -44,7 +44,7 @@ void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.name; }
 // the pixels (and at least 4). The CPU ray caster (ties broken by its own rule) measured 16 of 3072
 // (cube: the pixel centres on the four diagonals where the walls' corners project in the top face are
 // exact ties; 32 such centres lie outside the ceiling, so at most 32 can differ), 2 of 6912 and 1 of 1024.
-size_t glEdgeAllowance(const std::string& renderer, size_t pixels) {
+[[maybe_unused]] size_t glEdgeAllowance(const std::string& renderer, size_t pixels) {
     if (renderer.rfind("llvmpipe", 0) == 0) return 0;
     return std::max<size_t>(4, pixels / 500);
 }
@@ -69,7 +69,7 @@ bool updating() {
     return v && std::string(v) == "1";
 }
 
-ItemBufferLayout layoutOf(const GoldenCase& c) {
+[[maybe_unused]] ItemBufferLayout layoutOf(const GoldenCase& c) {
     return c.method == ProjectionMethod::Hemicube ? ItemBufferLayout::hemicube(c.resolution)
                                                   : ItemBufferLayout::plane(c.resolution, c.planeHalfWidth);
 }
