@@ -9,7 +9,9 @@ const char* projectionMethodName(ProjectionMethod method) {
     return method == ProjectionMethod::Hemicube ? "hemicube" : "plane";
 }
 
-const char* deltaRuleName(DeltaRule rule) { return rule == DeltaRule::Exact ? "exact" : "centre"; }
+const char* deltaRuleName(DeltaRule rule) {
+    return rule == DeltaRule::Exact ? "exact" : "centre";
+}
 
 void checkItemBufferDump(const ItemBufferDump& dump, const std::string& where) {
     const size_t pixels = size_t(dump.layout.width) * size_t(dump.layout.height);
@@ -17,8 +19,7 @@ void checkItemBufferDump(const ItemBufferDump& dump, const std::string& where) {
         throw InputError(where, 0,
                          "inconsistent item buffer: " + std::to_string(dump.ids.size()) + " IDs and " +
                              std::to_string(dump.depth.size()) + " depths for the " +
-                             std::to_string(dump.layout.width) + "x" + std::to_string(dump.layout.height) +
-                             " layout");
+                             std::to_string(dump.layout.width) + "x" + std::to_string(dump.layout.height) + " layout");
     }
     for (size_t k = 0; k < pixels; ++k) {
         const uint32_t id = dump.ids[k];
@@ -26,9 +27,8 @@ void checkItemBufferDump(const ItemBufferDump& dump, const std::string& where) {
             throw InputError(where, 0,
                              "inconsistent item buffer: pixel x=" + std::to_string(k % size_t(dump.layout.width)) +
                                  " y=" + std::to_string(k / size_t(dump.layout.width)) +
-                                 " (from the bottom) holds patch ID " +
-                                 std::to_string(id) + " but the scene has " + std::to_string(dump.patchCount) +
-                                 " patches");
+                                 " (from the bottom) holds patch ID " + std::to_string(id) + " but the scene has " +
+                                 std::to_string(dump.patchCount) + " patches");
         }
     }
 }

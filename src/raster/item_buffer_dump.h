@@ -14,18 +14,18 @@ namespace ff {
 struct ItemBufferDump {
     ItemBufferLayout layout;  // from ItemBufferLayout::hemicube or ::plane (so cachedTable finds its table)
     DeltaRule rule = DeltaRule::Exact;
-    std::vector<uint32_t> ids;  // layout.width × layout.height, row 0 at the bottom (GL order); kNoPatch, kBackFace
-    std::vector<float> depth;   // same shape: distance from the eye along the face's forward axis (scene
-                                // units), +inf where nothing was hit
-    Vec3 point{0.0};            // receiver, absolute scene coordinates
+    std::vector<uint32_t> ids;   // layout.width × layout.height, row 0 at the bottom (GL order); kNoPatch, kBackFace
+    std::vector<float> depth;    // same shape: distance from the eye along the face's forward axis (scene
+                                 // units), +inf where nothing was hit
+    Vec3 point{0.0};             // receiver, absolute scene coordinates
     Vec3 normal{0.0, 0.0, 1.0};  // its unit normal
-    double eyeOffset = 0.0;     // the eye sat this far above the point along the normal (scene units)
-    std::string backend;        // "egl-surfaceless", "egl-device", "osmesa", "cpu-reference", ...
-    std::string renderer;       // GL_RENDERER, or empty
-    std::string sceneSource;    // file path or builtin:... spec
-    std::string sceneHash;      // sceneHashString (core/scene_hash.h)
-    size_t patchCount = 0;      // entries of the row
-    int receiverIndex = -1;     // index among compute's receivers; -1 for a point given with --at
+    double eyeOffset = 0.0;      // the eye sat this far above the point along the normal (scene units)
+    std::string backend;         // "egl-surfaceless", "egl-device", "osmesa", "cpu-reference", ...
+    std::string renderer;        // GL_RENDERER, or empty
+    std::string sceneSource;     // file path or builtin:... spec
+    std::string sceneHash;       // sceneHashString (core/scene_hash.h)
+    size_t patchCount = 0;       // entries of the row
+    int receiverIndex = -1;      // index among compute's receivers; -1 for a point given with --at
 };
 
 const char* projectionMethodName(ProjectionMethod method);  // "hemicube", "plane"

@@ -22,7 +22,9 @@ namespace {
 
 const std::string kExe = FF_FORMFACTOR_EXE;
 
-test::CommandResult ff(const std::string& args) { return test::runCommand(kExe + " " + args); }
+test::CommandResult ff(const std::string& args) {
+    return test::runCommand(kExe + " " + args);
+}
 
 std::string slurp(const std::string& path) {
     std::ifstream in(path);
@@ -44,11 +46,11 @@ bool noGl(const test::CommandResult& r) {
 }
 
 // Like the GL tests: skip without a context, fail in CI.
-#define FF_SKIP_WITHOUT_GL(r)                                                                      \
-    if (noGl(r)) {                                                                                 \
-        const char* ci = std::getenv("CI");                                                        \
-        if (ci && std::string(ci) == "true") FAIL() << "CI must run the GL tests: " << (r).err;    \
-        GTEST_SKIP() << (r).err;                                                                   \
+#define FF_SKIP_WITHOUT_GL(r)                                                                   \
+    if (noGl(r)) {                                                                              \
+        const char* ci = std::getenv("CI");                                                     \
+        if (ci && std::string(ci) == "true") FAIL() << "CI must run the GL tests: " << (r).err; \
+        GTEST_SKIP() << (r).err;                                                                \
     }
 
 class ExrCli : public ::testing::Test {
@@ -70,7 +72,8 @@ TEST_F(ExrCli, ReduceOfADumpPrintsExactlyThePointRow) {
         {"builtin:cube", "--at 0.3,0.6,0 --normal 0,0,1", "--method hemicube --resolution 32"},
         {"'builtin:cornell?blocks=1'", "--at 50,40,300 --normal -1,-2,-1", "--method hemicube --resolution 64"},
         {"builtin:cube", "--at 0.5,0.5,0.5 --normal 1,2,3", "--method hemicube --resolution 16 --delta centre"},
-        {"'builtin:cornell?blocks=1'", "--at 100,10,400 --normal 0,1,0", "--method plane --resolution 32 --plane-extent 3"},
+        {"'builtin:cornell?blocks=1'", "--at 100,10,400 --normal 0,1,0",
+         "--method plane --resolution 32 --plane-extent 3"},
     };
     for (const DumpCase& c : cases) {
         SCOPED_TRACE(c.scene + " " + c.receiver + " " + c.options);
@@ -91,22 +94,34 @@ TEST_F(ExrCli, ReduceOfADumpPrintsExactlyThePointRow) {
 
 // The standard tool reads the dump and shows the channels and the attributes a person needs.
 TEST_F(ExrCli, ExrheaderListsChannelsAndAttributes) {
-    const auto d = ff("dump builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method plane --resolution 8 --output " +
-                      path("p.exr"));
+    const auto d =
+        ff("dump builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method plane --resolution 8 --output " + path("p.exr"));
     FF_SKIP_WITHOUT_GL(d);
     ASSERT_EQ(d.exitCode, 0) << d.err;
     if (!std::filesystem::exists("/usr/bin/exrheader")) GTEST_SKIP() << "exrheader not installed (package openexr)";
     const auto h = test::runCommand("/usr/bin/exrheader " + path("p.exr"));
     ASSERT_EQ(h.exitCode, 0) << h.err;
-    for (const char* line :
-         {"id, 32-bit unsigned integer", "dff, 32-bit floating-point", "depth, 32-bit floating-point",
-          "R, 16-bit floating-point", "G, 16-bit floating-point", "B, 16-bit floating-point", "compression (type compression): zip",
-          "ffMethod (type string): \"plane\"", "ffResolution (type int): 8", "ffPlaneHalfWidth (type double): 10",
-          "ffDeltaRule (type string): \"exact\"", "ffFaceLayout (type string): \"single plane 8x8",
-          "ffReceiver (type string): \"--at 0.5,0.5,0 --normal 0,0,1\"", "ffReceiverPoint (type v3d)",
-          "ffReceiverNormal (type v3d)", "ffBackend (type string): \"", "ffSceneSource (type string): \"builtin:cube\"",
-          "ffSceneHash (type string): \"fnv1a64:5cd04366f58eb463\"", "ffPatchCount (type int): 6",
-          "ffReceiverIndex (type int): -1", "dataWindow (type box2i): (0 0) - (7 7)"})
+    for (const char* line : {"id, 32-bit unsigned integer",
+                             "dff, 32-bit floating-point",
+                             "depth, 32-bit floating-point",
+                             "R, 16-bit floating-point",
+                             "G, 16-bit floating-point",
+                             "B, 16-bit floating-point",
+                             "compression (type compression): zip",
+                             "ffMethod (type string): \"plane\"",
+                             "ffResolution (type int): 8",
+                             "ffPlaneHalfWidth (type double): 10",
+                             "ffDeltaRule (type string): \"exact\"",
+                             "ffFaceLayout (type string): \"single plane 8x8",
+                             "ffReceiver (type string): \"--at 0.5,0.5,0 --normal 0,0,1\"",
+                             "ffReceiverPoint (type v3d)",
+                             "ffReceiverNormal (type v3d)",
+                             "ffBackend (type string): \"",
+                             "ffSceneSource (type string): \"builtin:cube\"",
+                             "ffSceneHash (type string): \"fnv1a64:5cd04366f58eb463\"",
+                             "ffPatchCount (type int): 6",
+                             "ffReceiverIndex (type int): -1",
+                             "dataWindow (type box2i): (0 0) - (7 7)"})
         EXPECT_NE(h.out.find(line), std::string::npos) << line << "\n" << h.out;
 }
 

@@ -1,7 +1,5 @@
 // Item-buffer dumps as OpenEXR without GL: round trips of synthetic dumps, the reduction from a dump,
 // and a negative test for every way a path or a file can be wrong.
-#include "io/exr/item_buffer_exr.h"
-
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -15,6 +13,7 @@
 
 #include "core/error.h"
 #include "exr/minimal_exr.h"
+#include "io/exr/item_buffer_exr.h"
 #include "raster/reduce.h"
 #include "support/test_support.h"
 
@@ -177,7 +176,8 @@ TEST_F(ExrDump, RejectsBadFilesNamingPathAndProblem) {
         {"empty.exr", "not an OpenEXR file"},
         {"truncated.exr", "corrupt or truncated OpenEXR file"},
         {"header-only.exr", "corrupt or truncated OpenEXR file"},
-        {"flipped.exr", "corrupt or truncated OpenEXR file: Error reading pixel data from image file. Data decompression"},
+        {"flipped.exr",
+         "corrupt or truncated OpenEXR file: Error reading pixel data from image file. Data decompression"},
         {"foreign.exr", "foreign OpenEXR file: no ffFormat attribute"},
         {"no-attributes.exr", "foreign OpenEXR file"},
     };
@@ -201,8 +201,8 @@ TEST_F(ExrDump, RejectsInconsistentDumps) {
 
 TEST_F(ExrDump, UnwritablePathsAreErrorsAndLeaveNothing) {
     const ItemBufferDump d = syntheticDump(ItemBufferLayout::plane(8, 1.0), DeltaRule::Exact, 7);
-    for (const std::string& bad : {std::string("/proc/ff-test.exr"), std::string("/dev/null/ff.exr"),
-                                  path("no/such/dir/d.exr")}) {
+    for (const std::string& bad :
+         {std::string("/proc/ff-test.exr"), std::string("/dev/null/ff.exr"), path("no/such/dir/d.exr")}) {
         const std::string message = errorOf([&] { writeItemBufferExr(bad, d); });
         EXPECT_EQ(message.rfind(bad + ": cannot write", 0), 0u) << message;
     }

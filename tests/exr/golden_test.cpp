@@ -9,8 +9,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -36,7 +36,9 @@ struct GoldenCase {
     size_t maxCpuEdgeMismatches;  // the CPU pixel-centre ray caster against the reference (measured, below)
 };
 
-void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const GoldenCase& c, std::ostream* os) {
+    *os << c.name;
+}
 
 // Stated edge-pixel allowances. GL: Mesa llvmpipe must reproduce the references exactly (measured on
 // Mesa 22.3.6: 0 differing pixels for EGL surfaceless and for OSMesa in every case; the references were
@@ -52,17 +54,38 @@ void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.name; }
 std::vector<GoldenCase> goldenCases() {
     return {
         // From the floor centre the ceiling's edges fall on pixel boundaries; the walls' corners on diagonals.
-        {"cube_floor_centre_hemicube32", "builtin:cube", {0.5, 0.5, 0.0}, {0, 0, 1}, ProjectionMethod::Hemicube, 32, 0, 32},
+        {"cube_floor_centre_hemicube32",
+         "builtin:cube",
+         {0.5, 0.5, 0.0},
+         {0, 0, 1},
+         ProjectionMethod::Hemicube,
+         32,
+         0,
+         32},
         // Near the ceiling corner looking down the diagonal: both blocks, the open front, edges at all angles.
-        {"cornell_blocks_corner_hemicube48", "builtin:cornell?blocks=1", {0.9, 0.85, 0.95},
-         glm::normalize(Vec3{-1, -1, -1}), ProjectionMethod::Hemicube, 48, 0, 12},
+        {"cornell_blocks_corner_hemicube48",
+         "builtin:cornell?blocks=1",
+         {0.9, 0.85, 0.95},
+         glm::normalize(Vec3{-1, -1, -1}),
+         ProjectionMethod::Hemicube,
+         48,
+         0,
+         12},
         // On the left wall, tilted toward the back: a plane of half-width 3 sees 52 of the 90 patches.
-        {"cornell_blocks_wall_plane32", "builtin:cornell?blocks=1", {0.0, 0.3, 0.5}, glm::normalize(Vec3{1, 0.2, 0}),
-         ProjectionMethod::Plane, 32, 3.0, 4},
+        {"cornell_blocks_wall_plane32",
+         "builtin:cornell?blocks=1",
+         {0.0, 0.3, 0.5},
+         glm::normalize(Vec3{1, 0.2, 0}),
+         ProjectionMethod::Plane,
+         32,
+         3.0,
+         4},
     };
 }
 
-std::string expectedPath(const GoldenCase& c) { return std::string(FF_SOURCE_DIR) + "/tests/exr/expected/" + c.name + ".exr"; }
+std::string expectedPath(const GoldenCase& c) {
+    return std::string(FF_SOURCE_DIR) + "/tests/exr/expected/" + c.name + ".exr";
+}
 
 bool updating() {
     const char* v = std::getenv("FF_UPDATE_GOLDEN");
@@ -84,7 +107,9 @@ IdComparison compareIds(const ItemBufferLayout& layout, const std::vector<uint32
                         const std::vector<uint32_t>& actual) {
     IdComparison r;
     const int w = layout.width, h = layout.height;
-    const auto at = [&](const std::vector<uint32_t>& ids, int x, int y) { return ids[size_t(y) * size_t(w) + size_t(x)]; };
+    const auto at = [&](const std::vector<uint32_t>& ids, int x, int y) {
+        return ids[size_t(y) * size_t(w) + size_t(x)];
+    };
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             if (at(expected, x, y) == at(actual, x, y)) continue;
@@ -139,7 +164,8 @@ TEST_P(Golden, ReferenceAgreesWithTableAndCpuRayCaster) {
     const DeltaFormFactorTable& table = cachedTable(e.layout, e.rule);
     ASSERT_EQ(dff.size(), table.weights.size());
     size_t changed = 0;
-    for (size_t k = 0; k < dff.size(); ++k) changed += std::abs(double(dff[k]) - table.weights[k]) > 1e-7 * table.weights[k];
+    for (size_t k = 0; k < dff.size(); ++k)
+        changed += std::abs(double(dff[k]) - table.weights[k]) > 1e-7 * table.weights[k];
     EXPECT_EQ(changed, 0u) << "delta form factors differ from the reference's by more than 1e-7 relative";
 
     ItemBufferDump cpu = e;
@@ -157,7 +183,9 @@ TEST_P(Golden, ReferenceAgreesWithTableAndCpuRayCaster) {
 #ifdef FF_WITH_GL
 }  // namespace
 // For test names and messages (found by argument-dependent lookup, so in ff itself).
-void PrintTo(GlBackend b, std::ostream* os) { *os << test::backendName(b); }
+void PrintTo(GlBackend b, std::ostream* os) {
+    *os << test::backendName(b);
+}
 namespace {
 
 class GoldenGl : public ::testing::TestWithParam<std::tuple<GoldenCase, GlBackend>> {};
@@ -165,7 +193,8 @@ class GoldenGl : public ::testing::TestWithParam<std::tuple<GoldenCase, GlBacken
 TEST_P(GoldenGl, MatchesReference) {
     const auto& [c, backend] = GetParam();
     FF_GL_CONTEXT_OR_SKIP(ctx, backend);
-    if (updating() && backend != GlBackend::Egl) GTEST_SKIP() << "FF_UPDATE_GOLDEN=1: the EGL case writes the reference";
+    if (updating() && backend != GlBackend::Egl)
+        GTEST_SKIP() << "FF_UPDATE_GOLDEN=1: the EGL case writes the reference";
     const Scene scene = makeBuiltinScene(c.scene);
     ProjectionOptions o;
     o.method = c.method;
@@ -217,10 +246,11 @@ TEST_P(GoldenGl, MatchesReference) {
         if (!infinite) depthError = std::max(depthError, std::abs(a - b) / std::abs(b));
         depthOff += infinite ? a != b : std::abs(a - b) > 1e-5 * std::abs(b);
     }
-    std::printf("[ golden   ] %s (%s, %s): %zu of %zu IDs differ (%zu interior, %zu allowed), row error %.3g "
-                "(bound %.3g), depth error %.3g relative\n",
-                c.name.c_str(), actual.backend.c_str(), actual.renderer.c_str(), ids.mismatches, e.ids.size(),
-                ids.interior, allowed, rowError, maxRowError, depthError);
+    std::printf(
+        "[ golden   ] %s (%s, %s): %zu of %zu IDs differ (%zu interior, %zu allowed), row error %.3g "
+        "(bound %.3g), depth error %.3g relative\n",
+        c.name.c_str(), actual.backend.c_str(), actual.renderer.c_str(), ids.mismatches, e.ids.size(), ids.interior,
+        allowed, rowError, maxRowError, depthError);
     EXPECT_EQ(ids.interior, 0u) << "mismatches away from edges: holes or wrong patches";
     EXPECT_LE(ids.mismatches, allowed) << actual.renderer;
     EXPECT_LE(rowError, maxRowError);

@@ -12,8 +12,8 @@
 namespace ff::test {
 
 struct MinimalExrChannel {
-    std::string name;    // channels must be given in alphabetical order
-    int pixelType;       // 0 UINT, 1 HALF, 2 FLOAT (4-byte values only here: UINT or FLOAT)
+    std::string name;              // channels must be given in alphabetical order
+    int pixelType;                 // 0 UINT, 1 HALF, 2 FLOAT (4-byte values only here: UINT or FLOAT)
     std::vector<uint32_t> values;  // width × height, row 0 at the top; FLOAT as their bit patterns
 };
 
@@ -44,8 +44,8 @@ inline void writeMinimalExr(const std::string& path, int width, int height,
         b.append(c.name).push_back('\0');
         i32(c.pixelType);
         b.append(4, '\0');  // pLinear, reserved
-        i32(1);  // x sampling
-        i32(1);  // y sampling
+        i32(1);             // x sampling
+        i32(1);             // y sampling
     }
     b.push_back('\0');
     attribute("compression", "compression", 1);

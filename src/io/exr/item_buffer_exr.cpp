@@ -15,13 +15,12 @@
 #include <ImfVecAttribute.h>
 #include <ImfVersion.h>
 #include <OpenEXRConfig.h>
-
 #include <half.h>
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -39,7 +38,8 @@ constexpr const char* kFormat = "formfactor item buffer";
 constexpr int kFormatVersion = 1;
 
 constexpr const char* kRowOrder = "EXR row y = atlas row height-1-y (GL rows are bottom-up): the image is upright";
-constexpr const char* kIdMeaning = "patch index; 4294967295 (0xffffffff) nothing seen, 4294967294 (0xfffffffe) back face";
+constexpr const char* kIdMeaning =
+    "patch index; 4294967295 (0xffffffff) nothing seen, 4294967294 (0xfffffffe) back face";
 constexpr const char* kDepthMeaning = "distance from the eye along the face's forward axis, scene units; inf: nothing";
 
 // "0.5,0.5,0": 17 significant digits (exrheader does not print v3d values).
@@ -49,8 +49,12 @@ std::string vectorText(const Vec3& v) {
     return text;
 }
 
-Imath::V3d toV3d(const Vec3& v) { return {v.x, v.y, v.z}; }
-Vec3 fromV3d(const Imath::V3d& v) { return {v.x, v.y, v.z}; }
+Imath::V3d toV3d(const Vec3& v) {
+    return {v.x, v.y, v.z};
+}
+Vec3 fromV3d(const Imath::V3d& v) {
+    return {v.x, v.y, v.z};
+}
 
 // Row y of the atlas (bottom-up) is row height-1-y of the file (top-down).
 template <class T>
@@ -104,7 +108,8 @@ void writeImage(const std::string& path, const Imf::Header& header, const Imf::F
 
 void requireExrPath(const std::string& path) {
     const std::string ext = std::filesystem::path(path).extension().string();
-    if (ext != ".exr" && ext != ".EXR") throw InputError(path, 0, "an item-buffer dump is OpenEXR: the path must end in .exr");
+    if (ext != ".exr" && ext != ".EXR")
+        throw InputError(path, 0, "an item-buffer dump is OpenEXR: the path must end in .exr");
 }
 
 template <class A>
@@ -138,14 +143,15 @@ ItemBufferDump dumpFromHeader(const Imf::Header& h) {
     }
     const int version = required<Imf::IntAttribute>(h, "ffFormatVersion", "int");
     if (version != kFormatVersion) {
-        throw InputError("formfactor item-buffer format version " + std::to_string(version) + ", this formfactor reads version " +
-                         std::to_string(kFormatVersion));
+        throw InputError("formfactor item-buffer format version " + std::to_string(version) +
+                         ", this formfactor reads version " + std::to_string(kFormatVersion));
     }
     ItemBufferDump d;
     const std::string method = required<Imf::StringAttribute>(h, "ffMethod", "string");
     const int n = required<Imf::IntAttribute>(h, "ffResolution", "int");
     const double a = required<Imf::DoubleAttribute>(h, "ffPlaneHalfWidth", "double");
-    if (n < 2 || n > 4096 || n % 2 != 0) throw InputError("inconsistent dump: ffResolution " + std::to_string(n) + " is not an even N in [2, 4096]");
+    if (n < 2 || n > 4096 || n % 2 != 0)
+        throw InputError("inconsistent dump: ffResolution " + std::to_string(n) + " is not an even N in [2, 4096]");
     if (method == "hemicube") {
         d.layout = ItemBufferLayout::hemicube(n);
     } else if (method == "plane") {
@@ -155,7 +161,8 @@ ItemBufferDump dumpFromHeader(const Imf::Header& h) {
         throw InputError("inconsistent dump: ffMethod '" + method + "' is neither hemicube nor plane");
     }
     const std::string rule = required<Imf::StringAttribute>(h, "ffDeltaRule", "string");
-    if (rule != "exact" && rule != "centre") throw InputError("inconsistent dump: ffDeltaRule '" + rule + "' is neither exact nor centre");
+    if (rule != "exact" && rule != "centre")
+        throw InputError("inconsistent dump: ffDeltaRule '" + rule + "' is neither exact nor centre");
     d.rule = rule == "exact" ? DeltaRule::Exact : DeltaRule::CentrePoint;
     d.point = fromV3d(required<Imf::V3dAttribute>(h, "ffReceiverPoint", "v3d"));
     d.normal = fromV3d(required<Imf::V3dAttribute>(h, "ffReceiverNormal", "v3d"));
@@ -172,9 +179,10 @@ ItemBufferDump dumpFromHeader(const Imf::Header& h) {
     requireChannel(h, "depth", Imf::FLOAT, "FLOAT");
     const Imath::Box2i& dw = h.dataWindow();
     if (dw.min.x != 0 || dw.min.y != 0 || dw.max.x + 1 != d.layout.width || dw.max.y + 1 != d.layout.height) {
-        throw InputError("inconsistent dump: data window (" + std::to_string(dw.min.x) + "," + std::to_string(dw.min.y) +
-                         ")-(" + std::to_string(dw.max.x) + "," + std::to_string(dw.max.y) + ") but " + d.layout.describe() +
-                         " needs (0,0)-(" + std::to_string(d.layout.width - 1) + "," + std::to_string(d.layout.height - 1) + ")");
+        throw InputError("inconsistent dump: data window (" + std::to_string(dw.min.x) + "," +
+                         std::to_string(dw.min.y) + ")-(" + std::to_string(dw.max.x) + "," + std::to_string(dw.max.y) +
+                         ") but " + d.layout.describe() + " needs (0,0)-(" + std::to_string(d.layout.width - 1) + "," +
+                         std::to_string(d.layout.height - 1) + ")");
     }
     return d;
 }
@@ -195,7 +203,9 @@ std::array<float, 3> itemBufferPreviewColour(uint32_t id) {
     return {channel(0), channel(8), channel(16)};
 }
 
-std::string openExrVersion() { return OPENEXR_VERSION_STRING; }
+std::string openExrVersion() {
+    return OPENEXR_VERSION_STRING;
+}
 
 void writeItemBufferExr(const std::string& path, const ItemBufferDump& dump) {
     requireExrPath(path);
@@ -220,8 +230,8 @@ void writeItemBufferExr(const std::string& path, const ItemBufferDump& dump) {
     header.insert("ffVersion", Imf::StringAttribute(FF_VERSION));
     header.insert("ffReceiverPoint", Imf::V3dAttribute(toV3d(dump.point)));
     header.insert("ffReceiverNormal", Imf::V3dAttribute(toV3d(dump.normal)));
-    header.insert("ffReceiver", Imf::StringAttribute("--at " + vectorText(dump.point) + " --normal " +
-                                                      vectorText(dump.normal)));
+    header.insert("ffReceiver",
+                  Imf::StringAttribute("--at " + vectorText(dump.point) + " --normal " + vectorText(dump.normal)));
     header.insert("ffEyeOffset", Imf::DoubleAttribute(dump.eyeOffset));
     header.insert("ffReceiverIndex", Imf::IntAttribute(dump.receiverIndex));
     header.insert("ffMethod", Imf::StringAttribute(projectionMethodName(layout.method)));
