@@ -60,14 +60,4 @@ double faceCoordinate(double lo, double hi, int count, double x) {
 double faceS(const FaceRect& face, double x) { return faceCoordinate(-face.sMax, face.sMax, face.width, x); }
 double faceT(const FaceRect& face, double y) { return faceCoordinate(face.tMin, face.tMax, face.height, y); }
 
-void tangentFrame(const Vec3& n, Vec3& u, Vec3& v) {
-    // Duff, Burgess, Christensen, Hery, Kensler, Liani, Villemin: "Building an Orthonormal Basis,
-    // Revisited" (JCGT 2017).
-    const double sign = std::copysign(1.0, n.z);
-    const double a = -1.0 / (sign + n.z);
-    const double b = n.x * n.y * a;
-    u = {1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
-    v = {b, sign + n.y * n.y * a, -n.y};
-}
-
 }  // namespace ff

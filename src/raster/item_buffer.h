@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/sampling.h"
 #include "core/vec.h"
 
 namespace ff {
@@ -51,8 +52,6 @@ struct ItemBufferLayout {
 double faceS(const FaceRect& face, double x);
 double faceT(const FaceRect& face, double y);
 
-// An orthonormal tangent frame for a unit normal (Duff et al. 2017, branchless and continuous
-// except at n.z = -1's seam): u × v = n.
-void tangentFrame(const Vec3& n, Vec3& u, Vec3& v);
+// tangentFrame(n, u, v), the receivers' orthonormal frame, is in core/sampling.h.
 
 }  // namespace ff
