@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "core/polygon.h"
 
 namespace ff {
 
@@ -105,6 +106,40 @@ void polygonQuadrature(std::span<const Vec3> polygon, const Vec3& normal, int or
             for (int j = 0; j < order; ++j) {
                 const double w = 0.5 * (g.nodes[j] + 1.0), ww = 0.5 * g.weights[j];
                 out.push_back({o + u * ((1.0 - w) * a + w * b), wu * ww * u * twiceArea});
+            }
+        }
+    }
+}
+
+void polygonMidpointSamples(std::span<const Vec3> polygon, const Vec3& normal, int order,
+                            std::vector<AreaSample>& out) {
+    FF_CHECK(order, >=, 1);
+    if (polygon.size() < 3) return;
+    const double h = 1.0 / double(order);
+    if (isConvexQuad(polygon, normal)) {
+        const Vec3 p0 = polygon[0], p1 = polygon[1], p2 = polygon[2], p3 = polygon[3];
+        for (int i = 0; i < order; ++i) {
+            const double u = (double(i) + 0.5) * h;
+            for (int j = 0; j < order; ++j) {
+                const double v = (double(j) + 0.5) * h;
+                const Vec3 xu = (1.0 - v) * (p1 - p0) + v * (p2 - p3);
+                const Vec3 xv = (1.0 - u) * (p3 - p0) + u * (p2 - p1);
+                const Vec3 x = p0 + u * (p1 - p0) + v * (p3 - p0) + u * v * (p0 - p1 + p2 - p3);
+                out.push_back({x, h * h * length(cross(xu, xv))});
+            }
+        }
+        return;
+    }
+    for (const auto& t : triangulatePolygon(polygon, normal)) {
+        const Vec3 o = polygon[size_t(t[0])];
+        const Vec3 a = polygon[size_t(t[1])] - o, b = polygon[size_t(t[2])] - o;
+        const double twiceArea = length(cross(a, b));
+        // Collapsed square: x = o + u((1-w) a + w b), |J| = u * twiceArea.
+        for (int i = 0; i < order; ++i) {
+            const double u = (double(i) + 0.5) * h;
+            for (int j = 0; j < order; ++j) {
+                const double w = (double(j) + 0.5) * h;
+                out.push_back({o + u * ((1.0 - w) * a + w * b), h * h * u * twiceArea});
             }
         }
     }

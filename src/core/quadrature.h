@@ -26,6 +26,15 @@ struct AreaSample {
 void polygonQuadrature(std::span<const Vec3> polygon, const Vec3& normal, int order,
                        std::vector<AreaSample>& out);
 
+// Midpoint rule of `order` × `order` cells with every point inside the polygon and every weight positive
+// (polygonQuadrature's fans put points outside concave polygons): a convex quadrilateral through its
+// bilinear map, anything else through each triangle of triangulatePolygon (core/polygon.h) on the
+// collapsed square, so order² points for triangles and convex quads, (m - 2)·order² for other m-gons.
+// The weights sum to the area. Appends to `out`. Used where the integrand is discontinuous (visibility),
+// which no Gauss rule integrates faster.
+void polygonMidpointSamples(std::span<const Vec3> polygon, const Vec3& normal, int order,
+                            std::vector<AreaSample>& out);
+
 // ∫ f over the polygon with polygonQuadrature's rule: Σ weight · f(point).
 template <class F>
 double integrateOverPolygon(std::span<const Vec3> polygon, const Vec3& normal, int order, F&& f) {
