@@ -69,7 +69,8 @@ Matrix computePairMatrix(const Scene& scene, const PairOptions& options) {
         forEachRow(n, options.threads, options.progress, [&](size_t i) {
             for (size_t j = i + 1; j < n; ++j) {
                 if (entirelyBehind(p[i], p[j]) || entirelyBehind(p[j], p[i])) continue;
-                const double g = exactAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal);
+                double g = exactAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal);
+                if (options.adjustExact) g = options.adjustExact(i, j, g);
                 f(i, j) = g / p[i].area;
                 f(j, i) = g / p[j].area;
             }

@@ -21,6 +21,10 @@ struct PairOptions {
     int threads = 0;  // 0: all hardware threads. Results do not depend on it.
     // Called from worker threads, serialised: (rows done, total rows).
     std::function<void(size_t, size_t)> progress;
+    // Exact only: called from the worker threads for every unordered pair i < j that exchanges energy,
+    // with g = A_i F_ij unoccluded; the value returned is stored instead (contour+visibility multiplies
+    // it by the visible fraction). Distinct pairs may be called concurrently. Empty: g is stored.
+    std::function<double(size_t i, size_t j, double g)> adjustExact;
 };
 
 // Exact computes each unordered pair once, so A_i F_ij == A_j F_ji to the last bit; contour and
