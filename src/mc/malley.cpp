@@ -1,0 +1,187 @@
+#include "mc/malley.h"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "core/error.h"
+#include "core/sampling.h"
+
+namespace ff {
+
+const char* stratificationName(Stratification s) {
+    return s == Stratification::Jittered ? "jittered" : "independent";
+}
+
+MalleyRowEstimator::MalleyRowEstimator(const RayScene& rays, const MalleyOptions& options)
+    : rays_(rays), options_(options), offset_(kOriginOffset * rays.sceneSize()) {
+    FF_CHECK(options.rays, >=, 1);
+}
+
+int MalleyRowEstimator::gridSide() const {
+    if (options_.stratification != Stratification::Jittered) return 0;
+    int m = int(std::sqrt(double(options_.rays)));
+    while (m * m > options_.rays) --m;
+    while ((m + 1) * (m + 1) <= options_.rays) ++m;
+    return m;
+}
+
+void MalleyRowEstimator::estimate(const Vec3& point, const Vec3& normal, uint64_t stream, Scratch& s,
+                                  MalleyRow& out) const {
+    const int n = options_.rays;
+    const int m = gridSide();
+    const int grid = m * m;
+    const size_t patches = rays_.scene().patches.size();
+    s.ids.resize(size_t(n));
+    if (s.hits.size() != patches) {
+        s.hits.assign(patches, 0);
+        s.discordant.assign(patches, 0);
+    }
+    Rng rng(options_.seed, stream);
+    Vec3 t, b;
+    tangentFrame(normal, t, b);
+    const Vec3 origin = point + offset_ * normal;
+
+    // Directions in packets of 16 (rtcIntersect16: measured faster than single rays, bench_rays).
+    Vec3 origins[16], directions[16];
+    std::fill(std::begin(origins), std::end(origins), origin);
+    for (int k0 = 0; k0 < n; k0 += 16) {
+        const int count = std::min(16, n - k0);
+        for (int q = 0; q < count; ++q) {
+            const int k = k0 + q;
+            const double jx = rng.uniform(), jy = rng.uniform();
+            const Vec2 u = k < grid ? gridSample(serpentineCell(k, m), m, jx, jy) : Vec2{jx, jy};
+            const Vec3 local = sampleCosineHemisphere(u);
+            directions[q] = local.x * t + local.y * b + local.z * normal;
+        }
+        rays_.firstPatches(origins, directions, count, s.ids.data() + k0);
+    }
+    raysCast_.fetch_add(uint64_t(n), std::memory_order_relaxed);
+
+    // Counts; discordant pairs of consecutive strata (the collapsed-strata variance estimate).
+    s.touched.clear();
+    out.missed = out.backFaces = 0;
+    const auto count = [&](int32_t id) {
+        if (id == kRayMissed) {
+            ++out.missed;
+        } else if (id == kRayBackFace) {
+            ++out.backFaces;
+        } else {
+            if (s.hits[size_t(id)]++ == 0) s.touched.push_back(uint32_t(id));
+        }
+    };
+    const int paired = grid / 2 * 2;
+    for (int k = 0; k < paired; k += 2) {
+        const int32_t a = s.ids[size_t(k)], c = s.ids[size_t(k) + 1];
+        count(a);
+        count(c);
+        if (a != c) {
+            if (a >= 0) ++s.discordant[size_t(a)];
+            if (c >= 0) ++s.discordant[size_t(c)];
+        }
+    }
+    for (int k = paired; k < n; ++k) count(s.ids[size_t(k)]);
+    const double unpaired = double(n - paired);
+
+    std::sort(s.touched.begin(), s.touched.end());
+    out.patches.clear();
+    out.hits.clear();
+    out.variance.clear();
+    out.rays = uint32_t(n);
+    const double nd = double(n);
+    for (uint32_t j : s.touched) {
+        const double p = double(s.hits[j]) / nd;
+        double variance;
+        if (options_.stratification == Stratification::Jittered) {
+            variance = (double(s.discordant[j]) + unpaired * p * (1.0 - p)) / (nd * nd);
+        } else {
+            variance = n > 1 ? p * (1.0 - p) / (nd - 1.0) : 0.25;
+        }
+        out.patches.push_back(j);
+        out.hits.push_back(s.hits[j]);
+        out.variance.push_back(variance);
+        s.hits[j] = 0;
+        s.discordant[j] = 0;
+    }
+}
+
+void MalleyRowEstimator::addRow(const Vec3& point, const Vec3& normal, std::span<double> row) {
+    estimate(point, normal, calls_++, scratch_, lastRow_);
+    lastVariance_.assign(row.size(), 0.0);
+    const double nd = double(lastRow_.rays);
+    for (size_t k = 0; k < lastRow_.patches.size(); ++k) {
+        row[lastRow_.patches[k]] += double(lastRow_.hits[k]) / nd;
+        lastVariance_[lastRow_.patches[k]] = lastRow_.variance[k];
+    }
+}
+
+nlohmann::json MalleyRowEstimator::report() const {
+    nlohmann::json r;
+    r["embree"] = RayScene::embreeVersion();
+    r["triangles"] = rays_.triangleCount();
+    r["bvh_build_s"] = rays_.buildSeconds();
+    r["rays_per_receiver"] = options_.rays;
+    r["seed"] = options_.seed;
+    const int m = gridSide();
+    if (options_.stratification == Stratification::Jittered) {
+        r["stratification"] = "jittered " + std::to_string(m) + "x" + std::to_string(m) +
+                              " grid, serpentine order, " + std::to_string(options_.rays - m * m) +
+                              " independent leftovers";
+        r["sigma_estimate"] = "collapsed strata (pairs of neighbouring cells)";
+    } else {
+        r["stratification"] = "independent";
+        r["sigma_estimate"] = "binomial p(1-p)/(N-1)";
+    }
+    r["origin_offset"] = offset_;
+    r["rays_cast"] = raysCast_.load();
+    return r;
+}
+
+MonteCarloMatrix assembleMonteCarlo(const Scene& scene, const std::vector<Receiver>& receivers,
+                                    const MalleyRowEstimator& estimator, int threads,
+                                    const std::function<void(size_t, size_t)>& progress) {
+    const size_t n = scene.patches.size();
+    MonteCarloMatrix result{Matrix(n), Matrix(n)};
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const size_t workers = std::max<size_t>(1, std::min<size_t>(threads > 0 ? size_t(threads) : hw, receivers.size()));
+    // Blocks bound the memory held by finished rows; rows are added in receiver order.
+    const size_t block = std::max<size_t>(256, 64 * workers);
+    std::vector<MalleyRow> rows(std::min(block, receivers.size()));
+    std::vector<MalleyRowEstimator::Scratch> scratch(workers);
+    for (size_t begin = 0; begin < receivers.size(); begin += block) {
+        const size_t end = std::min(receivers.size(), begin + block);
+        std::atomic<size_t> next{begin};
+        auto work = [&](size_t w) {
+            for (;;) {
+                const size_t r = next.fetch_add(1);
+                if (r >= end) return;
+                estimator.estimate(receivers[r].point, receivers[r].normal, uint64_t(r), scratch[w], rows[r - begin]);
+            }
+        };
+        std::vector<std::thread> pool;
+        for (size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
+        work(0);
+        for (auto& th : pool) th.join();
+        for (size_t r = begin; r < end; ++r) {
+            const MalleyRow& row = rows[r - begin];
+            const double nd = double(row.rays);
+            result.rays += row.rays;
+            result.missed += row.missed;
+            result.backFaces += row.backFaces;
+            for (const auto& [patch, weight] : receivers[r].uses) {
+                const double w = weight / scene.patches[size_t(patch)].area;
+                double* out = result.f.values.data() + size_t(patch) * n;
+                double* var = result.sigma.values.data() + size_t(patch) * n;
+                for (size_t k = 0; k < row.patches.size(); ++k) {
+                    out[row.patches[k]] += w * (double(row.hits[k]) / nd);
+                    var[row.patches[k]] += w * w * row.variance[k];
+                }
+            }
+        }
+        if (progress) progress(end, receivers.size());
+    }
+    for (double& v : result.sigma.values) v = std::sqrt(v);
+    return result;
+}
+
+}  // namespace ff

@@ -1,0 +1,69 @@
+// contour+visibility: the exact unoccluded factor of each pair times the visible fraction of point
+// pairs between the two patches (the practice the seed names: scale an unoccluded analytic factor by
+// the average visibility between the patches).
+// How this differs from the plain practice:
+//   - Points: the K×K midpoint rule on each patch (core/quadrature.h polygonMidpointSamples: cell centres
+//     of the bilinear map of a convex quad, or of the collapsed square on each triangle of other
+//     polygons, with their area weights w), so K⁴ segments per pair of quads, each an Embree occlusion
+//     ray that skips the pair's own patches.
+//   - The fraction counts only point pairs that face each other and is weighted by the point-to-point
+//     kernel G = cosθ_i cosθ_j / r² of each segment: V = Σ w w' G v / Σ w w' G (v = 1 for a clear
+//     segment), the midpoint-rule estimate of F_visible / F_unoccluded, which it converges to as K
+//     grows. The plain area-weighted fraction (kernelWeighted = false) converges to the average
+//     visibility instead, which differs where blocked segments are the short or the head-on ones.
+//   - Stated error: σ_ij = F_ij · sqrt(V (1 - V)) / K, the binomial error of K² effective samples (the K⁴
+//     segments share K² points per patch); measured on the occluded oracle it is 2 to 40 times the
+//     actual error (tests/mc). It is zero when every or no segment is blocked and does not
+//     cover blockers that fall between the sample points.
+//   - Leaving out what a scene does not need: with sceneMayOcclude(scene) false nothing is cast and
+//     the matrix is computePairMatrix's exact one, bit for bit. Otherwise a pair needs visibility only when
+//     some other patch's bounding box overlaps the interior of the pair's joint bounding box (which holds
+//     every segment between them) and that patch has a vertex strictly in front of both patches' planes
+//     (the segments between facing points lie there); the boxes are searched in a BVH (core/patch_bvh.h).
+//     Pairs that pass keep their exact value bit for bit.
+#pragma once
+#include <cstdint>
+#include <functional>
+
+#include "core/matrix.h"
+#include "core/patch_bvh.h"
+#include "core/scene.h"
+
+namespace ff {
+
+// The conservative test of the header: can a patch other than i and j block a segment between points
+// of i and j that face each other? False is a proof that none can (up to `margin` = 1e-9 of the
+// scene's size, the patches' own planarity slack); true may be a false alarm.
+class OcclusionCuller {
+public:
+    explicit OcclusionCuller(const Scene& scene);
+    bool mayBeOccluded(size_t i, size_t j) const;
+
+private:
+    const Scene& scene_;
+    PatchBoxTree tree_;
+    double margin_;
+};
+
+struct VisibilityOptions {
+    int samples = 4;  // K: K×K points per patch, 1..32
+    int threads = 0;  // 0: all cores; results do not depend on it
+    bool kernelWeighted = true;  // false: the plain fraction of facing point pairs (to measure its bias)
+    std::function<void(size_t, size_t)> progress;  // rows done, from worker threads, serialised
+};
+
+struct VisibilityMatrix {
+    Matrix f;
+    Matrix sigma;                  // stated error per entry (0 where no visibility was needed)
+    bool sceneMayOcclude = true;   // false: nothing was cast
+    bool occlusionChecked = false;  // whether sceneMayOcclude ran (it is skipped for big scenes)
+    size_t pairs = 0;               // unordered pairs that exchange energy
+    size_t visibilityPairs = 0;     // of those, the ones the culling could not clear
+    uint64_t raysCast = 0;
+    size_t triangles = 0;           // in the Embree scene (0 when none was built)
+    double bvhBuildSeconds = 0.0;
+};
+
+VisibilityMatrix computeContourVisibility(const Scene& scene, const VisibilityOptions& options);
+
+}  // namespace ff
