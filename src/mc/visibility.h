@@ -17,10 +17,13 @@
 //     cover blockers that fall between the sample points.
 //   - Leaving out what a scene does not need: with sceneMayOcclude(scene) false nothing is cast and
 //     the matrix is computePairMatrix's exact one, bit for bit. Otherwise a pair needs visibility only when
-//     some other patch's bounding box overlaps the interior of the pair's joint bounding box (which holds
-//     every segment between them) and that patch has a vertex strictly in front of both patches' planes
-//     (the segments between facing points lie there); the boxes are searched in a BVH (core/patch_bvh.h).
-//     Pairs that pass keep their exact value bit for bit.
+//     some other patch (a) has a bounding box overlapping the interior of the pair's joint bounding box
+//     (found in a BVH of patch boxes, core/patch_bvh.h), (b) has a vertex strictly in front of both
+//     patches' planes (the segments between facing points lie there), and (c) is not wholly outside any
+//     supporting plane of the pair's convex hull through an edge of one patch and a vertex of the other
+//     (a shaft of the two polygons themselves, Haines & Wallace's idea without the boxes). Every segment
+//     between the two lies in the box, in front of both planes (when the points face each other) and in
+//     the hull, so a patch failing one test blocks none. Pairs cleared keep their exact value bit for bit.
 #pragma once
 #include <cstdint>
 #include <functional>

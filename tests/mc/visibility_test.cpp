@@ -75,8 +75,8 @@ TEST(ContourVisibility, ConvexScenesAreExactBitForBitWithoutRays) {
 }
 
 // Not convex, but nothing is in the way: the culling clears every pair (a patch far off to the side) or
-// the rays find every segment clear (a small patch inside the pair's box, below all segments). Both keep
-// the exact values bit for bit.
+// the rays find every segment clear (a triangle the culling cannot rule out). Both keep the exact values
+// bit for bit.
 TEST(ContourVisibility, UnoccludedScenesAreExactBitForBit) {
     {
         test::TestScene t("test:far-side-patch");
@@ -91,13 +91,14 @@ TEST(ContourVisibility, UnoccludedScenesAreExactBitForBit) {
         EXPECT_EQ(v.f.values, computePairMatrix(s, {}).values);
     }
     {
-        // Bottom [0,1]² at z=0, top [2,3]×[0,1] at z=1: segments between them pass x = 2.5 at z >= 0.5, so
-        // a small patch at z = 0.2 under the top one is in the pair's box and in front of both planes (the
-        // culling must ask) but blocks nothing.
-        test::TestScene t("test:clear-in-box");
+        // Two opposed unit squares (their hull is the unit cube) and a triangle at z = 0.5 cutting past the
+        // cube's vertical edge x = y = 1 without entering it (x + y >= 2.3 on the triangle): it is in the
+        // pair's box, in front of both planes and on the inner side of every hull plane, so the culling
+        // must ask, but every segment is clear.
+        test::TestScene t("test:clear-past-the-hull");
         t.add(test::quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0}));
-        t.add(test::quad({2, 0, 1}, {0, 1, 0}, {1, 0, 0}));
-        t.add(test::quad({2.4, 0.4, 0.2}, {0, 0.2, 0}, {0.2, 0, 0}));  // faces -z
+        t.add(test::quad({0, 0, 1}, {0, 1, 0}, {1, 0, 0}));
+        t.add({{1.5, 0.8, 0.5}, {1.5, 1.5, 0.5}, {0.8, 1.5, 0.5}});
         const Scene s = t.build();
         const VisibilityMatrix v = contourVisibility(s, 6);
         EXPECT_TRUE(v.sceneMayOcclude);
@@ -201,9 +202,9 @@ TEST(ContourVisibility, CullingIsConservative) {
         }
     }
     std::printf("cornell n=2 blocks: %zu pairs, %zu flagged, %zu found blocked\n", pairs, flagged, blockedFound);
-    // Measured: 435 pairs, 248 flagged (57%), 131 of them found blocked.
+    // Measured: 435 pairs, 200 flagged (46%; 248 without the hull planes), 131 of them found blocked.
     EXPECT_GT(blockedFound, 0u);
-    EXPECT_LT(flagged, pairs * 2 / 3);
+    EXPECT_LT(flagged, pairs / 2);
 }
 
 // A room with blocks: the occluded entries settle as K grows (K = 8 against 16: measured 7.0e-3 at most,
