@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,10 @@
 #include "io/scene_loader.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
+#endif
+#ifdef FF_WITH_EMBREE
+#include "mc/malley.h"
+#include "mc/visibility.h"
 #endif
 
 namespace ff::cli {
@@ -122,12 +127,57 @@ ProjectionOptions projectionOptions(const std::string& method, const ProjectionA
                                         " is not available (install the GL headers: scripts/setup.sh)");
 }
 
+// Options of the ray-cast methods (montecarlo, contour+visibility), shared by compute and point.
+struct RayArgs {
+    int rays = 4096;
+    uint64_t seed = 1;
+    std::string sampling = "jittered";
+    int visibilitySamples = 4;
+    std::string errorOutput;
+};
+
+bool isRayMethod(const std::string& m) { return m == "montecarlo" || m == "contour+visibility"; }
+
+[[maybe_unused]] [[noreturn]] void noEmbree(const std::string& method) {
+    throw InputError("--method", 0, "this formfactor was built without Embree, so --method " + method +
+                                        " is not available (install libembree-dev: scripts/setup.sh)");
+}
+
+#ifdef FF_WITH_EMBREE
+MalleyOptions malleyOptions(const RayArgs& a) {
+    MalleyOptions o;
+    o.rays = a.rays;
+    o.seed = a.seed;
+    o.stratification = a.sampling == "independent" ? Stratification::Independent : Stratification::Jittered;
+    return o;
+}
+
+nlohmann::json sigmaJson(const Matrix& sigma) {
+    double max = 0.0, sum = 0.0;
+    for (double v : sigma.values) {
+        max = std::max(max, v);
+        sum += v;
+    }
+    return {{"max", max}, {"mean", sigma.values.empty() ? 0.0 : sum / double(sigma.values.size())}};
+}
+#endif
+
+// --error-output: only the ray-cast methods state an error per entry; the path is checked before the work.
+void checkErrorOutput(const std::string& method, const RayArgs& a) {
+    if (a.errorOutput.empty()) return;
+    if (!isRayMethod(method))
+        throw InputError("--error-output", 0,
+                         "only --method montecarlo and contour+visibility state an error per entry; --method " +
+                             method + " has none to write");
+}
+
 struct ComputeArgs {
     std::string scene = "builtin:cornell";
     std::string method = "exact";
     int order = 8;
     std::string receivers = "centroid";
     ProjectionArgs projection;
+    RayArgs rays;
     std::string output;
     std::string report;
     bool bySurface = false;
@@ -140,22 +190,25 @@ int runCompute(const ComputeArgs& a) {
     nlohmann::json report;
     std::vector<std::string> warnings;
     if (!a.output.empty()) matrixFormatForPath(a.output);  // fail before the work, not after
+    checkErrorOutput(a.method, a.rays);
+    if (!a.rays.errorOutput.empty()) matrixFormatForPath(a.rays.errorOutput);
     const Scene scene = loadScene(a.scene);
     const double tLoad = secondsSince(t0);
 
     const bool projection = isProjectionMethod(a.method);
+    const bool rayCast = isRayMethod(a.method);
     PairOptions options;
     options.method = a.method == "exact" ? PairMethod::Exact
                      : a.method == "contour" ? PairMethod::Contour
                                              : PairMethod::Quadrature;
     options.order = a.order;
     options.threads = a.threads;
-    Progress progress(!a.quiet, projection ? "receivers" : "rows");
+    Progress progress(!a.quiet, projection || a.method == "montecarlo" ? "receivers" : "rows");
     options.progress = [&](size_t done, size_t total) { progress(done, total); };
 
     bool occlusionChecked = false;
     const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
-    if (mayOcclude && !projection) {
+    if (mayOcclude && !projection && !rayCast) {
         warnings.push_back(occlusionChecked
                                ? "some patches may block others; --method " + a.method +
                                      " ignores visibility (unoccluded factors)"
@@ -163,11 +216,58 @@ int runCompute(const ComputeArgs& a) {
                                      " ignores visibility");
     }
     const auto t1 = Clock::now();
-    Matrix f;
-    nlohmann::json rasterReport;
+    Matrix f, sigma;
+    nlohmann::json rasterReport, rayReport;
     size_t receiverCount = 0;
     ReceiverRule rule;
-    if (projection) {
+    if (a.method == "montecarlo") {
+        rule = parseReceiverRule(a.receivers);
+#ifdef FF_WITH_EMBREE
+        const std::vector<Receiver> receivers = makeReceivers(scene, rule);
+        receiverCount = receivers.size();
+        const RayScene rays(scene, a.threads);
+        const MalleyRowEstimator estimator(rays, malleyOptions(a.rays));
+        const auto tRays = Clock::now();
+        MonteCarloMatrix mc = assembleMonteCarlo(scene, receivers, estimator, a.threads, options.progress);
+        const double seconds = secondsSince(tRays);
+        f = std::move(mc.f);
+        sigma = std::move(mc.sigma);
+        rayReport = estimator.report();
+        rayReport["rays_cast"] = mc.rays;
+        rayReport["rays_per_second"] = double(mc.rays) / std::max(seconds, 1e-9);
+        rayReport["rays_missed"] = mc.missed;
+        rayReport["rays_back_face"] = mc.backFaces;
+        rayReport["sigma"] = sigmaJson(sigma);
+        rayReport["sigma_covers"] = "ray sampling only, receivers independent; not the receiver rule's own error";
+#else
+        noEmbree(a.method);
+#endif
+    } else if (a.method == "contour+visibility") {
+#ifdef FF_WITH_EMBREE
+        VisibilityOptions vo;
+        vo.samples = a.rays.visibilitySamples;
+        vo.threads = a.threads;
+        vo.progress = options.progress;
+        VisibilityMatrix v = computeContourVisibility(scene, vo);
+        f = std::move(v.f);
+        sigma = std::move(v.sigma);
+        rayReport = {{"embree", RayScene::embreeVersion()},
+                     {"scene_may_occlude", v.sceneMayOcclude},
+                     {"pairs", v.pairs},
+                     {"visibility_pairs", v.visibilityPairs},
+                     {"rays_cast", v.raysCast},
+                     {"rays_per_second", double(v.raysCast) / std::max(secondsSince(t1), 1e-9)},
+                     {"triangles", v.triangles},
+                     {"bvh_build_s", v.bvhBuildSeconds},
+                     {"points", "K×K midpoint rule per patch, kernel-weighted visible fraction of facing pairs"},
+                     {"culling", "another patch's box overlaps the pair's joint box (BVH), it has a vertex in front "
+                                 "of both planes, and no supporting plane of the pair's convex hull excludes it"},
+                     {"sigma", sigmaJson(sigma)},
+                     {"sigma_estimate", "F sqrt(V(1-V))/K"}};
+#else
+        noEmbree(a.method);
+#endif
+    } else if (projection) {
         rule = parseReceiverRule(a.receivers);
 #ifdef FF_WITH_GL
         const std::vector<Receiver> receivers = makeReceivers(scene, rule);
@@ -193,6 +293,13 @@ int runCompute(const ComputeArgs& a) {
         written = groupMatrix(f, areas, group, scene.surfaces.size());
     }
     if (!a.output.empty()) writeMatrix(a.output, written);
+    if (!a.rays.errorOutput.empty()) {
+        // Per surface, Σ of the σ with the same area weights: an upper bound by the triangle inequality
+        // (it ignores that the errors of one receiver's entries partly cancel).
+        std::vector<int> group;
+        for (const Patch& p : scene.patches) group.push_back(p.surface);
+        writeMatrix(a.rays.errorOutput, a.bySurface ? groupMatrix(sigma, areas, group, scene.surfaces.size()) : sigma);
+    }
     const double tWrite = secondsSince(t2);
 
     for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -202,7 +309,20 @@ int runCompute(const ComputeArgs& a) {
         report["scene"] = sceneJson(scene);
         report["method"] = a.method;
         nlohmann::json params;
-        if (projection) {
+        const int threadsUsed = a.threads > 0 ? a.threads : int(std::thread::hardware_concurrency());
+        if (a.method == "montecarlo") {
+            params = {{"rays", a.rays.rays}, {"seed", a.rays.seed}, {"sampling", a.rays.sampling},
+                      {"receivers", rule.describe()}, {"threads", threadsUsed}};
+            report["receiver_count"] = receiverCount;
+            report["rays"] = rayReport;
+            report["visibility"] = "ray-cast";
+            report["error_output"] = a.rays.errorOutput;
+        } else if (a.method == "contour+visibility") {
+            params = {{"visibility_samples", a.rays.visibilitySamples}, {"threads", threadsUsed}};
+            report["rays"] = rayReport;
+            report["visibility"] = "ray-cast";
+            report["error_output"] = a.rays.errorOutput;
+        } else if (projection) {
             params = {{"resolution", a.projection.resolution}, {"receivers", rule.describe()},
                       {"backend", a.projection.backend}, {"delta", a.projection.delta}};
             if (a.method == "plane") params["plane_extent"] = a.projection.planeExtent;
@@ -231,7 +351,23 @@ int runCompute(const ComputeArgs& a) {
         std::printf("scene      %s (%zu patches, %zu surfaces)\n", scene.source.c_str(), scene.patches.size(),
                     scene.surfaces.size());
         std::string detail;
-        if (projection) {
+        if (a.method == "montecarlo") {
+            char buffer[256];
+            std::snprintf(buffer, sizeof buffer,
+                          " (N=%d rays, seed %llu, %s, receivers %s, %zu receivers; %.3g rays at %.3g rays/s; "
+                          "sigma max %.3g)",
+                          a.rays.rays, static_cast<unsigned long long>(a.rays.seed), a.rays.sampling.c_str(),
+                          rule.describe().c_str(), receiverCount, rayReport.value("rays_cast", 0.0),
+                          rayReport.value("rays_per_second", 0.0), rayReport["sigma"].value("max", 0.0));
+            detail = buffer;
+        } else if (a.method == "contour+visibility") {
+            char buffer[256];
+            std::snprintf(buffer, sizeof buffer, " (K=%d; %zu of %zu pairs needed visibility, %.3g rays; sigma max %.3g)",
+                          a.rays.visibilitySamples, rayReport.value("visibility_pairs", size_t(0)),
+                          rayReport.value("pairs", size_t(0)), rayReport.value("rays_cast", 0.0),
+                          rayReport["sigma"].value("max", 0.0));
+            detail = buffer;
+        } else if (projection) {
             detail = " (N=" + std::to_string(a.projection.resolution) + ", receivers " + rule.describe() + ", " +
                      std::to_string(receiverCount) + " rendered, " + rasterReport.value("backend", "?") + ")";
         } else if (options.method != PairMethod::Exact) {
@@ -244,6 +380,9 @@ int runCompute(const ComputeArgs& a) {
         if (!a.output.empty())
             std::printf("matrix     %s (%zux%zu%s)\n", a.output.c_str(), written.n, written.n,
                         a.bySurface ? ", per surface" : "");
+        if (!a.rays.errorOutput.empty())
+            std::printf("errors     %s (standard errors%s)\n", a.rays.errorOutput.c_str(),
+                        a.bySurface ? ", per surface: bound by the triangle inequality" : "");
         if (!a.report.empty()) std::printf("report     %s\n", a.report.c_str());
     }
     return 0;
@@ -255,6 +394,7 @@ struct PointArgs {
     std::string method = "exact";
     int order = 8;
     ProjectionArgs projection;
+    RayArgs rays;
 };
 
 int runPoint(const PointArgs& a) {
@@ -263,11 +403,23 @@ int runPoint(const PointArgs& a) {
     const double len = length(n);
     if (!(len > 0.0)) throw InputError("--normal", 0, "the normal must not be the zero vector");
     n /= len;
+    checkErrorOutput(a.method, a.rays);
     const Scene scene = loadScene(a.scene);
     const Vec3 p = at - scene.origin;
     std::vector<double> row;
     row.reserve(scene.patches.size());
-    if (isProjectionMethod(a.method)) {
+    std::vector<double> sigma;
+    if (a.method == "montecarlo") {
+#ifdef FF_WITH_EMBREE
+        row.assign(scene.patches.size(), 0.0);
+        const RayScene rays(scene);
+        MalleyRowEstimator estimator(rays, malleyOptions(a.rays));
+        estimator.addRow(p, n, row);
+        for (double v : estimator.lastVariance()) sigma.push_back(std::sqrt(v));
+#else
+        noEmbree(a.method);
+#endif
+    } else if (isProjectionMethod(a.method)) {
 #ifdef FF_WITH_GL
         row.assign(scene.patches.size(), 0.0);
         ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
@@ -282,6 +434,7 @@ int runPoint(const PointArgs& a) {
                               : pointToPolygonQuadrature(p, n, patch.vertices, patch.normal, a.order));
         }
     }
+    if (!a.rays.errorOutput.empty()) writeFileAtomically(a.rays.errorOutput, csvLine(sigma.data(), sigma.size()) + "\n");
     std::printf("%s\n", csvLine(row.data(), row.size()).c_str());
     return 0;
 }
@@ -299,11 +452,22 @@ int runScenes() {
 int run(int argc, char** argv) {
     CLI::App app{"formfactor: radiosity form factors (view factors) between the polygons of a scene.\n"
                  "F[i][j] is the fraction of the energy leaving patch i that reaches patch j."};
-    #ifdef FF_WITH_GL
-    const char* layers = " (layers: core, itembuffer, raster: EGL + OSMesa)";
+#ifdef FF_WITH_GL
+    std::string layers = " (layers: core, itembuffer, raster: EGL + OSMesa";
 #else
-    const char* layers = " (layers: core, itembuffer; built without GL)";
+    std::string layers = " (layers: core, itembuffer";
 #endif
+#ifdef FF_WITH_EMBREE
+    layers += ", rays: Embree ";
+    layers += RayScene::embreeVersion();
+#endif
+#ifndef FF_WITH_GL
+    layers += "; built without GL";
+#endif
+#ifndef FF_WITH_EMBREE
+    layers += "; built without Embree";
+#endif
+    layers += ")";
     app.set_version_flag("--version", std::string("formfactor ") + FF_VERSION + layers);
     app.require_subcommand(1);
 
@@ -316,8 +480,13 @@ int run(int argc, char** argv) {
                   "contour: Gauss rule over patch i of the analytic point-to-polygon factor; "
                   "quadrature: Gauss rules over both patches of the point-to-point kernel; "
                   "hemicube / plane: item buffers rendered with headless OpenGL at receiving points (visibility "
-                  "included), reduced on the CPU")
-        ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane"}))
+                  "included), reduced on the CPU; "
+                  "montecarlo: Malley's method, --rays cosine-distributed rays from each receiving point (Embree), "
+                  "with a standard error per entry; "
+                  "contour+visibility: exact factors times the visible fraction of K×K point pairs per patch, "
+                  "ray cast only for pairs some patch may block")
+        ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
+                               "contour+visibility"}))
         ->capture_default_str();
     c->add_option("--order", compute.order, "Gauss points per direction for contour and quadrature")
         ->check(CLI::Range(1, 64))
@@ -331,8 +500,8 @@ int run(int argc, char** argv) {
         ->capture_default_str();
     c->add_flag("--quiet", compute.quiet, "No summary and no progress");
     c->add_option("--receivers", compute.receivers,
-                  "Receiving points of hemicube/plane: vertices (shared vertices render once), centroid, or "
-                  "gauss:K (K×K Gauss points per patch); rows are area-weighted")
+                  "Receiving points of hemicube/plane/montecarlo: vertices (shared vertices render once), centroid, "
+                  "or gauss:K (K×K Gauss points per patch); rows are area-weighted")
         ->capture_default_str();
     const auto addProjectionOptions = [](CLI::App* cmd, ProjectionArgs& pa) {
         cmd->add_option("--resolution", pa.resolution,
@@ -354,6 +523,43 @@ int run(int argc, char** argv) {
             ->capture_default_str();
     };
     addProjectionOptions(c, compute.projection);
+    const auto addRayOptions = [](CLI::App* cmd, RayArgs& ra, bool visibility) {
+        cmd->add_option("--rays", ra.rays, "montecarlo: rays N per receiving point")
+            ->check(CLI::Range(1, 1 << 30))
+            ->capture_default_str();
+        cmd->add_option("--seed", ra.seed,
+                        "montecarlo: seed; each receiver's generator is seeded from (seed, receiver index), so "
+                        "results do not depend on --threads")
+            ->check(CLI::Validator(
+                [](const std::string& text) {
+                    // CLI11 would wrap "-1" and 2^64 into range: only digits that fit are a seed.
+                    uint64_t value = 0;
+                    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+                    if (!text.empty() && text[0] != '-' && ec == std::errc{} && end == text.data() + text.size())
+                        return std::string();
+                    return "expected a non-negative integer below 2^64, got '" + text + "'";
+                },
+                "UINT64"))
+            ->capture_default_str();
+        cmd->add_option("--sampling", ra.sampling,
+                        "montecarlo: jittered (floor(sqrt N)^2 jittered grid on the disk, the rest independent; "
+                        "error ~ N^-3/4) or independent (error ~ N^-1/2)")
+            ->check(CLI::IsMember({"jittered", "independent"}))
+            ->capture_default_str();
+        if (visibility) {
+            cmd->add_option("--visibility-samples", ra.visibilitySamples,
+                            "contour+visibility: K, the K×K points per patch between which visibility is ray cast")
+                ->check(CLI::Range(1, 32))
+                ->capture_default_str();
+            cmd->add_option("--error-output", ra.errorOutput,
+                            "montecarlo, contour+visibility: write each entry's standard error (stated error) as a "
+                            "matrix in the format of --output (.csv, .mtx, .npy)");
+        } else {
+            cmd->add_option("--error-output", ra.errorOutput,
+                            "montecarlo: write each entry's standard error as one CSV line");
+        }
+    };
+    addRayOptions(c, compute.rays, true);
 
     PointArgs point;
     CLI::App* p = app.add_subcommand("point", "Form factors from a differential area to every patch (one CSV line)");
@@ -362,13 +568,15 @@ int run(int argc, char** argv) {
     p->add_option("--normal", point.normal, "Normal X,Y,Z of the differential area (normalised here)")->required();
     p->add_option("--method", point.method,
                   "exact: clipped Lambert contour integral; quadrature: Gauss rule of the point-to-point kernel; "
-                  "hemicube / plane: one item buffer (visibility included)")
-        ->check(CLI::IsMember({"exact", "quadrature", "hemicube", "plane"}))
+                  "hemicube / plane: one item buffer (visibility included); montecarlo: Malley's method, --rays rays "
+                  "(visibility included)")
+        ->check(CLI::IsMember({"exact", "quadrature", "hemicube", "plane", "montecarlo"}))
         ->capture_default_str();
     p->add_option("--order", point.order, "Gauss points per direction for quadrature")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     addProjectionOptions(p, point.projection);
+    addRayOptions(p, point.rays, false);
 
     app.add_subcommand("scenes", "List the built-in scenes and their parameters");
 

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "analytic/catalogue.h"
 #include "io/matrix_writer.h"
@@ -270,6 +272,152 @@ TEST_F(CliProjection, MissingGlIsAClearError) {
     const auto o = test::runCommand("FF_OSMESA_LIBRARY=/nonexistent/libOSMesa.so " + kExe +
                                     " point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method hemicube --backend osmesa");
     EXPECT_EQ(o.exitCode, 2) << o.err;
+}
+
+}  // namespace
+}  // namespace ff
+
+namespace ff {
+namespace {
+
+// The ray-cast methods through the CLI (Embree 3; scripts/setup.sh installs it). Built without Embree,
+// they must fail with exit code 2 and say why.
+class CliRays : public Cli {
+protected:
+    void SetUp() override {
+        Cli::SetUp();
+        const auto v = ff("--version");
+        if (v.out.find("rays: Embree") == std::string::npos) {
+            const auto r = ff("compute builtin:cube --method montecarlo --quiet");
+            EXPECT_EQ(r.exitCode, 2);
+            EXPECT_NE(r.err.find("built without Embree"), std::string::npos) << r.err;
+            GTEST_SKIP() << "built without Embree";
+        }
+    }
+};
+
+TEST_F(CliRays, MonteCarloWritesMatrixErrorsAndReport) {
+    const auto r = ff("compute 'builtin:cube?n=2' --method montecarlo --rays 1000 --seed 3 --receivers gauss:2 --quiet "
+                      "--output " + path("F.csv") + " --error-output " + path("S.mtx") + " --report " + path("r.json"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;  // no "ignores visibility" warning
+    const Matrix f = readMatrix(path("F.csv")), s = readMatrix(path("S.mtx"));
+    ASSERT_EQ(f.n, 24u);
+    ASSERT_EQ(s.n, 24u);
+    for (size_t i = 0; i < f.n; ++i) {
+        double sum = 0;
+        for (size_t j = 0; j < f.n; ++j) {
+            sum += f(i, j);
+            EXPECT_GE(s(i, j), 0.0);
+            if (f(i, j) == 0.0) {
+                EXPECT_EQ(s(i, j), 0.0);
+            }
+        }
+        EXPECT_NEAR(sum, 1.0, 1e-12);  // closed cube: every ray lands on a patch
+    }
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    EXPECT_EQ(report["method"], "montecarlo");
+    EXPECT_EQ(report["visibility"], "ray-cast");
+    EXPECT_EQ(report["parameters"]["seed"], 3);
+    EXPECT_EQ(report["parameters"]["rays"], 1000);
+    EXPECT_EQ(report["parameters"]["sampling"], "jittered");
+    EXPECT_EQ(report["receiver_count"], 96);
+    const auto& rays = report["rays"];
+    EXPECT_EQ(rays["rays_cast"], 96000);
+    EXPECT_EQ(rays["rays_missed"], 0);
+    EXPECT_GT(rays["rays_per_second"].get<double>(), 0.0);
+    EXPECT_EQ(rays["stratification"], "jittered 31x31 grid, serpentine order, 39 independent leftovers");
+    EXPECT_GT(rays["sigma"]["max"].get<double>(), rays["sigma"]["mean"].get<double>());
+    EXPECT_EQ(report["error_output"], path("S.mtx"));
+}
+
+TEST_F(CliRays, MonteCarloSameSeedSameMatrixForAnyThreadCount) {
+    const std::string base = "compute 'builtin:cornell?n=2&blocks=1' --method montecarlo --rays 256 --quiet ";
+    ASSERT_EQ(ff(base + "--threads 1 --output " + path("a.csv") + " --error-output " + path("sa.csv")).exitCode, 0);
+    ASSERT_EQ(ff(base + "--threads 2 --output " + path("b.csv") + " --error-output " + path("sb.csv")).exitCode, 0);
+    ASSERT_EQ(ff(base + "--seed 2 --output " + path("c.csv")).exitCode, 0);
+    EXPECT_EQ(slurp(path("a.csv")), slurp(path("b.csv")));
+    EXPECT_EQ(slurp(path("sa.csv")), slurp(path("sb.csv")));
+    EXPECT_NE(slurp(path("a.csv")), slurp(path("c.csv")));
+}
+
+// A convex room: contour+visibility casts nothing and writes exactly what `exact` writes.
+TEST_F(CliRays, ContourVisibilityOnAConvexRoomIsExactWithoutRays) {
+    ASSERT_EQ(ff("compute 'builtin:cube?n=3' --method exact --quiet --output " + path("e.csv")).exitCode, 0);
+    const auto r = ff("compute 'builtin:cube?n=3' --method contour+visibility --quiet --output " + path("v.csv") +
+                      " --report " + path("r.json"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(slurp(path("e.csv")), slurp(path("v.csv")));
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    EXPECT_EQ(report["visibility"], "ray-cast");
+    EXPECT_EQ(report["rays"]["visibility_pairs"], 0);
+    EXPECT_EQ(report["rays"]["rays_cast"], 0);
+    EXPECT_FALSE(report["rays"]["scene_may_occlude"].get<bool>());
+}
+
+TEST_F(CliRays, ContourVisibilityWithBlocksReportsWhatItCast) {
+    const auto r = ff("compute 'builtin:cornell?n=2&blocks=1' --method contour+visibility --visibility-samples 3 "
+                      "--quiet --by-surface --output " + path("S.csv") + " --error-output " + path("E.csv") +
+                      " --report " + path("r.json"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    const auto& rays = report["rays"];
+    EXPECT_EQ(report["parameters"]["visibility_samples"], 3);
+    EXPECT_GT(rays["visibility_pairs"].get<int>(), 0);
+    EXPECT_LT(rays["visibility_pairs"].get<int>(), rays["pairs"].get<int>());
+    EXPECT_GT(rays["rays_cast"].get<int>(), 0);
+    EXPECT_EQ(readMatrix(path("E.csv")).n, 7u);  // per surface, like the matrix
+}
+
+TEST_F(CliRays, PointMonteCarloWithinFourSigma) {
+    const auto r = ff("point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method montecarlo --rays 65536 --seed 4 "
+                      "--error-output " + path("s.csv"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto e = ff("point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method exact");
+    const double mc = std::stod(r.out.substr(r.out.rfind(',') + 1));
+    const double exact = std::stod(e.out.substr(e.out.rfind(',') + 1));
+    const std::string sigmaLine = slurp(path("s.csv"));
+    const double sigma = std::stod(sigmaLine.substr(sigmaLine.rfind(',') + 1));
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_LE(std::abs(mc - exact), 4.0 * sigma);
+}
+
+TEST_F(CliRays, HelpAndVersionNameTheRayOptions) {
+    const auto c = ff("compute --help");
+    for (const char* opt : {"montecarlo", "contour+visibility", "--rays", "--seed", "--sampling", "--error-output",
+                            "--visibility-samples"})
+        EXPECT_NE(c.out.find(opt), std::string::npos) << opt;
+    EXPECT_NE(ff("point --help").out.find("--rays"), std::string::npos);
+    EXPECT_NE(ff("--version").out.find("rays: Embree 3."), std::string::npos);
+}
+
+// Bad values of the ray options exit 2, say what was wrong and write nothing.
+TEST_F(CliRays, RejectsBadRayOptions) {
+    const std::vector<std::pair<std::string, std::string>> calls = {
+        {"compute builtin:cube --method montecarlo --rays 0", "--rays"},
+        {"compute builtin:cube --method montecarlo --rays many", "--rays"},
+        {"compute builtin:cube --method montecarlo --seed -1", "--seed"},
+        {"compute builtin:cube --method montecarlo --seed 18446744073709551616", "--seed"},
+        {"compute builtin:cube --method montecarlo --sampling sobol", "sobol"},
+        {"compute builtin:cube --method montecarlo --receivers gauss:0", "gauss:K"},
+        {"compute builtin:cube --method contour+visibility --visibility-samples 0", "--visibility-samples"},
+        {"compute builtin:cube --method contour+visibility --visibility-samples 33", "--visibility-samples"},
+        {"compute builtin:cube --method exact --error-output " + path("S.csv"), "--error-output"},
+        {"compute builtin:cube --method hemicube --error-output " + path("S.csv"), "--error-output"},
+        {"compute builtin:cube --method montecarlo --error-output " + path("S.txt"), ".csv, .mtx or .npy"},
+        {"point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method contour+visibility", "contour+visibility"},
+        {"point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method exact --error-output " + path("s.csv"),
+         "--error-output"},
+    };
+    for (const auto& [args, message] : calls) {
+        const auto r = ff(args + (args.rfind("point", 0) == 0 ? "" : " --output " + path("F.csv")));
+        EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.err;
+        EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+        EXPECT_FALSE(std::filesystem::exists(path("F.csv"))) << args;
+        EXPECT_FALSE(std::filesystem::exists(path("S.csv"))) << args;
+        EXPECT_FALSE(std::filesystem::exists(path("s.csv"))) << args;
+    }
 }
 
 }  // namespace
