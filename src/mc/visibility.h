@@ -12,7 +12,7 @@
 //     grows. The plain area-weighted fraction (kernelWeighted = false) converges to the average
 //     visibility instead, which differs where blocked segments are the short or the head-on ones.
 //   - Stated error: σ_ij = F_ij · sqrt(V (1 - V)) / K, the binomial error of K² effective samples (the K⁴
-//     segments share K² points per patch); measured on the occluded oracle it is 2 to 40 times the
+//     segments share K² points per patch); measured on the occluded oracle it is 1.8 to 100 times the
 //     actual error (tests/mc). It is zero when every or no segment is blocked and does not
 //     cover blockers that fall between the sample points.
 //   - Leaving out what a scene does not need: with sceneMayOcclude(scene) false nothing is cast and

@@ -281,9 +281,9 @@ Sweep sweep(Stratification strat) {
     return out;
 }
 
-// Independent rays: the error falls as N^-1/2 (measured slope -0.49). Jittered rays: as N^-3/4 for
-// patches with straight outlines (measured -0.75; Davies 1992 finds the same for regular grids), and the
-// collapsed-strata σ follows the same law, larger than the RMS error by a factor of about 1.5.
+// Independent rays: the error falls as N^-1/2 (measured slope -0.52). Jittered rays: as N^-3/4 for
+// patches with straight outlines (measured -0.76; Davies 1992 finds N^-3/4 for regular grids), and the
+// collapsed-strata σ follows the same law (-0.76), larger than the RMS error by a factor of about 1.5.
 TEST(MalleyErrorLaw, SlopeOverASweepOfN) {
     const Sweep iid = sweep(Stratification::Independent);
     const Sweep jit = sweep(Stratification::Jittered);
