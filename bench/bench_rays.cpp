@@ -28,7 +28,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 FILE* openOut(int argc, char** argv, const char* fallback) {
     const char* path = argc > 2 ? argv[2] : fallback;
@@ -103,8 +105,10 @@ int throughput(int argc, char** argv) {
         loads.push_back({"soup" + std::to_string(n), std::move(s), std::move(r)});
     }
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    emit(f, "scene,triangles,bvh_build_ms,rays_per_receiver,mrays_per_s_1thread_packets,mrays_per_s_1thread_single,"
-            "mrays_per_s_%uthreads,hit_share\n", hw);
+    emit(f,
+         "scene,triangles,bvh_build_ms,rays_per_receiver,mrays_per_s_1thread_packets,mrays_per_s_1thread_single,"
+         "mrays_per_s_%uthreads,hit_share\n",
+         hw);
     for (const Workload& w : loads) {
         const RayScene rays(w.scene, 1);
         MalleyOptions o;
@@ -150,7 +154,8 @@ int throughput(int argc, char** argv) {
                 pool.emplace_back([&, t] {
                     MalleyRowEstimator::Scratch sc;
                     MalleyRow rw;
-                    for (size_t k = t; k < 512; k += hw) e.estimate(w.receivers[k].point, w.receivers[k].normal, k, sc, rw);
+                    for (size_t k = t; k < 512; k += hw)
+                        e.estimate(w.receivers[k].point, w.receivers[k].normal, k, sc, rw);
                 });
             }
             for (auto& th : pool) th.join();
@@ -180,7 +185,8 @@ int error(int argc, char** argv) {
         const Scene scene = makeBuiltinScene(c.spec);
         const Vec3 p = c.at - scene.origin;
         std::vector<double> exact;
-        for (const Patch& q : scene.patches) exact.push_back(pointToPolygonFormFactor(p, c.normal, q.vertices, q.normal));
+        for (const Patch& q : scene.patches)
+            exact.push_back(pointToPolygonFormFactor(p, c.normal, q.vertices, q.normal));
         const RayScene rays(scene, 1);
         for (int n = 256; n <= (1 << 22); n *= 4) {
             MalleyOptions o;

@@ -53,7 +53,9 @@ inline Vec3 sampleCosineHemisphere(Vec2 u) {
     return {d.x, d.y, std::sqrt(std::max(0.0, 1.0 - d.x * d.x - d.y * d.y))};
 }
 
-inline double cosineHemispherePdf(double cosTheta) { return cosTheta * std::numbers::inv_pi; }
+inline double cosineHemispherePdf(double cosTheta) {
+    return cosTheta * std::numbers::inv_pi;
+}
 
 // Cell of the k-th sample of a jittered m×m grid in serpentine order (row k / m, the column reversed on
 // odd rows): consecutive k are edge neighbours, also across row ends.

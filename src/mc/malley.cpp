@@ -124,9 +124,8 @@ nlohmann::json MalleyRowEstimator::report() const {
     r["seed"] = options_.seed;
     const int m = gridSide();
     if (options_.stratification == Stratification::Jittered) {
-        r["stratification"] = "jittered " + std::to_string(m) + "x" + std::to_string(m) +
-                              " grid, serpentine order, " + std::to_string(options_.rays - m * m) +
-                              " independent leftovers";
+        r["stratification"] = "jittered " + std::to_string(m) + "x" + std::to_string(m) + " grid, serpentine order, " +
+                              std::to_string(options_.rays - m * m) + " independent leftovers";
         r["sigma_estimate"] = "collapsed strata (pairs of neighbouring cells)";
     } else {
         r["stratification"] = "independent";

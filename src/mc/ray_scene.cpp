@@ -81,8 +81,8 @@ RayScene::RayScene(const Scene& scene, int threads) : scene_(scene), impl_(std::
     if (threads > 0) config = "threads=" + std::to_string(threads);
     impl_->device = rtcNewDevice(config.c_str());
     if (!impl_->device) {
-        throw std::runtime_error("Embree: rtcNewDevice failed (error " + std::to_string(int(rtcGetDeviceError(nullptr))) +
-                                 ")");
+        throw std::runtime_error("Embree: rtcNewDevice failed (error " +
+                                 std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
     }
     rtcSetDeviceErrorFunction(impl_->device, recordError, &impl_->error);
 

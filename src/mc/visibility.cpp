@@ -29,8 +29,7 @@ bool hasVertexInFront(const Patch& k, const Patch& plane, double margin) {
 
 }  // namespace
 
-OcclusionCuller::OcclusionCuller(const Scene& scene)
-    : scene_(scene), tree_(scene), margin_(1e-9 * sceneSize(scene)) {}
+OcclusionCuller::OcclusionCuller(const Scene& scene) : scene_(scene), tree_(scene), margin_(1e-9 * sceneSize(scene)) {}
 
 namespace {
 
@@ -60,8 +59,10 @@ void addSupportingPlanes(const Patch& edges, const Patch& other, double margin, 
                     hi = std::max(hi, t);
                 }
             }
-            if (hi <= margin) out.push_back({n, dot(n, a)});
-            else if (lo >= -margin) out.push_back({-n, -dot(n, a)});
+            if (hi <= margin)
+                out.push_back({n, dot(n, a)});
+            else if (lo >= -margin)
+                out.push_back({-n, -dot(n, a)});
         }
     }
 }

@@ -49,21 +49,21 @@ private:
 };
 
 struct VisibilityOptions {
-    int samples = 4;  // K: K×K points per patch, 1..32
-    int threads = 0;  // 0: all cores; results do not depend on it
+    int samples = 4;             // K: K×K points per patch, 1..32
+    int threads = 0;             // 0: all cores; results do not depend on it
     bool kernelWeighted = true;  // false: the plain fraction of facing point pairs (to measure its bias)
     std::function<void(size_t, size_t)> progress;  // rows done, from worker threads, serialised
 };
 
 struct VisibilityMatrix {
     Matrix f;
-    Matrix sigma;                  // stated error per entry (0 where no visibility was needed)
-    bool sceneMayOcclude = true;   // false: nothing was cast
+    Matrix sigma;                   // stated error per entry (0 where no visibility was needed)
+    bool sceneMayOcclude = true;    // false: nothing was cast
     bool occlusionChecked = false;  // whether sceneMayOcclude ran (it is skipped for big scenes)
     size_t pairs = 0;               // unordered pairs that exchange energy
     size_t visibilityPairs = 0;     // of those, the ones the culling could not clear
     uint64_t raysCast = 0;
-    size_t triangles = 0;           // in the Embree scene (0 when none was built)
+    size_t triangles = 0;  // in the Embree scene (0 when none was built)
     double bvhBuildSeconds = 0.0;
 };
 

@@ -1,5 +1,7 @@
 // Malley's method against closed forms on fixed seeds: entries within 4 stated standard errors, the
 // error law over a sweep of N, the occluded oracle, closure, and independence of the thread count.
+#include "mc/malley.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include "core/builtin_scenes.h"
 #include "core/receivers.h"
 #include "core/sampling.h"
-#include "mc/malley.h"
 #include "mc/mc_scenes.h"
 
 namespace ff {
@@ -106,7 +107,9 @@ struct PointCase {
     std::string name, scene;
     Vec3 at, normal;
 };
-void PrintTo(const PointCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const PointCase& c, std::ostream* os) {
+    *os << c.name;
+}
 
 std::vector<PointCase> pointCases() {
     return {
@@ -191,8 +194,9 @@ TEST(MalleyPointIndependent, WithinFourSigmaOfExactOverAllConfigurations) {
         all.beyond4True += t.beyond4True;
         all.worst = std::max(all.worst, t.worst);
     }
-    std::printf("independent: %zu entries, %zu beyond 4 stated sigma, %zu beyond 4 true sigma, worst %.2f stated sigma\n",
-                all.checked, all.beyond4, all.beyond4True, all.worst);
+    std::printf(
+        "independent: %zu entries, %zu beyond 4 stated sigma, %zu beyond 4 true sigma, worst %.2f stated sigma\n",
+        all.checked, all.beyond4, all.beyond4True, all.worst);
     EXPECT_EQ(all.beyond4True, 0u);
     EXPECT_EQ(all.beyond5, 0u);
 }
@@ -200,7 +204,9 @@ TEST(MalleyPointIndependent, WithinFourSigmaOfExactOverAllConfigurations) {
 struct PatchCase {
     std::string name, scene;
 };
-void PrintTo(const PatchCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const PatchCase& c, std::ostream* os) {
+    *os << c.name;
+}
 
 class MalleyPatch : public ::testing::TestWithParam<PatchCase> {};
 
@@ -221,7 +227,8 @@ TEST_P(MalleyPatch, WithinFourSigmaOfExact) {
     for (size_t i = 0; i < s.patches.size(); ++i) {
         for (size_t j = 0; j < s.patches.size(); ++j) {
             const double err = std::abs(mc.f(i, j) - exact(i, j));
-            EXPECT_LE(err, 4.0 * mc.sigma(i, j)) << "F(" << i << "," << j << ") = " << mc.f(i, j) << " vs " << exact(i, j);
+            EXPECT_LE(err, 4.0 * mc.sigma(i, j))
+                << "F(" << i << "," << j << ") = " << mc.f(i, j) << " vs " << exact(i, j);
             if (mc.sigma(i, j) > 0) worst = std::max(worst, err / mc.sigma(i, j));
         }
     }
@@ -301,8 +308,8 @@ TEST(MalleyErrorLaw, SlopeOverASweepOfN) {
         EXPECT_GE(jit.rmsSigma[k], jit.rmsError[k]) << "N=" << jit.n[k];
         EXPECT_LE(jit.rmsSigma[k], 3.0 * jit.rmsError[k]) << "N=" << jit.n[k];
         EXPECT_NEAR(iid.rmsSigma[k] / iid.rmsError[k], 1.0, 0.3) << "N=" << iid.n[k];
-        std::printf("N=%6.0f  rms error iid %.3e (sigma %.3e)  jittered %.3e (sigma %.3e)\n", jit.n[k],
-                    iid.rmsError[k], iid.rmsSigma[k], jit.rmsError[k], jit.rmsSigma[k]);
+        std::printf("N=%6.0f  rms error iid %.3e (sigma %.3e)  jittered %.3e (sigma %.3e)\n", jit.n[k], iid.rmsError[k],
+                    iid.rmsSigma[k], jit.rmsError[k], jit.rmsSigma[k]);
     }
     std::printf("slopes: independent %.3f, jittered %.3f, jittered sigma %.3f\n", iidSlope, jitSlope, jitSigmaSlope);
 }

@@ -1,5 +1,7 @@
 // contour+visibility: exact where nothing can occlude (bit for bit, no rays), the occluded oracle,
 // conservative culling, agreement with Monte Carlo on a room with blocks, thread independence.
+#include "mc/visibility.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,12 +11,11 @@
 #include "analytic/pair_matrix.h"
 #include "analytic/polygon_polygon.h"
 #include "core/builtin_scenes.h"
-#include "core/receivers.h"
 #include "core/polygon.h"
 #include "core/quadrature.h"
+#include "core/receivers.h"
 #include "mc/malley.h"
 #include "mc/mc_scenes.h"
-#include "mc/visibility.h"
 #include "raster/test_scenes.h"
 
 namespace ff {
@@ -47,7 +48,8 @@ TEST(MidpointSamples, InsideWithPositiveWeightsThatSumToTheArea) {
             for (const AreaSample& a : out) {
                 EXPECT_GT(a.weight, 0.0);
                 const Vec3& x = a.point;
-                EXPECT_TRUE(x.x > 0 && x.y > 0 && x.x < 3 && x.y < 2 && !(p == 0 && x.x > 1 && x.y > 1)) << x.x << "," << x.y;
+                EXPECT_TRUE(x.x > 0 && x.y > 0 && x.x < 3 && x.y < 2 && !(p == 0 && x.x > 1 && x.y > 1))
+                    << x.x << "," << x.y;
                 sum += a.weight;
                 moment += a.weight * x;
             }
