@@ -1,6 +1,7 @@
 #include "mc/visibility.h"
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -131,11 +132,12 @@ VisibilityMatrix computeContourVisibility(const Scene& scene, const VisibilityOp
         polygonMidpointSamples(scene.patches[i].vertices, scene.patches[i].normal, k, points[i]);
 
     std::atomic<size_t> pairs{0}, visibilityPairs{0};
-    std::atomic<uint64_t> raysCast{0};
+    std::atomic<uint64_t> raysCast{0}, nanoseconds{0};
     pair.adjustExact = [&](size_t i, size_t j, double g) {
         pairs.fetch_add(1, std::memory_order_relaxed);
         if (!culler.mayBeOccluded(i, j)) return g;
         visibilityPairs.fetch_add(1, std::memory_order_relaxed);
+        const auto t0 = std::chrono::steady_clock::now();
         const Patch& pi = scene.patches[i];
         const Patch& pj = scene.patches[j];
         double total = 0.0, visible = 0.0;
@@ -153,6 +155,10 @@ VisibilityMatrix computeContourVisibility(const Scene& scene, const VisibilityOp
             }
         }
         raysCast.fetch_add(cast, std::memory_order_relaxed);
+        nanoseconds.fetch_add(
+            uint64_t(
+                std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count()),
+            std::memory_order_relaxed);
         if (!(total > 0.0)) {
             // No sample pair faces the other patch (a sliver seen edge-on at this K): keep the exact
             // value and state all of it as the error.
@@ -170,6 +176,7 @@ VisibilityMatrix computeContourVisibility(const Scene& scene, const VisibilityOp
     result.pairs = pairs.load();
     result.visibilityPairs = visibilityPairs.load();
     result.raysCast = raysCast.load();
+    result.visibilitySeconds = 1e-9 * double(nanoseconds.load());
     return result;
 }
 

@@ -65,6 +65,7 @@ struct VisibilityMatrix {
     uint64_t raysCast = 0;
     size_t triangles = 0;  // in the Embree scene (0 when none was built)
     double bvhBuildSeconds = 0.0;
+    double visibilitySeconds = 0.0;  // spent on the visible fractions, summed over the worker threads
 };
 
 VisibilityMatrix computeContourVisibility(const Scene& scene, const VisibilityOptions& options);
