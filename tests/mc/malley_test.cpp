@@ -210,9 +210,10 @@ void PrintTo(const PatchCase& c, std::ostream* os) {
 
 class MalleyPatch : public ::testing::TestWithParam<PatchCase> {};
 
-// Patch rows from gauss:4 receivers against the exact matrix. The receiver rule's own error (a Gauss rule
-// of the exact point factor: below 1e-7 on these scenes, shared edges included) is far below σ, so the
-// stated σ (ray sampling only) must cover the difference.
+// Patch rows from gauss:4 receivers against the exact matrix. The stated σ covers the rays only; the
+// receiver rule's own error (the Gauss rule of the exact point factor: measured as contour order 4 against
+// exact, 3.8e-7 on cube n=2 up to 5.9e-4 on the 60° hinge) is part of the difference checked. Measured
+// worst |error| / σ: 2.6 (cube), 1.0, 0.2, 1.0 (hinge), 1.0, 2.2 (prism).
 TEST_P(MalleyPatch, WithinFourSigmaOfExact) {
     const Scene s = makeBuiltinScene(GetParam().scene);
     const RayScene rays(s, 1);
