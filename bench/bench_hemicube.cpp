@@ -16,33 +16,23 @@
 #include <string>
 #include <vector>
 
+#include "bench_common.h"
 #include "analytic/point_polygon.h"
 #include "core/builtin_scenes.h"
 #include "raster/gl/hemicube_estimator.h"
 #include "raster/reduce.h"
 
 using namespace ff;
-using Clock = std::chrono::steady_clock;
+using ff::bench::Clock;
+using ff::bench::emit;
+using ff::bench::openOut;
+using ff::bench::since;
 
 namespace {
-
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 GlBackend benchBackend() {
     const char* b = std::getenv("FF_BENCH_BACKEND");
     return b && std::string(b) == "osmesa" ? GlBackend::OsMesa : GlBackend::Egl;
-}
-
-FILE* openOut(int argc, char** argv, const char* fallback) {
-    const char* path = argc > 2 ? argv[2] : fallback;
-    FILE* f = std::fopen(path, "w");
-    if (!f) std::fprintf(stderr, "cannot write %s\n", path);
-    return f;
-}
-
-void emit(FILE* f, const char* fmt, auto... args) {
-    std::printf(fmt, args...);
-    if (f) std::fprintf(f, fmt, args...);
 }
 
 int throughput(int argc, char** argv) {

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench_common.h"
 #include "analytic/point_polygon.h"
 #include "core/builtin_scenes.h"
 #include "core/receivers.h"
@@ -24,25 +25,12 @@
 #endif
 
 using namespace ff;
-using Clock = std::chrono::steady_clock;
+using ff::bench::Clock;
+using ff::bench::emit;
+using ff::bench::openOut;
+using ff::bench::since;
 
 namespace {
-
-double since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-FILE* openOut(int argc, char** argv, const char* fallback) {
-    const char* path = argc > 2 ? argv[2] : fallback;
-    FILE* f = std::fopen(path, "w");
-    if (!f) std::fprintf(stderr, "cannot write %s\n", path);
-    return f;
-}
-
-void emit(FILE* f, const char* fmt, auto... args) {
-    std::printf(fmt, args...);
-    if (f) std::fprintf(f, fmt, args...);
-}
 
 // `count` triangles with vertices uniform in the unit cube (glprobe.md §6's soup: high depth complexity,
 // a pessimistic scene for the BVH), each its own patch.
