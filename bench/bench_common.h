@@ -3,6 +3,10 @@
 #pragma once
 #include <chrono>
 #include <cstdio>
+#include <vector>
+
+#include "analytic/point_polygon.h"
+#include "core/scene.h"
 
 namespace ff::bench {
 
@@ -21,6 +25,19 @@ template <class... Args>
 void emit(FILE* f, const char* fmt, Args... args) {
     std::printf(fmt, args...);
     if (f) std::fprintf(f, fmt, args...);
+}
+
+// A receiving point in a built-in scene (absolute coordinates) and its exact, unoccluded row.
+struct PointCase {
+    const char* name;
+    const char* spec;
+    Vec3 at, normal;
+};
+
+inline std::vector<double> exactPointRow(const Scene& scene, const Vec3& point, const Vec3& normal) {
+    std::vector<double> row;
+    for (const Patch& q : scene.patches) row.push_back(pointToPolygonFormFactor(point, normal, q.vertices, q.normal));
+    return row;
 }
 
 }  // namespace ff::bench

@@ -121,22 +121,16 @@ int throughput(int argc, char** argv) {
 
 int error(int argc, char** argv) {
     FILE* f = openOut(argc, argv, "bench/results/hemicube_error.csv");
-    struct Case {
-        const char* name;
-        const char* spec;
-        Vec3 at, normal;
-    };
-    const Case cases[] = {
+    const bench::PointCase cases[] = {
         {"cube_floor_off_centre", "builtin:cube", {0.3, 0.6, 0}, {0, 0, 1}},
         {"perpendicular_floor_point", "builtin:perpendicular-squares", {0.5, 0.3, 0}, {0, 0, 1}},
         {"cube_interior_tilted", "builtin:cube", {0.5, 0.5, 0.5}, {0.2672612419124244, 0.5345224838248488, 0.8017837257372732}},
     };
     emit(f, "case,method,N,plane_half_width,max_abs_error,ms_per_row\n");
-    for (const Case& c : cases) {
+    for (const bench::PointCase& c : cases) {
         const Scene scene = makeBuiltinScene(c.spec);
         const Vec3 p = c.at - scene.origin;
-        std::vector<double> exact;
-        for (const Patch& q : scene.patches) exact.push_back(pointToPolygonFormFactor(p, c.normal, q.vertices, q.normal));
+        const std::vector<double> exact = bench::exactPointRow(scene, p, c.normal);
         for (ProjectionMethod m : {ProjectionMethod::Hemicube, ProjectionMethod::Plane}) {
             for (int res : {16, 32, 64, 128, 256, 512, 1024}) {
                 ProjectionOptions o;
@@ -165,19 +159,16 @@ int error(int argc, char** argv) {
 
 int extent(int argc, char** argv) {
     FILE* f = openOut(argc, argv, "bench/results/plane_extent.csv");
-    struct Case {
-        const char* spec;
-        Vec3 at, normal;
-    };
-    const Case cases[] = {{"builtin:cube", {0.3, 0.6, 0}, {0, 0, 1}},
-                          {"builtin:perpendicular-squares", {0.5, 0.3, 0}, {0, 0, 1}},
-                          {"builtin:cube", {0.5, 0.5, 0.5}, {0.2672612419124244, 0.5345224838248488, 0.8017837257372732}},
-                          {"builtin:cube?n=4", {0.4, 0.45, 0}, {0, 0, 1}}};
+    const bench::PointCase cases[] = {
+        {"cube_floor_off_centre", "builtin:cube", {0.3, 0.6, 0}, {0, 0, 1}},
+        {"perpendicular_floor_point", "builtin:perpendicular-squares", {0.5, 0.3, 0}, {0, 0, 1}},
+        {"cube_interior_tilted", "builtin:cube", {0.5, 0.5, 0.5}, {0.2672612419124244, 0.5345224838248488, 0.8017837257372732}},
+        {"cube_n4_floor", "builtin:cube?n=4", {0.4, 0.45, 0}, {0, 0, 1}}};
     emit(f, "N,plane_half_width,missed_fraction,worst_max_abs_error\n");
     for (int res : {128, 256, 512}) {
         for (double a : {1.5, 2.0, 3.0, 4.0, 6.0, 10.0, 20.0}) {
             double worst = 0, missed = 0;
-            for (const Case& c : cases) {
+            for (const bench::PointCase& c : cases) {
                 const Scene scene = makeBuiltinScene(c.spec);
                 const Vec3 p = c.at - scene.origin;
                 ProjectionOptions o;
@@ -189,10 +180,8 @@ int extent(int argc, char** argv) {
                 std::vector<double> row(scene.patches.size());
                 e.addRow(p, c.normal, row);
                 missed = 1.0 - e.table().total;
-                for (size_t j = 0; j < row.size(); ++j) {
-                    const Patch& q = scene.patches[j];
-                    worst = std::max(worst, std::abs(row[j] - pointToPolygonFormFactor(p, c.normal, q.vertices, q.normal)));
-                }
+                const std::vector<double> exact = bench::exactPointRow(scene, p, c.normal);
+                for (size_t j = 0; j < row.size(); ++j) worst = std::max(worst, std::abs(row[j] - exact[j]));
             }
             emit(f, "%d,%g,%.4f,%.4e\n", res, a, missed, worst);
         }

@@ -158,23 +158,16 @@ int throughput(int argc, char** argv) {
 
 int error(int argc, char** argv) {
     FILE* f = openOut(argc, argv, "bench/results/rays_error.csv");
-    struct Case {
-        const char* name;
-        const char* spec;
-        Vec3 at, normal;
-    };
-    const Case cases[] = {
+    const bench::PointCase cases[] = {
         {"cube_floor_off_centre", "builtin:cube", {0.3, 0.6, 0}, {0, 0, 1}},
         {"cube_n9_floor", "builtin:cube?n=9", {0.3, 0.6, 0}, {0, 0, 1}},
         {"perpendicular_floor_point", "builtin:perpendicular-squares", {0.5, 0.3, 0}, {0, 0, 1}},
     };
     emit(f, "case,method,parameter,ms_per_row,max_abs_error\n");
-    for (const Case& c : cases) {
+    for (const bench::PointCase& c : cases) {
         const Scene scene = makeBuiltinScene(c.spec);
         const Vec3 p = c.at - scene.origin;
-        std::vector<double> exact;
-        for (const Patch& q : scene.patches)
-            exact.push_back(pointToPolygonFormFactor(p, c.normal, q.vertices, q.normal));
+        const std::vector<double> exact = bench::exactPointRow(scene, p, c.normal);
         const RayScene rays(scene, 1);
         for (int n = 256; n <= (1 << 22); n *= 4) {
             MalleyOptions o;
