@@ -171,3 +171,26 @@ TEST(Contour, ConvergesExponentiallyEvenAtASharedEdge) {
 
 }  // namespace
 }  // namespace ff
+
+namespace ff {
+namespace {
+
+// Rectangles with a common edge at included angle Φ (Howell C-16, evaluated in binary128 by the
+// catalogue): the exact method's coplanar closed form (shared vertices) and skew pairs. Measured
+// agreement ≤ 9e-15 relative for Φ = 30..150°, 6e-13 at 170° (where F is 2.4e-3 and the catalogue's own
+// adaptive quadrature sets the limit); asserted 1e-12.
+TEST(ExactHinge, MatchesC16AtEveryAngle) {
+    for (double angle : {30.0, 60.0, 120.0, 150.0, 170.0}) {
+        for (auto [a, b] : {std::pair{1.0, 1.0}, std::pair{2.0, 0.5}}) {
+            const std::string spec = "builtin:hinge?angle=" + std::to_string(angle) + "&a=" + std::to_string(a) +
+                                     "&b=" + std::to_string(b);
+            const Scene s = makeBuiltinScene(spec);
+            const Patch &base = s.patches[0], &flap = s.patches[1];
+            const double f = exactAreaFormFactor(base.vertices, base.normal, flap.vertices, flap.normal) / base.area;
+            EXPECT_LE(test::relativeError(f, catalogue::hingedRectangles(angle, a, b, 1.0)), 1e-12) << spec;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace ff
