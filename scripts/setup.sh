@@ -11,6 +11,7 @@ packages=(
   libegl-mesa0 libgl1-mesa-dri libosmesa6        # Mesa llvmpipe: headless GL for the hemicube and CI
   libopenexr-dev openexr                         # EXR item-buffer dumps (and exrheader for people)
   libembree-dev                                  # Embree 3 ray casting (Monte Carlo, visibility)
+  gnuplot-nox                                    # accuracy study plots (pngcairo, svg terminals)
 )
 
 missing=()

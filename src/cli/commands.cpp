@@ -27,6 +27,7 @@
 #include "core/scene_hash.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
+#include "study/study.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
 #endif
@@ -559,6 +560,41 @@ int runReduce(const ReduceArgs& a) {
 #endif
 }
 
+struct StudyArgs {
+    std::string suite = "quick";
+    std::string output = "study-results";
+    bool quiet = false;
+};
+
+int runStudyCommand(const StudyArgs& a) {
+    StudyOptions o;
+    o.suite = a.suite;
+    o.outputDir = a.output;
+    if (!a.quiet) o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+    const StudyResult r = runStudy(o);
+    if (a.quiet) return 0;
+    // Summary: per scene and series, the finest run's error and time.
+    std::printf("%-32s %-22s %10s %10s %10s\n", "scene", "method (finest)", "parameter", "seconds", "max error");
+    for (size_t k = 0; k < r.runs.size(); ++k) {
+        const StudyRun& x = r.runs[k];
+        const bool last = k + 1 == r.runs.size() || r.runs[k + 1].scene != x.scene ||
+                          r.runs[k + 1].method != x.method || r.runs[k + 1].receivers != x.receivers;
+        if (!last) continue;
+        std::string series = x.method;
+        if (!x.receivers.empty()) {
+            series += " ";
+            series += x.receivers;
+        }
+        std::printf("%-32s %-22s %10g %10.4f %10.3e\n", x.scene.c_str(), series.c_str(), x.parameter, x.seconds,
+                    x.maxAbsError);
+    }
+    for (const std::string& s : r.skipped) std::printf("skipped %s\n", s.c_str());
+    std::printf("%zu runs in %.1f s; %s/study.csv, study.json%s\n", r.runs.size(), r.seconds, a.output.c_str(),
+                r.plotted ? ", *.png, *.svg" : "");
+    if (!r.plotNote.empty()) std::printf("plots: %s\n", r.plotNote.c_str());
+    return 0;
+}
+
 int runScenes() {
     for (const BuiltinSceneInfo& info : builtinScenes()) {
         std::printf("builtin:%s\n    %s\n", info.name.c_str(), info.description.c_str());
@@ -729,14 +765,24 @@ int run(int argc, char** argv) {
     rd->add_option("scene", reduce.scene,
                    "Optional: the scene it was rendered from, checked against the dump's scene hash");
 
+    StudyArgs study;
+    CLI::App* st = app.add_subcommand(
+        "study", "Accuracy study: every built method over a sweep, errors against exact references, "
+                 "as CSV, JSON and log-log plots of error against time (gnuplot)");
+    st->add_option("--suite", study.suite, "quick (three scenes, under a minute) or default (six scenes)")
+        ->capture_default_str();
+    st->add_option("--output", study.output, "Directory for study.csv, study.json, *.gp, *.png, *.svg (created)")
+        ->capture_default_str();
+    st->add_flag("--quiet", study.quiet, "No progress and no summary");
+
     app.add_subcommand("scenes", "List the built-in scenes and their parameters");
 
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
         if (command != "compute" && command != "point" && command != "dump" && command != "reduce" &&
-            command != "scenes") {
+            command != "study" && command != "scenes") {
             std::fprintf(stderr,
-                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce or scenes; "
+                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce, study or scenes; "
                          "see --help)\n",
                          command.c_str());
             return 2;
@@ -759,6 +805,7 @@ int run(int argc, char** argv) {
         if (p->parsed()) return runPoint(point);
         if (d->parsed()) return runDump(dump);
         if (rd->parsed()) return runReduce(reduce);
+        if (st->parsed()) return runStudyCommand(study);
         return runScenes();
     } catch (const InputError& e) {
         std::fprintf(stderr, "formfactor: error: %s\n", e.what());

@@ -422,3 +422,29 @@ TEST_F(CliRays, RejectsBadRayOptions) {
 
 }  // namespace
 }  // namespace ff
+
+namespace ff {
+namespace {
+
+TEST(CliStudy, BadSuiteAndUnwritableOutputExitTwo) {
+    const auto bad = ff("study --suite huge --output /tmp/ff-never-written");
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("--suite"), std::string::npos) << bad.err;
+    const auto unwritable = ff("study --suite quick --output /proc/ff-no/such");
+    EXPECT_EQ(unwritable.exitCode, 2);
+    EXPECT_NE(unwritable.err.find("--output"), std::string::npos) << unwritable.err;
+}
+
+TEST(CliStudy, QuickSuiteWritesCsvJsonAndSummary) {
+    const std::string dir = test::makeTempDir("ff-cli-study");
+    const auto r = ff("study --suite quick --output " + dir);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("runs in"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("hemicube"), std::string::npos) << r.out;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/study.csv"));
+    EXPECT_TRUE(std::filesystem::exists(dir + "/study.json"));
+    std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ff

@@ -1,0 +1,445 @@
+// The accuracy study: see study.h. Every method runs unoccluded scenes against the exact matrix, so the
+// errors are the methods' own (discretisation, aliasing, sampling, receiver rule), not visibility.
+#include "study/study.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <sstream>
+
+#include "analytic/pair_matrix.h"
+#include "analytic/point_polygon.h"
+#include "core/error.h"
+#include "core/matrix.h"
+#include "core/receivers.h"
+#include "core/row_estimator.h"
+#include "io/scene_loader.h"
+#ifdef FF_WITH_GL
+#include "raster/gl/hemicube_estimator.h"
+#endif
+#ifdef FF_WITH_EMBREE
+#include "mc/malley.h"
+#endif
+
+namespace ff {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Sweep {
+    std::vector<int> orders{1, 2, 4, 8, 16};
+    std::vector<int> resolutions;
+    std::vector<double> planeExtents;
+    std::vector<std::string> projectionReceivers;
+    std::vector<int> rays;
+};
+
+Sweep suiteSweep(const std::string& suite) {
+    Sweep s;
+    if (suite == "quick") {
+        s.resolutions = {16, 32, 64, 128};
+        s.planeExtents = {10.0};
+        s.projectionReceivers = {"gauss:2"};
+        s.rays = {100, 1000, 10000};
+    } else {
+        s.resolutions = {16, 32, 64, 128, 256, 512};
+        s.planeExtents = {10.0, 3.0};
+        s.projectionReceivers = {"gauss:2", "centroid"};
+        s.rays = {100, 1000, 10000, 100000};
+    }
+    return s;
+}
+
+// Median of 3 when the first run is under 0.2 s; the last run's matrix is returned through `out`.
+template <class F>
+double timeRuns(F&& compute, Matrix& out) {
+    std::vector<double> t;
+    for (int k = 0; k < 3; ++k) {
+        const auto t0 = Clock::now();
+        out = compute();
+        t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+        if (t.front() >= 0.2) break;
+    }
+    std::sort(t.begin(), t.end());
+    return t[t.size() / 2];
+}
+
+std::vector<double> patchAreas(const Scene& scene) {
+    std::vector<double> a;
+    for (const Patch& p : scene.patches) a.push_back(p.area);
+    return a;
+}
+
+void measure(StudyRun& run, const Matrix& f, const Matrix& exact, std::span<const double> areas) {
+    double maxAbs = 0.0, sumSq = 0.0, rowDev = 0.0;
+    for (size_t i = 0; i < f.n; ++i) {
+        double rowF = 0.0, rowE = 0.0;
+        for (size_t j = 0; j < f.n; ++j) {
+            const double d = f(i, j) - exact(i, j);
+            maxAbs = std::max(maxAbs, std::abs(d));
+            sumSq += d * d;
+            rowF += f(i, j);
+            rowE += exact(i, j);
+        }
+        rowDev = std::max(rowDev, std::abs(rowF - rowE));
+    }
+    run.maxAbsError = maxAbs;
+    run.rmsError = f.n ? std::sqrt(sumSq / double(f.n * f.n)) : 0.0;
+    run.rowSumDeviation = rowDev;
+    run.reciprocityError = matrixStats(f, areas).reciprocityError;
+}
+
+// The receiver rule's own error: each receiver's row exact (the clipped contour integral), so what
+// is left against the exact matrix is the rule alone: the floor under hemicube, plane and montecarlo.
+class ExactPointRows final : public RowEstimator {
+public:
+    explicit ExactPointRows(const Scene& scene) : scene_(scene) {}
+    void addRow(const Vec3& point, const Vec3& normal, std::span<double> row) override {
+        for (size_t j = 0; j < scene_.patches.size(); ++j) {
+            const Patch& p = scene_.patches[j];
+            row[j] += pointToPolygonFormFactor(point, normal, p.vertices, p.normal);
+        }
+    }
+
+private:
+    const Scene& scene_;
+};
+
+double rmsDifference(const Matrix& a, const Matrix& b) {
+    double sumSq = 0.0;
+    for (size_t k = 0; k < a.values.size(); ++k) sumSq += (a.values[k] - b.values[k]) * (a.values[k] - b.values[k]);
+    return a.values.empty() ? 0.0 : std::sqrt(sumSq / double(a.values.size()));
+}
+
+std::string line(const std::string& scene, const StudyRun& run) {
+    char text[320];
+    std::snprintf(text, sizeof text, "%-32s %-14s %8g %-9s %9.4f s  max %.3e  rms %.3e  rms@receivers %.3e",
+                  scene.c_str(), run.method.c_str(), run.parameter, run.receivers.c_str(), run.seconds,
+                  run.maxAbsError, run.rmsError, run.receiverRmsError);
+    return text;
+}
+
+[[maybe_unused]] constexpr uint64_t kMonteCarloSeeds = 5;
+
+std::string slug(const std::string& scene) {
+    std::string s;
+    for (char c : scene) {
+        const bool keep = std::isalnum(static_cast<unsigned char>(c)) != 0;
+        if (keep) s += c;
+        else if (!s.empty() && s.back() != '_') s += '_';
+    }
+    while (!s.empty() && s.back() == '_') s.pop_back();
+    return s;
+}
+
+std::string seriesName(const StudyRun& r) {
+    return r.receivers.empty() ? r.method : r.method + " " + r.receivers;
+}
+
+bool gnuplotOnPath() {
+    const char* path = std::getenv("PATH");
+    if (!path) return false;
+    std::stringstream s(path);
+    std::string dir;
+    while (std::getline(s, dir, ':')) {
+        if (dir.empty()) continue;
+        std::error_code ec;
+        if (std::filesystem::exists(std::filesystem::path(dir) / "gnuplot", ec)) return true;
+    }
+    return false;
+}
+
+// One gnuplot script drawing `runs` (max error against seconds, one line per series) as NAME.png and
+// NAME.svg. The data sit in the script as datablocks, so each .gp file stands alone.
+std::string plotScript(const std::string& name, const std::string& title, const std::vector<StudyRun>& runs,
+                       bool seriesWithScene) {
+    std::vector<std::string> series;
+    for (const StudyRun& r : runs) {
+        std::string key = seriesName(r);
+        if (seriesWithScene) key = r.scene + ": " + key;
+        if (std::find(series.begin(), series.end(), key) == series.end()) series.push_back(key);
+    }
+    std::ostringstream o;
+    o.precision(17);
+    o << "# formfactor study: max |F - F_exact| against wall time\n";
+    for (size_t k = 0; k < series.size(); ++k) {
+        o << "$s" << k << " << EOD\n";
+        for (const StudyRun& r : runs) {
+            std::string key = seriesName(r);
+            if (seriesWithScene) key = r.scene + ": " + key;
+            // log axes: an error of 0 (exact to the last bit) is drawn at 1e-17
+            if (key == series[k]) o << std::max(r.seconds, 1e-7) << ' ' << std::max(r.maxAbsError, 1e-17) << '\n';
+        }
+        o << "EOD\n";
+    }
+    o << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\n";
+    o << "set xlabel 'wall time (s)'\nset ylabel 'max |F - F_{exact}|'\nset grid\n";
+    o << "set key outside right top font ',8'\nset title \"" << title << "\" noenhanced\n";
+    std::ostringstream plot;
+    plot << "plot ";
+    for (size_t k = 0; k < series.size(); ++k) {
+        if (k) plot << ", ";
+        plot << "$s" << k << " using 1:2 with linespoints title \"" << series[k] << "\" noenhanced";
+    }
+    plot << "\n";
+    o << "set terminal pngcairo size 1100,700\nset output '" << name << ".png'\n" << plot.str();
+    o << "set terminal svg size 1100,700\nset output '" << name << ".svg'\n" << plot.str();
+    o << "set output\n";
+    return o.str();
+}
+
+std::string quoteShell(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) {
+        if (c == '\'') q += "'\\''";
+        else q += c;
+    }
+    return q + "'";
+}
+
+}  // namespace
+
+std::vector<std::string> studySuiteScenes(const std::string& suite) {
+    std::vector<std::string> scenes = {"builtin:cube?n=2", "builtin:perpendicular-squares",
+                                       "builtin:parallel-squares?d=0.5"};
+    if (suite == "quick") return scenes;
+    if (suite == "default") {
+        scenes.insert(scenes.end(), {"builtin:cornell?n=3", "builtin:hinge?angle=120", "builtin:cube?n=4"});
+        return scenes;
+    }
+    throw InputError("--suite", 0, "expected quick or default, got '" + suite + "'");
+}
+
+StudyResult runStudy(const StudyOptions& options) {
+    const auto tStudy = Clock::now();
+    const std::vector<std::string> scenes = studySuiteScenes(options.suite);
+    const Sweep sweep = suiteSweep(options.suite);
+    const auto say = [&](const std::string& line) {
+        if (options.progress) options.progress(line);
+    };
+
+    namespace fs = std::filesystem;
+    const fs::path dir(options.outputDir);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) {
+        throw InputError("--output", 0, "cannot create the directory '" + options.outputDir + "': " + ec.message());
+    }
+    // Fail before the work, not after it.
+    writeFileAtomically((dir / "study.csv").string(), "");
+
+    StudyResult result;
+#ifndef FF_WITH_GL
+    result.skipped.push_back("hemicube, plane: built without the GL rasterizers (ff::raster)");
+#endif
+#ifndef FF_WITH_EMBREE
+    result.skipped.push_back("montecarlo: built without Embree (ff::rays)");
+#endif
+    for (const std::string& s : result.skipped) say("skipped " + s);
+
+    for (const std::string& spec : scenes) {
+        const Scene scene = loadScene(spec);
+        const std::vector<double> areas = patchAreas(scene);
+        PairOptions exactOptions;
+        exactOptions.method = PairMethod::Exact;
+        const Matrix exact = computePairMatrix(scene, exactOptions);
+
+        std::map<std::string, Matrix> atReceivers;
+        const auto record = [&](StudyRun run, const Matrix& f) {
+            run.scene = spec;
+            measure(run, f, exact, areas);
+            run.receiverRmsError =
+                run.receivers.empty() ? run.rmsError : rmsDifference(f, atReceivers.at(run.receivers));
+            say(line(spec, run));
+            result.runs.push_back(run);
+        };
+
+        // The receiver rules' exact matrices: the reference of receiver_rms_error. gauss:2 is among them
+        // (montecarlo's rule).
+        for (const std::string& rule : sweep.projectionReceivers) {
+            const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rule));
+            ExactPointRows estimator(scene);
+            Matrix f;
+            StudyRun run;
+            run.method = "receivers";
+            run.parameter = double(receivers.size());
+            run.receivers = rule;
+            run.seconds = timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
+            atReceivers[rule] = f;
+            record(run, f);
+        }
+
+        for (PairMethod m : {PairMethod::Quadrature, PairMethod::Contour}) {
+            for (int order : sweep.orders) {
+                PairOptions po;
+                po.method = m;
+                po.order = order;
+                Matrix f;
+                StudyRun run;
+                run.method = pairMethodName(m);
+                run.parameter = order;
+                run.seconds = timeRuns([&] { return computePairMatrix(scene, po); }, f);
+                record(run, f);
+            }
+        }
+
+#ifdef FF_WITH_GL
+        for (const std::string& rules : sweep.projectionReceivers) {
+            const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rules));
+            std::vector<std::pair<ProjectionMethod, double>> variants{{ProjectionMethod::Hemicube, 0.0}};
+            for (double a : sweep.planeExtents) variants.push_back({ProjectionMethod::Plane, a});
+            for (const auto& [method, extent] : variants) {
+                for (int n : sweep.resolutions) {
+                    ProjectionOptions po;
+                    po.method = method;
+                    po.resolution = n;
+                    if (method == ProjectionMethod::Plane) po.planeHalfWidth = extent;
+                    ProjectionRowEstimator estimator(scene, po);
+                    Matrix f;
+                    StudyRun run;
+                    if (method == ProjectionMethod::Hemicube) {
+                        run.method = "hemicube";
+                    } else {
+                        char name[32];
+                        std::snprintf(name, sizeof name, "plane(a=%g)", extent);
+                        run.method = name;
+                    }
+                    run.parameter = n;
+                    run.receivers = rules;
+                    run.seconds = timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
+                    record(run, f);
+                }
+            }
+        }
+#endif
+
+#ifdef FF_WITH_EMBREE
+        {
+            const std::string rules = "gauss:2";
+            const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rules));
+            const RayScene rays(scene, 0);
+            for (int n : sweep.rays) {
+                // One seed's error on scenes of a few patches swings by 2x; the errors are the RMS over
+                // kMonteCarloSeeds seeds (the time the median of their runs), so the law shows.
+                StudyRun run;
+                run.method = "montecarlo";
+                run.parameter = n;
+                run.receivers = rules;
+                std::vector<double> seconds;
+                StudyRun sum;
+                for (uint64_t seed = 1; seed <= kMonteCarloSeeds; ++seed) {
+                    MalleyOptions mo;
+                    mo.rays = n;
+                    mo.seed = seed;
+                    mo.stratification = Stratification::Jittered;
+                    const MalleyRowEstimator estimator(rays, mo);
+                    const auto t0 = Clock::now();
+                    const Matrix f = assembleMonteCarlo(scene, receivers, estimator, 0).f;
+                    seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+                    StudyRun one = run;
+                    measure(one, f, exact, areas);
+                    const double atRules = rmsDifference(f, atReceivers.at(rules));
+                    sum.maxAbsError += one.maxAbsError * one.maxAbsError;
+                    sum.rmsError += one.rmsError * one.rmsError;
+                    sum.rowSumDeviation += one.rowSumDeviation * one.rowSumDeviation;
+                    sum.reciprocityError += one.reciprocityError * one.reciprocityError;
+                    sum.receiverRmsError += atRules * atRules;
+                }
+                std::sort(seconds.begin(), seconds.end());
+                const double k = double(kMonteCarloSeeds);
+                run.seconds = seconds[seconds.size() / 2];
+                run.maxAbsError = std::sqrt(sum.maxAbsError / k);
+                run.rmsError = std::sqrt(sum.rmsError / k);
+                run.rowSumDeviation = std::sqrt(sum.rowSumDeviation / k);
+                run.reciprocityError = std::sqrt(sum.reciprocityError / k);
+                run.receiverRmsError = std::sqrt(sum.receiverRmsError / k);
+                say(line(spec, run));
+                run.scene = spec;
+                result.runs.push_back(run);
+            }
+        }
+#endif
+    }
+
+    // CSV and the plot scripts.
+    writeFileAtomically((dir / "study.csv").string(), [&](std::ostream& o) {
+        o.precision(17);
+        o << "scene,method,parameter,receivers,seconds,max_abs_error,rms_error,row_sum_deviation,reciprocity_error,"
+             "receiver_rms_error\n";
+        for (const StudyRun& r : result.runs) {
+            o << '"' << r.scene << "\"," << r.method << ',' << r.parameter << ',' << r.receivers << ',' << r.seconds
+              << ',' << r.maxAbsError << ',' << r.rmsError << ',' << r.rowSumDeviation << ',' << r.reciprocityError
+              << ',' << r.receiverRmsError << '\n';
+        }
+    });
+    std::vector<std::string> scripts;
+    for (const std::string& spec : scenes) {
+        std::vector<StudyRun> mine;
+        for (const StudyRun& r : result.runs)
+            if (r.scene == spec) mine.push_back(r);
+        const std::string name = slug(spec);
+        writeFileAtomically((dir / (name + ".gp")).string(), plotScript(name, spec, mine, false));
+        scripts.push_back(name);
+    }
+    writeFileAtomically((dir / "summary.gp").string(),
+                        plotScript("summary", "formfactor study (" + options.suite + " suite)", result.runs, true));
+    scripts.push_back("summary");
+
+    if (!gnuplotOnPath()) {
+        result.plotNote = "gnuplot not on PATH: plots skipped (the .gp scripts are written; apt-get install gnuplot-nox)";
+        say(result.plotNote);
+    } else {
+        result.plotted = true;
+        for (const std::string& name : scripts) {
+            std::string command = "cd ";
+            command += quoteShell(dir.string());
+            command += " && gnuplot ";
+            command += quoteShell(name + ".gp");
+            command += " 2>>gnuplot.log";
+            const int rc = std::system(command.c_str());
+            if (rc != 0 || !fs::exists(dir / (name + ".png")) || !fs::exists(dir / (name + ".svg"))) {
+                result.plotted = false;
+                result.plotNote = "gnuplot failed on " + name + ".gp (see gnuplot.log)";
+                say(result.plotNote);
+            }
+        }
+    }
+    result.seconds = std::chrono::duration<double>(Clock::now() - tStudy).count();
+
+    nlohmann::json j;
+    j["formfactor_version"] = FF_VERSION;
+    j["suite"] = options.suite;
+    j["scenes"] = scenes;
+    j["reference"] = "computePairMatrix, exact (unoccluded scenes)";
+    j["skipped"] = result.skipped;
+    j["plots"] = {{"drawn", result.plotted}, {"note", result.plotNote}, {"scripts", scripts}};
+    j["seconds"] = result.seconds;
+    j["timing"] = "median of 3 repeats for runs under 0.2 s, else one run";
+    nlohmann::json runs = nlohmann::json::array();
+    for (const StudyRun& r : result.runs) {
+        runs.push_back({{"scene", r.scene},
+                        {"method", r.method},
+                        {"parameter", r.parameter},
+                        {"receivers", r.receivers},
+                        {"seconds", r.seconds},
+                        {"max_abs_error", r.maxAbsError},
+                        {"rms_error", r.rmsError},
+                        {"row_sum_deviation", r.rowSumDeviation},
+                        {"reciprocity_error", r.reciprocityError},
+                        {"receiver_rms_error", r.receiverRmsError}});
+    }
+    j["runs"] = runs;
+    writeFileAtomically((dir / "study.json").string(), j.dump(2) + "\n");
+    return result;
+}
+
+}  // namespace ff
