@@ -241,33 +241,47 @@ EdgePairKind classifyEdgePair(const Vec3& p, const Vec3& dirE, double lengthE, c
 }
 
 template <class T>
-PairValue<T> edgePairIn(EdgePairKind kind, const Vec3& p, const Vec3& dirE, double lengthE, const Vec3& q, const Vec3& dirF,
-             double lengthF) {
-    using V = xp::V3<T>;
-    const V tp = V::from(p), tq = V::from(q), te = V::from(dirE), tf = V::from(dirF);
+PairValue<T> edgePairIn(EdgePairKind kind, const xp::V3<T>& p, const xp::V3<T>& dirE, T lengthE, const xp::V3<T>& q,
+                        const xp::V3<T>& dirF, T lengthF) {
     switch (kind) {
         case EdgePairKind::Perpendicular: return {T(0), T(0)};
-        case EdgePairKind::Parallel: return parallelEdgePair<T>(tp, te, T(lengthE), tq, tf, T(lengthF));
-        case EdgePairKind::Coplanar: return coplanarEdgePair<T>(tp, te, T(lengthE), tq, tf, T(lengthF));
-        case EdgePairKind::Skew: return skewEdgePair<T>(tp, te, T(lengthE), tq, tf, T(lengthF));
+        case EdgePairKind::Parallel: return parallelEdgePair<T>(p, dirE, lengthE, q, dirF, lengthF);
+        case EdgePairKind::Coplanar: return coplanarEdgePair<T>(p, dirE, lengthE, q, dirF, lengthF);
+        case EdgePairKind::Skew: return skewEdgePair<T>(p, dirE, lengthE, q, dirF, lengthF);
     }
     return {T(0), T(0)};
 }
 
+// Endpoints as given (exact inputs) and, for the classification, direction and length in double.
 struct Edge {
-    Vec3 start, dir;
+    Vec3 start, end, dir;
     double length;
 };
 
 std::vector<Edge> edgesOf(std::span<const Vec3> polygon) {
     std::vector<Edge> edges;
     for (size_t k = 0; k < polygon.size(); ++k) {
-        const Vec3 d = polygon[(k + 1) % polygon.size()] - polygon[k];
-        const double len = length(d);
-        if (len > 0.0) edges.push_back({polygon[k], d / len, len});
+        const Vec3& a = polygon[k];
+        const Vec3& b = polygon[(k + 1) % polygon.size()];
+        const double len = length(b - a);
+        if (len > 0.0) edges.push_back({a, b, (b - a) / len, len});
     }
     return edges;
 }
+
+// An edge's start, unit direction and length formed in precision T from its endpoints: nearly
+// coplanar pairs (a crease of 1e-6 rad, F ∝ θ²) need the cosine of their directions to far better
+// than the 1e-16 of a direction rounded to double.
+template <class T>
+struct EdgeIn {
+    xp::V3<T> start, dir;
+    T length;
+    explicit EdgeIn(const Edge& e) : start(xp::V3<T>::from(e.start)) {
+        const xp::V3<T> d = xp::V3<T>::from(e.end) - start;
+        length = xp::length(d);
+        dir = d / length;
+    }
+};
 
 // Σ_e Σ_f (d_e·d_f) ∫∫ ln r / (2π), in precision T, with the absolute sum for the conditioning test.
 template <class T>
@@ -275,12 +289,16 @@ xp::Conditioned contourSumIn(const std::vector<Edge>& ei, const std::vector<Edge
                              const std::vector<EdgePairKind>& kinds) {
     T sum = 0, absSum = 0;
     size_t k = 0;
-    for (const Edge& e : ei) {
-        for (const Edge& f : ej) {
+    std::vector<EdgeIn<T>> fj;
+    fj.reserve(ej.size());
+    for (const Edge& f : ej) fj.emplace_back(f);
+    for (const Edge& edge : ei) {
+        const EdgeIn<T> e(edge);
+        for (const EdgeIn<T>& f : fj) {
             const EdgePairKind kind = kinds[k++];
             if (kind == EdgePairKind::Perpendicular) continue;
             // The cosine in T too: for nearly perpendicular pairs it is the small factor.
-            const T cosine = xp::dot(xp::V3<T>::from(e.dir), xp::V3<T>::from(f.dir));
+            const T cosine = xp::dot(e.dir, f.dir);
             const PairValue<T> pair = edgePairIn<T>(kind, e.start, e.dir, e.length, f.start, f.dir, f.length);
             sum += cosine * pair.value;
             absSum += xp::abs(cosine) * std::max(xp::abs(pair.value), pair.magnitude);
@@ -351,7 +369,8 @@ double edgePairLogIntegral(const Vec3& p, const Vec3& dirE, double lengthE, cons
     if (lengthE == 0.0 || lengthF == 0.0) return 0.0;
     EdgePairKind kind = classifyEdgePair(p, dirE, lengthE, q, dirF, lengthF);
     if (kind == EdgePairKind::Perpendicular) kind = EdgePairKind::Skew;  // the integral itself is not 0
-    return edgePairIn<double>(kind, p, dirE, lengthE, q, dirF, lengthF).value;
+    using V = xp::V3<double>;
+    return edgePairIn<double>(kind, V::from(p), V::from(dirE), lengthE, V::from(q), V::from(dirF), lengthF).value;
 }
 
 double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec3> polygonJ) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -189,6 +190,33 @@ TEST(ExactHinge, MatchesC16AtEveryAngle) {
             const double f = exactAreaFormFactor(base.vertices, base.normal, flap.vertices, flap.normal) / base.area;
             EXPECT_LE(test::relativeError(f, catalogue::hingedRectangles(angle, a, b, 1.0)), 1e-12) << spec;
         }
+    }
+}
+
+}  // namespace
+}  // namespace ff
+
+namespace ff {
+namespace {
+
+// Nearly flat creases (included angle 180° − θ, F ≈ 0.0775 θ²): the O(1) edge-pair terms cancel to θ²,
+// so the wider precisions must also form the edges' directions from the endpoints (a cosine rounded to
+// double carries θ² only to 1e-16/θ²). Found by the stiff study (θ = 1e-6 gave 3.9e-5 before the fix).
+// The oracle takes the nominal angle in degrees; the scene's vertices hold cos/sin of its double
+// rounding, whose crease differs from θ by up to ulp(angle)·π/180, so F differs by 2× that relative to
+// θ: measured 4.7e-12, 4.6e-11, 8.4e-10 at θ = 1e-4, 1e-5, 1e-6, all within 1e-12 + 4 ulp(angle) π/180 / θ
+// (before the fix: 1e-4 at θ = 1e-3 and 5e8× at 1e-6).
+TEST(ExactHinge, NearlyFlatCreases) {
+    for (double theta : {1e-3, 1e-4, 1e-5, 1e-6}) {
+        const double angle = 180.0 - theta * 180.0 / std::numbers::pi;
+        const double ulp = std::nextafter(angle, 360.0) - angle;
+        const double tolerance = 1e-12 + 4.0 * ulp * std::numbers::pi / 180.0 / theta;
+        char spec[64];
+        std::snprintf(spec, sizeof spec, "builtin:hinge?angle=%.17g", angle);
+        const Scene s = makeBuiltinScene(spec);
+        const Patch &base = s.patches[0], &flap = s.patches[1];
+        const double f = exactAreaFormFactor(base.vertices, base.normal, flap.vertices, flap.normal) / base.area;
+        EXPECT_LE(test::relativeError(f, catalogue::hingedRectangles(angle, 1.0, 1.0, 1.0)), tolerance) << spec;
     }
 }
 
