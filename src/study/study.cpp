@@ -43,6 +43,37 @@ struct Sweep {
     std::vector<int> rays;
 };
 
+const std::vector<std::string>& stiffScenes() {
+    static const std::vector<std::string> scenes = {
+        // touching or nearly touching: gap/size 1e-1 .. 1e-8, and the shared edge
+        "builtin:perpendicular-squares?gap=1e-1", "builtin:perpendicular-squares?gap=1e-4",
+        "builtin:perpendicular-squares?gap=1e-8", "builtin:perpendicular-squares?gap=0",
+        // nearly closed hinge (shared edge, 1 degree)
+        "builtin:hinge?angle=1",
+        // grazing, nearly coplanar: angle = 180 deg - 1e-3 rad, - 1e-6 rad, - 1e-9 rad
+        "builtin:hinge?angle=179.94270422048791", "builtin:hinge?angle=179.99994270422049",
+        "builtin:hinge?angle=179.99999994270422",
+        // aspect ratios 1e3 and 1e4
+        "builtin:parallel-squares?a=1e3&b=1&d=1", "builtin:parallel-squares?a=1e4&b=1&d=1",
+        // tiny far, huge close
+        "builtin:parallel-squares?a=1e-6&d=1e3", "builtin:parallel-squares?a=1e3&d=1e-3",
+        // translated closed room: the float limits of the GL path
+        "builtin:cube?n=2&tx=1e3", "builtin:cube?n=2&tx=1e5", "builtin:cube?n=2&tx=1e7",
+        // many small patches around each receiver
+        "builtin:cube?n=8"};
+    return scenes;
+}
+
+Sweep stiffSweep() {
+    Sweep s;
+    s.orders = {4, 16};
+    s.resolutions = {64, 256};
+    s.planeExtents = {10.0};
+    s.projectionReceivers = {"gauss:2"};
+    s.rays = {1000, 10000};
+    return s;
+}
+
 Sweep suiteSweep(const std::string& suite) {
     Sweep s;
     if (suite == "quick") {
@@ -98,6 +129,56 @@ void measure(StudyRun& run, const Matrix& f, const Matrix& exact, std::span<cons
     run.reciprocityError = matrixStats(f, areas).reciprocityError;
 }
 
+// Symptoms a run shows without the reference (see StudyRun::warnings). `closed`: the reference's rows
+// all sum to 1 (a closed room), so every row of a consistent method should too.
+std::string selfWarnings(const Matrix& f, std::span<const double> areas, bool closed) {
+    std::vector<std::string> w;
+    bool negative = false, nonFinite = false;
+    double maxRow = 0.0, maxClosedDev = 0.0;
+    for (size_t i = 0; i < f.n; ++i) {
+        double row = 0.0;
+        for (size_t j = 0; j < f.n; ++j) {
+            const double v = f(i, j);
+            if (!std::isfinite(v)) nonFinite = true;
+            else if (v < -1e-12) negative = true;
+            row += v;
+        }
+        maxRow = std::max(maxRow, row);
+        maxClosedDev = std::max(maxClosedDev, std::abs(row - 1.0));
+    }
+    char text[96];
+    if (nonFinite) w.push_back("non-finite entries");
+    if (negative) w.push_back("negative entries");
+    if (maxRow > 1.0 + 1e-6) {
+        std::snprintf(text, sizeof text, "row sum %.6g > 1", maxRow);
+        w.push_back(text);
+    }
+    if (closed && maxClosedDev > 1e-3) {
+        std::snprintf(text, sizeof text, "closed scene: row sum off 1 by %.3g", maxClosedDev);
+        w.push_back(text);
+    }
+    const double recip = matrixStats(f, areas).reciprocityError;
+    if (!(recip <= 1e-3)) {
+        std::snprintf(text, sizeof text, "reciprocity error %.3g", recip);
+        w.push_back(text);
+    }
+    std::string out;
+    for (const std::string& s : w) {
+        if (!out.empty()) out += "; ";
+        out += s;
+    }
+    return out;
+}
+
+std::string joinWarnings(const std::string& a, const std::string& b) {
+    if (a.empty()) return b;
+    if (b.empty()) return a;
+    std::string out = a;
+    out += "; ";
+    out += b;
+    return out;
+}
+
 // The receiver rule's own error: each receiver's row exact (the clipped contour integral), so what
 // is left against the exact matrix is the rule alone: the floor under hemicube, plane and montecarlo.
 class ExactPointRows final : public RowEstimator {
@@ -125,7 +206,13 @@ std::string line(const std::string& scene, const StudyRun& run) {
     std::snprintf(text, sizeof text, "%-32s %-14s %8g %-9s %9.4f s  max %.3e  rms %.3e  rms@receivers %.3e",
                   scene.c_str(), run.method.c_str(), run.parameter, run.receivers.c_str(), run.seconds,
                   run.maxAbsError, run.rmsError, run.receiverRmsError);
-    return text;
+    std::string out = text;
+    if (!run.warnings.empty()) {
+        out += "  [";
+        out += run.warnings;
+        out += "]";
+    }
+    return out;
 }
 
 [[maybe_unused]] constexpr uint64_t kMonteCarloSeeds = 5;
@@ -208,21 +295,33 @@ std::string quoteShell(const std::string& s) {
 
 }  // namespace
 
+bool isStiffStudyScene(const std::string& scene) {
+    const std::vector<std::string>& s = stiffScenes();
+    return std::find(s.begin(), s.end(), scene) != s.end();
+}
+
 std::vector<std::string> studySuiteScenes(const std::string& suite) {
     std::vector<std::string> scenes = {"builtin:cube?n=2", "builtin:perpendicular-squares",
                                        "builtin:parallel-squares?d=0.5"};
     if (suite == "quick") return scenes;
-    if (suite == "default") {
+    if (suite == "stiff") return stiffScenes();
+    if (suite == "default" || suite == "all") {
         scenes.insert(scenes.end(), {"builtin:cornell?n=3", "builtin:hinge?angle=120", "builtin:cube?n=4"});
+        if (suite == "all") scenes.insert(scenes.end(), stiffScenes().begin(), stiffScenes().end());
         return scenes;
     }
-    throw InputError("--suite", 0, "expected quick or default, got '" + suite + "'");
+    std::string message = "expected quick, default, stiff or all, got '";
+    message += suite;
+    message += "'";
+    throw InputError("--suite", 0, message);
 }
 
 StudyResult runStudy(const StudyOptions& options) {
     const auto tStudy = Clock::now();
-    const std::vector<std::string> scenes = studySuiteScenes(options.suite);
-    const Sweep sweep = suiteSweep(options.suite);
+    const std::vector<std::string> scenes =
+        options.scenes.empty() ? studySuiteScenes(options.suite) : options.scenes;
+    if (!options.scenes.empty()) studySuiteScenes(options.suite);  // validates the suite name
+    const Sweep suiteSweepOf = suiteSweep(options.suite);
     const auto say = [&](const std::string& line) {
         if (options.progress) options.progress(line);
     };
@@ -252,11 +351,21 @@ StudyResult runStudy(const StudyOptions& options) {
         PairOptions exactOptions;
         exactOptions.method = PairMethod::Exact;
         const Matrix exact = computePairMatrix(scene, exactOptions);
+        const Sweep sweep = options.suite == "stiff" || isStiffStudyScene(spec) ? stiffSweep() : suiteSweepOf;
+        bool closed = exact.n > 0;
+        for (size_t i = 0; i < exact.n && closed; ++i) {
+            double row = 0.0;
+            for (size_t j = 0; j < exact.n; ++j) row += exact(i, j);
+            closed = std::abs(row - 1.0) < 1e-9;
+        }
+        const std::string sceneWarning =
+            sceneMayOcclude(scene) ? "scene may occlude: the unoccluded reference is not the truth" : "";
 
         std::map<std::string, Matrix> atReceivers;
         const auto record = [&](StudyRun run, const Matrix& f) {
             run.scene = spec;
             measure(run, f, exact, areas);
+            run.warnings = joinWarnings(sceneWarning, selfWarnings(f, areas, closed));
             run.receiverRmsError =
                 run.receivers.empty() ? run.rmsError : rmsDifference(f, atReceivers.at(run.receivers));
             say(line(spec, run));
@@ -336,6 +445,8 @@ StudyResult runStudy(const StudyOptions& options) {
                 run.receivers = rules;
                 std::vector<double> seconds;
                 StudyRun sum;
+                std::string warnings;
+                int seedsWarned = 0;
                 for (uint64_t seed = 1; seed <= kMonteCarloSeeds; ++seed) {
                     MalleyOptions mo;
                     mo.rays = n;
@@ -347,6 +458,12 @@ StudyResult runStudy(const StudyOptions& options) {
                     seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                     StudyRun one = run;
                     measure(one, f, exact, areas);
+                    // the first seed's symptoms that has any, and in how many seeds there were some
+                    const std::string w = selfWarnings(f, areas, closed);
+                    if (!w.empty()) {
+                        if (warnings.empty()) warnings = w;
+                        ++seedsWarned;
+                    }
                     const double atRules = rmsDifference(f, atReceivers.at(rules));
                     sum.maxAbsError += one.maxAbsError * one.maxAbsError;
                     sum.rmsError += one.rmsError * one.rmsError;
@@ -362,6 +479,13 @@ StudyResult runStudy(const StudyOptions& options) {
                 run.rowSumDeviation = std::sqrt(sum.rowSumDeviation / k);
                 run.reciprocityError = std::sqrt(sum.reciprocityError / k);
                 run.receiverRmsError = std::sqrt(sum.receiverRmsError / k);
+                if (seedsWarned > 0) {
+                    char seeds[96];
+                    std::snprintf(seeds, sizeof seeds, " (the first warned seed; %d of %d warned)", seedsWarned,
+                                  int(kMonteCarloSeeds));
+                    warnings += seeds;
+                }
+                run.warnings = joinWarnings(sceneWarning, warnings);
                 say(line(spec, run));
                 run.scene = spec;
                 result.runs.push_back(run);
@@ -374,11 +498,11 @@ StudyResult runStudy(const StudyOptions& options) {
     writeFileAtomically((dir / "study.csv").string(), [&](std::ostream& o) {
         o.precision(17);
         o << "scene,method,parameter,receivers,seconds,max_abs_error,rms_error,row_sum_deviation,reciprocity_error,"
-             "receiver_rms_error\n";
+             "receiver_rms_error,warnings\n";
         for (const StudyRun& r : result.runs) {
             o << '"' << r.scene << "\"," << r.method << ',' << r.parameter << ',' << r.receivers << ',' << r.seconds
               << ',' << r.maxAbsError << ',' << r.rmsError << ',' << r.rowSumDeviation << ',' << r.reciprocityError
-              << ',' << r.receiverRmsError << '\n';
+              << ',' << r.receiverRmsError << ",\"" << r.warnings << "\"\n";
         }
     });
     std::vector<std::string> scripts;
@@ -435,7 +559,8 @@ StudyResult runStudy(const StudyOptions& options) {
                         {"rms_error", r.rmsError},
                         {"row_sum_deviation", r.rowSumDeviation},
                         {"reciprocity_error", r.reciprocityError},
-                        {"receiver_rms_error", r.receiverRmsError}});
+                        {"receiver_rms_error", r.receiverRmsError},
+                        {"warnings", r.warnings}});
     }
     j["runs"] = runs;
     writeFileAtomically((dir / "study.json").string(), j.dump(2) + "\n");

@@ -9,8 +9,10 @@
 
 namespace ff {
 
-// "quick" (three small scenes, the CI test) or "default" (adds cornell, hinge and a finer cube).
-// Throws InputError naming --suite for anything else.
+// "quick" (three small scenes, the CI test), "default" (adds cornell, hinge and a finer cube), "stiff"
+// (near-singular configurations: tiny gaps, shared edges, grazing hinges, aspect 1e3..1e4, tiny-far and
+// huge-close patches, translations 1e3..1e7, many small patches; a reduced sweep, see docs/accuracy.md)
+// or "all" (default then stiff). Throws InputError naming --suite for anything else.
 std::vector<std::string> studySuiteScenes(const std::string& suite);
 
 struct StudyRun {
@@ -28,11 +30,22 @@ struct StudyRun {
     // Point methods: RMS against the exact rows at the same receivers, the method's own error without
     // the receiver rule's; pair methods: rms_error.
     double receiverRmsError = 0;
+    // What the run itself (or the scene's reference) flags without the reference matrix: entries
+    // negative or not finite, a row sum above 1, reciprocity off by more than 1e-3, a closed scene's row
+    // sum off 1 by more than 1e-3, a scene that may occlude (the unoccluded reference is then not the
+    // truth). "; "-separated, "" when none.
+    std::string warnings;
 };
+
+// True for the scenes of the stiff suite (they run its reduced sweep, also within "all").
+bool isStiffStudyScene(const std::string& scene);
 
 struct StudyOptions {
     std::string suite = "quick";
     std::string outputDir = "study-results";
+    // Non-empty: these scenes instead of the suite's (the sweep: with suite "stiff" the stiff sweep for
+    // all, else the stiff sweep for the stiff scenes and the suite's for the others). For tests.
+    std::vector<std::string> scenes;
     std::function<void(const std::string&)> progress;  // one line per run or note
 };
 

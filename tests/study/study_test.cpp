@@ -101,7 +101,7 @@ TEST_F(QuickStudy, CsvHasOneFiniteRowPerRun) {
     std::string line;
     std::getline(in, line);
     EXPECT_EQ(line, "scene,method,parameter,receivers,seconds,max_abs_error,rms_error,row_sum_deviation,"
-                    "reciprocity_error,receiver_rms_error");
+                    "reciprocity_error,receiver_rms_error,warnings");
     size_t rows = 0;
     while (std::getline(in, line)) {
         ++rows;
@@ -109,7 +109,8 @@ TEST_F(QuickStudy, CsvHasOneFiniteRowPerRun) {
         std::stringstream s(line);
         std::string cell;
         while (std::getline(s, cell, ',')) cells.push_back(cell);
-        ASSERT_EQ(cells.size(), 10u) << line;
+        ASSERT_EQ(cells.size(), 11u) << line;  // warnings hold no comma
+        EXPECT_EQ(cells[10].front(), '"') << line;
         for (size_t k = 4; k < 10; ++k) {
             const double v = std::stod(cells[k]);
             EXPECT_TRUE(std::isfinite(v) && v >= 0.0) << line;
