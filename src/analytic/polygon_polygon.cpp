@@ -88,13 +88,14 @@ T signedCornerLogIntegral(T S, T U, T c, T sine) {
 template <class T>
 PairValue<T> coplanarEdgePair(const xp::V3<T>& p, const xp::V3<T>& dirE, T lengthE, const xp::V3<T>& q,
                    const xp::V3<T>& dirF, T lengthF) {
-    // Intersection of the lines: p + s0 dirE = q + t0 dirF (least squares).
+    // Intersection of the lines p + s0 dirE = q + t0 dirF from cross products, which keep their relative
+    // precision for nearly parallel lines (the normal equations' (r·e - c r·f)/sin² would cancel).
     const xp::V3<T> r = q - p;
     const T c = xp::dot(dirE, dirF);
-    const T sine = xp::length(xp::cross(dirE, dirF));
-    const T re = xp::dot(r, dirE), rf = xp::dot(r, dirF);
-    const T det = sine * sine;
-    const T s0 = (re - c * rf) / det, t0 = (c * re - rf) / det;
+    const xp::V3<T> n = xp::cross(dirE, dirF);
+    const T nn = xp::dot(n, n);
+    const T sine = xp::sqrt(nn);
+    const T s0 = xp::dot(xp::cross(r, dirF), n) / nn, t0 = xp::dot(xp::cross(r, dirE), n) / nn;
     const T s1 = -s0, s2 = lengthE - s0, t1 = -t0, t2 = lengthF - t0;
     const T w1 = signedCornerLogIntegral(s2, t2, c, sine), w2 = signedCornerLogIntegral(s1, t2, c, sine),
             w3 = signedCornerLogIntegral(s2, t1, c, sine), w4 = signedCornerLogIntegral(s1, t1, c, sine);
@@ -232,9 +233,8 @@ EdgePairKind classifyEdgePair(const Vec3& p, const Vec3& dirE, double lengthE, c
     if (sine <= kParallelSine) return EdgePairKind::Parallel;
     const Vec3 r = q - p;
     if (std::abs(dot(r, n)) / sine > kCoplanarDistance) return EdgePairKind::Skew;
-    const double c = dot(dirE, dirF);
-    const double re = dot(r, dirE), rf = dot(r, dirF);
-    const double s0 = (re - c * rf) / (sine * sine), t0 = (c * re - rf) / (sine * sine);
+    const double nn = dot(n, n);
+    const double s0 = dot(cross(r, dirF), n) / nn, t0 = dot(cross(r, dirE), n) / nn;
     const double reach = kCoplanarReach * std::max(lengthE, lengthF);
     const double farthest = std::max({std::abs(s0), std::abs(s0 - lengthE), std::abs(t0), std::abs(t0 - lengthF)});
     return farthest <= reach ? EdgePairKind::Coplanar : EdgePairKind::Skew;

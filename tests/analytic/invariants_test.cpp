@@ -204,10 +204,11 @@ namespace {
 // double carries θ² only to 1e-16/θ²). Found by the stiff study (θ = 1e-6 gave 3.9e-5 before the fix).
 // The oracle takes the nominal angle in degrees; the scene's vertices hold cos/sin of its double
 // rounding, whose crease differs from θ by up to ulp(angle)·π/180, so F differs by 2× that relative to
-// θ: measured 4.7e-12, 4.6e-11, 8.4e-10 at θ = 1e-4, 1e-5, 1e-6, all within 1e-12 + 4 ulp(angle) π/180 / θ
-// (before the fix: 1e-4 at θ = 1e-3 and 5e8× at 1e-6).
+// θ: measured 4.7e-12, 4.6e-11, 8.4e-10 at θ = 1e-4, 1e-5, 1e-6 and 4e-7 at 1e-9, all within
+// 1e-12 + 4 ulp(angle) π/180 / θ (before the fixes: 1e-4 at θ = 1e-3, 5e8× at 1e-6, and 0 at 1e-8 —
+// the lines' intersection of nearly collinear edges, now from cross products).
 TEST(ExactHinge, NearlyFlatCreases) {
-    for (double theta : {1e-3, 1e-4, 1e-5, 1e-6}) {
+    for (double theta : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9}) {
         const double angle = 180.0 - theta * 180.0 / std::numbers::pi;
         const double ulp = std::nextafter(angle, 360.0) - angle;
         const double tolerance = 1e-12 + 4.0 * ulp * std::numbers::pi / 180.0 / theta;
