@@ -6,37 +6,23 @@
 #include <string>
 
 #include "study/study.h"
+#include "study/study_fixture.h"
 #include "support/test_support.h"
 
 namespace ff {
 namespace {
 
-class StiffStudy : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() {
-        dir_ = new std::string(test::makeTempDir("ff-stiff-study"));
+struct StiffOptions {
+    static constexpr const char* kPrefix = "ff-stiff-study";
+    static StudyOptions make() {
         StudyOptions o;
         o.suite = "stiff";
-        o.outputDir = *dir_;
         o.scenes = {"builtin:cube?n=2", "builtin:cube?n=2&tx=1e5", "builtin:perpendicular-squares?gap=1e-8",
                     "builtin:parallel-squares?a=1e3&d=1e-3"};
-        result_ = new StudyResult(runStudy(o));
+        return o;
     }
-    static void TearDownTestSuite() {
-        std::filesystem::remove_all(*dir_);
-        delete result_;
-        delete dir_;
-    }
-    static const StudyRun* find(const std::string& scene, const std::string& method, double parameter) {
-        for (const StudyRun& r : result_->runs)
-            if (r.scene == scene && r.method == method && r.parameter == parameter) return &r;
-        return nullptr;
-    }
-    static std::string* dir_;
-    static StudyResult* result_;
 };
-std::string* StiffStudy::dir_ = nullptr;
-StudyResult* StiffStudy::result_ = nullptr;
+using StiffStudy = test::StudyFixture<StiffOptions>;
 
 TEST(StiffSuite, NamesAndAll) {
     const std::vector<std::string> stiff = studySuiteScenes("stiff");

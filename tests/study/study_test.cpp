@@ -12,36 +12,21 @@
 
 #include "core/error.h"
 #include "study/study.h"
+#include "study/study_fixture.h"
 #include "support/test_support.h"
 
 namespace ff {
 namespace {
 
-class QuickStudy : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() {
-        dir_ = new std::string(test::makeTempDir("ff-study"));
+struct QuickOptions {
+    static constexpr const char* kPrefix = "ff-study";
+    static StudyOptions make() {
         StudyOptions o;
         o.suite = "quick";
-        o.outputDir = *dir_;
-        result_ = new StudyResult(runStudy(o));
+        return o;
     }
-    static void TearDownTestSuite() {
-        std::filesystem::remove_all(*dir_);
-        delete result_;
-        delete dir_;
-    }
-    // The run of (scene, method, parameter), or nullptr.
-    static const StudyRun* find(const std::string& scene, const std::string& method, double parameter) {
-        for (const StudyRun& r : result_->runs)
-            if (r.scene == scene && r.method == method && r.parameter == parameter) return &r;
-        return nullptr;
-    }
-    static std::string* dir_;
-    static StudyResult* result_;
 };
-std::string* QuickStudy::dir_ = nullptr;
-StudyResult* QuickStudy::result_ = nullptr;
+using QuickStudy = test::StudyFixture<QuickOptions>;
 
 #ifdef FF_WITH_GL
 // The 1/N law predicts 8 from N = 16 to 128; measured 8.8 (parallel-squares), 9.8 (cube n=2) and 18.5
