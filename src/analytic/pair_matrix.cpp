@@ -1,13 +1,11 @@
 #include "analytic/pair_matrix.h"
 
 #include <algorithm>
-#include <atomic>
-#include <mutex>
-#include <thread>
 #include <vector>
 
 #include "analytic/polygon_polygon.h"
 #include "core/error.h"
+#include "core/parallel_rows.h"
 #include "core/polygon.h"
 
 namespace ff {
@@ -21,11 +19,7 @@ const char* pairMethodName(PairMethod m) {
     return "?";
 }
 
-namespace {
-
-// True when no vertex of `other` is in front of `patch`'s plane (beyond a rounding-sized margin):
-// then the pair exchanges nothing and the kernels need not run.
-bool entirelyBehind(const Patch& patch, const Patch& other) {
+bool patchEntirelyBehind(const Patch& patch, const Patch& other) {
     const double tolerance = planeTolerance(patch.vertices, patch.radius, other.vertices, other.radius);
     for (const Vec3& v : other.vertices) {
         if (dot(patch.normal, v - patch.centroid) > tolerance) return false;
@@ -33,42 +27,15 @@ bool entirelyBehind(const Patch& patch, const Patch& other) {
     return true;
 }
 
-template <class RowFn>
-void forEachRow(size_t n, int threads, const std::function<void(size_t, size_t)>& progress, RowFn&& rowFn) {
-    unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const size_t workers = std::min<size_t>(threads > 0 ? size_t(threads) : hw, std::max<size_t>(n, 1));
-    std::atomic<size_t> next{0};
-    std::atomic<size_t> done{0};
-    std::mutex progressMutex;
-    auto work = [&] {
-        for (;;) {
-            const size_t i = next.fetch_add(1);
-            if (i >= n) return;
-            rowFn(i);
-            const size_t d = done.fetch_add(1) + 1;
-            if (progress) {
-                std::lock_guard<std::mutex> lock(progressMutex);
-                progress(d, n);
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (size_t t = 1; t < workers; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-}
-
-}  // namespace
-
 Matrix computePairMatrix(const Scene& scene, const PairOptions& options) {
     const size_t n = scene.patches.size();
     Matrix f(n);
     const auto& p = scene.patches;
     if (options.method == PairMethod::Exact) {
         // Row i owns the unordered pairs (i, j > i); big rows first keeps the threads balanced.
-        forEachRow(n, options.threads, options.progress, [&](size_t i) {
+        forEachRowParallel(n, options.threads, options.progress, [&](size_t i) {
             for (size_t j = i + 1; j < n; ++j) {
-                if (entirelyBehind(p[i], p[j]) || entirelyBehind(p[j], p[i])) continue;
+                if (patchEntirelyBehind(p[i], p[j]) || patchEntirelyBehind(p[j], p[i])) continue;
                 double g = exactAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal);
                 if (options.adjustExact) g = options.adjustExact(i, j, g);
                 f(i, j) = g / p[i].area;
@@ -78,9 +45,9 @@ Matrix computePairMatrix(const Scene& scene, const PairOptions& options) {
         return f;
     }
     FF_CHECK(options.order, >=, 1);
-    forEachRow(n, options.threads, options.progress, [&](size_t i) {
+    forEachRowParallel(n, options.threads, options.progress, [&](size_t i) {
         for (size_t j = 0; j < n; ++j) {
-            if (j == i || entirelyBehind(p[i], p[j]) || entirelyBehind(p[j], p[i])) continue;
+            if (j == i || patchEntirelyBehind(p[i], p[j]) || patchEntirelyBehind(p[j], p[i])) continue;
             const double g =
                 options.method == PairMethod::Contour
                     ? contourAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal, options.order)

@@ -34,6 +34,10 @@ Matrix computePairMatrix(const Scene& scene, const PairOptions& options);
 // Conservative: false only when every patch has the whole scene on or in front of its plane (the
 // patches lie on the boundary of a convex region), in which case no patch can block another.
 // `checked` tells whether the test ran (it is skipped above maxPatches, returning true).
+// True when no vertex of `other` is in front of `patch`'s plane (beyond planeTolerance): the pair
+// exchanges nothing and the kernels need not run.
+bool patchEntirelyBehind(const Patch& patch, const Patch& other);
+
 bool sceneMayOcclude(const Scene& scene, bool* checked = nullptr, size_t maxPatches = 20000);
 
 }  // namespace ff

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "analytic/adaptive.h"
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
 #include "core/builtin_scenes.h"
@@ -191,16 +192,41 @@ nlohmann::json sigmaJson(const Matrix& sigma) {
 // --error-output: only the ray-cast methods state an error per entry; the path is checked before the work.
 void checkErrorOutput(const std::string& method, const RayArgs& a) {
     if (a.errorOutput.empty()) return;
-    if (!isRayMethod(method))
+    if (!isRayMethod(method) && method != "adaptive")
         throw InputError("--error-output", 0,
-                         "only --method montecarlo and contour+visibility state an error per entry; --method " +
-                             method + " has none to write");
+                         "only --method montecarlo, contour+visibility and adaptive state an error per entry; "
+                         "--method " + method + " has none to write");
+}
+
+nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
+    nlohmann::json orders = nlohmann::json::object();
+    for (int m = 1; m < 9; ++m)
+        if (s.orderCounts[m] > 0) orders[std::to_string(m)] = s.orderCounts[m];
+    return {{"tolerance", o.tolerance},
+            {"achieved_bound", s.maxBound},
+            {"achieved_row_bound", s.maxRowBound},
+            {"repair_rounds", s.repairRounds},
+            {"repaired_pairs", s.repairedPairs},
+            {"bound_meaning", "max over entries of the stated |F_ij error| bound: a-priori Gauss bound or the closed "
+                              "form's 1e-12 relative (unobstructed), refinement difference (obstructed)"},
+            {"pairs", s.pairs},
+            {"rule_pairs", s.rulePairs},
+            {"rule_orders", orders},
+            {"exact_pairs", s.exactPairs},
+            {"obstructed_pairs", s.obstructedPairs},
+            {"hidden_pairs", s.hiddenPairs},
+            {"unconverged_pairs", s.unconvergedPairs},
+            {"point_evaluations", s.pointEvaluations},
+            {"shadow_evaluations", s.shadowEvaluations},
+            {"max_depth", o.maxDepth},
+            {"compute_s", s.seconds}};
 }
 
 struct ComputeArgs {
     std::string scene = "builtin:cornell";
     std::string method = "exact";
     int order = 8;
+    double tolerance = 0.0;  // --tolerance; 0: the method's default (adaptive: 1e-4)
     std::string receivers = "centroid";
     ProjectionArgs projection;
     RayArgs rays;
@@ -248,7 +274,8 @@ int runCompute(const ComputeArgs& a) {
 
     bool occlusionChecked = false;
     const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
-    if (mayOcclude && !projection && !rayCast) {
+    const bool adaptive = a.method == "adaptive";
+    if (mayOcclude && !projection && !rayCast && !adaptive) {
         warnings.push_back(occlusionChecked
                                ? "some patches may block others; --method " + a.method +
                                      " ignores visibility (unoccluded factors)"
@@ -257,7 +284,7 @@ int runCompute(const ComputeArgs& a) {
     }
     const auto t1 = Clock::now();
     Matrix f, sigma;
-    nlohmann::json rasterReport, rayReport;
+    nlohmann::json rasterReport, rayReport, adaptiveReport;
     size_t receiverCount = 0;
     ReceiverRule rule;
     if (a.method == "montecarlo") {
@@ -332,6 +359,20 @@ int runCompute(const ComputeArgs& a) {
 #else
         noGl(a.method);
 #endif
+    } else if (adaptive) {
+        AdaptiveOptions ao;
+        ao.tolerance = a.tolerance > 0.0 ? a.tolerance : 1e-4;
+        ao.threads = a.threads;
+        ao.progress = options.progress;
+        ao.keepBounds = !a.rays.errorOutput.empty();
+        AdaptiveResult r = computeAdaptiveMatrix(scene, ao);
+        f = std::move(r.f);
+        sigma = std::move(r.bound);
+        adaptiveReport = adaptiveJson(r.stats, ao);
+        if (r.stats.unconvergedPairs > 0)
+            warnings.push_back(std::to_string(r.stats.unconvergedPairs) +
+                               " obstructed pairs reached the refinement limit above their share of --tolerance; "
+                               "their stated bounds are the last level's rule difference");
     } else {
         f = computePairMatrix(scene, options);
     }
@@ -385,6 +426,12 @@ int runCompute(const ComputeArgs& a) {
                 report["item_buffer_dumps"] = {{"directory", a.dumpDir}, {"receivers", dumpList}};
             report["raster"] = rasterReport;
             report["visibility"] = "item-buffer";
+        } else if (adaptive) {
+            params = {{"threads", a.threads > 0 ? a.threads : int(std::thread::hardware_concurrency())},
+                      {"tolerance", adaptiveReport["tolerance"]}};
+            report["adaptive"] = adaptiveReport;
+            report["visibility"] = "shadow-clipped";
+            report["error_output"] = a.rays.errorOutput;
         } else {
             params = {{"threads", a.threads > 0 ? a.threads : int(std::thread::hardware_concurrency())}};
             if (options.method != PairMethod::Exact) params["order"] = a.order;
@@ -646,13 +693,18 @@ int run(int argc, char** argv) {
                   "montecarlo: Malley's method, --rays cosine-distributed rays from each receiving point (Embree), "
                   "with a standard error per entry; "
                   "contour+visibility: exact factors times the visible fraction of K×K point pairs per patch, "
-                  "ray cast only for pairs some patch may block")
+                  "ray cast only for pairs some patch may block; "
+                  "adaptive: per pair the cheapest analytic rule whose error bound meets --tolerance, obstruction "
+                  "by exact shadow clipping (View3D-class)")
         ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
-                               "contour+visibility"}))
+                               "contour+visibility", "adaptive"}))
         ->capture_default_str();
     c->add_option("--order", compute.order, "Gauss points per direction for contour and quadrature")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
+    c->add_option("--tolerance", compute.tolerance,
+                  "adaptive: absolute bound on every entry's error (default 1e-4, 1e-13..0.1)")
+        ->check(CLI::Range(1e-13, 0.1));
     c->add_option("--output", compute.output, "Write the matrix: F.csv (17 digits), F.mtx (Matrix Market), F.npy");
     c->add_option("--report", compute.report, "Write a JSON report (method, timings, row sums, reciprocity)");
     c->add_flag("--by-surface", compute.bySurface,

@@ -63,8 +63,6 @@ const GaussRule& gaussLegendre(int n) {
     return rules[n];
 }
 
-namespace {
-
 bool isConvexQuad(std::span<const Vec3> q, const Vec3& normal) {
     if (q.size() != 4) return false;
     for (size_t k = 0; k < 4; ++k) {
@@ -73,8 +71,6 @@ bool isConvexQuad(std::span<const Vec3> q, const Vec3& normal) {
     }
     return true;
 }
-
-}  // namespace
 
 void polygonQuadrature(std::span<const Vec3> polygon, const Vec3& normal, int order,
                        std::vector<AreaSample>& out) {

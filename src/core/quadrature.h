@@ -19,6 +19,9 @@ struct AreaSample {
     double weight;  // area weight (scene units squared); the weights sum to the polygon's area
 };
 
+// Four vertices turning left at every corner about `normal` (polygonQuadrature's bilinear case).
+bool isConvexQuad(std::span<const Vec3> polygon, const Vec3& normal);
+
 // Product Gauss rule of `order` points per direction over a planar polygon (counter-clockwise about
 // `normal`). A convex quadrilateral uses the bilinear map of the quad itself; anything else is a fan of
 // triangles from vertex 0, each through the collapsed (Duffy) square, with signed weights so that concave

@@ -19,6 +19,7 @@ struct Patch {
     double radius = 0.0;         // bounding sphere radius around the centroid
     int surface = 0;             // index into Scene::surfaces
     int line = 0;                // source line of the face (0 for built-in scenes)
+    bool obstruction = false;    // blocks views only: no row or column of its own (View3D's O surfaces)
 };
 
 struct Scene {

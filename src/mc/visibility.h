@@ -29,24 +29,10 @@
 #include <functional>
 
 #include "core/matrix.h"
-#include "core/patch_bvh.h"
+#include "core/occlusion_culler.h"
 #include "core/scene.h"
 
 namespace ff {
-
-// The conservative test of the header: can a patch other than i and j block a segment between points
-// of i and j that face each other? False is a proof that none can (up to `margin` = 1e-9 of the
-// scene's size, the patches' own planarity slack); true may be a false alarm.
-class OcclusionCuller {
-public:
-    explicit OcclusionCuller(const Scene& scene);
-    bool mayBeOccluded(size_t i, size_t j) const;
-
-private:
-    const Scene& scene_;
-    PatchBoxTree tree_;
-    double margin_;
-};
 
 struct VisibilityOptions {
     int samples = 4;             // K: K×K points per patch, 1..32

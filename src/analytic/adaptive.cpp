@@ -1,0 +1,598 @@
+#include "analytic/adaptive.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <vector>
+
+#include "analytic/pair_matrix.h"
+#include "analytic/point_polygon.h"
+#include "analytic/polygon_polygon.h"
+#include "core/error.h"
+#include "core/occlusion_culler.h"
+#include "core/parallel_rows.h"
+#include "core/polygon.h"
+#include "core/quadrature.h"
+
+namespace ff {
+
+namespace {
+
+// Stated error of the closed form, relative: the catalogue and enclosure tests measure ≤ 2e-14
+// (tests/analytic); 1e-12 leaves room for the conditioning guard's 1e-13 target.
+constexpr double kExactRelativeBound = 1e-12;
+// Highest Gauss order tried before the closed form: an order-m rule costs m² point factors (~0.14 µs
+// each here), the closed form of two quads ~3 µs (bench/results/kernels.csv), so beyond 4 it loses.
+constexpr int kMaxRuleOrder = 4;
+// Obstructed elements crossed by a shadow boundary accept the rules' difference only below this
+// fraction of their target: measured on a room with a block (tests/analytic/adaptive_test.cpp), the
+// error of the higher rule was up to 7x the difference there, and within 1x where nothing was hidden.
+constexpr double kKinkSafety = 0.25;
+
+struct PatchShape {
+    double mapRadius;  // largest displacement per unit of the reference square (see gaussRuleBound)
+    bool convexQuad;
+};
+
+PatchShape shapeOf(const Patch& p) {
+    if (isConvexQuad(p.vertices, p.normal)) {
+        const Vec3& a = p.vertices[0];
+        const double e1 = 0.5 * std::max(length(p.vertices[1] - a), length(p.vertices[2] - p.vertices[3]));
+        const double e2 = 0.5 * std::max(length(p.vertices[3] - a), length(p.vertices[2] - p.vertices[1]));
+        return {e1 + e2, true};
+    }
+    // Duffy fans from vertex 0: the collapsed square's derivatives are at most the fan's edge lengths,
+    // half of them per unit of the reference coordinates; the bounding diameter bounds those.
+    return {2.0 * p.radius, false};
+}
+
+// No vertex of `poly` behind (plane, normal) beyond `tolerance`: then the point factor has no clipping
+// kink inside the polygon (vertices on the plane only make it vanish smoothly there).
+bool notBehind(std::span<const Vec3> poly, const Vec3& planePoint, const Vec3& normal, double tolerance) {
+    for (const Vec3& v : poly) {
+        if (dot(normal, v - planePoint) < -tolerance) return false;
+    }
+    return true;
+}
+
+// Convex polygons stored back to back: piece k is v[start[k], start[k+1]).
+struct PolygonPool {
+    std::vector<Vec3> v;
+    std::vector<uint32_t> start{0};
+    void clear() {
+        v.clear();
+        start.assign(1, 0);
+    }
+    size_t size() const { return start.size() - 1; }
+    std::span<const Vec3> piece(size_t k) const { return {v.data() + start[k], start[k + 1] - start[k]}; }
+    // Closes the vertices pushed since the last close as a piece (dropped when under 3).
+    void close() {
+        if (v.size() - start.back() >= 3)
+            start.push_back(uint32_t(v.size()));
+        else
+            v.resize(start.back());
+    }
+};
+
+// One plane of a shadow cone: inside is dot(normal, y - apex) > 0, normal unit.
+struct ConePlane {
+    Vec3 normal;
+};
+
+// Splits `poly` by the plane through `apex`: the part with d < 0 goes to `outside` (closed as a
+// piece), the part with d > 0 to `inside`. Vertices within `tolerance` count as on the plane.
+// Returns false when nothing is inside (then all of poly went outside).
+bool splitByPlane(std::span<const Vec3> poly, const Vec3& apex, const Vec3& normal, double tolerance,
+                  PolygonPool& outside, std::vector<Vec3>& inside) {
+    const size_t n = poly.size();
+    double d[64];
+    std::vector<double> heap;
+    double* dist = d;
+    if (n > 64) {
+        heap.resize(n);
+        dist = heap.data();
+    }
+    bool anyIn = false, anyOut = false;
+    for (size_t k = 0; k < n; ++k) {
+        double s = dot(normal, poly[k] - apex);
+        if (std::abs(s) <= tolerance) s = 0.0;
+        dist[k] = s;
+        anyIn |= s > 0.0;
+        anyOut |= s < 0.0;
+    }
+    inside.clear();
+    if (!anyIn) {
+        outside.v.insert(outside.v.end(), poly.begin(), poly.end());
+        outside.close();
+        return false;
+    }
+    if (!anyOut) {
+        inside.assign(poly.begin(), poly.end());
+        return true;
+    }
+    for (size_t k = 0; k < n; ++k) {
+        const size_t next = (k + 1) % n;
+        const double da = dist[k], db = dist[next];
+        if (da >= 0.0) inside.push_back(poly[k]);
+        if (da <= 0.0) outside.v.push_back(poly[k]);
+        if ((da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0)) {
+            const Vec3 x = poly[k] + (da / (da - db)) * (poly[next] - poly[k]);
+            inside.push_back(x);
+            outside.v.push_back(x);
+        }
+    }
+    outside.close();
+    if (inside.size() < 3) inside.clear();
+    return !inside.empty();
+}
+
+// What a pair's obstructed integration needs: the target polygon q (clipped to the front of o), its
+// plane, the blockers, tolerances. outer only supplies the viewpoints' normal.
+struct ShadowPair {
+    const Patch* outer = nullptr;
+    Vec3 viewNormal{0.0};
+    const Patch* inner = nullptr;
+    std::vector<Vec3> target;  // q clipped to o's front half-space
+    std::vector<const Patch*> blockers;
+    double lengthTolerance;  // absolute, scene units
+};
+
+struct Scratch {
+    PolygonPool pieces, next;
+    std::vector<Vec3> current, spare, blocker, clipped;
+    std::vector<ConePlane> cone;
+    std::vector<AreaSample> samples;
+};
+
+// Keeps the part of `poly` with lo <= dot(n, x - p) <= hi, into out.
+void clipToSlab(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double lo, double hi,
+                std::vector<Vec3>& tmp, std::vector<Vec3>& out) {
+    auto clip = [&](std::span<const Vec3> in, double sign, double offset, std::vector<Vec3>& res) {
+        // keeps sign * (dot(n, x - p) - offset) >= 0
+        res.clear();
+        const size_t m = in.size();
+        for (size_t k = 0; k < m; ++k) {
+            const Vec3& a = in[k];
+            const Vec3& b = in[(k + 1) % m];
+            const double da = sign * (dot(n, a - p) - offset), db = sign * (dot(n, b - p) - offset);
+            if (da >= 0.0) res.push_back(a);
+            if ((da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0)) res.push_back(a + (da / (da - db)) * (b - a));
+        }
+    };
+    clip(poly, 1.0, lo, tmp);
+    if (tmp.size() < 3) {
+        out.clear();
+        return;
+    }
+    clip(tmp, -1.0, hi, out);
+    if (out.size() < 3) out.clear();
+}
+
+// F(dA_x -> visible part of q): q minus every blocker's shadow cone from x, by Lambert's contour sum
+// on each convex piece left.
+// What a viewpoint saw: bits of kShadowed (some of q hidden), kVisible (some of q left).
+constexpr unsigned kShadowed = 1, kVisible = 2;
+
+double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, unsigned& seen) {
+    const Patch& q = *pair.inner;
+    const Vec3 nq = q.normal;
+    const double height = dot(nq, x - q.centroid);  // x above q's plane
+    if (!(height > 0.0)) {
+        seen |= kShadowed;
+        return 0.0;
+    }
+    bool shadowed = false;
+    const double tol = pair.lengthTolerance;
+    s.pieces.clear();
+    s.pieces.v.assign(pair.target.begin(), pair.target.end());
+    s.pieces.close();
+    for (const Patch* b : pair.blockers) {
+        if (s.pieces.size() == 0) break;
+        // Seen edge-on from x the blocker hides nothing of positive measure.
+        const double side = dot(b->normal, x - b->centroid);
+        if (std::abs(side) <= tol) continue;
+        // Only the part between q's plane and x can block a ray from x to q.
+        clipToSlab(b->vertices, q.centroid, nq, tol, height - tol, s.spare, s.clipped);
+        if (s.clipped.size() < 3) continue;
+        // The cone's planes through x and each edge, oriented so the blocker's interior is inside.
+        s.cone.clear();
+        Vec3 mid{0.0};
+        for (const Vec3& w : s.clipped) mid += w;
+        mid /= double(s.clipped.size());
+        const size_t m = s.clipped.size();
+        double orient = 0.0;
+        for (size_t e = 0; e < m; ++e) {
+            const Vec3 nrm = cross(s.clipped[e] - x, s.clipped[(e + 1) % m] - x);
+            const double len = length(nrm);
+            if (!(len > tol * tol)) continue;
+            const Vec3 unit = nrm / len;
+            const double t = dot(unit, mid - x);
+            if (std::abs(t) > std::abs(orient)) orient = t;
+            s.cone.push_back({unit});
+        }
+        if (s.cone.size() < 3 || orient == 0.0) continue;
+        if (orient < 0.0)
+            for (ConePlane& c : s.cone) c.normal = -c.normal;
+        // Cut every piece: what lies outside some plane stays visible, what is inside all is shadow.
+        s.next.clear();
+        for (size_t k = 0; k < s.pieces.size(); ++k) {
+            const std::span<const Vec3> piece = s.pieces.piece(k);
+            s.current.assign(piece.begin(), piece.end());
+            for (const ConePlane& c : s.cone) {
+                if (!splitByPlane(s.current, x, c.normal, tol, s.next, s.spare)) {
+                    s.current.clear();
+                    break;
+                }
+                std::swap(s.current, s.spare);
+            }
+            shadowed |= !s.current.empty();
+        }
+        std::swap(s.pieces, s.next);
+    }
+    seen |= (shadowed ? kShadowed : 0u) | (s.pieces.size() > 0 ? kVisible : 0u);
+    double sum = 0.0;
+    for (size_t k = 0; k < s.pieces.size(); ++k)
+        sum += pointToPolygonFormFactor(x, pair.viewNormal, s.pieces.piece(k), nq);
+    return sum;
+}
+
+struct ObstructedTally {
+    double bound = 0.0;
+    bool unconverged = false;
+    uint64_t evaluations = 0;
+};
+
+double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPair& pair, Scratch& s,
+                       ObstructedTally& tally, unsigned& seen) {
+    std::vector<AreaSample>& samples = s.samples;
+    samples.clear();
+    polygonQuadrature(element, pair.outer->normal, order, samples);
+    // visiblePointFactor reuses the scratch buffers but not `samples`: copy before the loop.
+    thread_local std::vector<AreaSample> local;
+    local.assign(samples.begin(), samples.end());
+    double sum = 0.0;
+    for (const AreaSample& a : local) sum += a.weight * visiblePointFactor(a.point, pair, s, seen);
+    tally.evaluations += local.size();
+    return sum;
+}
+
+double polygonArea(std::span<const Vec3> p) { return length(areaVector(p)); }
+
+// Adaptive refinement of one element (a triangle or a convex quad of o).
+double refineElement(const std::vector<Vec3>& element, int depth, double target, int order, int maxDepth,
+                     const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
+    unsigned seen = 0;
+    const double low = ruleOverElement(element, order, pair, s, tally, seen);
+    const double high = ruleOverElement(element, order + 1, pair, s, tally, seen);
+    const double difference = std::abs(high - low);
+    bool accept = false;
+    if (!(seen & kShadowed)) {
+        // Nothing hidden at any point: the integrand is analytic here, the rules' difference is reliable.
+        accept = difference <= target;
+    } else if (!(seen & kVisible)) {
+        // Hidden at every point: accepted only if the corners are hidden too. For one convex blocker
+        // (or a convex solid) the viewpoints that see nothing of q form a convex set, so that proves it.
+        unsigned corners = 0;
+        for (const Vec3& v : element) visiblePointFactor(v, pair, s, corners);
+        tally.evaluations += element.size();
+        accept = !(corners & kVisible);
+    } else {
+        // A shadow boundary crosses the element or q: the integrand has kinks, on which two Gauss
+        // rules can agree by chance; the difference must be well inside the target.
+        accept = difference <= kKinkSafety * target;
+    }
+    if (accept || depth >= maxDepth) {
+        tally.bound += difference;
+        if (difference > target) tally.unconverged = true;
+        return high;
+    }
+    std::vector<std::vector<Vec3>> children;
+    if (element.size() == 4) {
+        const Vec3 &a = element[0], &b = element[1], &c = element[2], &d = element[3];
+        const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), cd = 0.5 * (c + d), da = 0.5 * (d + a);
+        const Vec3 m = 0.25 * (a + b + c + d);
+        children = {{a, ab, m, da}, {ab, b, bc, m}, {m, bc, c, cd}, {da, m, cd, d}};
+    } else {
+        const Vec3 &a = element[0], &b = element[1], &c = element[2];
+        const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+        children = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
+    }
+    const double area = polygonArea(element);
+    double sum = 0.0;
+    for (const auto& child : children) {
+        const double share = area > 0.0 ? polygonArea(child) / area : 0.25;
+        sum += refineElement(child, depth + 1, target * share, order, maxDepth, pair, s, tally);
+    }
+    return sum;
+}
+
+struct PairOutcome {
+    double g = 0.0;      // A_i F_ij
+    double bound = 0.0;  // on |g - exact|
+};
+
+// Unobstructed separated pair by Gauss rules of the point factor over o: orders m and m + 1 from the
+// predicted one, keeping the higher while the two differ by more than the target; their difference is
+// the stated error (the rules converge like ρ^(-2m), ρ ≈ 4 d / mapRadius, so the kept rule's error is
+// about ρ^(-2) of it). Returns the order kept, 0 when the closed form would be cheaper.
+int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, double distance, double target, PairOutcome& out,
+            AdaptiveStats& stats) {
+    const size_t pieces = shape.convexQuad ? 1 : o.vertices.size() - 2;
+    // Predicted start: g ≈ A_o A_q / (π d²) and error_m ≈ g ρ^(-2m).
+    const double rho = 4.0 * distance / shape.mapRadius;
+    const double g = o.area * q.area / (std::numbers::pi * distance * distance);
+    int m = 1;
+    for (double e = g / (rho * rho); m < kMaxRuleOrder && e > target; e /= rho * rho) ++m;
+    auto rule = [&](int order) {
+        stats.pointEvaluations += uint64_t(order * order) * pieces;
+        return integrateOverPolygon(o.vertices, o.normal, order, [&](const Vec3& x) {
+            return pointToPolygonFormFactor(x, o.normal, q.vertices, q.normal);
+        });
+    };
+    double low = rule(m);
+    for (; m <= kMaxRuleOrder; ++m) {
+        const double high = rule(m + 1);
+        // From one point to four the rules can agree by chance: there the kept rule's error was measured
+        // up to 2.04x the difference (cube n=6, tests), so the stated bound is 4x; from order 2 on it was
+        // at most 0.35x.
+        const double difference = (m == 1 ? 4.0 : 1.0) * std::abs(high - low);
+        if (difference <= target) {
+            out.g = std::max(0.0, high);
+            out.bound = difference;
+            return m + 1;
+        }
+        low = high;
+    }
+    return 0;
+}
+
+}  // namespace
+
+double visiblePointFactor(const Vec3& point, const Vec3& normal, const Patch& target,
+                          std::span<const Patch* const> blockers, double lengthTolerance) {
+    ShadowPair pair;
+    pair.viewNormal = normal;
+    pair.inner = &target;
+    pair.target = target.vertices;
+    pair.blockers.assign(blockers.begin(), blockers.end());
+    pair.lengthTolerance = lengthTolerance;
+    Scratch scratch;
+    unsigned seen = 0;
+    return visiblePointFactor(point, pair, scratch, seen);
+}
+
+double gaussRuleBound(double mapRadius, bool convexQuad, double outerArea, double innerArea, double gap, double span,
+                      int order, double ellipse) {
+    if (!(gap > 0.0) || !(mapRadius > 0.0) || !(ellipse > 2.0)) return std::numeric_limits<double>::infinity();
+    // Bernstein polyellipse E_ρ × E_ρ of the reference square, ρ = b + sqrt(b² + 1): its points move off
+    // the polygon by at most δ = (sqrt(1 + b²) - 1) r along the plane and ε = b r off it. With ε = gap/c
+    // the complexified r = R + iI between the two keeps |r·r| >= |R|² - |I|² >= (gap - δ)² - ε² > 0.
+    const double b = gap / (ellipse * mapRadius);
+    const double root = std::sqrt(b * b + 1.0);
+    const double rho = b + root;
+    const double delta = (root - 1.0) * mapRadius, eps = b * mapRadius;
+    const double near = (gap - delta) * (gap - delta) - eps * eps;
+    if (!(near > 0.0)) return std::numeric_limits<double>::infinity();
+    // Point factor f(x) = ∫_q (n_o·r)(n_q·r) / (π (r·r)²) dA: |n·r| <= |R| + |I| <= span + δ + ε.
+    const double reach = span + delta + eps;
+    const double m = innerArea * reach * reach / (std::numbers::pi * near * near);
+    // Duffy fans: the Jacobian u·2A grows to (1 + b) of its real maximum on the ellipse.
+    const double jacobian = convexQuad ? 1.0 : 1.0 + b;
+    // Trefethen (SIAM Review 2008, Thm 4.5) per direction for n points: (64/15) M ρ^(2-2n) / (ρ² - 1); the
+    // tensor rule adds both directions, each over a reference length 2 (factor 4 on the square of
+    // area 4, whose map carries A_o / 4).
+    return outerArea * jacobian * (64.0 / 15.0) * m * std::pow(rho, 2.0 - 2.0 * order) / (rho * rho - 1.0);
+}
+
+namespace {
+
+// Everything the pairs share: the scene, the patches' parameter maps, the culler, tolerances.
+struct PairContext {
+    const Scene& scene;
+    std::vector<PatchShape> shapes;
+    std::unique_ptr<OcclusionCuller> culler;
+    int obstructedOrder = 1;
+    int maxDepth = 8;
+    double lengthTolerance = 0.0;
+};
+
+// A_i F_ij for i < j and its bound, to `target` (absolute, on A_i F_ij), tallying into `row`.
+PairOutcome computePair(const PairContext& ctx, size_t i, size_t j, double target, Scratch& scratch,
+                        std::vector<uint32_t>& candidates, AdaptiveStats& row) {
+    const auto& p = ctx.scene.patches;
+    const auto& shapes = ctx.shapes;
+    const auto& culler = ctx.culler;
+    const double lengthTolerance = ctx.lengthTolerance;
+    const int obstructedOrder = ctx.obstructedOrder;
+        // The smaller parameter map carries the points.
+        const bool iOuter = shapes[i].mapRadius <= shapes[j].mapRadius;
+        const size_t o = iOuter ? i : j, q = iOuter ? j : i;
+        const Patch& po = p[o];
+        const Patch& pq = p[q];
+
+        // Unobstructed value and its bound.
+        PairOutcome un;
+        const double centreDistance = length(po.centroid - pq.centroid);
+        const double gap = centreDistance - po.radius - pq.radius;
+        int order = 0;
+        if (gap > 0.0) {
+            const double planeTol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
+            if (notBehind(po.vertices, pq.centroid, pq.normal, planeTol) &&
+                notBehind(pq.vertices, po.centroid, po.normal, planeTol)) {
+                order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
+            }
+        }
+        if (order > 0) {
+            ++row.rulePairs;
+            ++row.orderCounts[order];
+        } else {
+            un.g = exactAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal);
+            un.bound = kExactRelativeBound * un.g;
+            ++row.exactPairs;
+        }
+
+        PairOutcome out = un;
+        if (culler) {
+            culler->candidateBlockers(i, j, candidates);
+            if (!candidates.empty() && un.g > 0.0) {
+                ShadowPair pair;
+                pair.outer = &po;
+                pair.viewNormal = po.normal;
+                pair.inner = &pq;
+                pair.lengthTolerance = lengthTolerance;
+                const double tol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
+                pair.target = clipToHalfSpace(pq.vertices, po.centroid, po.normal, tol);
+                const std::vector<Vec3> viewpoints = clipToHalfSpace(po.vertices, pq.centroid, pq.normal, tol);
+                for (uint32_t k : candidates) pair.blockers.push_back(&p[k]);
+                ObstructedTally tally;
+                double g = 0.0;
+                if (pair.target.size() >= 3 && viewpoints.size() >= 3) {
+                    const double vpArea = polygonArea(viewpoints);
+                    if (viewpoints.size() <= 4 && (viewpoints.size() == 3 || isConvexQuad(viewpoints, po.normal))) {
+                        g = refineElement(viewpoints, 0, target, obstructedOrder, ctx.maxDepth, pair, scratch,
+                                          tally);
+                    } else {
+                        for (const auto& t : triangulatePolygon(viewpoints, po.normal)) {
+                            const std::vector<Vec3> tri{viewpoints[t[0]], viewpoints[t[1]], viewpoints[t[2]]};
+                            const double share = vpArea > 0.0 ? polygonArea(tri) / vpArea : 1.0;
+                            g += refineElement(tri, 0, target * share, obstructedOrder, ctx.maxDepth, pair,
+                                               scratch, tally);
+                        }
+                    }
+                }
+                // Shadows only remove: the unobstructed value (and its bound) caps the result.
+                out.g = std::clamp(g, 0.0, un.g);
+                out.bound = tally.bound + un.bound;
+                ++row.obstructedPairs;
+                if (out.g == 0.0) ++row.hiddenPairs;
+                if (tally.unconverged) ++row.unconvergedPairs;
+                row.shadowEvaluations += tally.evaluations;
+            }
+        }
+    return out;
+}
+
+}  // namespace
+
+AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double tolerance = options.tolerance;
+    if (!(tolerance >= 1e-13 && tolerance <= 0.1))
+        throw InputError("--tolerance", 0, "must lie in [1e-13, 0.1] (an absolute bound on each F_ij)");
+    const size_t n = scene.patches.size();
+    const auto& p = scene.patches;
+    AdaptiveResult result;
+    result.f = Matrix(n);
+    Matrix bound(n);
+
+    PairContext ctx{scene, std::vector<PatchShape>(n), nullptr};
+    double sceneSize = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        ctx.shapes[i] = shapeOf(p[i]);
+        sceneSize = std::max(sceneSize, length(p[i].centroid) + p[i].radius);
+    }
+    if (options.visibility && sceneMayOcclude(scene)) ctx.culler = std::make_unique<OcclusionCuller>(scene);
+    // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
+    ctx.obstructedOrder = tolerance >= 1e-5 ? 1 : 2;
+    ctx.maxDepth = options.maxDepth;
+    ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);
+
+    std::mutex tallyMutex;
+    AdaptiveStats& total = result.stats;
+    auto merge = [&](const AdaptiveStats& row) {
+        std::lock_guard<std::mutex> lock(tallyMutex);
+        total.pairs += row.pairs;
+        total.rulePairs += row.rulePairs;
+        total.exactPairs += row.exactPairs;
+        total.obstructedPairs += row.obstructedPairs;
+        total.hiddenPairs += row.hiddenPairs;
+        total.unconvergedPairs += row.unconvergedPairs;
+        total.pointEvaluations += row.pointEvaluations;
+        total.shadowEvaluations += row.shadowEvaluations;
+        for (int m = 0; m < 9; ++m) total.orderCounts[m] += row.orderCounts[m];
+    };
+    auto store = [&](size_t i, size_t j, const PairOutcome& out) {
+        result.f(i, j) = out.g / p[i].area;
+        result.f(j, i) = out.g / p[j].area;
+        bound(i, j) = out.bound / p[i].area;
+        bound(j, i) = out.bound / p[j].area;
+    };
+
+    forEachRowParallel(n, options.threads, options.progress, [&](size_t i) {
+        if (p[i].obstruction) return;
+        AdaptiveStats row;
+        Scratch scratch;
+        std::vector<uint32_t> candidates;
+        for (size_t j = i + 1; j < n; ++j) {
+            if (p[j].obstruction) continue;
+            if (patchEntirelyBehind(p[i], p[j]) || patchEntirelyBehind(p[j], p[i])) continue;
+            ++row.pairs;
+            const double target = tolerance * std::min(p[i].area, p[j].area);
+            store(i, j, computePair(ctx, i, j, target, scratch, candidates, row));
+        }
+        merge(row);
+    });
+
+    // Rows: each entry meets the tolerance, but a row adds hundreds of them, and on obstructed pairs the
+    // rules' errors share a sign (measured: rows of a 12×12 room with a block up to 9.5e-4 off at
+    // T = 1e-4). For an enclosure a row off 1 by more than T is provably wrong: its pairs whose stated
+    // bounds exceed a tenth of the target are recomputed to that, up to kRepairRounds times. This costs
+    // tens of times the first pass (measured 36 s against 0.5 s on that room), so only on request.
+    constexpr int kRepairRounds = 2;
+    for (int round = 1; options.enclosure && round <= kRepairRounds; ++round) {
+        std::vector<char> flagged(n, 0);
+        bool any = false;
+        for (size_t i = 0; i < n; ++i) {
+            if (p[i].obstruction) continue;
+            double sum = 0.0;
+            for (size_t j = 0; j < n; ++j) sum += result.f(i, j);
+            if (std::abs(sum - 1.0) > tolerance) {
+                flagged[i] = 1;
+                any = true;
+            }
+        }
+        if (!any) break;
+        ++total.repairRounds;
+        const double scale = std::pow(0.1, round);
+        std::vector<std::pair<uint32_t, uint32_t>> pairs;
+        for (size_t i = 0; i < n; ++i) {
+            for (size_t j = i + 1; j < n; ++j) {
+                if (!(flagged[i] || flagged[j])) continue;
+                const double share = scale * tolerance;
+                if (bound(i, j) > share || bound(j, i) > share) pairs.emplace_back(uint32_t(i), uint32_t(j));
+            }
+        }
+        total.repairedPairs += pairs.size();
+        forEachRowParallel(pairs.size(), options.threads, nullptr, [&](size_t k) {
+            const auto [i, j] = pairs[k];
+            AdaptiveStats row;
+            Scratch scratch;
+            std::vector<uint32_t> candidates;
+            const double target = scale * tolerance * std::min(p[i].area, p[j].area);
+            store(i, j, computePair(ctx, i, j, target, scratch, candidates, row));
+            row.pairs = 0;
+            row.rulePairs = row.exactPairs = row.obstructedPairs = row.hiddenPairs = 0;
+            for (auto& c : row.orderCounts) c = 0;
+            merge(row);
+        });
+    }
+    for (size_t i = 0; i < n; ++i) {
+        double rowBound = 0.0;
+        for (size_t j = 0; j < n; ++j) {
+            const double b = bound(i, j);
+            rowBound += b;
+            if (b == 0.0) continue;
+            total.maxBound = std::max(total.maxBound, b);
+        }
+        total.maxRowBound = std::max(total.maxRowBound, rowBound);
+    }
+    if (options.keepBounds) result.bound = std::move(bound);
+    total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+}
+
+}  // namespace ff

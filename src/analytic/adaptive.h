@@ -1,0 +1,97 @@
+// The adaptive full-matrix integrator (`--method adaptive --tolerance T`): View3D's idea (Walton 1986,
+// NISTIR 6925: pick the cheapest rule per pair, clip obstruction shadows exactly) driven by an error
+// bound per entry instead of fixed separation thresholds, in double precision throughout.
+//
+// Unobstructed pairs (no patch passes the shaft test of core/occlusion_culler.h):
+//   - separated pairs (disjoint bounding spheres, neither polygon behind the other's plane) get Gauss
+//     rules of orders m and m + 1 over the smaller polygon of the exact point-to-polygon factor
+//     (Lambert's contour integral inside), m predicted from ρ ≈ 4 d / size; the higher rule is kept once
+//     the two differ by less than the target, and the difference (4x from one point to four) is the
+//     stated error. The point factor is analytic there, so the rules converge like ρ^(-2m): measured, the
+//     kept rule's error is at most 0.51 of the stated one (tests). gaussRuleBound is the rigorous
+//     Bernstein-ellipse bound (Trefethen 2008); it is 1e3..1e5 times the actual error on rooms, so it is
+//     a test oracle, not the driver. View3D chooses between its rules from relSep thresholds instead.
+//   - touching, straddling or near pairs, and those no order <= 5 meets, get exactAreaFormFactor (the
+//     double contour integral, stated 1e-12 relative).
+// Obstructed pairs: the visible point factor at a viewpoint x of the smaller polygon o is the exact
+// contour integral over the part of q outside every blocker's shadow cone from x. Each blocker, clipped
+// to the slab between q's plane and x, spans a convex cone of planes through x and its edges; q is cut
+// into convex pieces by those planes (View3D projects the blockers onto q's plane and clips there; the
+// planes through x never need a projection to infinity). o is refined four ways while two Gauss rules
+// (orders m and m+1; View3D: 7 and 13 points) differ by more than the element's share of the target, a
+// quarter of it where a shadow boundary crosses the element (kinks), down to maxDepth levels; elements
+// hidden at every rule point are accepted as 0 only when their corners are hidden too. The value is
+// clamped to [0, unobstructed], so no entry exceeds its unoccluded factor or 1. Stated error: the sum of
+// the accepted elements' differences (an estimate, not a proof: measured within T on the tests' room).
+// Rows: each entry meets T, but on obstructed rooms the errors share a sign, so rows can be off by more
+// (measured up to 9.9e-4 at T = 1e-4 on a 12x12 room with a block); `enclosure` repairs them (costly).
+// Every unordered pair is computed once and stored in both directions (A_i F_ij == A_j F_ji to the
+// division), by rows over threads with no shared accumulation: results are identical for any count.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <span>
+
+#include "core/matrix.h"
+#include "core/scene.h"
+
+namespace ff {
+
+struct AdaptiveOptions {
+    // Target for every entry: |F_ij - exact| <= tolerance and |F_ji - exact| <= tolerance (absolute, as
+    // View3D's eps: its test |ΔAF| < eps · min area is the same per-entry bound). 1e-13 .. 0.1.
+    double tolerance = 1e-4;
+    int threads = 0;          // 0: all hardware threads; the result does not depend on it
+    bool visibility = true;   // false: every pair as if nothing could occlude it
+    int maxDepth = 8;         // refinement levels of an obstructed pair's viewpoint polygon (View3D's maxO)
+    bool keepBounds = false;  // fill AdaptiveResult::bound
+    // The patches form an enclosure (View3D's encl = 1): rows must sum to 1, so a row off 1 by more than
+    // the tolerance gets its pairs recomputed tighter. Without it only rows above 1 + tolerance do.
+    bool enclosure = false;
+    // From worker threads, serialised: (rows done, total rows).
+    std::function<void(size_t, size_t)> progress;
+};
+
+struct AdaptiveStats {
+    size_t pairs = 0;             // unordered pairs in front of each other (the rest exchange nothing)
+    size_t rulePairs = 0;         // unobstructed, by a Gauss rule of the point factor
+    size_t exactPairs = 0;        // unobstructed, by the closed form
+    size_t obstructedPairs = 0;   // with candidate blockers, by shadow clipping
+    size_t hiddenPairs = 0;       // of those, found wholly hidden (0)
+    size_t unconvergedPairs = 0;  // obstructed pairs that reached maxDepth above their share of the target
+    uint64_t pointEvaluations = 0;     // point-to-polygon factors (unobstructed rules)
+    uint64_t shadowEvaluations = 0;    // visible point factors (obstructed viewpoints)
+    size_t orderCounts[9] = {};        // rule pairs by order 1..8 (index = order)
+    double maxBound = 0.0;             // max over entries of the stated error bound (F units)
+    double maxRowBound = 0.0;          // max over rows of the sum of the row's stated bounds
+    size_t repairRounds = 0;           // row passes that found a row off (see AdaptiveOptions::enclosure)
+    size_t repairedPairs = 0;          // pairs recomputed to a tighter target by those passes
+    double seconds = 0.0;
+};
+
+struct AdaptiveResult {
+    Matrix f;
+    Matrix bound;  // per entry, F units; only with keepBounds (else 0×0)
+    AdaptiveStats stats;
+};
+
+// Patches flagged obstruction (View3D's O surfaces) block views but get no row or column (left 0).
+AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& options);
+
+// F(dA -> the part of `target` not hidden by `blockers` seen from `point`), exactly: the shadow-cone
+// clipping and contour sum the obstructed pairs use (public as the point oracle for tests and `point`).
+// lengthTolerance: absolute, below which a distance counts as 0 (1e-12 of the scene size).
+double visiblePointFactor(const Vec3& point, const Vec3& normal, const Patch& target,
+                          std::span<const Patch* const> blockers, double lengthTolerance);
+
+// The a-priori bound above on |Gauss error| of A_o F_oq for an order-m rule (public for tests).
+// mapRadius: the largest displacement per unit of the reference square's coordinates in the outer
+// polygon's parameter map (|e1| + |e2| for a quad); convexQuad: the bilinear map (else Duffy fans, whose
+// Jacobian grows on the ellipse); gap: distance between the bounding spheres (> 0); span: an upper
+// bound on the distance between points of the two polygons; ellipse: c > 2 in b = gap / (c · mapRadius),
+// the Bernstein ellipse used. Infinity where the ellipse would reach the singularity.
+double gaussRuleBound(double mapRadius, bool convexQuad, double outerArea, double innerArea, double gap,
+                      double span, int order, double ellipse);
+
+}  // namespace ff

@@ -1,0 +1,268 @@
+// The adaptive integrator (analytic/adaptive.h): its bound against the exact matrix on unobstructed
+// rooms and the stiff pairs, the shadow-clipped point factor against closure and the analytic
+// occluded oracle, obstructed pairs against independent references, invariants (reciprocity, rows,
+// F <= unoccluded, thread independence).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "analytic/adaptive.h"
+#include "analytic/pair_matrix.h"
+#include "analytic/point_polygon.h"
+#include "analytic/polygon_polygon.h"
+#include "core/builtin_scenes.h"
+#include "core/matrix.h"
+#include "core/occlusion_culler.h"
+#include "core/polygon.h"
+#include "core/quadrature.h"
+#include "core/scene.h"
+
+namespace ff {
+namespace {
+
+// Axis-aligned box [lo, hi]³ with k×k quads per face, normals inward (a room) or outward (a block).
+void addBox(SceneBuilder& b, const Vec3& lo, const Vec3& hi, int k, bool inward, const std::string& label) {
+    const int surface = b.surface(label);
+    for (int axis = 0; axis < 3; ++axis) {
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        for (int side = 0; side < 2; ++side) {
+            // The face at lo (side 0) faces +axis from inside the box, the one at hi faces -axis.
+            const bool plusNormal = (side == 0) == inward;
+            for (int a = 0; a < k; ++a) {
+                for (int c = 0; c < k; ++c) {
+                    Vec3 corner[4];
+                    const double ua[4] = {double(a), double(a + 1), double(a + 1), double(a)};
+                    const double vc[4] = {double(c), double(c), double(c + 1), double(c + 1)};
+                    for (int m = 0; m < 4; ++m) {
+                        Vec3 x;
+                        x[axis] = side == 0 ? lo[axis] : hi[axis];
+                        x[u] = lo[u] + (hi[u] - lo[u]) * ua[m] / k;
+                        x[v] = lo[v] + (hi[v] - lo[v]) * vc[m] / k;
+                        corner[m] = x;
+                    }
+                    // (u, v) order has normal +axis; reverse for -axis.
+                    std::vector<int> ids;
+                    for (int m = 0; m < 4; ++m) ids.push_back(b.addVertex(corner[plusNormal ? m : 3 - m]));
+                    b.addPatch(ids, surface);
+                }
+            }
+        }
+    }
+}
+
+Scene roomWithBlock(int k, double side) {
+    SceneBuilder b("test:room-with-block");
+    addBox(b, Vec3(0.0), Vec3(1.0), k, true, "room");
+    if (side > 0.0) addBox(b, Vec3(0.5 - 0.5 * side), Vec3(0.5 + 0.5 * side), 1, false, "block");
+    return b.build();
+}
+
+[[maybe_unused]] Matrix exactMatrix(const Scene& s) {
+    PairOptions o;
+    o.method = PairMethod::Exact;
+    return computePairMatrix(s, o);
+}
+
+[[maybe_unused]] double maxAbsDifference(const Matrix& a, const Matrix& b) {
+    double m = 0.0;
+    for (size_t k = 0; k < a.values.size(); ++k) m = std::max(m, std::abs(a.values[k] - b.values[k]));
+    return m;
+}
+
+// In a closed room every direction of a point's hemisphere ends on exactly one patch, so the visible
+// point factors to all patches, each with every other patch as a blocker, sum to 1. The shadow cones
+// are exact polygon clipping: 1e-12 allows for the rounding of ~100 clipped pieces' contour sums.
+TEST(VisiblePointFactor, SumsToOneInAClosedRoomWithABlock) {
+    const Scene s = roomWithBlock(4, 0.3);
+    std::vector<const Patch*> all;
+    for (const Patch& p : s.patches) all.push_back(&p);
+    std::vector<const Patch*> blockers;
+    std::vector<AreaSample> points;
+    for (size_t i = 0; i < s.patches.size(); ++i) {
+        points.clear();
+        polygonQuadrature(s.patches[i].vertices, s.patches[i].normal, 2, points);
+        for (const AreaSample& x : points) {
+            const Vec3 at = x.point;
+            double sum = 0.0;
+            for (size_t j = 0; j < s.patches.size(); ++j) {
+                if (j == i) continue;
+                blockers.clear();
+                for (size_t k = 0; k < s.patches.size(); ++k)
+                    if (k != i && k != j) blockers.push_back(all[k]);
+                sum += visiblePointFactor(at, s.patches[i].normal, s.patches[j], blockers, 1e-12);
+            }
+            ASSERT_NEAR(sum, 1.0, 1e-12) << "patch " << i << " point " << at.x << "," << at.y << "," << at.z;
+        }
+    }
+}
+
+// The same with only the culler's candidate blockers of each pair (core/occlusion_culler.h): the shaft
+// test must not drop a patch that hides anything.
+TEST(VisiblePointFactor, CulledBlockersSumToOneToo) {
+    const Scene s = roomWithBlock(4, 0.3);
+    const OcclusionCuller culler(s);
+    std::vector<uint32_t> candidates;
+    std::vector<const Patch*> blockers;
+    std::vector<AreaSample> points;
+    for (size_t i = 0; i < s.patches.size(); ++i) {
+        points.clear();
+        polygonQuadrature(s.patches[i].vertices, s.patches[i].normal, 2, points);
+        for (const AreaSample& x : points) {
+            double sum = 0.0;
+            for (size_t j = 0; j < s.patches.size(); ++j) {
+                if (j == i) continue;
+                culler.candidateBlockers(i, j, candidates);
+                blockers.clear();
+                for (uint32_t k : candidates) blockers.push_back(&s.patches[k]);
+                sum += visiblePointFactor(x.point, s.patches[i].normal, s.patches[j], blockers, 1e-12);
+            }
+            ASSERT_NEAR(sum, 1.0, 1e-12) << "patch " << i;
+        }
+    }
+}
+
+// The occluded oracle: a point under a blocker parallel to a larger target twice as high sees the
+// target minus the blocker's shadow, which is the blocker scaled by 2 about the point: the same solid
+// angle, so F_visible = F(target) - F(blocker) exactly (both by Lambert's formula). 1e-13: the two
+// contour sums' rounding.
+TEST(VisiblePointFactor, PointUnderABlockerMatchesTheOracle) {
+    SceneBuilder b("test:oracle");
+    const int s = b.surface("s");
+    auto square = [&](double h, double half, double cx, bool down) {
+        std::vector<int> ids;
+        const double xs[4] = {-half, half, half, -half}, ys[4] = {-half, -half, half, half};
+        for (int m = 0; m < 4; ++m) {
+            const int k = down ? 3 - m : m;
+            ids.push_back(b.addVertex(Vec3(cx + xs[k], ys[k], h)));
+        }
+        b.addPatch(ids, s);
+    };
+    square(2.0, 1.0, 0.0, true);   // target, facing down
+    square(1.0, 0.2, 0.1, true);   // blocker, its shadow (half 0.4 about x = 0.2) inside the target
+    const Scene scene = b.build();
+    const Vec3 at(0.0, 0.0, 0.0), up(0.0, 0.0, 1.0);
+    const Vec3 point = at - scene.origin;
+    const Patch* blockers[] = {&scene.patches[1]};
+    const double visible = visiblePointFactor(point, up, scene.patches[0], blockers, 1e-12);
+    const double target = pointToPolygonFormFactor(point, up, scene.patches[0].vertices, scene.patches[0].normal);
+    const double blocker = pointToPolygonFormFactor(point, up, scene.patches[1].vertices, scene.patches[1].normal);
+    EXPECT_NEAR(visible, target - blocker, 1e-13);
+    EXPECT_GT(blocker, 0.01);  // the case is not trivial
+}
+
+AdaptiveResult adaptive(const Scene& s, double tolerance, int threads = 0) {
+    AdaptiveOptions o;
+    o.tolerance = tolerance;
+    o.threads = threads;
+    o.keepBounds = true;
+    return computeAdaptiveMatrix(s, o);
+}
+
+// Unobstructed closed rooms: every entry within the tolerance of the exact matrix (~1e-14), and within
+// its own stated bound (plus 1e-15 for the exact one's rounding); rows to 1 within the tolerance;
+// reciprocity exact to the division (each pair is computed once).
+TEST(Adaptive, UnobstructedCubeMeetsTheToleranceAndItsBounds) {
+    const Scene s = makeBuiltinScene("builtin:cube?n=6");
+    const Matrix exact = exactMatrix(s);
+    for (double t : {1e-3, 1e-4, 1e-6, 1e-8}) {
+        const AdaptiveResult r = adaptive(s, t);
+        EXPECT_LE(maxAbsDifference(r.f, exact), t) << "T=" << t;
+        size_t over = 0;
+        double worstRatio = 0.0;
+        for (size_t k = 0; k < exact.values.size(); ++k) {
+            const double e = std::abs(r.f.values[k] - exact.values[k]);
+            over += e > r.bound.values[k] + 1e-15;
+            if (e > 1e-15) worstRatio = std::max(worstRatio, e / r.bound.values[k]);
+        }
+        std::printf("T=%g worst error/bound %.3g\n", t, worstRatio);
+        EXPECT_EQ(over, 0u) << "T=" << t << ": entries beyond their stated bound";
+        for (size_t i = 0; i < s.patches.size(); ++i) {
+            double sum = 0.0;
+            for (size_t j = 0; j < s.patches.size(); ++j) {
+                sum += r.f(i, j);
+                const double ratio = r.f(i, j) * s.patches[i].area - r.f(j, i) * s.patches[j].area;
+                ASSERT_LE(std::abs(ratio), 1e-16 * std::max(1.0, r.f(i, j)));
+            }
+            EXPECT_NEAR(sum, 1.0, t) << "row " << i << " T=" << t;
+        }
+        EXPECT_LE(r.stats.maxBound, t);
+        EXPECT_GT(r.stats.rulePairs, 0u);  // the cheap rules are used, not the closed form everywhere
+    }
+}
+
+// The stiff pairs: touching along an edge, 1e-6 gaps, aspect 1e3, grazing: against the closed form.
+TEST(Adaptive, StiffPairsMeetTheTolerance) {
+    for (const char* spec : {"builtin:perpendicular-squares", "builtin:perpendicular-squares?gap=1e-6",
+                             "builtin:parallel-squares?d=1e-6", "builtin:parallel-squares?a=1000&b=1&d=1",
+                             "builtin:perpendicular-squares?l=1000", "builtin:hinge?angle=179.999",
+                             "builtin:hinge?angle=30", "builtin:parallel-squares?d=1000"}) {
+        Scene s;
+        try {
+            s = makeBuiltinScene(spec);
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << spec << ": " << e.what();
+            continue;
+        }
+        const Matrix exact = exactMatrix(s);
+        for (double t : {1e-4, 1e-8}) {
+            const AdaptiveResult r = adaptive(s, t);
+            EXPECT_LE(maxAbsDifference(r.f, exact), t) << spec << " T=" << t;
+        }
+    }
+}
+
+TEST(Adaptive, ThreadCountDoesNotChangeABit) {
+    const Scene s = roomWithBlock(3, 0.3);
+    const AdaptiveResult one = adaptive(s, 1e-4, 1), two = adaptive(s, 1e-4, 2);
+    EXPECT_EQ(one.f.values, two.f.values);
+}
+
+// Obstructed: a room with a block against the exact visible point factor integrated by a 48×48
+// midpoint rule over each row's patch (its own error ≤ ~3e-6 on this room, measured by its row sums),
+// and the closed form where nothing can block. Entries within T, never above their unoccluded value,
+// never negative.
+TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
+    const Scene s = roomWithBlock(3, 0.3);
+    const size_t n = s.patches.size();
+    const OcclusionCuller culler(s);
+    const Matrix unoccluded = exactMatrix(s);
+    Matrix ref(n);
+    std::vector<uint32_t> candidates;
+    std::vector<const Patch*> blockers;
+    std::vector<AreaSample> pts;
+    for (size_t i = 0; i < n; ++i) {
+        pts.clear();
+        polygonMidpointSamples(s.patches[i].vertices, s.patches[i].normal, 48, pts);
+        for (size_t j = 0; j < n; ++j) {
+            if (j == i) continue;
+            culler.candidateBlockers(i, j, candidates);
+            if (candidates.empty()) {
+                ref(i, j) = unoccluded(i, j);
+                continue;
+            }
+            blockers.clear();
+            for (uint32_t k : candidates) blockers.push_back(&s.patches[k]);
+            double g = 0;
+            for (const AreaSample& a : pts)
+                g += a.weight * visiblePointFactor(a.point, s.patches[i].normal, s.patches[j], blockers, 1e-12);
+            ref(i, j) = g / s.patches[i].area;
+        }
+    }
+    for (double t : {1e-3, 1e-4}) {
+        const AdaptiveResult r = adaptive(s, t);
+        EXPECT_LE(maxAbsDifference(r.f, ref), t) << "T=" << t;
+        EXPECT_GT(r.stats.obstructedPairs, 0u);
+        for (size_t k = 0; k < r.f.values.size(); ++k) {
+            ASSERT_GE(r.f.values[k], 0.0);
+            // Capped by the pair's unoccluded value as computed, itself within T of the closed form.
+            ASSERT_LE(r.f.values[k], unoccluded.values[k] + t);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace ff
