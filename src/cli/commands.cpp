@@ -27,6 +27,8 @@
 #include "core/scene_hash.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
+#include "io/vs3_reader.h"
+#include "io/vs3_writer.h"
 #include "study/study.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
@@ -595,6 +597,29 @@ int runStudyCommand(const StudyArgs& a) {
     return 0;
 }
 
+struct ConvertArgs {
+    std::string scene;
+    std::string output;
+};
+
+// Any scene to a .vs3 file for View3D; a .vs3 input keeps its controls, types, bases and combinations.
+int runConvert(const ConvertArgs& a) {
+    if (!isVs3Path(a.output)) throw InputError(a.output, 0, "convert writes View3D input: the output must end in .vs3");
+    Vs3Model model;
+    if (isVs3Path(a.scene)) {
+        model = readVs3(a.scene);
+    } else {
+        model = vs3ModelFromScene(loadScene(a.scene));
+    }
+    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    writeVs3(a.output, model);
+    size_t patches = 0;
+    for (const Vs3Surface& s : model.surfaces) patches += s.cmb == 0;
+    std::printf("%s: %zu vertices, %zu View3D surfaces (%zu after combination)\n", a.output.c_str(),
+                model.vertices.size(), model.surfaces.size(), patches);
+    return 0;
+}
+
 int runScenes() {
     for (const BuiltinSceneInfo& info : builtinScenes()) {
         std::printf("builtin:%s\n    %s\n", info.name.c_str(), info.description.c_str());
@@ -765,6 +790,13 @@ int run(int argc, char** argv) {
     rd->add_option("scene", reduce.scene,
                    "Optional: the scene it was rendered from, checked against the dump's scene hash");
 
+    ConvertArgs convert;
+    CLI::App* cv = app.add_subcommand(
+        "convert", "Write a scene as View3D input (.vs3, F 3): polygons View3D cannot take (more than 4 vertices, "
+                   "concave) are split into convex pieces combined with cmb, so View3D's output has one row per patch");
+    cv->add_option("scene", convert.scene, "OBJ file, .vs3 file or builtin:NAME[?k=v&...]")->required();
+    cv->add_option("output", convert.output, "OUT.vs3 to write")->required();
+
     StudyArgs study;
     CLI::App* st = app.add_subcommand(
         "study", "Accuracy study: every built method over a sweep, errors against exact references, "
@@ -781,10 +813,10 @@ int run(int argc, char** argv) {
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
         if (command != "compute" && command != "point" && command != "dump" && command != "reduce" &&
-            command != "study" && command != "scenes") {
+            command != "study" && command != "scenes" && command != "convert") {
             std::fprintf(stderr,
-                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce, study or scenes; "
-                         "see --help)\n",
+                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce, study, scenes "
+                         "or convert; see --help)\n",
                          command.c_str());
             return 2;
         }
@@ -807,6 +839,7 @@ int run(int argc, char** argv) {
         if (d->parsed()) return runDump(dump);
         if (rd->parsed()) return runReduce(reduce);
         if (st->parsed()) return runStudyCommand(study);
+        if (cv->parsed()) return runConvert(convert);
         return runScenes();
     } catch (const InputError& e) {
         std::fprintf(stderr, "formfactor: error: %s\n", e.what());

@@ -41,7 +41,7 @@ int SceneBuilder::addVertex(const Vec3& position, int line) {
     return static_cast<int>(vertices_.size() - 1);
 }
 
-void SceneBuilder::addPatch(const std::vector<int>& ids, int surface, int line) {
+void SceneBuilder::addPatch(const std::vector<int>& ids, int surface, int line, bool obstruction) {
     FF_CHECK(surface, >=, 0);
     FF_CHECK(static_cast<size_t>(surface), <, surfaces_.size());
     if (ids.size() < 3) {
@@ -56,7 +56,7 @@ void SceneBuilder::addPatch(const std::vector<int>& ids, int surface, int line) 
                                  std::to_string(vertices_.size()) + " vertices defined so far)");
         }
     }
-    faces_.push_back({ids, surface, line});
+    faces_.push_back({ids, surface, line, obstruction});
 }
 
 Scene SceneBuilder::build() {
@@ -97,6 +97,7 @@ Scene SceneBuilder::build() {
         patch.radius = boundingRadius(patch.vertices, patch.centroid);
         patch.surface = face.surface;
         patch.line = face.line;
+        patch.obstruction = face.obstruction;
         scene.patches.push_back(std::move(patch));
     }
     return scene;

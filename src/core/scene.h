@@ -19,6 +19,10 @@ struct Patch {
     double radius = 0.0;         // bounding sphere radius around the centroid
     int surface = 0;             // index into Scene::surfaces
     int line = 0;                // source line of the face (0 for built-in scenes)
+    // Obstruction only (View3D's `O` surfaces): blocks views between other patches but is no source or
+    // receiver of its own. Integrators that honour it give it zero rows and columns; the View3D
+    // post-processing (io/view3d.h) drops its row and column.
+    bool obstruction = false;
 };
 
 struct Scene {
@@ -44,7 +48,8 @@ public:
     // Throws on NaN/Inf. Returns the vertex id.
     int addVertex(const Vec3& position, int line = 0);
     // ids index the vertices added so far; throws on fewer than 3 ids or an id out of range.
-    void addPatch(const std::vector<int>& ids, int surface, int line = 0);
+    // `obstruction`: see Patch::obstruction.
+    void addPatch(const std::vector<int>& ids, int surface, int line = 0, bool obstruction = false);
 
     size_t vertexCount() const { return vertices_.size(); }
     size_t patchCount() const { return faces_.size(); }
@@ -58,6 +63,7 @@ private:
         std::vector<int> ids;
         int surface;
         int line;
+        bool obstruction;
     };
     std::string source_;
     bool originFixed_ = false;

@@ -196,4 +196,17 @@ void validatePolygon(std::span<const Vec3> vertices, const std::string& source, 
     }
 }
 
+int findReflexVertex(std::span<const Vec3> vertices) {
+    const size_t n = vertices.size();
+    const Vec3 normal = glm::normalize(areaVector(vertices));
+    for (size_t k = 0; k < n; ++k) {
+        const Vec3 in = vertices[k] - vertices[(k + n - 1) % n];
+        const Vec3 out = vertices[(k + 1) % n] - vertices[k];
+        // The sine of the turn at vertex k, positive for a left (convex) turn about the normal.
+        const double turn = dot(cross(in, out), normal) / (length(in) * length(out));
+        if (turn < -kCoincidentTolerance) return static_cast<int>(k);
+    }
+    return -1;
+}
+
 }  // namespace ff

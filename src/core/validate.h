@@ -25,4 +25,10 @@ inline constexpr double kPlanarityTolerance = 1e-6;   // a vertex farther than t
 // O(n²) in the vertex count.
 void validatePolygon(std::span<const Vec3> vertices, const std::string& source, int line);
 
+// For a polygon that passed validatePolygon: the 0-based index of the first vertex whose interior
+// angle exceeds 180 degrees (sine of the turn below -kCoincidentTolerance: a straight angle, a vertex
+// in the middle of a side, counts as convex), or -1 when the polygon is convex. View3D (io/vs3_reader.h)
+// accepts only convex quadrilaterals.
+int findReflexVertex(std::span<const Vec3> vertices);
+
 }  // namespace ff

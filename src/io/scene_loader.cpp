@@ -8,11 +8,13 @@
 #include "core/builtin_scenes.h"
 #include "core/error.h"
 #include "io/obj_reader.h"
+#include "io/vs3_reader.h"
 
 namespace ff {
 
 Scene loadScene(const std::string& spec) {
     if (spec.rfind("builtin:", 0) == 0) return makeBuiltinScene(spec);
+    if (isVs3Path(spec)) return readVs3(spec).scene;
     return readObj(spec);
 }
 

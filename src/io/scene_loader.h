@@ -1,4 +1,5 @@
-// One entry point for every scene source: "builtin:NAME[?k=v&...]" or a Wavefront OBJ path.
+// One entry point for every scene source: "builtin:NAME[?k=v&...]", a View3D .vs3 path (any case of
+// the extension) or a Wavefront OBJ path (anything else).
 #pragma once
 #include <functional>
 #include <ostream>
@@ -8,7 +9,9 @@
 
 namespace ff {
 
-// Throws InputError (file, line, problem) for anything it cannot turn into a valid scene.
+// Throws InputError (file, line, problem) for anything it cannot turn into a valid scene. A .vs3 file
+// gives its geometry only: one patch per surface in file order (O surfaces flagged obstruction, M and
+// N surfaces as written, facing their base), without View3D's post-processing (io/view3d.h).
 Scene loadScene(const std::string& spec);
 
 // Runs `write` on a temporary file beside `path` and renames it into place, so a failed or interrupted
