@@ -27,6 +27,7 @@
 #include "core/scene_hash.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
+#include "io/view3d.h"
 #include "io/vs3_reader.h"
 #include "io/vs3_writer.h"
 #include "study/study.h"
@@ -207,6 +208,7 @@ struct ComputeArgs {
     ProjectionArgs projection;
     RayArgs rays;
     std::string output;
+    std::string outputFormat;  // --output-format; empty: from the extension
     std::string report;
     bool bySurface = false;
     int threads = 0;
@@ -219,9 +221,18 @@ int runCompute(const ComputeArgs& a) {
     const auto t0 = Clock::now();
     nlohmann::json report;
     std::vector<std::string> warnings;
-    if (!a.output.empty()) matrixFormatForPath(a.output);  // fail before the work, not after
+    // Formats are settled before the work, so a bad path fails at once.
+    if (!a.outputFormat.empty() && a.output.empty() && a.rays.errorOutput.empty())
+        throw InputError("--output-format", 0, "needs --output (or --error-output)");
+    const std::optional<MatrixFormat> namedFormat =
+        a.outputFormat.empty() ? std::nullopt
+                               : std::optional<MatrixFormat>(matrixFormatFromName(a.outputFormat, "--output-format"));
+    const MatrixFormat outputFormat =
+        namedFormat ? *namedFormat : a.output.empty() ? MatrixFormat::Csv : matrixFormatForPath(a.output);
     checkErrorOutput(a.method, a.rays);
-    if (!a.rays.errorOutput.empty()) matrixFormatForPath(a.rays.errorOutput);
+    const MatrixFormat errorFormat = namedFormat                 ? *namedFormat
+                                     : a.rays.errorOutput.empty() ? MatrixFormat::Csv
+                                                                  : matrixFormatForPath(a.rays.errorOutput);
     const bool projection = isProjectionMethod(a.method);
     const bool rayCast = isRayMethod(a.method);
     std::vector<size_t> dumpList;
@@ -237,7 +248,18 @@ int runCompute(const ComputeArgs& a) {
         noExr("--dump-item-buffers");
 #endif
     }
-    const Scene scene = loadScene(a.scene);
+    // A .vs3 scene brings its emissivities for the View3D output format (its geometry is all the rest uses).
+    std::vector<double> emissivities;
+    Scene loaded;
+    if (isVs3Path(a.scene)) {
+        Vs3Model model = readVs3(a.scene);
+        for (const std::string& w : model.warnings) warnings.push_back(w);
+        for (const Vs3Surface& s : model.surfaces) emissivities.push_back(s.emit);
+        loaded = std::move(model.scene);
+    } else {
+        loaded = loadScene(a.scene);
+    }
+    const Scene& scene = loaded;
     const double tLoad = secondsSince(t0);
     PairOptions options;
     options.method = a.method == "exact" ? PairMethod::Exact
@@ -343,18 +365,23 @@ int runCompute(const ComputeArgs& a) {
     const MatrixStats stats = matrixStats(f, areas);
     const auto t2 = Clock::now();
     Matrix written = f;
+    std::vector<double> writtenAreas = areas;
     if (a.bySurface) {
         std::vector<int> group;
         for (const Patch& p : scene.patches) group.push_back(p.surface);
         written = groupMatrix(f, areas, group, scene.surfaces.size());
+        writtenAreas.assign(scene.surfaces.size(), 0.0);
+        for (const Patch& p : scene.patches) writtenAreas[size_t(p.surface)] += p.area;
+        emissivities.clear();  // per surface label there is no one emissivity: the View3D file gets the default
     }
-    if (!a.output.empty()) writeMatrix(a.output, written);
+    if (!a.output.empty()) writeMatrix(a.output, written, outputFormat, writtenAreas, emissivities);
     if (!a.rays.errorOutput.empty()) {
         // Per surface, Σ of the σ with the same area weights: an upper bound by the triangle inequality
         // (it ignores that the errors of one receiver's entries partly cancel).
         std::vector<int> group;
         for (const Patch& p : scene.patches) group.push_back(p.surface);
-        writeMatrix(a.rays.errorOutput, a.bySurface ? groupMatrix(sigma, areas, group, scene.surfaces.size()) : sigma);
+        writeMatrix(a.rays.errorOutput, a.bySurface ? groupMatrix(sigma, areas, group, scene.surfaces.size()) : sigma,
+                    errorFormat, writtenAreas, emissivities);
     }
     const double tWrite = secondsSince(t2);
 
@@ -620,6 +647,55 @@ int runConvert(const ConvertArgs& a) {
     return 0;
 }
 
+struct View3DArgs {
+    std::string input;
+    std::string output;
+    std::string method = "exact";
+    int threads = 0;
+    bool quiet = false;
+};
+
+// `View3D INPUT.vs3 OUTPUT`: the model's controls decide what is written (encl, emit, out, row, col).
+int runView3D(const View3DArgs& a) {
+    const auto t0 = Clock::now();
+    const Vs3Model model = readVs3(a.input);
+    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const Vs3Controls& c = model.controls;
+    const auto t1 = Clock::now();
+    const Matrix raw = computeView3DMatrix(model, c.eps, a.threads);
+    const double tCompute = secondsSince(t1);
+    if (c.row > 0) {
+        // View3D leaves its output file empty in row mode and logs the row; we write that log's lines.
+        const std::string report = view3dRowReport(model, raw);
+        writeFileAtomically(a.output, report);
+        if (!a.quiet) std::printf("%s", report.c_str());
+        return 0;
+    }
+    const View3DResult r = view3dPostProcess(model, raw);
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    writeView3DFile(a.output, r.file);
+    if (!a.quiet) {
+        const Matrix& f = r.file.f;
+        double lo = 0.0, hi = 0.0;
+        for (size_t i = 0; i < f.n; ++i) {
+            double sum = 0.0;
+            for (size_t j = 0; j < f.n; ++j) sum += f(i, j);
+            lo = i == 0 ? sum : std::min(lo, sum);
+            hi = i == 0 ? sum : std::max(hi, sum);
+        }
+        std::printf("input      %s (%s; %zu surfaces)\n", a.input.c_str(), model.title.c_str(), model.surfaces.size());
+        std::printf("method     %s\n", a.method.c_str());
+        std::printf("output     %s (%zu surfaces, %s%s%s)\n", a.output.c_str(), f.n, c.out ? "binary" : "text",
+                    c.encl ? ", enclosure" : "", c.emit ? ", script-F" : "");
+        if (c.encl)
+            std::printf("normalise  %d sweeps, max row error before the last %.3g\n", r.normalization.iterations,
+                        r.normalization.maxRowError);
+        std::printf("row sums   min %.17g  max %.17g\n", lo, hi);
+        std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
+    }
+    return 0;
+}
+
 int runScenes() {
     for (const BuiltinSceneInfo& info : builtinScenes()) {
         std::printf("builtin:%s\n    %s\n", info.name.c_str(), info.description.c_str());
@@ -679,6 +755,10 @@ int run(int argc, char** argv) {
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     c->add_option("--output", compute.output, "Write the matrix: F.csv (17 digits), F.mtx (Matrix Market), F.npy");
+    c->add_option("--output-format", compute.outputFormat,
+                  "Format of --output and --error-output instead of their extension: csv, mtx, npy, or view3d "
+                  "(View3D's text output: header, areas, F, emissivities; shortest round-trip digits)")
+        ->check(CLI::IsMember({"csv", "mtx", "npy", "view3d"}));
     c->add_option("--report", compute.report, "Write a JSON report (method, timings, row sums, reciprocity)");
     c->add_flag("--by-surface", compute.bySurface,
                 "Sum the matrix per surface label (OBJ o/g names): area-weighted rows, K×K output");
@@ -797,6 +877,20 @@ int run(int argc, char** argv) {
     cv->add_option("scene", convert.scene, "OBJ file, .vs3 file or builtin:NAME[?k=v&...]")->required();
     cv->add_option("output", convert.output, "OUT.vs3 to write")->required();
 
+    View3DArgs view3d;
+    CLI::App* v3 = app.add_subcommand(
+        "view3d", "Drop-in for `View3D INPUT.vs3 OUTPUT`: View3D's post-processing (nulls, subsurfaces, combinations, "
+                  "encl, emit) and its output file; row/col write the row (entry) instead");
+    v3->add_option("input", view3d.input, "View3D input file (.vs3, F 3)")->required();
+    v3->add_option("output", view3d.output, "View3D output file to write")->required();
+    v3->add_option("--method", view3d.method, "exact: closed-form factors (unoccluded; eps is not needed)")
+        ->check(CLI::IsMember({"exact"}))
+        ->capture_default_str();
+    v3->add_option("--threads", view3d.threads, "Worker threads (0: all cores); results do not depend on it")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+    v3->add_flag("--quiet", view3d.quiet, "No summary");
+
     StudyArgs study;
     CLI::App* st = app.add_subcommand(
         "study", "Accuracy study: every built method over a sweep, errors against exact references, "
@@ -813,10 +907,11 @@ int run(int argc, char** argv) {
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
         if (command != "compute" && command != "point" && command != "dump" && command != "reduce" &&
-            command != "study" && command != "scenes" && command != "convert") {
+            command != "study" && command != "scenes" && command != "convert" &&
+            command != "view3d") {
             std::fprintf(stderr,
-                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce, study, scenes "
-                         "or convert; see --help)\n",
+                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce, study, scenes, "
+                         "convert or view3d; see --help)\n",
                          command.c_str());
             return 2;
         }
@@ -840,6 +935,7 @@ int run(int argc, char** argv) {
         if (rd->parsed()) return runReduce(reduce);
         if (st->parsed()) return runStudyCommand(study);
         if (cv->parsed()) return runConvert(convert);
+        if (v3->parsed()) return runView3D(view3d);
         return runScenes();
     } catch (const InputError& e) {
         std::fprintf(stderr, "formfactor: error: %s\n", e.what());

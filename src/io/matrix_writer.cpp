@@ -12,6 +12,8 @@
 
 #include "core/error.h"
 #include "io/scene_loader.h"
+#include "io/view3d_file.h"
+#include "io/vs3_writer.h"
 
 namespace ff {
 
@@ -47,7 +49,17 @@ MatrixFormat matrixFormatForPath(const std::string& path) {
     if (endsWith(path, ".csv")) return MatrixFormat::Csv;
     if (endsWith(path, ".mtx")) return MatrixFormat::MatrixMarket;
     if (endsWith(path, ".npy")) return MatrixFormat::Npy;
-    throw InputError(path, 0, "unknown matrix format: the output must end in .csv, .mtx or .npy");
+    throw InputError(path, 0,
+                     "unknown matrix format: the output must end in .csv, .mtx or .npy (or name the format with "
+                     "--output-format csv|mtx|npy|view3d)");
+}
+
+MatrixFormat matrixFormatFromName(const std::string& name, const std::string& option) {
+    if (name == "csv") return MatrixFormat::Csv;
+    if (name == "mtx") return MatrixFormat::MatrixMarket;
+    if (name == "npy") return MatrixFormat::Npy;
+    if (name == "view3d") return MatrixFormat::View3D;
+    throw InputError(option, 0, "unknown matrix format '" + name + "' (expected csv, mtx, npy or view3d)");
 }
 
 std::string csvLine(const double* values, size_t count) {
@@ -60,8 +72,22 @@ std::string csvLine(const double* values, size_t count) {
     return line;
 }
 
-void writeMatrix(const std::string& path, const Matrix& m) {
-    const MatrixFormat format = matrixFormatForPath(path);
+void writeMatrix(const std::string& path, const Matrix& m) { writeMatrix(path, m, matrixFormatForPath(path)); }
+
+void writeMatrix(const std::string& path, const Matrix& m, MatrixFormat format, std::span<const double> areas,
+                 std::span<const double> emissivities) {
+    if (format == MatrixFormat::View3D) {
+        FF_CHECK(areas.size(), ==, m.n);
+        View3DFile file;
+        file.f = m;
+        file.area.assign(areas.begin(), areas.end());
+        if (emissivities.empty())
+            file.emissivity.assign(m.n, kVs3DefaultEmissivity);
+        else
+            file.emissivity.assign(emissivities.begin(), emissivities.end());
+        writeView3DFile(path, file);
+        return;
+    }
     writeFileAtomically(path, [&](std::ostream& out) {
         if (format == MatrixFormat::Csv) {
             for (size_t i = 0; i < m.n; ++i) {
@@ -95,8 +121,10 @@ void writeMatrix(const std::string& path, const Matrix& m) {
     });
 }
 
-Matrix readMatrix(const std::string& path) {
-    const MatrixFormat format = matrixFormatForPath(path);
+Matrix readMatrix(const std::string& path) { return readMatrix(path, matrixFormatForPath(path)); }
+
+Matrix readMatrix(const std::string& path, MatrixFormat format) {
+    if (format == MatrixFormat::View3D) return readView3DFile(path).f;
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, 0, "cannot open matrix file");
     if (format == MatrixFormat::Npy) {

@@ -27,10 +27,14 @@ namespace ff {
 
 char vs3TypeLetter(Vs3Type t) {
     switch (t) {
-        case Vs3Type::Surface: return 'S';
-        case Vs3Type::Mask: return 'M';
-        case Vs3Type::Null: return 'N';
-        case Vs3Type::Obstruction: return 'O';
+        case Vs3Type::Surface:
+            return 'S';
+        case Vs3Type::Mask:
+            return 'M';
+        case Vs3Type::Null:
+            return 'N';
+        case Vs3Type::Obstruction:
+            return 'O';
     }
     return '?';
 }
@@ -61,10 +65,14 @@ std::string quoted(std::string_view s) {
 
 std::string typeName(Vs3Type t) {
     switch (t) {
-        case Vs3Type::Surface: return "surface";
-        case Vs3Type::Mask: return "mask surface";
-        case Vs3Type::Null: return "null surface";
-        case Vs3Type::Obstruction: return "obstruction surface";
+        case Vs3Type::Surface:
+            return "surface";
+        case Vs3Type::Mask:
+            return "mask surface";
+        case Vs3Type::Null:
+            return "null surface";
+        case Vs3Type::Obstruction:
+            return "obstruction surface";
     }
     return "surface";
 }
@@ -79,7 +87,8 @@ std::string lower(std::string_view s) {
 // word that starts with ! or /).
 std::vector<std::string_view> words(std::string_view line, bool equalsSeparates = false) {
     auto separator = [&](char c) {
-        return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\f' || c == '\v' || (equalsSeparates && c == '=');
+        return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\f' || c == '\v' ||
+               (equalsSeparates && c == '=');
     };
     std::vector<std::string_view> out;
     size_t i = 0;
@@ -146,14 +155,28 @@ private:
                 parseControls(line.substr(at + 1), lineNo);
                 return true;
             }
-            case 'F': parseFormat(args, lineNo); return true;
-            case 'V': parseVertex(args, lineNo); return true;
-            case 'S': parseSurface(Vs3Type::Surface, args, lineNo); return true;
-            case 'M': parseSurface(Vs3Type::Mask, args, lineNo); return true;
-            case 'N': parseSurface(Vs3Type::Null, args, lineNo); return true;
-            case 'O': parseSurface(Vs3Type::Obstruction, args, lineNo); return true;
-            case 'X': return true;  // coordinate transformation: View3D's reader skips it too
-            default: fail(lineNo, unknownRecord(key));
+            case 'F':
+                parseFormat(args, lineNo);
+                return true;
+            case 'V':
+                parseVertex(args, lineNo);
+                return true;
+            case 'S':
+                parseSurface(Vs3Type::Surface, args, lineNo);
+                return true;
+            case 'M':
+                parseSurface(Vs3Type::Mask, args, lineNo);
+                return true;
+            case 'N':
+                parseSurface(Vs3Type::Null, args, lineNo);
+                return true;
+            case 'O':
+                parseSurface(Vs3Type::Obstruction, args, lineNo);
+                return true;
+            case 'X':
+                return true;  // coordinate transformation: View3D's reader skips it too
+            default:
+                fail(lineNo, unknownRecord(key));
         }
     }
 
@@ -194,8 +217,8 @@ private:
         const std::vector<std::string_view> w = words(text, true);
         for (size_t k = 0; k < w.size(); k += 2) {
             const std::string name = lower(w[k]);
-            static const std::vector<std::string> known = {"eps", "maxu", "maxo", "mino", "row", "col",
-                                                           "encl", "emit", "out", "list", "prjd"};
+            static const std::vector<std::string> known = {"eps",  "maxu", "maxo", "mino", "row", "col",
+                                                           "encl", "emit", "out",  "list", "prjd"};
             if (std::find(known.begin(), known.end(), name) == known.end())
                 fail(line, "unknown control " + quoted(w[k]) +
                                " (View3D's controls: eps, maxU, maxO, minO, row, col, encl, emit, out, list, prjD)");
@@ -212,7 +235,8 @@ private:
             }
             const long long i = parseInteger(v, line, name);
             auto needRange = [&](long long lo, long long hi, const std::string& meaning) {
-                if (i < lo || i > hi) fail(line, "control " + name + "=" + std::string(v) + " is out of range: " + meaning);
+                if (i < lo || i > hi)
+                    fail(line, "control " + name + "=" + std::string(v) + " is out of range: " + meaning);
             };
             if (name == "maxu" || name == "maxo") {
                 needRange(0, 1000, "a number of recursion levels");
@@ -235,8 +259,7 @@ private:
             } else if (name == "emit") {
                 c.emit = i != 0;
             } else if (name == "out") {
-                if (i == 2)
-                    fail(line, "out=2 names no output format View3D 3.2 can write (0: text, 1: binary)");
+                if (i == 2) fail(line, "out=2 names no output format View3D 3.2 can write (0: text, 1: binary)");
                 needRange(0, 1, "0 for text, 1 for binary");
                 c.out = static_cast<int>(i);
             } else if (name == "list") {
@@ -262,9 +285,11 @@ private:
         if (args.size() != 1) fail(line, "F takes one value, the geometry format (3)");
         const std::string f = lower(args[0]);
         if (f == "3a")
-            fail(line, "F 3a (View3D's BLAST surface format) is not supported: describe the geometry as F 3 "
-                       "(V and S records)");
-        if (f != "3") fail(line, "unknown geometry format " + quoted(args[0]) + ": View3D reads F 3 (or 3a), formfactor F 3");
+            fail(line,
+                 "F 3a (View3D's BLAST surface format) is not supported: describe the geometry as F 3 "
+                 "(V and S records)");
+        if (f != "3")
+            fail(line, "unknown geometry format " + quoted(args[0]) + ": View3D reads F 3 (or 3a), formfactor F 3");
         formatLine_ = line;
     }
 
@@ -280,8 +305,8 @@ private:
         const long long n = parseInteger(args[0], line, "the vertex number");
         const long long expected = static_cast<long long>(model_.vertices.size()) + 1;
         if (n != expected)
-            fail(line, "vertex number " + std::to_string(n) + " is out of sequence: expected " + std::to_string(expected) +
-                           " (vertices are numbered 1, 2, ... in order)");
+            fail(line, "vertex number " + std::to_string(n) + " is out of sequence: expected " +
+                           std::to_string(expected) + " (vertices are numbered 1, 2, ... in order)");
         const Vec3 p{parseReal(args[1], line, "x"), parseReal(args[2], line, "y"), parseReal(args[3], line, "z")};
         model_.vertices.push_back(p);
         builder_.addVertex(p, line);
@@ -291,10 +316,10 @@ private:
         geometry(line);
         const bool obstruction = type == Vs3Type::Obstruction;
         const char letter = vs3TypeLetter(type);
-        const std::string usage = std::string(1, letter) +
-                                  (obstruction ? " takes n v1 v2 v3 v4 [base cmb emit name]"
-                                               : " takes n v1 v2 v3 v4 base cmb emit name");
-        if (args.size() < 5 || (!obstruction && args.size() < 9) || (obstruction && args.size() != 5 && args.size() < 9)) {
+        const std::string usage = std::string(1, letter) + (obstruction ? " takes n v1 v2 v3 v4 [base cmb emit name]"
+                                                                        : " takes n v1 v2 v3 v4 base cmb emit name");
+        if (args.size() < 5 || (!obstruction && args.size() < 9) ||
+            (obstruction && args.size() != 5 && args.size() < 9)) {
             fail(line, usage + ", got " + std::to_string(args.size()) + (args.size() == 1 ? " value" : " values") +
                            (args.size() == 8 ? " (the name is missing)" : ""));
         }
@@ -320,7 +345,8 @@ private:
             const long long v = parseInteger(args[size_t(k + 1)], line, what);
             if (v == 0 && k == 3) break;  // a triangle
             if (v < 1)
-                fail(line, what + " = " + std::to_string(v) + " is not a vertex number (vertices count from 1; only v4 " +
+                fail(line, what + " = " + std::to_string(v) +
+                               " is not a vertex number (vertices count from 1; only v4 " +
                                "may be 0, for a triangle)");
             if (v > defined)
                 fail(line, what + " = " + std::to_string(v) + " is out of range: " + std::to_string(defined) +
@@ -434,7 +460,8 @@ private:
             for (size_t v = 0; v < sub.vertices.size(); ++v) {
                 if (dot(sub.vertices[v] - a, inward) < -inside) {
                     fail(s.line, self + " is not inside its base " + std::to_string(b + 1) + ": its vertex " +
-                                     std::to_string(sub.vertexIds[v] + 1) + " lies outside the base's edge from vertex " +
+                                     std::to_string(sub.vertexIds[v] + 1) +
+                                     " lies outside the base's edge from vertex " +
                                      std::to_string(base.vertexIds[e] + 1) + " to vertex " +
                                      std::to_string(base.vertexIds[(e + 1) % nb] + 1));
                 }
@@ -486,7 +513,9 @@ private:
 
 }  // namespace
 
-Vs3Model parseVs3(std::istream& in, const std::string& source) { return Vs3Parser(source).parse(in); }
+Vs3Model parseVs3(std::istream& in, const std::string& source) {
+    return Vs3Parser(source).parse(in);
+}
 
 Vs3Model readVs3(const std::string& path) {
     std::error_code ec;

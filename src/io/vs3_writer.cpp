@@ -4,9 +4,9 @@
 #include "io/vs3_writer.h"
 
 #include <charconv>
+#include <cmath>
 #include <initializer_list>
 #include <string_view>
-#include <cmath>
 
 #include "core/error.h"
 #include "core/polygon.h"
@@ -27,8 +27,8 @@ std::string number(double v) {
 std::string oneWord(const std::string& name) {
     std::string w;
     for (const char c : name) {
-        const bool separator = c == ' ' || c == '\t' || c == ',' || c == '=' || c == '\r' || c == '\n' || c == '\f' ||
-                               c == '\v';
+        const bool separator =
+            c == ' ' || c == '\t' || c == ',' || c == '=' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
         w.push_back(separator ? '_' : c);
     }
     if (w.empty()) return "surface";
@@ -89,9 +89,15 @@ std::string formatVs3(const Vs3Model& model) {
         for (const std::string_view p : parts) out.append(p);
     };
     add({"T ", oneLine(model.title), "\n"});
-    add({"C eps=", number(c.eps), " maxU=", std::to_string(c.maxU), " maxO=", std::to_string(c.maxO),
-         " minO=", std::to_string(c.minO), " row=", std::to_string(c.row), " col=", std::to_string(c.col),
-         " encl=", std::to_string(int(c.encl)), " emit=", std::to_string(int(c.emit)), " out=", std::to_string(c.out),
+    add({"C eps=", number(c.eps),
+         " maxU=", std::to_string(c.maxU),
+         " maxO=", std::to_string(c.maxO),
+         " minO=", std::to_string(c.minO),
+         " row=",  std::to_string(c.row),
+         " col=",  std::to_string(c.col),
+         " encl=", std::to_string(int(c.encl)),
+         " emit=", std::to_string(int(c.emit)),
+         " out=",  std::to_string(c.out),
          " list=", std::to_string(c.list)});
     if (c.prjD) add({" prjD=1"});
     add({"\nF 3\n", "!  #  x y z\n"});
@@ -116,7 +122,9 @@ std::string formatVs3(const Vs3Model& model) {
     return out;
 }
 
-void writeVs3(const std::string& path, const Vs3Model& model) { writeFileAtomically(path, formatVs3(model)); }
+void writeVs3(const std::string& path, const Vs3Model& model) {
+    writeFileAtomically(path, formatVs3(model));
+}
 
 Vs3Model vs3ModelFromScene(const Scene& scene, double emissivity) {
     Vs3Model model;

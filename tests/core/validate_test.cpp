@@ -153,5 +153,19 @@ TEST(ValidatePolygon, RejectsEdgesFoldingBack) {
                     "self-intersecting polygon: edges 1-2 and 2-3 fold back onto each other at vertex 2");
 }
 
+// View3D's convexity rule for quadrilaterals (io/vs3_reader.h).
+TEST(FindReflexVertex, ConvexConcaveAndStraight) {
+    EXPECT_EQ(findReflexVertex(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}), -1);
+    EXPECT_EQ(findReflexVertex(regularPolygon(1024, 1.0)), -1);
+    // A dart: the third vertex turns right.
+    EXPECT_EQ(findReflexVertex(std::vector<Vec3>{{0, 0, 0}, {2, 0, 0}, {1, 0.5, 0}, {1, 2, 0}}), 2);
+    // The same seen from behind (clockwise about +z): the normal flips with it, still the third vertex.
+    EXPECT_EQ(findReflexVertex(std::vector<Vec3>{{1, 2, 0}, {1, 0.5, 0}, {2, 0, 0}, {0, 0, 0}}), 1);
+    // A vertex in the middle of a side is a straight angle, not a reflex one.
+    EXPECT_EQ(findReflexVertex(std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 1, 0}}), -1);
+    // The concave L hexagon: the reflex corner is the fourth vertex.
+    EXPECT_EQ(findReflexVertex(std::vector<Vec3>{{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}}), 3);
+}
+
 }  // namespace
 }  // namespace ff

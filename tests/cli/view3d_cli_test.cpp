@@ -1,0 +1,113 @@
+// End-to-end: `formfactor view3d` as a drop-in for `View3D IN.vs3 OUT`, `convert` to .vs3, and
+// `compute` on .vs3 input with --output-format.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "analytic/catalogue.h"
+#include "io/matrix_writer.h"
+#include "io/view3d_file.h"
+#include "io/vs3_reader.h"
+#include "support/test_support.h"
+
+namespace ff {
+namespace {
+
+const std::string kExe = FF_FORMFACTOR_EXE;
+const std::string kVs3 = std::string(FF_TEST_DATA_DIR) + "/vs3";
+
+test::CommandResult ff(const std::string& args) {
+    return test::runCommand(kExe + " " + args);
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+class View3DCli : public ::testing::Test {
+protected:
+    void SetUp() override { dir_ = test::makeTempDir("ff-v3cli"); }
+    void TearDown() override { std::filesystem::remove_all(dir_); }
+    std::string path(const std::string& name) const { return dir_ + "/" + name; }
+    std::string dir_;
+};
+
+// The manual's cube: header as View3D writes it, F14 and F12 against C-11 and C-14 (the exact method
+// reproduces closed forms to ~1e-15; the enclosure normalisation moves them by rounding only).
+TEST_F(View3DCli, CubeLikeView3D) {
+    const auto r = ff("view3d " + kVs3 + "/cube.vs3 " + path("cube.out"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("6 surfaces, text, enclosure"), std::string::npos) << r.out;
+    EXPECT_EQ(slurp(path("cube.out")).rfind("View3D 3.2 0 1 0 6            \n", 0), 0u);
+    const View3DFile f = readView3DFile(path("cube.out"));
+    ASSERT_EQ(f.f.n, 6u);
+    EXPECT_LE(test::relativeError(f.f(0, 3), catalogue::parallelAlignedRectangles(1, 1, 1)), 1e-13);
+    EXPECT_LE(test::relativeError(f.f(0, 1), catalogue::perpendicularSharedEdge(1, 1, 1)), 1e-13);
+    EXPECT_EQ(f.emissivity, std::vector<double>(6, 0.5));
+}
+
+// convert keeps View3D's numbering, so view3d on the converted file equals compute on the scene
+// (one output row per patch; relative 1e-15: F is recovered from A_i F_ij by one division).
+TEST_F(View3DCli, ConvertThenView3DEqualsCompute) {
+    const std::string scene = "'builtin:coaxial-disks?n=6&h=0.5'";
+    ASSERT_EQ(ff("convert " + scene + " " + path("d.vs3")).exitCode, 0);
+    const Vs3Model m = readVs3(path("d.vs3"));
+    EXPECT_EQ(m.surfaces.size(), 4u);  // two hexagons, each a quadrilateral and a combined one
+    const auto v = ff("view3d " + path("d.vs3") + " " + path("d.out") + " --threads 2 --quiet");
+    ASSERT_EQ(v.exitCode, 0) << v.err;
+    EXPECT_TRUE(v.out.empty()) << v.out;
+    ASSERT_EQ(ff("compute " + scene + " --quiet --output " + path("d.csv")).exitCode, 0);
+    const Matrix expected = readMatrix(path("d.csv"));
+    const View3DFile got = readView3DFile(path("d.out"));
+    ASSERT_EQ(got.f.n, expected.n);
+    for (size_t k = 0; k < expected.values.size(); ++k)
+        EXPECT_NEAR(got.f.values[k], expected.values[k], 1e-15 * std::max(1.0, expected.values[k]));
+}
+
+TEST_F(View3DCli, ComputeOnVs3WithView3DFormat) {
+    const auto r = ff("compute " + kVs3 + "/window.vs3 --quiet --output " + path("F.txt") + " --output-format view3d");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const View3DFile f = readView3DFile(path("F.txt"));
+    ASSERT_EQ(f.f.n, 3u);  // compute gives the raw patch matrix: the window is not separated
+    EXPECT_EQ(f.area, (std::vector<double>{2.0, 2.0, 0.5}));
+    EXPECT_EQ(f.emissivity, (std::vector<double>{0.9, 0.9, 0.8}));
+    EXPECT_EQ(f.encl, 0);
+    // Without --output-format an unknown extension is refused before any work, naming the option.
+    const auto bad = ff("compute " + kVs3 + "/window.vs3 --quiet --output " + path("G.txt"));
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("--output-format"), std::string::npos) << bad.err;
+    EXPECT_FALSE(std::filesystem::exists(path("G.txt")));
+}
+
+TEST_F(View3DCli, RowModeWritesTheRow) {
+    std::string text = slurp(kVs3 + "/window.vs3");
+    text.replace(text.find("C encl=0"), 8, "C row=1 col=3");
+    std::ofstream(path("row.vs3")) << text;
+    const auto r = ff("view3d " + path("row.vs3") + " " + path("row.out"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string out = slurp(path("row.out"));
+    EXPECT_EQ(out.rfind("F[1][3] = 0.06195", 0), 0u) << out;
+    EXPECT_EQ(r.out, out);
+}
+
+TEST_F(View3DCli, BadInputNamesFileAndLineAndLeavesNoOutput) {
+    const std::string bad = kVs3 + "/bad/nonconvex.vs3";
+    const auto r = ff("view3d " + bad + " " + path("x.out"));
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find(bad + ":7: non-convex quadrilateral"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(path("x.out")));
+    const auto c = ff("convert builtin:cube " + path("cube.obj"));
+    EXPECT_EQ(c.exitCode, 2);
+    EXPECT_NE(c.err.find("must end in .vs3"), std::string::npos) << c.err;
+    const auto m = ff("view3d " + kVs3 + "/cube.vs3 " + path("x.out") + " --method hemicube");
+    EXPECT_EQ(m.exitCode, 2);
+}
+
+}  // namespace
+}  // namespace ff
