@@ -661,6 +661,13 @@ int runView3D(const View3DArgs& a) {
     const Vs3Model model = readVs3(a.input);
     for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const Vs3Controls& c = model.controls;
+    if (a.method == "exact") {
+        bool obstructions = false;
+        for (const Vs3Surface& s : model.surfaces) obstructions = obstructions || s.type == Vs3Type::Obstruction;
+        if (obstructions || sceneMayOcclude(view3dComputeScene(model)))
+            std::fprintf(stderr, "warning: %s; --method exact ignores visibility (unoccluded factors)\n",
+                         obstructions ? "the model has O (obstruction) surfaces" : "some surfaces may block others");
+    }
     const auto t1 = Clock::now();
     const Matrix raw = computeView3DMatrix(model, c.eps, a.threads);
     const double tCompute = secondsSince(t1);

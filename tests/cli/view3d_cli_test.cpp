@@ -44,6 +44,12 @@ TEST_F(View3DCli, CubeLikeView3D) {
     const auto r = ff("view3d " + kVs3 + "/cube.vs3 " + path("cube.out"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.out.find("6 surfaces, text, enclosure"), std::string::npos) << r.out;
+    EXPECT_TRUE(r.err.empty()) << r.err;  // a convex room: nothing for the unoccluded method to miss
+    const auto o = ff("view3d " + kVs3 + "/obstruction.vs3 " + path("o.out") + " --quiet");
+    ASSERT_EQ(o.exitCode, 0) << o.err;
+    EXPECT_NE(o.err.find("warning: the model has O (obstruction) surfaces; --method exact ignores visibility"),
+              std::string::npos)
+        << o.err;
     EXPECT_EQ(slurp(path("cube.out")).rfind("View3D 3.2 0 1 0 6            \n", 0), 0u);
     const View3DFile f = readView3DFile(path("cube.out"));
     ASSERT_EQ(f.f.n, 6u);
