@@ -32,6 +32,10 @@ constexpr int kMaxRuleOrder = 4;
 // fraction of their target: measured on a room with a block (tests/analytic/adaptive_test.cpp), the
 // error of the higher rule was up to 7x the difference there, and within 1x where nothing was hidden.
 constexpr double kKinkSafety = 0.25;
+// Levels of refinement before an element seen hidden at every point counts as hidden.
+constexpr int kHiddenDepth = 1;
+// Obstructed pairs' share of T · min area: 1 (a quarter was tried: no better rows, 3x the time).
+constexpr double kObstructedShare = 1.0;
 
 struct PatchShape {
     double mapRadius;  // largest displacement per unit of the reference square (see gaussRuleBound)
@@ -138,6 +142,14 @@ struct ShadowPair {
     const Patch* inner = nullptr;
     std::vector<Vec3> target;  // q clipped to o's front half-space
     std::vector<const Patch*> blockers;
+    // The blockers clipped to the front of q's plane once per pair (it does not depend on the
+    // viewpoint), with their largest height above it.
+    struct Prepared {
+        const Patch* patch;
+        std::vector<Vec3> vertices;
+        double maxHeight;
+    };
+    std::vector<Prepared> prepared;
     double lengthTolerance;  // absolute, scene units
 };
 
@@ -174,6 +186,28 @@ void clipToSlab(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double
 
 // F(dA_x -> visible part of q): q minus every blocker's shadow cone from x, by Lambert's contour sum
 // on each convex piece left.
+void prepareBlockers(ShadowPair& pair) {
+    const Patch& q = *pair.inner;
+    std::vector<Vec3> tmp, clipped;
+    pair.prepared.clear();
+    for (const Patch* b : pair.blockers) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const Vec3& v : b->vertices) {
+            const double h = dot(q.normal, v - q.centroid);
+            lo = std::min(lo, h);
+            hi = std::max(hi, h);
+        }
+        if (!(hi > pair.lengthTolerance)) continue;  // on or behind q's plane: hides nothing of q
+        if (lo >= pair.lengthTolerance) {
+            pair.prepared.push_back({b, b->vertices, hi});
+            continue;
+        }
+        clipToSlab(b->vertices, q.centroid, q.normal, pair.lengthTolerance, std::numeric_limits<double>::infinity(),
+                   tmp, clipped);
+        if (clipped.size() >= 3) pair.prepared.push_back({b, clipped, hi});
+    }
+}
+
 // What a viewpoint saw: bits of kShadowed (some of q hidden), kVisible (some of q left).
 constexpr unsigned kShadowed = 1, kVisible = 2;
 
@@ -181,23 +215,28 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
     const Patch& q = *pair.inner;
     const Vec3 nq = q.normal;
     const double height = dot(nq, x - q.centroid);  // x above q's plane
-    if (!(height > 0.0)) {
-        seen |= kShadowed;
-        return 0.0;
-    }
+    // On or behind q's plane (a corner on the crease of two walls): q is seen edge-on, which says nothing
+    // about shadows either way.
+    if (!(height > 0.0)) return 0.0;
     bool shadowed = false;
     const double tol = pair.lengthTolerance;
     s.pieces.clear();
     s.pieces.v.assign(pair.target.begin(), pair.target.end());
     s.pieces.close();
-    for (const Patch* b : pair.blockers) {
+    for (const ShadowPair::Prepared& prep : pair.prepared) {
         if (s.pieces.size() == 0) break;
+        const Patch* b = prep.patch;
         // Seen edge-on from x the blocker hides nothing of positive measure.
         const double side = dot(b->normal, x - b->centroid);
         if (std::abs(side) <= tol) continue;
         // Only the part between q's plane and x can block a ray from x to q.
-        clipToSlab(b->vertices, q.centroid, nq, tol, height - tol, s.spare, s.clipped);
-        if (s.clipped.size() < 3) continue;
+        if (prep.maxHeight < height - tol) {
+            s.clipped.assign(prep.vertices.begin(), prep.vertices.end());
+        } else {
+            clipToSlab(prep.vertices, q.centroid, nq, -std::numeric_limits<double>::infinity(), height - tol, s.spare,
+                       s.clipped);
+            if (s.clipped.size() < 3) continue;
+        }
         // The cone's planes through x and each edge, oriented so the blocker's interior is inside.
         s.cone.clear();
         Vec3 mid{0.0};
@@ -269,20 +308,29 @@ double refineElement(const std::vector<Vec3>& element, int depth, double target,
     const double low = ruleOverElement(element, order, pair, s, tally, seen);
     const double high = ruleOverElement(element, order + 1, pair, s, tally, seen);
     const double difference = std::abs(high - low);
+    // The corners too: a shadow that only grazes the element (a sliver seen from near a corner) can
+    // fall between all rule points, where two rules agree on the unshadowed value.
+    unsigned corners = 0;
+    for (const Vec3& v : element) visiblePointFactor(v, pair, s, corners);
+    tally.evaluations += element.size();
     bool accept = false;
-    if (!(seen & kShadowed)) {
-        // Nothing hidden at any point: the integrand is analytic here, the rules' difference is reliable.
+    if (corners & ~seen) {
+        // A corner sees what no rule point sees (a shadow, or a window past the blockers): the rules
+        // cannot have integrated it; refine.
+        accept = false;
+    } else if (!(seen & kShadowed)) {
+        // Nothing hidden at any point: the integrand is (as far as the points tell) analytic here, and
+        // the rules' difference is reliable.
         accept = difference <= target;
     } else if (!(seen & kVisible)) {
-        // Hidden at every point: accepted only if the corners are hidden too. For one convex blocker
-        // (or a convex solid) the viewpoints that see nothing of q form a convex set, so that proves it.
-        unsigned corners = 0;
-        for (const Vec3& v : element) visiblePointFactor(v, pair, s, corners);
-        tally.evaluations += element.size();
-        accept = !(corners & kVisible);
+        // Hidden everywhere it was looked at, corners included. For one convex blocker (or a convex
+        // solid) the viewpoints that see nothing of q form a convex set, so that would prove it; with
+        // several separate blockers it does not, so a whole pair is never declared hidden without
+        // looking at its four quarters.
+        accept = depth >= kHiddenDepth;
     } else {
-        // A shadow boundary crosses the element or q: the integrand has kinks, on which two Gauss
-        // rules can agree by chance; the difference must be well inside the target.
+        // A shadow boundary crosses the element or q: the integrand has kinks, on which two Gauss rules
+        // can agree by chance; the difference must be well inside the target.
         accept = difference <= kKinkSafety * target;
     }
     if (accept || depth >= maxDepth) {
@@ -324,8 +372,8 @@ int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, double dist
     const size_t pieces = shape.convexQuad ? 1 : o.vertices.size() - 2;
     // Predicted start: g ≈ A_o A_q / (π d²) and error_m ≈ g ρ^(-2m).
     const double rho = 4.0 * distance / shape.mapRadius;
-    const double g = o.area * q.area / (std::numbers::pi * distance * distance);
     int m = 1;
+    const double g = o.area * q.area / (std::numbers::pi * distance * distance);
     for (double e = g / (rho * rho); m < kMaxRuleOrder && e > target; e /= rho * rho) ++m;
     auto rule = [&](int order) {
         stats.pointEvaluations += uint64_t(order * order) * pieces;
@@ -360,6 +408,7 @@ double visiblePointFactor(const Vec3& point, const Vec3& normal, const Patch& ta
     pair.target = target.vertices;
     pair.blockers.assign(blockers.begin(), blockers.end());
     pair.lengthTolerance = lengthTolerance;
+    prepareBlockers(pair);
     Scratch scratch;
     unsigned seen = 0;
     return visiblePointFactor(point, pair, scratch, seen);
@@ -401,16 +450,16 @@ struct PairContext {
 };
 
 // A_i F_ij for i < j and its bound, to `target` (absolute, on A_i F_ij), tallying into `row`.
-PairOutcome computePair(const PairContext& ctx, size_t i, size_t j, double target, Scratch& scratch,
-                        std::vector<uint32_t>& candidates, AdaptiveStats& row) {
+// The pair's points: the smaller parameter map carries them.
+size_t outerOf(const PairContext& ctx, size_t i, size_t j) {
+    return ctx.shapes[i].mapRadius <= ctx.shapes[j].mapRadius ? i : j;
+}
+
+// Unoccluded A_i F_ij (i < j) to `target` (absolute, on A_i F_ij), tallying into `row`.
+PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, double target, AdaptiveStats& row) {
     const auto& p = ctx.scene.patches;
     const auto& shapes = ctx.shapes;
-    const auto& culler = ctx.culler;
-    const double lengthTolerance = ctx.lengthTolerance;
-    const int obstructedOrder = ctx.obstructedOrder;
-        // The smaller parameter map carries the points.
-        const bool iOuter = shapes[i].mapRadius <= shapes[j].mapRadius;
-        const size_t o = iOuter ? i : j, q = iOuter ? j : i;
+        const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
         const Patch& po = p[o];
         const Patch& pq = p[q];
 
@@ -435,10 +484,22 @@ PairOutcome computePair(const PairContext& ctx, size_t i, size_t j, double targe
             ++row.exactPairs;
         }
 
+    return un;
+}
+
+// A_i F_ij (i < j) with the candidate blockers by shadow clipping, to `target` (absolute, on A_i F_ij),
+// capped by the unoccluded value `un`.
+PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const PairOutcome& un, double target,
+                           const std::vector<uint32_t>& candidates, Scratch& scratch, AdaptiveStats& row) {
+    const auto& p = ctx.scene.patches;
+    const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
+    const Patch& po = p[o];
+    const Patch& pq = p[q];
+    const double lengthTolerance = ctx.lengthTolerance;
+    const int obstructedOrder = ctx.obstructedOrder;
         PairOutcome out = un;
-        if (culler) {
-            culler->candidateBlockers(i, j, candidates);
-            if (!candidates.empty() && un.g > 0.0) {
+        {
+            {
                 ShadowPair pair;
                 pair.outer = &po;
                 pair.viewNormal = po.normal;
@@ -448,6 +509,7 @@ PairOutcome computePair(const PairContext& ctx, size_t i, size_t j, double targe
                 pair.target = clipToHalfSpace(pq.vertices, po.centroid, po.normal, tol);
                 const std::vector<Vec3> viewpoints = clipToHalfSpace(po.vertices, pq.centroid, pq.normal, tol);
                 for (uint32_t k : candidates) pair.blockers.push_back(&p[k]);
+                prepareBlockers(pair);
                 ObstructedTally tally;
                 double g = 0.0;
                 if (pair.target.size() >= 3 && viewpoints.size() >= 3) {
@@ -522,64 +584,41 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         bound(j, i) = out.bound / p[j].area;
     };
 
+    // Targets per entry, as View3D's eps · min area (|ΔF| <= T in both directions). Row-safe shares
+    // (T/2 relative for unobstructed pairs, T/2 of the unoccluded share for obstructed ones, so that a
+    // row's bounds add up to T) were measured 3x slower on a 12×12 cube and 60-100x on a 3×3 room with a
+    // block; unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests).
+    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> rowObstructed(n);
     forEachRowParallel(n, options.threads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;
         AdaptiveStats row;
-        Scratch scratch;
         std::vector<uint32_t> candidates;
         for (size_t j = i + 1; j < n; ++j) {
             if (p[j].obstruction) continue;
             if (patchEntirelyBehind(p[i], p[j]) || patchEntirelyBehind(p[j], p[i])) continue;
             ++row.pairs;
-            const double target = tolerance * std::min(p[i].area, p[j].area);
-            store(i, j, computePair(ctx, i, j, target, scratch, candidates, row));
+            const PairOutcome un = unobstructedPair(ctx, i, j, tolerance * std::min(p[i].area, p[j].area), row);
+            store(i, j, un);
+            if (ctx.culler && un.g > 0.0 && ctx.culler->mayBeOccluded(i, j))
+                rowObstructed[i].emplace_back(uint32_t(i), uint32_t(j));
         }
         merge(row);
     });
+    std::vector<std::pair<uint32_t, uint32_t>> obstructed;
+    for (const auto& r : rowObstructed) obstructed.insert(obstructed.end(), r.begin(), r.end());
+    rowObstructed = {};
+    forEachRowParallel(obstructed.size(), options.threads, nullptr, [&](size_t k) {
+        const auto [i, j] = obstructed[k];
+        AdaptiveStats row;
+        Scratch scratch;
+        std::vector<uint32_t> candidates;
+        ctx.culler->candidateBlockers(i, j, candidates);
+        PairOutcome un{result.f(i, j) * p[i].area, bound(i, j) * p[i].area};
+        const double target = kObstructedShare * tolerance * std::min(p[i].area, p[j].area);
+        store(i, j, obstructedPair(ctx, i, j, un, target, candidates, scratch, row));
+        merge(row);
+    });
 
-    // Rows: each entry meets the tolerance, but a row adds hundreds of them, and on obstructed pairs the
-    // rules' errors share a sign (measured: rows of a 12×12 room with a block up to 9.5e-4 off at
-    // T = 1e-4). For an enclosure a row off 1 by more than T is provably wrong: its pairs whose stated
-    // bounds exceed a tenth of the target are recomputed to that, up to kRepairRounds times. This costs
-    // tens of times the first pass (measured 36 s against 0.5 s on that room), so only on request.
-    constexpr int kRepairRounds = 2;
-    for (int round = 1; options.enclosure && round <= kRepairRounds; ++round) {
-        std::vector<char> flagged(n, 0);
-        bool any = false;
-        for (size_t i = 0; i < n; ++i) {
-            if (p[i].obstruction) continue;
-            double sum = 0.0;
-            for (size_t j = 0; j < n; ++j) sum += result.f(i, j);
-            if (std::abs(sum - 1.0) > tolerance) {
-                flagged[i] = 1;
-                any = true;
-            }
-        }
-        if (!any) break;
-        ++total.repairRounds;
-        const double scale = std::pow(0.1, round);
-        std::vector<std::pair<uint32_t, uint32_t>> pairs;
-        for (size_t i = 0; i < n; ++i) {
-            for (size_t j = i + 1; j < n; ++j) {
-                if (!(flagged[i] || flagged[j])) continue;
-                const double share = scale * tolerance;
-                if (bound(i, j) > share || bound(j, i) > share) pairs.emplace_back(uint32_t(i), uint32_t(j));
-            }
-        }
-        total.repairedPairs += pairs.size();
-        forEachRowParallel(pairs.size(), options.threads, nullptr, [&](size_t k) {
-            const auto [i, j] = pairs[k];
-            AdaptiveStats row;
-            Scratch scratch;
-            std::vector<uint32_t> candidates;
-            const double target = scale * tolerance * std::min(p[i].area, p[j].area);
-            store(i, j, computePair(ctx, i, j, target, scratch, candidates, row));
-            row.pairs = 0;
-            row.rulePairs = row.exactPairs = row.obstructedPairs = row.hiddenPairs = 0;
-            for (auto& c : row.orderCounts) c = 0;
-            merge(row);
-        });
-    }
     for (size_t i = 0; i < n; ++i) {
         double rowBound = 0.0;
         for (size_t j = 0; j < n; ++j) {

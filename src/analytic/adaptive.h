@@ -23,8 +23,9 @@
 // hidden at every rule point are accepted as 0 only when their corners are hidden too. The value is
 // clamped to [0, unobstructed], so no entry exceeds its unoccluded factor or 1. Stated error: the sum of
 // the accepted elements' differences (an estimate, not a proof: measured within T on the tests' room).
-// Rows: each entry meets T, but on obstructed rooms the errors share a sign, so rows can be off by more
-// (measured up to 9.9e-4 at T = 1e-4 on a 12x12 room with a block); `enclosure` repairs them (costly).
+// Targets per entry (View3D's eps · min area). Unobstructed rows then stay within 1e-5 at T = 1e-4; on
+// obstructed rooms the entries' errors share a sign and a row can exceed 1 + T (measured 1 + 2.2e-4 at
+// T = 1e-4 on a 4×4 room with a block): the CLI warns. Row-safe shares of T were measured 60-100x slower.
 // Every unordered pair is computed once and stored in both directions (A_i F_ij == A_j F_ji to the
 // division), by rows over threads with no shared accumulation: results are identical for any count.
 #pragma once
@@ -46,9 +47,6 @@ struct AdaptiveOptions {
     bool visibility = true;   // false: every pair as if nothing could occlude it
     int maxDepth = 8;         // refinement levels of an obstructed pair's viewpoint polygon (View3D's maxO)
     bool keepBounds = false;  // fill AdaptiveResult::bound
-    // The patches form an enclosure (View3D's encl = 1): rows must sum to 1, so a row off 1 by more than
-    // the tolerance gets its pairs recomputed tighter. Without it only rows above 1 + tolerance do.
-    bool enclosure = false;
     // From worker threads, serialised: (rows done, total rows).
     std::function<void(size_t, size_t)> progress;
 };
@@ -65,8 +63,6 @@ struct AdaptiveStats {
     size_t orderCounts[9] = {};        // rule pairs by order 1..8 (index = order)
     double maxBound = 0.0;             // max over entries of the stated error bound (F units)
     double maxRowBound = 0.0;          // max over rows of the sum of the row's stated bounds
-    size_t repairRounds = 0;           // row passes that found a row off (see AdaptiveOptions::enclosure)
-    size_t repairedPairs = 0;          // pairs recomputed to a tighter target by those passes
     double seconds = 0.0;
 };
 

@@ -201,6 +201,12 @@ void checkErrorOutput(const std::string& method, const RayArgs& a) {
                          "--method " + method + " has none to write");
 }
 
+std::string formatShort(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3g", v);
+    return buffer;
+}
+
 nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
     nlohmann::json orders = nlohmann::json::object();
     for (int m = 1; m < 9; ++m)
@@ -208,8 +214,6 @@ nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
     return {{"tolerance", o.tolerance},
             {"achieved_bound", s.maxBound},
             {"achieved_row_bound", s.maxRowBound},
-            {"repair_rounds", s.repairRounds},
-            {"repaired_pairs", s.repairedPairs},
             {"bound_meaning", "max over entries of the stated |F_ij error| bound: a-priori Gauss bound or the closed "
                               "form's 1e-12 relative (unobstructed), refinement difference (obstructed)"},
             {"pairs", s.pairs},
@@ -393,6 +397,17 @@ int runCompute(const ComputeArgs& a) {
         f = std::move(r.f);
         sigma = std::move(r.bound);
         adaptiveReport = adaptiveJson(r.stats, ao);
+        size_t overfull = 0;
+        double worst = 0.0;
+        for (size_t i = 0; i < f.n; ++i) {
+            double sum = 0.0;
+            for (size_t j = 0; j < f.n; ++j) sum += f(i, j);
+            if (sum > 1.0 + ao.tolerance) ++overfull;
+            worst = std::max(worst, sum - 1.0);
+        }
+        if (overfull > 0)
+            warnings.push_back(std::to_string(overfull) + " rows sum above 1 + tolerance (worst 1 + " + formatShort(worst) +
+                               "): the entries meet it but obstructed entries' errors add up with one sign");
         if (r.stats.unconvergedPairs > 0)
             warnings.push_back(std::to_string(r.stats.unconvergedPairs) +
                                " obstructed pairs reached the refinement limit above their share of --tolerance; "

@@ -60,9 +60,30 @@ bool whollyOutside(const Patch& k, const Plane& plane, double margin) {
     return true;
 }
 
+// Patches that can block anything: those with a scene vertex strictly behind their plane. A patch with
+// the whole scene on or in front of its plane (a wall of a room) meets a segment between two scene
+// points only if the segment lies in its plane, which hides nothing of positive measure.
+std::vector<uint32_t> possibleBlockers(const Scene& scene, double margin) {
+    std::vector<uint32_t> out;
+    for (size_t k = 0; k < scene.patches.size(); ++k) {
+        const Patch& p = scene.patches[k];
+        for (const Vec3& v : scene.vertices) {
+            if (dot(p.normal, v - p.centroid) < -margin) {
+                out.push_back(uint32_t(k));
+                break;
+            }
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
-OcclusionCuller::OcclusionCuller(const Scene& scene) : scene_(scene), tree_(scene), margin_(1e-9 * sceneSize(scene)) {}
+OcclusionCuller::OcclusionCuller(const Scene& scene)
+    : scene_(scene),
+      margin_(1e-9 * sceneSize(scene)),
+      blockers_(possibleBlockers(scene, margin_)),
+      tree_(scene, &blockers_) {}
 
 template <class Visit>
 bool OcclusionCuller::forEachCandidate(size_t i, size_t j, Visit&& visit) const {

@@ -7,6 +7,8 @@
 //   (c) is not wholly outside any supporting plane of the pair's convex hull through an edge of one patch
 //       and a vertex of the other (a shaft of the two polygons themselves: Haines & Wallace's idea
 //       without the boxes).
+// Before all three, a patch with the whole scene on or in front of its plane (a wall of a room) is no
+// candidate at all: the tree holds only the others.
 // Every segment between facing points of i and j lies in the box, in front of both planes and in the
 // hull, so a patch failing one test blocks none.
 #pragma once
@@ -38,8 +40,9 @@ private:
     bool forEachCandidate(size_t i, size_t j, Visit&& visit) const;
 
     const Scene& scene_;
-    PatchBoxTree tree_;
     double margin_;
+    std::vector<uint32_t> blockers_;  // patches with some scene vertex behind their plane
+    PatchBoxTree tree_;               // over blockers_ only
 };
 
 }  // namespace ff

@@ -29,18 +29,22 @@ Box polygonBox(const Patch& patch) {
     return b;
 }
 
-PatchBoxTree::PatchBoxTree(const Scene& scene) {
+PatchBoxTree::PatchBoxTree(const Scene& scene, const std::vector<uint32_t>* subset) {
     const size_t n = scene.patches.size();
     FF_CHECK(n, <, size_t(UINT32_MAX));
     std::vector<Vec3> centres;
     for (const Patch& p : scene.patches) {
         boxes_.push_back(polygonBox(p));
         centres.push_back(0.5 * (boxes_.back().lo + boxes_.back().hi));
-        order_.push_back(uint32_t(order_.size()));
     }
-    if (n > 0) {
-        nodes_.reserve(2 * n);
-        build(0, uint32_t(n), centres);
+    if (subset) {
+        order_ = *subset;
+    } else {
+        for (size_t k = 0; k < n; ++k) order_.push_back(uint32_t(k));
+    }
+    if (!order_.empty()) {
+        nodes_.reserve(2 * order_.size());
+        build(0, uint32_t(order_.size()), centres);
     }
 }
 

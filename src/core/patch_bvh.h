@@ -22,7 +22,8 @@ Box polygonBox(const Patch& patch);
 
 class PatchBoxTree {
 public:
-    explicit PatchBoxTree(const Scene& scene);
+    // subset: the patches the tree holds (all when null); patchBox() answers for every patch.
+    explicit PatchBoxTree(const Scene& scene, const std::vector<uint32_t>* subset = nullptr);
 
     // Calls visit(patch index) for every patch whose box overlaps the interior of `query` shrunk by
     // `margin` (Box::overlapsInterior), until visit returns true; then returns true. Order: depth first.
