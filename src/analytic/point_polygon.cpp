@@ -120,11 +120,65 @@ double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec
     return lambertContourIn<xp::quad>(point, normal, polygon).value;
 }
 
+namespace {
+
+// Below this sine between the receiver's normal and the polygon's, a polygon through the point lies in
+// the receiver's tangent plane: nothing of it is above the horizon.
+constexpr double kTangentPlaneSine = 1e-12;
+
+// lim F(p + ηm -> P), η -> 0+, for p on P (within `tolerance`), m the unit direction in the receiver's
+// tangent plane towards P's front. The contour sum from p after clipping P to the receiver's upper half
+// space, with each vertex at p replaced by the direction it has from p + ηm in the limit, -m (an edge
+// through p is split there first): atan2(|a×b|, a·b) and the direction of a×b depend only on the
+// directions of a and b, so the sum is the limit itself, with no small η to lose digits to.
+double onPolygonLimit(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                      const Vec3& polygonNormal, double tolerance) {
+    Vec3 m = polygonNormal - dot(normal, polygonNormal) * normal;
+    const double sine = length(m);
+    if (sine <= kTangentPlaneSine) return 0.0;
+    m /= sine;
+    const Vec3 p = point - dot(polygonNormal, point - polygon[0]) * polygonNormal;  // onto P's plane
+    const std::vector<Vec3> kept = clipToHalfSpace(polygon, p, normal, tolerance);
+    if (kept.size() < 3) return 0.0;
+    std::vector<Vec3> a;
+    a.reserve(kept.size() + 2);
+    const size_t n = kept.size();
+    for (size_t k = 0; k < n; ++k) {
+        const Vec3 v = kept[k] - p, w = kept[(k + 1) % n] - p;
+        const bool atP = length(v) <= tolerance;
+        a.push_back(atP ? -m : v);
+        if (!atP && length(w) > tolerance && pointSegmentDistance(p, kept[k], kept[(k + 1) % n]) <= tolerance)
+            a.push_back(-m);
+    }
+    double sum = 0.0;
+    for (size_t k = 0; k < a.size(); ++k) {
+        const Vec3& u = a[k];
+        const Vec3& w = a[(k + 1) % a.size()];
+        const Vec3 c = cross(u, w);
+        const double cLen = length(c);
+        if (cLen > 0.0) sum += std::atan2(cLen, dot(u, w)) * dot(normal, c) / cLen;
+    }
+    return std::max(0.0, -0.5 * kInvPi * sum);
+}
+
+}  // namespace
+
 double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
                                 const Vec3& polygonNormal) {
     if (polygon.size() < 3) return 0.0;
-    // The point must be strictly in front of the polygon's plane; on the plane every cosθ_q is 0.
-    if (dot(polygonNormal, point - polygon[0]) <= 0.0) return 0.0;
+    // A point on the polygon (its plane and its outline, within onPolygonTolerance: on an edge, at a
+    // vertex, or inside it) gets the limit from the polygon's front side along the receiver's tangent
+    // plane, where F is continuous: the value a receiving surface has just beside the edge (1/2 at the
+    // foot of a perpendicular wall, (1 + cos φ)/2 on the common edge of a hinge of included angle φ).
+    // At the point itself the polygon is seen edge-on and F is 0, but the contour sum there is 0/0, and
+    // an offset along the normal (the eye of the point methods) gives 0 or 1/2 at a perpendicular wall
+    // depending on the rounding of its coordinates. Otherwise the point must be strictly in front of the
+    // polygon's plane; on the plane every cosθ_q is 0.
+    const double h = dot(polygonNormal, point - polygon[0]);
+    const double tolerance = onPolygonTolerance(polygon);
+    if (std::abs(h) <= tolerance && pointPolygonDistance(point, polygon, polygonNormal) <= tolerance)
+        return onPolygonLimit(point, normal, polygon, polygonNormal, tolerance);
+    if (h <= 0.0) return 0.0;
     SmallPolygon buffer;
     bool clipped = false;
     if (!clipAbove(polygon, point, normal, buffer, clipped)) return 0.0;

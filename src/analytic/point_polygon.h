@@ -17,6 +17,9 @@ namespace ff {
 
 // point, normal (unit): the receiving differential area. polygon: counter-clockwise seen from its
 // front, whose unit normal is polygonNormal. Returns 0 when the point is not in front of the polygon.
+// A point on the polygon (within onPolygonTolerance of its plane and outline: on an edge, at a vertex)
+// gets the limit from the polygon's front side along the receiver's tangent plane: 1/2 at the foot of
+// a perpendicular wall, 1/4 at its corner, (1 + cos φ)/2 on the common edge of a hinge of angle φ.
 double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
                                 const Vec3& polygonNormal);
 

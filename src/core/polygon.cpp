@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ff {
 
@@ -113,6 +114,46 @@ double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const V
     for (const Vec3& v : b) coordinate = std::max({coordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
     constexpr double kUnitRoundoff = 1.1102230246251565e-16;
     return std::max(1e-13 * std::max(radiusA, radiusB), 64.0 * kUnitRoundoff * coordinate);
+}
+
+double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Vec3 e = b - a;
+    const double ee = dot(e, e);
+    const double t = ee > 0.0 ? std::clamp(dot(p - a, e) / ee, 0.0, 1.0) : 0.0;
+    return length(p - (a + t * e));
+}
+
+double pointPolygonDistance(const Vec3& p, std::span<const Vec3> polygon, const Vec3& normal) {
+    const size_t n = polygon.size();
+    if (n == 0) return std::numeric_limits<double>::infinity();
+    // Inside the outline (crossing number in the polygon's plane, relative to p's foot): the distance
+    // to the plane. Else the nearest edge, in 3-D.
+    Vec3 u = cross(std::abs(normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}, normal);
+    u /= length(u);
+    const Vec3 v = cross(normal, u);
+    bool inside = false;
+    for (size_t k = 0, j = n - 1; k < n; j = k++) {
+        const Vec3 a = polygon[j] - p, b = polygon[k] - p;
+        const double ay = dot(a, v), by = dot(b, v);
+        if ((ay > 0.0) != (by > 0.0)) {
+            const double ax = dot(a, u), bx = dot(b, u);
+            if (ax + (0.0 - ay) * (bx - ax) / (by - ay) > 0.0) inside = !inside;
+        }
+    }
+    if (inside) return std::abs(dot(normal, p - polygon[0]));
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < n; ++k) best = std::min(best, pointSegmentDistance(p, polygon[k], polygon[(k + 1) % n]));
+    return best;
+}
+
+double onPolygonTolerance(std::span<const Vec3> polygon) {
+    double extent2 = 0.0, coordinate = 0.0;
+    for (const Vec3& v : polygon) {
+        extent2 = std::max(extent2, dot(v - polygon[0], v - polygon[0]));
+        coordinate = std::max({coordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    }
+    constexpr double kUnitRoundoff = 1.1102230246251565e-16;
+    return std::max(kOnPolygonTolerance * std::sqrt(extent2), 64.0 * kUnitRoundoff * coordinate);
 }
 
 std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal,

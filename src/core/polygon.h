@@ -43,4 +43,18 @@ std::vector<std::array<int, 3>> triangulatePolygon(std::span<const Vec3> polygon
 // (coordinates far from the origin carry absolute rounding noise that no relative test can see).
 double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const Vec3> b, double radiusB);
 
+// Distance from p to the closest point of the (filled) planar polygon with unit front normal `normal`.
+double pointPolygonDistance(const Vec3& p, std::span<const Vec3> polygon, const Vec3& normal);
+
+// Distance from p to the segment a-b.
+double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b);
+
+// A receiving point closer than this to a polygon lies on it: kOnPolygonTolerance of the polygon's
+// extent (its largest distance from its first vertex, between half the diameter and the diameter), or
+// 64 units of roundoff of its largest coordinate, whichever is larger (a point typed or computed on an
+// edge carries that much noise). Small enough that a point 1e-3 in front of a rectangle 3e6 wide is
+// not on it. See pointToPolygonFormFactor for what a point on a polygon's edge receives.
+inline constexpr double kOnPolygonTolerance = 1e-12;
+double onPolygonTolerance(std::span<const Vec3> polygon);
+
 }  // namespace ff
