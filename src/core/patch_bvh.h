@@ -29,6 +29,12 @@ public:
     template <class Visit>
     bool anyOverlapping(const Box& query, double margin, Visit&& visit) const;
 
+    // Calls visit(patch index) for the patches whose box is within `bound` of p, nearer boxes first
+    // (depth first, the nearer child first); visit returns the bound from then on (the distance of the
+    // best patch found so far, say), so that farther boxes are pruned. Returns the last bound.
+    template <class Visit>
+    double nearestFirst(const Vec3& p, double bound, Visit&& visit) const;
+
     const Box& patchBox(size_t patch) const { return boxes_[patch]; }
 
 private:
@@ -64,6 +70,38 @@ bool PatchBoxTree::anyOverlapping(const Box& query, double margin, Visit&& visit
         }
     }
     return false;
+}
+
+// Distance from p to the box (0 inside).
+inline double boxDistance(const Box& b, const Vec3& p) {
+    const Vec3 d = glm::max(glm::max(b.lo - p, p - b.hi), Vec3{0.0});
+    return length(d);
+}
+
+template <class Visit>
+double PatchBoxTree::nearestFirst(const Vec3& p, double bound, Visit&& visit) const {
+    if (nodes_.empty()) return bound;
+    uint32_t stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const uint32_t index = stack[--top];
+        const Node& node = nodes_[index];
+        if (boxDistance(node.box, p) > bound) continue;
+        if (node.count > 0) {
+            for (uint32_t k = node.first; k < node.first + node.count; ++k) {
+                const uint32_t q = order_[k];
+                if (boxDistance(boxes_[q], p) <= bound) bound = visit(size_t(q));
+            }
+        } else {
+            const uint32_t left = index + 1, right = node.first;
+            // The nearer child is pushed last, so it is visited first.
+            const bool leftNearer = boxDistance(nodes_[left].box, p) <= boxDistance(nodes_[right].box, p);
+            stack[top++] = leftNearer ? right : left;
+            stack[top++] = leftNearer ? left : right;
+        }
+    }
+    return bound;
 }
 
 }  // namespace ff

@@ -14,7 +14,7 @@ const char* stratificationName(Stratification s) {
 }
 
 MalleyRowEstimator::MalleyRowEstimator(const RayScene& rays, const MalleyOptions& options)
-    : rays_(rays), options_(options), offset_(kOriginOffset * rays.sceneSize()) {
+    : rays_(rays), options_(options), placer_(std::make_unique<EyePlacer>(rays.scene(), rays.sceneSize())) {
     FF_CHECK(options.rays, >=, 1);
 }
 
@@ -40,7 +40,12 @@ void MalleyRowEstimator::estimate(const Vec3& point, const Vec3& normal, uint64_
     Rng rng(options_.seed, stream);
     Vec3 t, b;
     tangentFrame(normal, t, b);
-    const Vec3 origin = point + offset_ * normal;
+    const EyePlacement placement = placer_->place(point, normal);
+    {
+        const std::lock_guard<std::mutex> lock(eyeMutex_);
+        eyeStats_.add(placement);
+    }
+    const Vec3 origin = placement.eye;
 
     // Directions in packets of 16 (rtcIntersect16: measured faster than single rays, bench_rays).
     Vec3 origins[16], directions[16];
@@ -131,9 +136,18 @@ nlohmann::json MalleyRowEstimator::report() const {
         r["stratification"] = "independent";
         r["sigma_estimate"] = "binomial p(1-p)/(N-1)";
     }
-    r["origin_offset"] = offset_;
+    const EyeStats eyes = eyeStats();
+    r["origin_offset"] = eyes.maxOffset;  // the largest; per receiver: "eye"
+    r["eye"] = eyes.json(rays_.scene().origin);
+    const std::string w = eyes.warning("montecarlo", rays_.scene().origin);
+    r["warnings"] = w.empty() ? std::vector<std::string>{} : std::vector<std::string>{w};
     r["rays_cast"] = raysCast_.load();
     return r;
+}
+
+EyeStats MalleyRowEstimator::eyeStats() const {
+    const std::lock_guard<std::mutex> lock(eyeMutex_);
+    return eyeStats_;
 }
 
 MonteCarloMatrix assembleMonteCarlo(const Scene& scene, const std::vector<Receiver>& receivers,

@@ -13,16 +13,22 @@
 //   - Each receiver's generator is seeded from (seed, receiver index), so results are identical for
 //     any thread count.
 //   - Back faces occlude and count for no patch; rays that leave the scene count for none either.
-//   - Ray origins sit kOriginOffset × the scene's size above the receiver along its normal (the
-//     positions Embree sees are float, 6e-8 of the scene's size), with tnear = 0.
+//   - Ray origins sit above the receiver along its normal by an offset chosen per receiver from the
+//     geometry around it (core/eye_placement.h: 1e-3 of the distance to the nearest patch in front, at
+//     most kOriginOffset × the scene's size, at least the float resolution of the positions Embree
+//     sees there), with tnear = 0; a receiver on another patch's edge is first nudged off it. Where the
+//     nearest patch in front is closer than float resolves, report() counts it and warns.
 #pragma once
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "core/eye_placement.h"
 #include "core/matrix.h"
 #include "core/receivers.h"
 #include "core/row_estimator.h"
@@ -40,7 +46,7 @@ struct MalleyOptions {
     Stratification stratification = Stratification::Jittered;
 };
 
-inline constexpr double kOriginOffset = 1e-6;
+inline constexpr double kOriginOffset = kMaxOffset;
 
 // One receiver's row, sparse: the patches its rays ended on (ascending), their hit counts and the
 // estimated variance of F = hits / rays.
@@ -79,11 +85,15 @@ public:
     // m of the jittered m×m grid (0 for independent sampling).
     int gridSide() const;
     uint64_t raysCast() const { return raysCast_.load(); }
+    // Every placement of a ray origin so far (all threads).
+    EyeStats eyeStats() const;
 
 private:
     const RayScene& rays_;
     MalleyOptions options_;
-    double offset_;
+    std::unique_ptr<EyePlacer> placer_;
+    mutable std::mutex eyeMutex_;
+    mutable EyeStats eyeStats_;
     uint64_t calls_ = 0;
     Scratch scratch_;
     MalleyRow lastRow_;

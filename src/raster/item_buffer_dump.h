@@ -17,7 +17,7 @@ struct ItemBufferDump {
     std::vector<uint32_t> ids;   // layout.width × layout.height, row 0 at the bottom (GL order); kNoPatch, kBackFace
     std::vector<float> depth;    // same shape: distance from the eye along the face's forward axis (scene
                                  // units), +inf where nothing was hit
-    Vec3 point{0.0};             // receiver, absolute scene coordinates
+    Vec3 point{0.0};             // receiver, absolute scene coordinates (after any nudge off a patch it lay on)
     Vec3 normal{0.0, 0.0, 1.0};  // its unit normal
     double eyeOffset = 0.0;      // the eye sat this far above the point along the normal (scene units)
     std::string backend;         // "egl-surfaceless", "egl-device", "osmesa", "cpu-reference", ...

@@ -142,7 +142,9 @@ ItemBufferDump loadExpected(const GoldenCase& c, const Scene& scene) {
     EXPECT_EQ(e.layout.resolution, c.resolution);
     EXPECT_EQ(e.layout.planeHalfWidth, c.method == ProjectionMethod::Plane ? c.planeHalfWidth : 0.0);
     EXPECT_EQ(e.rule, DeltaRule::Exact);
-    EXPECT_EQ(e.point, c.at);
+    // The stored point is the one rendered from: c.at, or c.at nudged off the patch whose edge it lies on
+    // (core/eye_placement.h: at most kMaxNudge of that patch's radius, here < 1e-3 of the room).
+    EXPECT_LE(length(e.point - c.at), 1e-3) << "the reference was rendered from another point";
     EXPECT_EQ(e.normal, c.normal);
     EXPECT_EQ(e.patchCount, scene.patches.size());
     EXPECT_EQ(e.sceneHash, sceneHashString(scene)) << "the scene " << c.scene << " changed since the reference";
@@ -169,7 +171,7 @@ TEST_P(Golden, ReferenceAgreesWithTableAndCpuRayCaster) {
     EXPECT_EQ(changed, 0u) << "delta form factors differ from the reference's by more than 1e-7 relative";
 
     ItemBufferDump cpu = e;
-    const Vec3 p = c.at - scene.origin;
+    const Vec3 p = e.point - scene.origin;
     cpu.ids = renderItemBufferCpu(scene, p + e.eyeOffset * c.normal, c.normal, e.layout);
     cpu.backend = "cpu-reference";
     const IdComparison ids = compareIds(e.layout, e.ids, cpu.ids);
@@ -204,7 +206,7 @@ TEST_P(GoldenGl, MatchesReference) {
     ProjectionRowEstimator estimator(scene, o);
     ItemBufferDump actual;
     estimator.setDumpSink({}, [&](ItemBufferDump& d) {
-        d.point = c.at;
+        // d.point: the point rendered from (c.at, or nudged off a patch it lies on), absolute.
         d.receiverIndex = -1;
         actual = std::move(d);
     });

@@ -76,7 +76,7 @@ void ProjectionRowEstimator::addRow(const Vec3& point, const Vec3& normal, std::
     d.rule = options_.rule;
     d.ids = ids_;
     d.depth = depth_;
-    d.point = sceneOrigin_ + point;
+    d.point = sceneOrigin_ + renderer_->lastPlacement().point;  // as rendered: nudged off touched patches
     d.normal = normal;
     d.eyeOffset = renderer_->eyeOffset();
     d.backend = context_->backend();
@@ -110,8 +110,12 @@ nlohmann::json ProjectionRowEstimator::report() const {
     j["triangles_culled"] = s.trianglesCulled;
     j["faces_drawn"] = s.facesDrawn;
     j["faces_skipped_empty"] = s.facesSkipped;
-    j["eye_offset"] = renderer_->eyeOffset();
-    j["near_plane"] = renderer_->nearPlane();
+    const EyeStats& eyes = renderer_->eyeStats();
+    j["eye_offset"] = eyes.maxOffset;  // the largest; per receiver: "eye"
+    j["near_plane"] = (renderer_->reversedDepth() ? 1e-3 : 0.5) * (eyes.receivers ? eyes.minOffset : 0.0);
+    j["eye"] = eyes.json(sceneOrigin_);
+    const std::string w = eyes.warning(options_.method == ProjectionMethod::Hemicube ? "hemicube" : "plane", sceneOrigin_);
+    j["warnings"] = w.empty() ? std::vector<std::string>{} : std::vector<std::string>{w};
     j["reversed_depth"] = renderer_->reversedDepth();
     j["timings_s"] = {{"draw", s.drawSeconds}, {"readback", s.readSeconds}, {"reduce", reduceSeconds_}};
     j["mean_covered_fraction"] = s.receivers ? coveredSum_ / double(s.receivers) : 0.0;

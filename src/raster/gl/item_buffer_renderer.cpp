@@ -129,16 +129,16 @@ ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& s
         clusters_.push_back(c);
     }
 
-    // Eye offset and near plane from the scene's size: the eye sits 1e-6 of the scene above the
-    // receiver (≈16 float ulps of positions relative to the centre, so the receiver's own plane is
-    // reliably below the horizon). With reversed-Z float depth the precision of depth is relative to
-    // distance whatever the near plane, so the near plane sits at 1e-3 of the eye offset (1e-9 of the
-    // scene): a wall 1e-7 of the scene from the receiver is still seen. Without clip control (GL < 4.5)
-    // a standard depth range needs the near plane at half the eye offset.
-    eyeOffset_ = 1e-6 * sceneSize_;
+    // The eye offset is chosen per receiver (drawReceiver, core/eye_placement.h): 1e-3 of the distance
+    // to the nearest patch in front, at most 1e-6 of the scene's size, at least the float resolution of
+    // the positions there. With reversed-Z float depth the precision of depth is relative to distance
+    // whatever the near plane, so the near plane sits at 1e-3 of the eye offset: at most 1e-6 of the
+    // clearance, far inside the nearest patch's distance along any face's axis (≥ clearance / 14.2 for
+    // the plane of half-width 10). Without clip control (GL < 4.5) a standard depth range needs the near
+    // plane at half the eye offset.
     far_ = 4.0 * sceneSize_;
     reversedDepth_ = gl_.ClipControl != nullptr;
-    near_ = reversedDepth_ ? 1e-3 * eyeOffset_ : 0.5 * eyeOffset_;
+    placer_ = std::make_unique<EyePlacer>(scene, sceneSize_);
 
     const GLuint vs = compile(gl_, GL_VERTEX_SHADER, shaders::kItemBufferVert, "shaders/item_buffer.vert");
     const GLuint fs = compile(gl_, GL_FRAGMENT_SHADER, shaders::kItemBufferFrag, "shaders/item_buffer.frag");
@@ -237,7 +237,10 @@ void ItemBufferRenderer::clear(int tiles) {
 void ItemBufferRenderer::drawReceiver(const Vec3& point, const Vec3& normal, int tileX) {
     Vec3 u, v;
     tangentFrame(normal, u, v);
-    const Vec3 eye = point + eyeOffset_ * normal;
+    last_ = placer_->place(point, normal);
+    eyeStats_.add(last_);
+    near_ = reversedDepth_ ? 1e-3 * last_.offset : 0.5 * last_.offset;
+    const Vec3 eye = last_.eye;
     const auto toWorld = [&](const Vec3& a) { return a.x * u + a.y * v + a.z * normal; };
 
     // Clusters entirely behind the tangent plane (or on it) are invisible from every face.

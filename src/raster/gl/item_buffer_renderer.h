@@ -4,11 +4,14 @@
 // faces in one framebuffer with one readback; reversed-Z float depth (GL 4.5 clip control) so the near
 // plane can sit close to the receiver; back faces occlude and are marked kBackFace; triangles are
 // culled on the CPU per receiver (behind the tangent plane) and per face (clusters outside the frustum),
-// and faces with nothing in view are not drawn.
+// and faces with nothing in view are not drawn. The eye's offset above the receiver and the near plane
+// are chosen per receiver from the geometry around it (core/eye_placement.h).
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "core/eye_placement.h"
 #include "core/scene.h"
 #include "raster/gl/offscreen_context.h"
 #include "raster/item_buffer.h"
@@ -26,7 +29,7 @@ struct RenderStats {
 class ItemBufferRenderer {
 public:
     // Uploads the scene once: positions relative to the scene's origin as float (so positions carry
-    // ~6e-8 of the scene's size), one patch ID per vertex.
+    // ~6e-8 of the scene's size), one patch ID per vertex. The scene must outlive the renderer.
     // batchCapacity: how many receivers renderBatch() can draw side by side into one framebuffer (one
     // readback for all); clamped so the framebuffer stays within 16384 pixels wide.
     ItemBufferRenderer(OffscreenContext& context, const Scene& scene, const ItemBufferLayout& layout,
@@ -36,7 +39,8 @@ public:
     ItemBufferRenderer& operator=(const ItemBufferRenderer&) = delete;
 
     // One receiver: point relative to the scene's origin, unit normal. The eye sits `eyeOffset()`
-    // above the point along the normal, so the receiver's own plane is just below the horizon.
+    // above the point along the normal (after nudging the point off any patch it lies on; see
+    // core/eye_placement.h), so the receiver's own plane is just below the horizon.
     // ids: layout.width × layout.height, rows bottom-up.
     void render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids);
     // The same, also reading back each pixel's depth as the distance from the eye along its face's
@@ -55,8 +59,12 @@ public:
 
     const ItemBufferLayout& layout() const { return layout_; }
     const RenderStats& stats() const { return stats_; }
-    double eyeOffset() const { return eyeOffset_; }
+    // The last receiver's placement (its eye, offset and clearance) and near plane.
+    const EyePlacement& lastPlacement() const { return last_; }
+    double eyeOffset() const { return last_.offset; }
     double nearPlane() const { return near_; }
+    // Every placement so far (for the report and its warning).
+    const EyeStats& eyeStats() const { return eyeStats_; }
     bool reversedDepth() const { return reversedDepth_; }
 
 private:
@@ -70,7 +78,10 @@ private:
     ItemBufferLayout layout_;
     std::vector<Cluster> clusters_;
     double sceneSize_ = 1.0;
-    double eyeOffset_ = 0.0, near_ = 0.0, far_ = 0.0;
+    double near_ = 0.0, far_ = 0.0;
+    std::unique_ptr<EyePlacer> placer_;
+    EyePlacement last_;
+    EyeStats eyeStats_;
     bool reversedDepth_ = false;
     bool synchronousTiming_ = false;
     int batchCapacity_ = 1;
