@@ -279,6 +279,7 @@ int runCompute(const ComputeArgs& a) {
         rayReport["rays_back_face"] = mc.backFaces;
         rayReport["sigma"] = sigmaJson(sigma);
         rayReport["sigma_covers"] = "ray sampling only, receivers independent; not the receiver rule's own error";
+        for (const auto& w : rayReport["warnings"]) warnings.push_back(w.get<std::string>());
 #else
         noEmbree(a.method);
 #endif
@@ -329,6 +330,7 @@ int runCompute(const ComputeArgs& a) {
 #endif
         f = assembleFromReceivers(scene, receivers, estimator, options.progress);
         rasterReport = estimator.report();
+        for (const auto& w : rasterReport["warnings"]) warnings.push_back(w.get<std::string>());
 #else
         noGl(a.method);
 #endif
@@ -470,6 +472,8 @@ int runPoint(const PointArgs& a) {
         MalleyRowEstimator estimator(rays, malleyOptions(a.rays));
         estimator.addRow(p, n, row);
         for (double v : estimator.lastVariance()) sigma.push_back(std::sqrt(v));
+        const nlohmann::json report = estimator.report();
+        for (const auto& w : report["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
 #else
         noEmbree(a.method);
 #endif
@@ -478,6 +482,8 @@ int runPoint(const PointArgs& a) {
         row.assign(scene.patches.size(), 0.0);
         ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
         estimator.addRow(p, n, row);
+        const nlohmann::json report = estimator.report();
+        for (const auto& w : report["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
 #else
         noGl(a.method);
 #endif

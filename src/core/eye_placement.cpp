@@ -124,7 +124,10 @@ EyePlacement EyePlacer::place(const Vec3& point, const Vec3& normal) const {
 
     // 3. The offset.
     e.offset = std::max(std::min(kMaxOffset * sceneSize_, kClearanceFraction * e.clearance), e.floor);
-    e.unresolved = e.clearance < 2.0 * e.floor;
+    e.unresolved = e.clearance < kResolvedFloors * e.floor;
+    // Closer than two floors: the eye halfway, between the planes at least in exact arithmetic (at the
+    // floor, above the patch in front, it would miss that patch for certain).
+    if (e.clearance < 2.0 * e.floor && e.clearance > 0.0) e.offset = 0.5 * e.clearance;
     e.eye = e.point + e.offset * normal;
     return e;
 }
@@ -175,7 +178,7 @@ nlohmann::json EyeStats::json(const Vec3& origin) const {
         const Vec3 p = origin + worstPoint;
         j["worst"] = {{"point", {p.x, p.y, p.z}}, {"clearance", finite(worstClearance)}, {"float_floor", worstFloor}};
     }
-    j["rule"] = "offset = clamp(1e-3 clearance, float floor, 1e-6 scene size); unresolved: clearance < 2 floors";
+    j["rule"] = "offset = clamp(1e-3 clearance, float floor, 1e-6 scene size); unresolved: clearance < 32 floors";
     return j;
 }
 
@@ -185,9 +188,10 @@ std::string EyeStats::warning(const std::string& method, const Vec3& origin) con
     char text[512];
     std::snprintf(text, sizeof text,
                   "%s: %zu of %zu receivers have a patch in front closer than float positions resolve there "
-                  "(worst: clearance %.3g at (%.9g, %.9g, %.9g), where 2 float floors are %.3g): their rows may "
-                  "miss it; --method exact or contour do not have this limit",
-                  method.c_str(), unresolved, receivers, worstClearance, p.x, p.y, p.z, 2.0 * worstFloor);
+                  "(worst: clearance %.3g at (%.9g, %.9g, %.9g), where %g float floors are %.3g): their rows may "
+                  "miss part of it; --method exact or contour do not have this limit",
+                  method.c_str(), unresolved, receivers, worstClearance, p.x, p.y, p.z, kResolvedFloors,
+                  kResolvedFloors * worstFloor);
     return text;
 }
 

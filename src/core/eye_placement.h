@@ -22,9 +22,10 @@
 //      origin) of the point, of the patches it lies on and of the nearest patch in front (at least 1e-6
 //      of the scene's size, so that it never vanishes): Embree and the GL transform round positions,
 //      and their differences from the eye, relative to those coordinates.
-//   4. Where the clearance is below two floors, no eye position is both resolvably above the receiver's
-//      plane and below the patch in front: the placement says so (`unresolved`), and the methods report
-//      it (counts, worst case) instead of returning a silent 0.
+//   4. Where the clearance is below kResolvedFloors floors, float positions do not resolve the patch in
+//      front: the placement says so (`unresolved`), and the methods report it (counts, worst case)
+//      instead of returning a silent 0. Below two floors no eye position is even both above the own
+//      plane and below that patch: the eye goes halfway (best effort).
 // The GL near plane follows the offset (item_buffer_renderer.cpp). Double precision throughout.
 #pragma once
 #include <cstddef>
@@ -44,6 +45,10 @@ inline constexpr double kFloorUlps = 8.0;     // half-ulps of float (2^-24 relat
 // Measured with Malley's method at the corner of a unit wall (F = 1/4): a nudge of 32 floors biased F by
 // +2e-3 (rays grazing the corner's edges meet float rounding ~1 floor/nudge wide), 256 by < 7e-4; the
 // nudge itself lowers F by ~0.8 nudge/size there. 256 floors are 1.2e-4 of the coordinates' size.
+// Measured with the hemicube under a square 1e-6..1e-5 of its size above the receiver, in a general
+// orientation (tests/raster_gl/stiff_points_test.cpp): clearances of 6 floors lost up to 2.3e-3 of F,
+// 12 floors 6.6e-4, 24 floors 1.6e-4, 30 floors 6e-5 (N = 64..512); so 32 floors.
+inline constexpr double kResolvedFloors = 32.0;
 inline constexpr double kNudgeFloorMultiple = 256.0;
 inline constexpr double kMaxNudge = 1e-3;     // of the touched patch's bounding radius
 
@@ -54,7 +59,7 @@ struct EyePlacement {
     double clearance = std::numeric_limits<double>::infinity();  // ∞ when nothing is in front
     double floor = 0.0;  // float resolution at the point (scene units)
     int touched = 0;     // patches the given point lay on (it was nudged off them when > 0)
-    bool unresolved = false;
+    bool unresolved = false;  // clearance < kResolvedFloors floors
 };
 
 class EyePlacer {

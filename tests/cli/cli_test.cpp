@@ -261,6 +261,29 @@ TEST_F(CliProjection, RejectsBadProjectionOptions) {
     }
 }
 
+// A ceiling 1e-6 of the scene's size above the receiver, in coordinates up to 1e3: closer than float
+// positions resolve there, so the point methods warn on stderr and in the report (they used to print
+// 0, silently); 1e-3 above, nothing to warn about.
+TEST_F(CliProjection, UnresolvedReceiverWarnsOnStderrAndInTheReport) {
+    const std::string scene = "'builtin:parallel-squares?a=1e3&d=1e-3'";
+    const auto r = ff("point " + scene + " --at 300,400,0 --normal 0,0,1 --method hemicube --resolution 32");
+    if (r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos) GTEST_SKIP() << r.err;
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: hemicube: 1 of 1 receivers have a patch in front closer than float"),
+              std::string::npos)
+        << r.err;
+    const auto c = ff("compute " + scene + " --method plane --resolution 32 --receivers centroid --quiet --report " +
+                      path("r.json"));
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    EXPECT_NE(c.err.find("warning: plane: 2 of 2 receivers"), std::string::npos) << c.err;
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    ASSERT_EQ(report["warnings"].size(), 1u) << report["warnings"];
+    EXPECT_EQ(report["raster"]["eye"]["unresolved"], 2);
+    const auto roomy = ff("point 'builtin:parallel-squares?a=1&d=1e-3' --at 0.3,0.4,0 --normal 0,0,1 --method hemicube");
+    ASSERT_EQ(roomy.exitCode, 0) << roomy.err;
+    EXPECT_TRUE(roomy.err.empty()) << roomy.err;
+}
+
 // No GL at all (both libraries made unloadable): a clear error and exit code 2, never a crash.
 TEST_F(CliProjection, MissingGlIsAClearError) {
     const auto r = test::runCommand("FF_EGL_LIBRARY=/nonexistent/libEGL.so FF_OSMESA_LIBRARY=/nonexistent/libOSMesa.so " +
@@ -295,6 +318,19 @@ protected:
         }
     }
 };
+
+TEST_F(CliRays, UnresolvedReceiverWarnsOnStderrAndInTheReport) {
+    const std::string scene = "'builtin:parallel-squares?a=1e3&d=1e-3'";
+    const auto r = ff("point " + scene + " --at 300,400,0 --normal 0,0,1 --method montecarlo --rays 64");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: montecarlo: 1 of 1 receivers"), std::string::npos) << r.err;
+    const auto c = ff("compute " + scene + " --method montecarlo --rays 64 --receivers centroid --quiet --report " +
+                      path("r.json"));
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    ASSERT_EQ(report["warnings"].size(), 1u) << report["warnings"];
+    EXPECT_EQ(report["rays"]["eye"]["unresolved"], 2);
+}
 
 TEST_F(CliRays, MonteCarloWritesMatrixErrorsAndReport) {
     const auto r = ff("compute 'builtin:cube?n=2' --method montecarlo --rays 1000 --seed 3 --receivers gauss:2 --quiet "

@@ -72,7 +72,7 @@ TEST(EyePlacer, RoomyReceiverKeepsTheSceneRelativeOffset) {
 }
 
 // A receiver under a patch closer than the old offset: the eye goes 1e-3 of the gap up while the float
-// floor allows it, to the floor beyond that, and past two floors the placement is unresolved.
+// floor allows it, to the floor beyond that, halfway below two floors; under 32 floors it is unresolved.
 TEST(EyePlacer, OffsetFollowsTheClearanceDownToTheFloatFloor) {
     for (double gap : {1e-2, 1e-4, 1e-6, 1e-8}) {
         const test::HugeClose h = test::hugeClose(1.0, gap);
@@ -82,12 +82,13 @@ TEST(EyePlacer, OffsetFollowsTheClearanceDownToTheFloatFloor) {
         // Coordinates here are at most ~0.9 (relative to the centre): the floor is 8 half-ulps of them.
         EXPECT_GT(e.floor, 8 * 0x1p-24 * 0.3);
         EXPECT_LT(e.floor, 8 * 0x1p-24 * 1.0);
-        EXPECT_EQ(e.offset, std::max(std::min(kMaxOffset * std::sqrt(2.0), 1e-3 * e.clearance), e.floor)) << gap;
-        if (!e.unresolved) {
-            EXPECT_LT(e.offset, gap) << gap;
-        }
-        EXPECT_EQ(e.unresolved, gap < 2 * e.floor) << gap;
-        EXPECT_EQ(e.unresolved, gap < 1e-6) << gap << ": the floor is ~2.5e-7 here";
+        const double expected = gap < 2 * e.floor
+                                    ? 0.5 * e.clearance
+                                    : std::max(std::min(kMaxOffset * std::sqrt(2.0), 1e-3 * e.clearance), e.floor);
+        EXPECT_EQ(e.offset, expected) << gap;
+        EXPECT_LT(e.offset, gap) << gap;
+        EXPECT_EQ(e.unresolved, gap < kResolvedFloors * e.floor) << gap;
+        EXPECT_EQ(e.unresolved, gap < 1e-5) << gap << ": 32 floors are ~1e-5 here";
     }
 }
 
