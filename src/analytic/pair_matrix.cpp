@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 #include "analytic/polygon_polygon.h"
 #include "core/error.h"
+#include "core/patch_bvh.h"
 #include "core/polygon.h"
 
 namespace ff {
@@ -90,6 +92,69 @@ Matrix computePairMatrix(const Scene& scene, const PairOptions& options) {
         }
     });
     return f;
+}
+
+ClosePairs closePairs(const Scene& scene, int order) {
+    ClosePairs c;
+    const auto& p = scene.patches;
+    const PatchBoxTree tree(scene);
+    const double resolution = 1.0 / double(std::max(order, 1));
+    for (size_t i = 0; i < p.size(); ++i) {
+        // Any pair closer than size/order has its other patch's box within 2 r_i / order of this box.
+        Box query = tree.patchBox(i);
+        const Vec3 pad{2.0 * p[i].radius * resolution};
+        query.lo -= pad;
+        query.hi += pad;
+        tree.anyOverlapping(query, 0.0, [&](size_t j) {
+            if (j <= i || entirelyBehind(p[i], p[j]) || entirelyBehind(p[j], p[i])) return false;
+            const double size = 2.0 * std::min(p[i].radius, p[j].radius);
+            const double gap = polygonDistance(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal) / size;
+            if (gap <= kTouchingGap) {
+                ++c.touching;
+                c.touchingOblique += std::abs(dot(p[i].normal, p[j].normal)) > 1e-9;
+            } else if (gap < resolution) {
+                c.smallestNearGap = c.near == 0 ? gap : std::min(c.smallestNearGap, gap);
+                ++c.near;
+            }
+            return false;
+        });
+    }
+    return c;
+}
+
+std::vector<std::string> pairMethodWarnings(const Scene& scene, const PairOptions& options) {
+    std::vector<std::string> w;
+    if (options.method == PairMethod::Exact) return w;
+    const ClosePairs c = closePairs(scene, options.order);
+    const char* name = pairMethodName(options.method);
+    char text[512];
+    // The rates were measured against exact on perpendicular-squares and hinge?angle=60, 120 (orders 2..64).
+    const auto pairs = [](size_t k) { return k == 1 ? "pair of patches touches" : "pairs of patches touch"; };
+    if (c.touching > 0 && options.method == PairMethod::Quadrature) {
+        std::snprintf(text, sizeof text,
+                      "%s: %zu %s (a shared edge or vertex): the point-to-point kernel is singular there and the "
+                      "error decays only algebraically, ~order^-0.7 (measured 3.9e-2 at order 16, 1.4e-2 at 64 on "
+                      "perpendicular squares); use --method exact",
+                      name, c.touching, pairs(c.touching));
+        w.push_back(text);
+    }
+    if (c.touchingOblique > 0 && options.method == PairMethod::Contour) {
+        std::snprintf(text, sizeof text,
+                      "%s: %zu %s at an angle other than 90 degrees (a shared edge or vertex): the error decays only "
+                      "algebraically there, ~order^-3.8 (measured 3.5e-6 at order 16, 1.5e-8 at 64 on a 60-degree "
+                      "hinge); use --method exact",
+                      name, c.touchingOblique, pairs(c.touchingOblique));
+        w.push_back(text);
+    }
+    if (c.near > 0 && options.method == PairMethod::Quadrature) {
+        std::snprintf(text, sizeof text,
+                      "%s: %zu %s closer than 1/order of their size (down to %.3g of it): the Gauss rule has not "
+                      "converged there (measured 7e-3 at order 16 for a gap of 1e-2); raise --order above "
+                      "size/gap or use --method exact",
+                      name, c.near, c.near == 1 ? "pair of patches is" : "pairs of patches are", c.smallestNearGap);
+        w.push_back(text);
+    }
+    return w;
 }
 
 bool sceneMayOcclude(const Scene& scene, bool* checked, size_t maxPatches) {

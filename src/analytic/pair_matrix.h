@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/matrix.h"
 #include "core/scene.h"
@@ -30,6 +31,23 @@ struct PairOptions {
 // Exact computes each unordered pair once, so A_i F_ij == A_j F_ji to the last bit; contour and
 // quadrature compute both directions (their reciprocity error is part of what they show).
 Matrix computePairMatrix(const Scene& scene, const PairOptions& options);
+
+// Pairs that exchange energy and (nearly) touch, where the Gauss rules of contour and quadrature lose
+// their spectral convergence. Sizes are the smaller patch's bounding diameter.
+inline constexpr double kTouchingGap = 1e-9;  // gap / size at or below which a pair touches
+struct ClosePairs {
+    size_t touching = 0;     // a shared edge or vertex (or crossing): gap <= kTouchingGap · size
+    size_t touchingOblique = 0;  // of those, the pairs not at a right angle (|n_i · n_j| > 1e-9)
+    size_t near = 0;         // the others with gap < size / order
+    double smallestNearGap = 0.0;  // gap / size of the closest near pair (0 when none)
+};
+ClosePairs closePairs(const Scene& scene, int order);
+
+// What the run of options.method on this scene should warn about (none for exact): touching pairs for
+// quadrature, touching pairs not at a right angle for contour (at right angles it converges spectrally:
+// 2.5e-16 at order 16 on perpendicular squares), near pairs for quadrature, with the convergence
+// measured on them. One line each, prefixed by the method's name.
+std::vector<std::string> pairMethodWarnings(const Scene& scene, const PairOptions& options);
 
 // Conservative: false only when every patch has the whole scene on or in front of its plane (the
 // patches lie on the boundary of a convex region), in which case no patch can block another.

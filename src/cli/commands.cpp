@@ -336,6 +336,7 @@ int runCompute(const ComputeArgs& a) {
 #endif
     } else {
         f = computePairMatrix(scene, options);
+        for (const std::string& w : pairMethodWarnings(scene, options)) warnings.push_back(w);
     }
     const double tCompute = secondsSince(t1);
 

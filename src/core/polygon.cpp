@@ -123,15 +123,15 @@ double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
     return length(p - (a + t * e));
 }
 
-double pointPolygonDistance(const Vec3& p, std::span<const Vec3> polygon, const Vec3& normal) {
-    const size_t n = polygon.size();
-    if (n == 0) return std::numeric_limits<double>::infinity();
-    // Inside the outline (crossing number in the polygon's plane, relative to p's foot): the distance
-    // to the plane. Else the nearest edge, in 3-D.
+namespace {
+
+// Whether p's foot on the polygon's plane lies inside its outline (crossing number in the plane).
+bool insideOutline(const Vec3& p, std::span<const Vec3> polygon, const Vec3& normal) {
     Vec3 u = cross(std::abs(normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}, normal);
     u /= length(u);
     const Vec3 v = cross(normal, u);
     bool inside = false;
+    const size_t n = polygon.size();
     for (size_t k = 0, j = n - 1; k < n; j = k++) {
         const Vec3 a = polygon[j] - p, b = polygon[k] - p;
         const double ay = dot(a, v), by = dot(b, v);
@@ -140,9 +140,59 @@ double pointPolygonDistance(const Vec3& p, std::span<const Vec3> polygon, const 
             if (ax + (0.0 - ay) * (bx - ax) / (by - ay) > 0.0) inside = !inside;
         }
     }
-    if (inside) return std::abs(dot(normal, p - polygon[0]));
+    return inside;
+}
+
+}  // namespace
+
+double pointPolygonDistance(const Vec3& p, std::span<const Vec3> polygon, const Vec3& normal) {
+    const size_t n = polygon.size();
+    if (n == 0) return std::numeric_limits<double>::infinity();
+    // Inside the outline: the distance to the plane. Else the nearest edge, in 3-D.
+    if (insideOutline(p, polygon, normal)) return std::abs(dot(normal, p - polygon[0]));
     double best = std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < n; ++k) best = std::min(best, pointSegmentDistance(p, polygon[k], polygon[(k + 1) % n]));
+    return best;
+}
+
+double segmentSegmentDistance(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) {
+    // Closest points of the two lines, clamped to the segments (Ericson, Real-Time Collision Detection,
+    // 5.1.9); the endpoint distances cover the parallel and clamped cases.
+    const Vec3 d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
+    const double a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, r), c = dot(d1, r), b = dot(d1, d2);
+    double best = std::min({pointSegmentDistance(a0, b0, b1), pointSegmentDistance(a1, b0, b1),
+                            pointSegmentDistance(b0, a0, a1), pointSegmentDistance(b1, a0, a1)});
+    const double denom = a * e - b * b;
+    if (a > 0.0 && e > 0.0 && denom > 1e-14 * a * e) {
+        const double s = (b * f - c * e) / denom, t = (a * f - b * c) / denom;
+        if (s > 0.0 && s < 1.0 && t > 0.0 && t < 1.0) best = std::min(best, length((a0 + s * d1) - (b0 + t * d2)));
+    }
+    return best;
+}
+
+namespace {
+
+// Distance from the segment p-q to the filled polygon.
+double segmentPolygonDistance(const Vec3& p, const Vec3& q, std::span<const Vec3> polygon, const Vec3& normal) {
+    const double hp = dot(normal, p - polygon[0]), hq = dot(normal, q - polygon[0]);
+    if ((hp <= 0.0 && hq >= 0.0) || (hp >= 0.0 && hq <= 0.0)) {
+        const Vec3 x = hp == hq ? p : p + (hp / (hp - hq)) * (q - p);  // where it meets the plane
+        if (insideOutline(x, polygon, normal)) return 0.0;
+    }
+    double best = std::min(pointPolygonDistance(p, polygon, normal), pointPolygonDistance(q, polygon, normal));
+    for (size_t k = 0; k < polygon.size(); ++k)
+        best = std::min(best, segmentSegmentDistance(p, q, polygon[k], polygon[(k + 1) % polygon.size()]));
+    return best;
+}
+
+}  // namespace
+
+double polygonDistance(std::span<const Vec3> a, const Vec3& normalA, std::span<const Vec3> b, const Vec3& normalB) {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < a.size() && best > 0.0; ++k)
+        best = std::min(best, segmentPolygonDistance(a[k], a[(k + 1) % a.size()], b, normalB));
+    for (size_t k = 0; k < b.size() && best > 0.0; ++k)
+        best = std::min(best, segmentPolygonDistance(b[k], b[(k + 1) % b.size()], a, normalA));
     return best;
 }
 

@@ -49,6 +49,14 @@ double pointPolygonDistance(const Vec3& p, std::span<const Vec3> polygon, const 
 // Distance from p to the segment a-b.
 double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b);
 
+// Distance between the segments a0-a1 and b0-b1.
+double segmentSegmentDistance(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1);
+
+// Distance between two (filled) planar polygons with unit front normals: 0 when they touch or cross.
+// Attained on an edge of one of them, so: the smallest distance from an edge of either to the other
+// polygon (0 where the edge passes through it). O(m·n).
+double polygonDistance(std::span<const Vec3> a, const Vec3& normalA, std::span<const Vec3> b, const Vec3& normalB);
+
 // A receiving point closer than this to a polygon lies on it: kOnPolygonTolerance of the polygon's
 // extent (its largest distance from its first vertex, between half the diameter and the diameter), or
 // 64 units of roundoff of its largest coordinate, whichever is larger (a point typed or computed on an
