@@ -84,6 +84,8 @@ endif()
 add_library(ff_study STATIC ${CMAKE_CURRENT_SOURCE_DIR}/study/study.cpp)
 add_library(ff::study ALIAS ff_study)
 target_link_libraries(ff_study PUBLIC ff::core PRIVATE ff_warnings)
+# The stiff suite's OBJ scenes (data/*.obj), found here when not under the working directory.
+target_compile_definitions(ff_study PRIVATE FF_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 if(FF_WITH_GL)
   target_link_libraries(ff_study PUBLIC ff::raster)
 endif()

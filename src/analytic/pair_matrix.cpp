@@ -129,11 +129,12 @@ std::vector<std::string> pairMethodWarnings(const Scene& scene, const PairOption
     const char* name = pairMethodName(options.method);
     char text[512];
     // The rates were measured against exact on perpendicular-squares and hinge?angle=60, 120 (orders 2..64).
+    // No commas: the study's CSV keeps warnings in one quoted cell and its readers split on commas.
     const auto pairs = [](size_t k) { return k == 1 ? "pair of patches touches" : "pairs of patches touch"; };
     if (c.touching > 0 && options.method == PairMethod::Quadrature) {
         std::snprintf(text, sizeof text,
                       "%s: %zu %s (a shared edge or vertex): the point-to-point kernel is singular there and the "
-                      "error decays only algebraically, ~order^-0.7 (measured 3.9e-2 at order 16, 1.4e-2 at 64 on "
+                      "error decays only algebraically: ~order^-0.7 (measured 3.9e-2 at order 16 and 1.4e-2 at 64 on "
                       "perpendicular squares); use --method exact",
                       name, c.touching, pairs(c.touching));
         w.push_back(text);
@@ -141,7 +142,7 @@ std::vector<std::string> pairMethodWarnings(const Scene& scene, const PairOption
     if (c.touchingOblique > 0 && options.method == PairMethod::Contour) {
         std::snprintf(text, sizeof text,
                       "%s: %zu %s at an angle other than 90 degrees (a shared edge or vertex): the error decays only "
-                      "algebraically there, ~order^-3.8 (measured 3.5e-6 at order 16, 1.5e-8 at 64 on a 60-degree "
+                      "algebraically there: ~order^-3.8 (measured 3.5e-6 at order 16 and 1.5e-8 at 64 on a 60-degree "
                       "hinge); use --method exact",
                       name, c.touchingOblique, pairs(c.touchingOblique));
         w.push_back(text);
@@ -159,6 +160,10 @@ std::vector<std::string> pairMethodWarnings(const Scene& scene, const PairOption
 
 bool sceneMayOcclude(const Scene& scene, bool* checked, size_t maxPatches) {
     const auto& p = scene.patches;
+    if (p.size() < 3) {  // only a third patch can block a pair
+        if (checked) *checked = true;
+        return false;
+    }
     if (p.size() > maxPatches) {
         if (checked) *checked = false;
         return true;

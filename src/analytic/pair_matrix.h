@@ -49,8 +49,9 @@ ClosePairs closePairs(const Scene& scene, int order);
 // measured on them. One line each, prefixed by the method's name.
 std::vector<std::string> pairMethodWarnings(const Scene& scene, const PairOptions& options);
 
-// Conservative: false only when every patch has the whole scene on or in front of its plane (the
-// patches lie on the boundary of a convex region), in which case no patch can block another.
+// Conservative: false only when there are fewer than three patches, or every patch has the whole scene
+// on or in front of its plane (the patches lie on the boundary of a convex region), in which case no
+// patch can block another.
 // `checked` tells whether the test ran (it is skipped above maxPatches, returning true).
 bool sceneMayOcclude(const Scene& scene, bool* checked = nullptr, size_t maxPatches = 20000);
 

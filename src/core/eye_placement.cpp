@@ -184,11 +184,12 @@ nlohmann::json EyeStats::json(const Vec3& origin) const {
 
 std::string EyeStats::warning(const std::string& method, const Vec3& origin) const {
     if (unresolved == 0) return "";
+    // No commas: the study's CSV keeps warnings in one quoted cell and its readers split on commas.
     const Vec3 p = origin + worstPoint;
     char text[512];
     std::snprintf(text, sizeof text,
                   "%s: %zu of %zu receivers have a patch in front closer than float positions resolve there "
-                  "(worst: clearance %.3g at (%.9g, %.9g, %.9g), where %g float floors are %.3g): their rows may "
+                  "(worst: clearance %.3g at (%.9g %.9g %.9g) where %g float floors are %.3g): their rows may "
                   "miss part of it; --method exact or contour do not have this limit",
                   method.c_str(), unresolved, receivers, worstClearance, p.x, p.y, p.z, kResolvedFloors,
                   kResolvedFloors * worstFloor);

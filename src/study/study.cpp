@@ -41,6 +41,7 @@ struct Sweep {
     std::vector<double> planeExtents;
     std::vector<std::string> projectionReceivers;
     std::vector<int> rays;
+    std::vector<std::string> rayReceivers{"gauss:2"};  // receiver rules of montecarlo
 };
 
 const std::vector<std::string>& stiffScenes() {
@@ -60,8 +61,30 @@ const std::vector<std::string>& stiffScenes() {
         // translated closed room: the float limits of the GL path
         "builtin:cube?n=2&tx=1e3", "builtin:cube?n=2&tx=1e5", "builtin:cube?n=2&tx=1e7",
         // many small patches around each receiver
-        "builtin:cube?n=8"};
+        "builtin:cube?n=8",
+        // many small patches around one receiver: a 0.1 square under a 2 x 2 ceiling of 32 x 32 tiles
+        "data/receiver_under_grid.obj",
+        // a patch partly behind the receivers' plane (a wall leaning through the floor's plane)
+        "data/wall_through_floor.obj",
+        // receivers on edges: the vertices rule (stiffVertexReceivers) where patches share an edge at 60
+        // and 90 degrees
+        "builtin:hinge?angle=60",
+        // a scene from a file with coordinates ~1e6 (re-centred by the reader): builtin:cube?n=2 there
+        "data/cube_at_1e6.obj"};
     return scenes;
+}
+
+// Stiff scenes whose point methods also run with the vertices rule: receivers at the patches' corners,
+// on the edges they share with their neighbours (nudged 1e-3 of the way into their patch, receivers.h).
+bool stiffVertexReceivers(const std::string& scene) {
+    return scene == "builtin:hinge?angle=60" || scene == "builtin:perpendicular-squares?gap=0";
+}
+
+// The stiff suite's OBJ scenes are named data/NAME.obj: found from the working directory, else in the
+// source tree's data/ this was built from.
+std::string studySceneSource(const std::string& spec) {
+    if (!spec.starts_with("data/") || std::filesystem::exists(spec)) return spec;
+    return std::string(FF_DATA_DIR) + spec.substr(4);
 }
 
 Sweep stiffSweep() {
@@ -346,12 +369,16 @@ StudyResult runStudy(const StudyOptions& options) {
     for (const std::string& s : result.skipped) say("skipped " + s);
 
     for (const std::string& spec : scenes) {
-        const Scene scene = loadScene(spec);
+        const Scene scene = loadScene(studySceneSource(spec));
         const std::vector<double> areas = patchAreas(scene);
         PairOptions exactOptions;
         exactOptions.method = PairMethod::Exact;
         const Matrix exact = computePairMatrix(scene, exactOptions);
-        const Sweep sweep = options.suite == "stiff" || isStiffStudyScene(spec) ? stiffSweep() : suiteSweepOf;
+        Sweep sweep = options.suite == "stiff" || isStiffStudyScene(spec) ? stiffSweep() : suiteSweepOf;
+        if (isStiffStudyScene(spec) && stiffVertexReceivers(spec)) {
+            sweep.projectionReceivers.push_back("vertices");
+            sweep.rayReceivers.push_back("vertices");
+        }
         bool closed = exact.n > 0;
         for (size_t i = 0; i < exact.n && closed; ++i) {
             double row = 0.0;
@@ -362,10 +389,13 @@ StudyResult runStudy(const StudyOptions& options) {
             sceneMayOcclude(scene) ? "scene may occlude: the unoccluded reference is not the truth" : "";
 
         std::map<std::string, Matrix> atReceivers;
-        const auto record = [&](StudyRun run, const Matrix& f) {
+        // methodWarnings: what the method itself reported (pairMethodWarnings, the point methods' report).
+        const auto record = [&](StudyRun run, const Matrix& f, const std::vector<std::string>& methodWarnings) {
             run.scene = spec;
             measure(run, f, exact, areas);
-            run.warnings = joinWarnings(sceneWarning, selfWarnings(f, areas, closed));
+            run.warnings = sceneWarning;
+            for (const std::string& w : methodWarnings) run.warnings = joinWarnings(run.warnings, w);
+            run.warnings = joinWarnings(run.warnings, selfWarnings(f, areas, closed));
             run.receiverRmsError =
                 run.receivers.empty() ? run.rmsError : rmsDifference(f, atReceivers.at(run.receivers));
             say(line(spec, run));
@@ -384,7 +414,7 @@ StudyResult runStudy(const StudyOptions& options) {
             run.receivers = rule;
             run.seconds = timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
             atReceivers[rule] = f;
-            record(run, f);
+            record(run, f, {});
         }
 
         for (PairMethod m : {PairMethod::Quadrature, PairMethod::Contour}) {
@@ -397,7 +427,7 @@ StudyResult runStudy(const StudyOptions& options) {
                 run.method = pairMethodName(m);
                 run.parameter = order;
                 run.seconds = timeRuns([&] { return computePairMatrix(scene, po); }, f);
-                record(run, f);
+                record(run, f, pairMethodWarnings(scene, po));
             }
         }
 
@@ -425,17 +455,16 @@ StudyResult runStudy(const StudyOptions& options) {
                     run.parameter = n;
                     run.receivers = rules;
                     run.seconds = timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
-                    record(run, f);
+                    record(run, f, estimator.report()["warnings"].get<std::vector<std::string>>());
                 }
             }
         }
 #endif
 
 #ifdef FF_WITH_EMBREE
-        {
-            const std::string rules = "gauss:2";
+        const RayScene rays(scene, 0);
+        for (const std::string& rules : sweep.rayReceivers) {
             const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rules));
-            const RayScene rays(scene, 0);
             for (int n : sweep.rays) {
                 // One seed's error on scenes of a few patches swings by 2x; the errors are the RMS over
                 // kMonteCarloSeeds seeds (the time the median of their runs), so the law shows.
@@ -459,7 +488,10 @@ StudyResult runStudy(const StudyOptions& options) {
                     StudyRun one = run;
                     measure(one, f, exact, areas);
                     // the first seed's symptoms that has any, and in how many seeds there were some
-                    const std::string w = selfWarnings(f, areas, closed);
+                    std::string w;
+                    const nlohmann::json report = estimator.report();
+                    for (const auto& m : report["warnings"]) w = joinWarnings(w, m.get<std::string>());
+                    w = joinWarnings(w, selfWarnings(f, areas, closed));
                     if (!w.empty()) {
                         if (warnings.empty()) warnings = w;
                         ++seedsWarned;

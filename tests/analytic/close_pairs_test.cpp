@@ -10,6 +10,7 @@
 #include "analytic/pair_matrix.h"
 #include "core/builtin_scenes.h"
 #include "core/polygon.h"
+#include "io/obj_reader.h"
 
 namespace ff {
 namespace {
@@ -90,6 +91,17 @@ TEST(ClosePairs, WarningsNameTheMethodAndTheMeasuredRate) {
     ASSERT_EQ(w.size(), 1u);
     EXPECT_NE(w[0].find("1 pair of patches is closer than 1/order"), std::string::npos) << w[0];
     EXPECT_TRUE(pairMethodWarnings(makeBuiltinScene("builtin:parallel-squares"), o).empty());
+}
+
+// Two patches can never block each other (a third would have to be in the way), whatever their planes:
+// the leaning wall of data/wall_through_floor.obj crosses the floor's plane.
+TEST(SceneMayOcclude, TwoPatchesNever) {
+    const Scene s = readObj(std::string(FF_SOURCE_DIR) + "/data/wall_through_floor.obj");
+    ASSERT_EQ(s.patches.size(), 2u);
+    bool checked = false;
+    EXPECT_FALSE(sceneMayOcclude(s, &checked));
+    EXPECT_TRUE(checked);
+    EXPECT_TRUE(sceneMayOcclude(makeBuiltinScene("builtin:cornell?n=1&blocks=1")));
 }
 
 }  // namespace

@@ -139,7 +139,8 @@ TEST(EyeStats, CountsWorstCaseAndWarning) {
     EXPECT_EQ(j["worst"]["point"][0], 11.0);
     const std::string w = s.warning("hemicube", Vec3{10, 0, 0});
     EXPECT_NE(w.find("hemicube: 1 of 2 receivers"), std::string::npos) << w;
-    EXPECT_NE(w.find("(11, 2, 3)"), std::string::npos) << w;
+    EXPECT_NE(w.find("(11 2 3)"), std::string::npos) << w;
+    EXPECT_EQ(w.find(','), std::string::npos) << w;
     EyeStats merged;
     merged.merge(s);
     merged.merge(EyeStats{});
