@@ -42,13 +42,13 @@ namespace ff {
 inline constexpr double kClearanceFraction = 1e-3;
 inline constexpr double kMaxOffset = 1e-6;   // of the scene's size
 inline constexpr double kFloorUlps = 8.0;     // half-ulps of float (2^-24 relative each)
-// Measured with Malley's method at the corner of a unit wall (F = 1/4): a nudge of 32 floors biased F by
-// +2e-3 (rays grazing the corner's edges meet float rounding ~1 floor/nudge wide), 256 by < 7e-4; the
-// nudge itself lowers F by ~0.8 nudge/size there. 256 floors are 1.2e-4 of the coordinates' size.
 // Measured with the hemicube under a square 1e-6..1e-5 of its size above the receiver, in a general
 // orientation (tests/raster_gl/stiff_points_test.cpp): clearances of 6 floors lost up to 2.3e-3 of F,
 // 12 floors 6.6e-4, 24 floors 1.6e-4, 30 floors 6e-5 (N = 64..512); so 32 floors.
 inline constexpr double kResolvedFloors = 32.0;
+// Measured with Malley's method at the corner of a unit wall (F = 1/4): a nudge of 32 floors biased F by
+// +2e-3 (rays grazing the corner's edges meet float rounding ~1 floor/nudge wide), 256 by < 7e-4; the
+// nudge itself lowers F by ~0.8 nudge/size there. 256 floors are 1.2e-4 of the coordinates' size.
 inline constexpr double kNudgeFloorMultiple = 256.0;
 inline constexpr double kMaxNudge = 1e-3;     // of the touched patch's bounding radius
 
