@@ -334,6 +334,7 @@ int runCompute(const ComputeArgs& a) {
         rayReport["rays_back_face"] = mc.backFaces;
         rayReport["sigma"] = sigmaJson(sigma);
         rayReport["sigma_covers"] = "ray sampling only, receivers independent; not the receiver rule's own error";
+        for (const auto& w : rayReport["warnings"]) warnings.push_back(w.get<std::string>());
 #else
         noEmbree(a.method);
 #endif
@@ -384,6 +385,7 @@ int runCompute(const ComputeArgs& a) {
 #endif
         f = assembleFromReceivers(scene, receivers, estimator, options.progress);
         rasterReport = estimator.report();
+        for (const auto& w : rasterReport["warnings"]) warnings.push_back(w.get<std::string>());
 #else
         noGl(a.method);
 #endif
@@ -414,6 +416,7 @@ int runCompute(const ComputeArgs& a) {
                                "their stated bounds are the last level's rule difference");
     } else {
         f = computePairMatrix(scene, options);
+        for (const std::string& w : pairMethodWarnings(scene, options)) warnings.push_back(w);
     }
     const double tCompute = secondsSince(t1);
 
@@ -561,6 +564,8 @@ int runPoint(const PointArgs& a) {
         MalleyRowEstimator estimator(rays, malleyOptions(a.rays));
         estimator.addRow(p, n, row);
         for (double v : estimator.lastVariance()) sigma.push_back(std::sqrt(v));
+        const nlohmann::json report = estimator.report();
+        for (const auto& w : report["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
 #else
         noEmbree(a.method);
 #endif
@@ -569,6 +574,8 @@ int runPoint(const PointArgs& a) {
         row.assign(scene.patches.size(), 0.0);
         ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
         estimator.addRow(p, n, row);
+        const nlohmann::json report = estimator.report();
+        for (const auto& w : report["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
 #else
         noGl(a.method);
 #endif
