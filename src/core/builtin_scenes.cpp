@@ -144,14 +144,74 @@ std::vector<Vec3> reversed(const std::vector<Vec3>& points) {
 
 const Vec3 kX{1, 0, 0}, kY{0, 1, 0}, kZ{0, 0, 1}, kO{0, 0, 0};
 
+// Faces of an axis-aligned box, by the side they lie on: x0 is the face x = lo.x.
+enum BoxFace : unsigned {
+    kBoxX0 = 1u << 0,
+    kBoxX1 = 1u << 1,
+    kBoxY0 = 1u << 2,
+    kBoxY1 = 1u << 3,
+    kBoxZ0 = 1u << 4,
+    kBoxZ1 = 1u << 5,
+    kAllBoxFaces = (1u << 6) - 1,
+};
+
+// The faces of the box [lo, hi] named in `faces`, one patch each, outward normals, in the order x0, x1,
+// y0, y1, z0, z1. Faces left out are those that rest on a floor or against a wall (they would coincide
+// with the room's own patches). Corners take lo's or hi's coordinates as given, never lo + (hi - lo),
+// so a face at x = hi.x lies exactly in that plane.
+void cuboid(Geometry& g, const Vec3& lo, const Vec3& hi, unsigned faces, int surface) {
+    auto c = [&](int ix, int iy, int iz) {
+        return Vec3(ix ? hi.x : lo.x, iy ? hi.y : lo.y, iz ? hi.z : lo.z);
+    };
+    if (faces & kBoxX0) g.polygon({c(0, 0, 0), c(0, 0, 1), c(0, 1, 1), c(0, 1, 0)}, surface);  // z × y = -x
+    if (faces & kBoxX1) g.polygon({c(1, 0, 0), c(1, 1, 0), c(1, 1, 1), c(1, 0, 1)}, surface);  // y × z = +x
+    if (faces & kBoxY0) g.polygon({c(0, 0, 0), c(1, 0, 0), c(1, 0, 1), c(0, 0, 1)}, surface);  // x × z = -y
+    if (faces & kBoxY1) g.polygon({c(0, 1, 0), c(0, 1, 1), c(1, 1, 1), c(1, 1, 0)}, surface);  // z × x = +y
+    if (faces & kBoxZ0) g.polygon({c(0, 0, 0), c(0, 1, 0), c(1, 1, 0), c(1, 0, 0)}, surface);  // y × x = -z
+    if (faces & kBoxZ1) g.polygon({c(0, 0, 1), c(1, 0, 1), c(1, 1, 1), c(0, 1, 1)}, surface);  // x × y = +z
+}
+
+// The six faces of the closed room [0,lx]x[0,ly]x[0,lz], each n x n patches, normals inward, in the
+// order x0, x1, y0, y1, z0, z1 under the given surface names.
+void room(Geometry& g, double lx, double ly, double lz, int n, const std::array<const char*, 6>& names) {
+    const Vec3 x{lx, 0, 0}, y{0, ly, 0}, z{0, 0, lz};
+    g.grid(kO, y, z, n, n, g.surface(names[0]));  // x = 0, normal +x
+    g.grid(x, z, y, n, n, g.surface(names[1]));   // x = lx, normal -x
+    g.grid(kO, z, x, n, n, g.surface(names[2]));  // y = 0, normal +y
+    g.grid(y, x, z, n, n, g.surface(names[3]));   // y = ly, normal -y
+    g.grid(kO, x, y, n, n, g.surface(names[4]));  // z = 0, normal +z
+    g.grid(z, y, x, n, n, g.surface(names[5]));   // z = lz, normal -z
+}
+
 void buildCube(const Params& p, Geometry& g) {
-    const int n = p.integer("n");
-    g.grid(kO, kY, kZ, n, n, g.surface("x0"));  // x = 0, normal +x
-    g.grid(kX, kZ, kY, n, n, g.surface("x1"));  // x = 1, normal -x
-    g.grid(kO, kZ, kX, n, n, g.surface("y0"));  // y = 0, normal +y
-    g.grid(kY, kX, kZ, n, n, g.surface("y1"));  // y = 1, normal -y
-    g.grid(kO, kX, kY, n, n, g.surface("z0"));  // z = 0, normal +z
-    g.grid(kZ, kY, kX, n, n, g.surface("z1"));  // z = 1, normal -z
+    room(g, 1.0, 1.0, 1.0, p.integer("n"), {"x0", "x1", "y0", "y1", "z0", "z1"});
+    const double side = p.real("box");
+    if (side > 0.0) {
+        const double lo = 0.5 - 0.5 * side, hi = 0.5 + 0.5 * side;
+        cuboid(g, {lo, lo, lo}, {hi, hi, hi}, kAllBoxFaces, g.surface("box"));
+    }
+}
+
+// A piece of furniture of builtin:furnished-room: the box [lo, hi] in metres and the faces it shows.
+struct Furniture {
+    const char* name;
+    Vec3 lo, hi;
+    unsigned faces;
+};
+
+// Every piece but the shelf stands on the floor (no bottom face); the cabinet, bed, sofa and shelf
+// stand against a wall (no face there). Pieces are at least 0.2 m apart.
+const std::array<Furniture, 5> kFurniture{{
+    {"table", {1.2, 1.3, 0.0}, {2.6, 2.1, 0.75}, kAllBoxFaces & ~kBoxZ0},
+    {"cabinet", {0.0, 1.0, 0.0}, {0.6, 2.2, 2.0}, kAllBoxFaces & ~(kBoxZ0 | kBoxX0)},
+    {"bed", {2.8, 2.4, 0.0}, {4.8, 4.0, 0.5}, kAllBoxFaces & ~(kBoxZ0 | kBoxY1)},
+    {"sofa", {1.0, 0.0, 0.0}, {3.0, 0.9, 0.8}, kAllBoxFaces & ~(kBoxZ0 | kBoxY0)},
+    {"shelf", {4.7, 0.5, 1.4}, {5.0, 2.0, 1.7}, kAllBoxFaces & ~kBoxX1},
+}};
+
+void buildFurnishedRoom(const Params& p, Geometry& g) {
+    room(g, 5.0, 4.0, 3.0, p.integer("n"), {"wall_x0", "wall_x1", "wall_y0", "wall_y1", "floor", "ceiling"});
+    for (const Furniture& f : kFurniture) cuboid(g, f.lo, f.hi, f.faces, g.surface(f.name));
 }
 
 // A box standing on z = 0: square footprint of side `side` centred at (cx, cy), turned by `degrees`
@@ -262,11 +322,18 @@ std::vector<ParamSpec> commonParams() {
 const std::vector<SceneDef>& sceneDefs() {
     static const std::vector<SceneDef> defs = [] {
         std::vector<SceneDef> d;
+        ParamSpec boxSide{"box", 0.0, "0",
+                          "side of a centred axis-aligned box inside the cube, an obstruction (0: none)"};
+        boxSide.lo = 0.0;
+        boxSide.hi = 1.0;
+        boxSide.hiOpen = true;
         d.push_back({"cube",
                      "Closed unit cube [0,1]^3, all normals inward, each face split into n x n squares. "
                      "Patches face by face in the order x0, x1, y0, y1, z0, z1 (surfaces named by face: "
-                     "x0 is the face x = 0), row by row within a face.",
-                     {integerParam("n", 1, 1, 200, "squares along each edge of a face")},
+                     "x0 is the face x = 0), row by row within a face. box=S > 0 appends the 6 faces of "
+                     "the box [0.5-S/2, 0.5+S/2]^3 (surface box), one patch each, outward normals, in "
+                     "the same face order: it hides parts of the cube from one another.",
+                     {integerParam("n", 1, 1, 200, "squares along each edge of a face"), boxSide},
                      buildCube});
         d.push_back({"cornell",
                      "Cornell-box-like room [0,1]^3, z up, open on the side y = 0 (where the camera "
@@ -344,6 +411,19 @@ const std::vector<SceneDef>& sceneDefs() {
                           positiveParam("l", 1.0, "length of the common edge")},
                          buildHinge});
         }
+        d.push_back({"furnished-room",
+                     "Closed room [0,5]x[0,4]x[0,3] (metres, z up), normals inward: walls wall_x0 (x=0), "
+                     "wall_x1 (x=5), wall_y0 (y=0), wall_y1 (y=4), then floor (z=0) and ceiling (z=3), "
+                     "each split into n x n rectangles, in that order. Then five pieces of furniture, "
+                     "boxes with one patch per face, outward normals, faces in the order x0, x1, y0, y1, "
+                     "z0, z1, each piece its own surface: table [1.2,2.6]x[1.3,2.1]x[0,0.75] on the floor "
+                     "(5 faces); cabinet [0,0.6]x[1,2.2]x[0,2] on the floor against wall_x0 (4); bed "
+                     "[2.8,4.8]x[2.4,4]x[0,0.5] on the floor against wall_y1 (4); sofa [1,3]x[0,0.9]x[0,0.8] "
+                     "on the floor against wall_y0 (4); shelf [4.7,5]x[0.5,2]x[1.4,1.7] on wall_x1 (5). "
+                     "Faces resting on the floor or a wall are left out; the room's patches under them "
+                     "are not cut, so their covered parts see nothing. 6n^2 + 22 patches.",
+                     {integerParam("n", 4, 1, 200, "rectangles along each edge of a wall, the floor, the ceiling")},
+                     buildFurnishedRoom});
         for (SceneDef& def : d)
             for (ParamSpec& c : commonParams()) def.params.push_back(std::move(c));
         return d;

@@ -124,7 +124,8 @@ TEST_F(Cli, HelpExplainsEveryOption) {
     for (const char* opt : {"--at", "--normal", "--method"}) EXPECT_NE(p.out.find(opt), std::string::npos) << opt;
     const auto s = ff("scenes");
     EXPECT_EQ(s.exitCode, 0);
-    for (const char* name : {"cornell", "cube", "parallel-squares", "perpendicular-squares", "coaxial-disks"})
+    for (const char* name :
+         {"cornell", "cube", "parallel-squares", "perpendicular-squares", "coaxial-disks", "furnished-room"})
         EXPECT_NE(s.out.find(std::string("builtin:") + name), std::string::npos) << name;
 }
 

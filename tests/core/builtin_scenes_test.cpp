@@ -1,6 +1,7 @@
 // Built-in scenes: counts, areas, orientation, exactness under translation, and every spec error.
 #include "core/builtin_scenes.h"
 
+#include <glm/common.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -70,7 +71,8 @@ TEST(BuiltinScenes, ListingNamesEveryScene) {
                 << info.name << " lacks " << common;
     }
     EXPECT_EQ(names, (std::vector<std::string>{"cube", "cornell", "parallel-squares", "perpendicular-squares",
-                                               "coaxial-disks", "tetrahedron", "prism", "hinge"}));
+                                               "coaxial-disks", "tetrahedron", "prism", "hinge",
+                                               "furnished-room"}));
 }
 
 class EveryBuiltin : public testing::TestWithParam<BuiltinSceneInfo> {};
@@ -126,6 +128,129 @@ TEST(BuiltinScenes, CubeSubdividedIsClosedAndFacesInward) {
     EXPECT_EQ(s.patches[0].vertices[0], Vec3(0, 0, 0));
     EXPECT_EQ(s.patches[0].vertices[2], Vec3(0, 1.0 / 3, 1.0 / 3));
     for (const Patch& p : s.patches) EXPECT_NEAR(p.area, 1.0 / 9, 1e-15);
+}
+
+TEST(BuiltinScenes, CubeBoxIsAppendedAndLeavesTheCubeBitForBit) {
+    const Scene plain = makeBuiltinScene("builtin:cube?n=3");
+    expectSameRelativeGeometry(makeBuiltinScene("builtin:cube?n=3&box=0"), plain);
+    const Scene s = makeBuiltinScene("builtin:cube?n=3&box=0.3");
+    ASSERT_EQ(s.patches.size(), 54u + 6u);
+    EXPECT_EQ(s.surfaces, (std::vector<std::string>{"x0", "x1", "y0", "y1", "z0", "z1", "box"}));
+    for (size_t k = 0; k < 54; ++k) {
+        EXPECT_EQ(s.patches[k].vertices, plain.patches[k].vertices) << k;
+        EXPECT_EQ(s.patches[k].vertexIds, plain.patches[k].vertexIds) << k;
+    }
+    // Faces x0, x1, y0, y1, z0, z1 of [0.35, 0.65]^3, outward, so the normal's axis and sign follow
+    // from the face's place in the order.
+    const std::vector<std::string> names = surfaceOfEachPatch(s);
+    for (size_t f = 0; f < 6; ++f) {
+        const Patch& p = s.patches[54 + f];
+        EXPECT_EQ(names[54 + f], "box");
+        Vec3 outward{0.0};
+        outward[static_cast<int>(f / 2)] = f % 2 == 0 ? -1.0 : 1.0;
+        EXPECT_EQ(p.normal, outward) << f;
+        EXPECT_NEAR(length(p.centroid - (Vec3(0.5) + 0.15 * outward)), 0.0, 1e-15) << f;
+        EXPECT_NEAR(p.area, 0.09, 1e-15) << f;  // 0.3^2, rounded twice
+        for (const Vec3& v : p.vertices)
+            for (int a = 0; a < 3; ++a) EXPECT_NEAR(std::abs(v[a] - 0.5), 0.15, 1e-15) << f;
+    }
+    // The box is closed too: its area vectors cancel, and so do the cube's.
+    EXPECT_NEAR(length(totalAreaVector(s)), 0.0, 1e-14);
+    EXPECT_NEAR(totalArea(s), 6.0 + 6 * 0.09, 1e-13);
+}
+
+// The box [lo, hi] of the patches of one surface.
+std::pair<Vec3, Vec3> boundsOfSurface(const Scene& s, const std::string& name) {
+    Vec3 lo(1e300), hi(-1e300);
+    for (const Patch& p : s.patches)
+        if (s.surfaces[static_cast<size_t>(p.surface)] == name)
+            for (const Vec3& v : p.vertices) {
+                lo = glm::min(lo, v);
+                hi = glm::max(hi, v);
+            }
+    return {lo, hi};
+}
+
+TEST(BuiltinScenes, FurnishedRoomHasFurnitureOnTheFloorAndAgainstWalls) {
+    const int n = 3;
+    const Scene s = makeBuiltinScene("builtin:furnished-room?n=3");
+    ASSERT_EQ(s.patches.size(), 6u * n * n + 22u);
+    EXPECT_EQ(s.surfaces, (std::vector<std::string>{"wall_x0", "wall_x1", "wall_y0", "wall_y1", "floor", "ceiling",
+                                                    "table", "cabinet", "bed", "sofa", "shelf"}));
+    // The room: a closed 5 x 4 x 3 box, its patches facing the middle, 2 (20 + 15 + 12) m^2.
+    const std::vector<std::string> names = surfaceOfEachPatch(s);
+    double roomArea = 0.0;
+    Vec3 roomAreaVector{0.0};
+    for (size_t k = 0; k < 6u * n * n; ++k) {
+        const Patch& p = s.patches[k];
+        EXPECT_EQ(names[k], s.surfaces[k / (n * n)]) << k;
+        EXPECT_LT(dot(p.normal, p.centroid - Vec3(2.5, 2.0, 1.5)), 0.0) << k;
+        roomArea += p.area;
+        roomAreaVector += p.area * p.normal;
+    }
+    EXPECT_NEAR(roomArea, 94.0, 1e-12);
+    EXPECT_NEAR(length(roomAreaVector), 0.0, 1e-12);
+    EXPECT_EQ(s.patches[4 * n * n].normal, Vec3(0, 0, 1));  // the floor's first patch
+
+    // Each piece: its faces point away from its middle, and the faces it lacks are the ones that rest
+    // on the floor or a wall, which its bounds touch.
+    struct Piece {
+        std::string name;
+        size_t faces;
+        double area;  // of the faces shown, m^2
+    };
+    const std::vector<Piece> pieces{{"table", 5, 1.4 * 0.8 + 2 * 0.75 * (1.4 + 0.8)},
+                                    {"cabinet", 4, 0.6 * 1.2 + 2 * 2.0 * 0.6 + 2.0 * 1.2},
+                                    {"bed", 4, 2.0 * 1.6 + 2 * 0.5 * 1.6 + 0.5 * 2.0},
+                                    {"sofa", 4, 2.0 * 0.9 + 2 * 0.8 * 0.9 + 0.8 * 2.0},
+                                    {"shelf", 5, 2 * 0.3 * 1.5 + 2 * 0.3 * 0.3 + 0.3 * 1.5}};
+    size_t next = 6u * n * n;
+    for (const Piece& piece : pieces) {
+        SCOPED_TRACE(piece.name);
+        const auto [lo, hi] = boundsOfSurface(s, piece.name);
+        const Vec3 middle = 0.5 * (lo + hi);
+        double area = 0.0;
+        for (size_t f = 0; f < piece.faces; ++f, ++next) {
+            const Patch& p = s.patches[next];
+            ASSERT_EQ(names[next], piece.name);
+            EXPECT_GT(dot(p.normal, p.centroid - middle), 0.0) << next;
+            area += p.area;
+            for (const Vec3& v : p.vertices)  // inside the room
+                for (int a = 0; a < 3; ++a) {
+                    EXPECT_GE(v[a], 0.0);
+                    EXPECT_LE(v[a], Vec3(5, 4, 3)[a]);
+                }
+        }
+        EXPECT_NEAR(area, piece.area, 1e-14);
+        // No face lies where the piece touches the room.
+        for (size_t k = 6u * n * n; k < s.patches.size(); ++k) {
+            if (names[k] != piece.name) continue;
+            const Vec3& c = s.patches[k].centroid;
+            EXPECT_FALSE(lo.z == 0.0 && c.z == 0.0) << "face on the floor";
+            EXPECT_FALSE(lo.x == 0.0 && c.x == 0.0) << "face on wall_x0";
+            EXPECT_FALSE(hi.x == 5.0 && c.x == 5.0) << "face on wall_x1";
+            EXPECT_FALSE(lo.y == 0.0 && c.y == 0.0) << "face on wall_y0";
+            EXPECT_FALSE(hi.y == 4.0 && c.y == 4.0) << "face on wall_y1";
+        }
+    }
+    EXPECT_EQ(next, s.patches.size());
+    // The adjacent-obstruction cases the scene is for: on the floor, against a wall, both, and only
+    // against a wall (the shelf).
+    EXPECT_EQ(boundsOfSurface(s, "table").first.z, 0.0);
+    EXPECT_EQ(boundsOfSurface(s, "cabinet").first, Vec3(0.0, 1.0, 0.0));
+    EXPECT_EQ(boundsOfSurface(s, "bed").second.y, 4.0);
+    EXPECT_EQ(boundsOfSurface(s, "sofa").first.y, 0.0);
+    EXPECT_EQ(boundsOfSurface(s, "shelf").second.x, 5.0);
+    EXPECT_GT(boundsOfSurface(s, "shelf").first.z, 0.0);
+    // Pieces are apart: for every two, some axis separates their boxes by at least 0.2 m.
+    for (size_t a = 0; a < pieces.size(); ++a)
+        for (size_t b = a + 1; b < pieces.size(); ++b) {
+            const auto [loA, hiA] = boundsOfSurface(s, pieces[a].name);
+            const auto [loB, hiB] = boundsOfSurface(s, pieces[b].name);
+            double gap = -1e300;
+            for (int k = 0; k < 3; ++k) gap = std::max({gap, loB[k] - hiA[k], loA[k] - hiB[k]});
+            EXPECT_GE(gap, 0.2 - 1e-15) << pieces[a].name << " and " << pieces[b].name;
+        }
 }
 
 TEST(BuiltinScenes, CornellRoomIsOpenAtYZeroAndFacesInward) {
@@ -294,7 +419,7 @@ TEST_P(BuiltinSpecError, NamesTheSpecAndTheProblem) {
 
 const std::string kAllNames =
     "valid names: cube, cornell, parallel-squares, perpendicular-squares, coaxial-disks, tetrahedron, prism, "
-    "hinge";
+    "hinge, furnished-room";
 
 INSTANTIATE_TEST_SUITE_P(
     Builtin, BuiltinSpecError,
@@ -304,7 +429,7 @@ INSTANTIATE_TEST_SUITE_P(
         SpecError{"builtin:Cube", "unknown built-in scene 'Cube'"},
         SpecError{"cube", "not a built-in scene (expected builtin:NAME"},
         SpecError{"builtin:cube?m=2",
-                  "unknown parameter 'm' for builtin:cube; valid parameters: n, tx, ty, tz, scale"},
+                  "unknown parameter 'm' for builtin:cube; valid parameters: n, box, tx, ty, tz, scale"},
         SpecError{"builtin:tetrahedron?n=3",
                   "unknown parameter 'n' for builtin:tetrahedron; valid parameters: tx, ty, tz, scale"},
         SpecError{"builtin:cube?n=abc",
@@ -315,6 +440,12 @@ INSTANTIATE_TEST_SUITE_P(
         SpecError{"builtin:cube?n=201", "bad value for 'n': 201 is out of range"},
         SpecError{"builtin:cube?n=99999999999999999999",
                   "bad value for 'n': '99999999999999999999' is out of range"},
+        SpecError{"builtin:cube?box=1", "bad value for 'box': 1 is out of range; box must be >= 0 and < 1"},
+        SpecError{"builtin:cube?box=-0.1", "bad value for 'box': -0.1 is out of range"},
+        SpecError{"builtin:furnished-room?n=0",
+                  "bad value for 'n': 0 is out of range; n must be an integer from 1 to 200"},
+        SpecError{"builtin:furnished-room?box=0.3",
+                  "unknown parameter 'box' for builtin:furnished-room; valid parameters: n, tx, ty, tz, scale"},
         SpecError{"builtin:cornell?blocks=2",
                   "bad value for 'blocks': 2 is out of range; blocks must be an integer from 0 to 1"},
         SpecError{"builtin:prism?n=2",
