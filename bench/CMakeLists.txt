@@ -12,3 +12,6 @@ if(FF_WITH_EMBREE)
     target_link_libraries(ff_bench_rays PRIVATE ff::raster)
   endif()
 endif()
+# formfactor against View3D 3.2 (an external executable given with --view3d; not built here).
+add_executable(ff_bench_view3d bench_view3d.cpp)
+target_link_libraries(ff_bench_view3d PRIVATE ff::core ff_warnings)
