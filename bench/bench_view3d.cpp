@@ -57,6 +57,7 @@
 #include "core/builtin_scenes.h"
 #include "core/matrix.h"
 #include "io/matrix_writer.h"
+#include "io/view3d_file.h"
 
 using namespace ff;
 namespace fs = std::filesystem;
@@ -240,6 +241,27 @@ std::string readFile(const fs::path& path) {
     return s.str();
 }
 
+// The 1-minute load average: the machine may be shared, and timings are only as steady as it is.
+double loadAverage() {
+    std::ifstream in("/proc/loadavg");
+    double load = NAN;
+    in >> load;
+    return load;
+}
+
+std::string cpuModel() {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos)
+            return line.substr(line.find(':') + 2);
+    return "unknown CPU";
+}
+
+std::string firstLine(const fs::path& path) {
+    const std::string text = readFile(path);
+    return text.substr(0, text.find('\n'));
+}
+
 std::string lastLine(const fs::path& path) {
     std::string text = readFile(path);
     while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
@@ -269,49 +291,19 @@ void writeVs3WithControls(const std::string& vs3, const fs::path& path, double e
     if (!written) throw std::runtime_error("no F record in the converted .vs3");
 }
 
-// View3D's text output: a header "PROGRAM VERSION OUT ENCL EMIT N", N areas, N rows of N factors, N
-// emissivities, all whitespace-separated.
-std::optional<Matrix> readView3DText(const fs::path& path, size_t n, std::string* problem) {
-    std::ifstream in(path);
-    std::string program, version;
-    long long format = 0, encl = 0, emit = 0, count = 0;
-    if (!(in >> program >> version >> format >> encl >> emit >> count)) {
-        *problem = "no View3D header in " + path.string();
+// Either form of View3D's output (text from formfactor, binary from View3D), checked against N.
+std::optional<Matrix> readView3DOutput(const fs::path& path, size_t n, std::string* problem) {
+    try {
+        View3DFile file = readView3DFile(path.string());
+        if (file.f.n != n) {
+            *problem = path.string() + " has " + std::to_string(file.f.n) + " surfaces, expected " + std::to_string(n);
+            return std::nullopt;
+        }
+        return std::move(file.f);
+    } catch (const std::exception& e) {
+        *problem = e.what();
         return std::nullopt;
     }
-    if (count != static_cast<long long>(n)) {
-        *problem = path.string() + " has " + std::to_string(count) + " surfaces, expected " + std::to_string(n);
-        return std::nullopt;
-    }
-    double skip = 0.0;
-    for (size_t k = 0; k < n; ++k) in >> skip;  // areas
-    Matrix f(n);
-    for (double& v : f.values) in >> v;
-    if (!in) {
-        *problem = "truncated or malformed factors in " + path.string();
-        return std::nullopt;
-    }
-    return f;
-}
-
-// View3D's binary output (out=1, SaveF1): a 32-byte header, N float areas, N rows of N float factors,
-// N float emissivities.
-std::optional<Matrix> readView3DBinary(const fs::path& path, size_t n, std::string* problem) {
-    const std::string bytes = readFile(path);
-    const size_t expected = 32 + 4 * (n + n * n + n);
-    if (bytes.size() != expected) {
-        *problem = path.string() + ": " + std::to_string(bytes.size()) + " bytes, expected " + std::to_string(expected);
-        return std::nullopt;
-    }
-    Matrix f(n);
-    const char* p = bytes.data() + 32 + 4 * n;
-    for (double& v : f.values) {
-        float x = 0.0f;
-        std::memcpy(&x, p, 4);
-        p += 4;
-        v = x;
-    }
-    return f;
 }
 
 // ---- errors --------------------------------------------------------------------------------------
@@ -447,6 +439,7 @@ struct ToolRun {
     std::string threads;
     Run run;
     int runs = 0;
+    double load = NAN;  // 1-minute load average just before the run
     bool ok = false;
     std::string problem;
     Errors errors;
@@ -476,6 +469,8 @@ public:
         fs::create_directories(work_);
         work_ = fs::canonical(work_);
         const unsigned cores = std::thread::hardware_concurrency();
+        std::printf("machine:    %s, %u hardware threads, load average %.2f\n", cpuModel().c_str(), cores,
+                    loadAverage());
         std::printf("formfactor: %s (--threads 0: %u threads)\nView3D:     %s (serial)\nscratch:    %s\n\n",
                     o_.formfactor.c_str(), cores, o_.view3d.empty() ? "(not given)" : o_.view3d.c_str(),
                     work_.c_str());
@@ -501,8 +496,7 @@ public:
                      "rms_err,max_rowsum_err,max_closure_err,max_over_unobstructed,reference,reference_trusted,"
                      "reference_status,reference_seconds,ref_stated_error,ref_closure_err,ref_max_over_unobstructed,"
                      "crosscheck,crosscheck_seconds,crosscheck_max_diff,crosscheck_max_sigma,crosscheck_closure_err,"
-                     "crosscheck_disagreeing,"
-                     "cores\n");
+                     "crosscheck_disagreeing,cores,loadavg_1min\n");
         std::vector<std::string> table;
         for (const Room& room : rooms) {
             std::printf("== %s (%s)\n", room.name.c_str(), room.spec.c_str());
@@ -565,7 +559,7 @@ private:
             const Run v = runOnce({o_.formfactor, "view3d", in.string(), out.string(), "--threads", "0"}, dir,
                                   (dir / "reference_view3d").string(), o_.timeout);
             std::optional<Matrix> f;
-            if (v.status == 0) f = readView3DText(out, n, &problem);
+            if (v.status == 0) f = readView3DOutput(out, n, &problem);
             if (!f) {
                 r.status = "no reference: formfactor view3d at eps 1e-10 failed (" +
                            (problem.empty() ? lastLine(dir / "reference_view3d.err") : problem) + ")";
@@ -574,7 +568,7 @@ private:
             }
             r.f = *f;
             r.source = "formfactor view3d eps=1e-10 (text; compute --method adaptive: " +
-                       lastLine(dir / "reference_adaptive.err") + ")";
+                       firstLine(dir / "reference_adaptive.err") + ")";
             r.statedError = 1e-10;
         }
         r.seconds = since(t0);
@@ -657,10 +651,11 @@ private:
         const std::vector<std::string> args =
             ours ? std::vector<std::string>{o_.formfactor, "view3d", in.string(), out.string(), "--threads", "0"}
                  : std::vector<std::string>{o_.view3d, in.string(), out.string()};
+        t.load = loadAverage();
         t.run = runTimed(args, c.dir, (c.dir / stem).string(), o_.timeout, &t.runs);
         std::optional<Matrix> f;
         if (t.run.status == 0) {
-            f = ours ? readView3DText(out, c.n, &t.problem) : readView3DBinary(out, c.n, &t.problem);
+            f = readView3DOutput(out, c.n, &t.problem);
         } else {
             t.problem = "exit " + std::to_string(t.run.status) + ": " + lastLine(c.dir / (std::string(stem) + ".err"));
         }
@@ -676,8 +671,8 @@ private:
                 result = "max err " + fmt(t.errors.maxAbs) + ", rms " + fmt(t.errors.rms) + ", row sum " +
                          fmt(t.errors.maxRowSum) + ", " + result;
         }
-        std::printf("   %-10s eps %-6s %8.3f s (%d run%s, %.0f MiB) %s\n", tool.c_str(), fmt(eps).c_str(),
-                    t.run.seconds, t.runs, t.runs > 1 ? "s, median" : "", t.run.peakRssMiB, result.c_str());
+        std::printf("   %-10s eps %-6s %8.3f s (%d run%s, %.0f MiB, load %.1f) %s\n", tool.c_str(), fmt(eps).c_str(),
+                    t.run.seconds, t.runs, t.runs > 1 ? "s, median" : "", t.run.peakRssMiB, t.load, result.c_str());
         std::fflush(stdout);
         return t;
     }
@@ -717,6 +712,7 @@ private:
             num(ref.crosscheckClosure),
             ref.crosscheckSamples ? std::to_string(ref.beyondCrosscheck) : "",
             std::to_string(cores),
+            fmt(t.load, "%.2f"),
         };
         std::string line;
         for (const std::string& f : fields) line += (line.empty() ? "" : ",") + f;
@@ -742,9 +738,14 @@ private:
         if (convert.status != 0) {
             const std::string why = "formfactor convert failed: " + lastLine(dir / "convert.err");
             std::printf("   %s\n", why.c_str());
-            std::fprintf(csv, "%s,%s,%zu,%d,convert,,,,,,%s%s\n", csvQuote(room.name).c_str(),
-                         csvQuote(room.spec).c_str(), n, obstructed ? 1 : 0, csvQuote(why).c_str(),
-                         std::string(18, ',').c_str());
+            Reference none;
+            none.status = "no reference: nothing was run";
+            ToolRun failed;
+            failed.tool = "convert";
+            failed.run = convert;
+            failed.runs = 1;
+            failed.problem = why;
+            writeCsvRow(csv, {room, n, dir, "", exact, expected, none}, obstructed, failed, cores);
             table.push_back("| " + room.name + " | " + std::to_string(n) + " | convert failed | | | | |");
             return;
         }
@@ -779,17 +780,24 @@ private:
     static std::string tableRow(const Room& room, size_t n, const Reference& ref, const std::vector<ToolRun>& runs) {
         const ToolRun *v4 = find(runs, "View3D", 1e-4), *f4 = find(runs, "formfactor", 1e-4),
                       *v6 = find(runs, "View3D", 1e-6), *f8 = find(runs, "formfactor", 1e-8);
+        // The floors of issue 7. Without a trusted reference the error is judged by the closure, which
+        // needs none; a time counts only for an answer whose rows close (within 1e-6 at eps 1e-8: far
+        // above that run's tolerance, far below a missed obstruction).
         std::string floors;
         if (v4 && f4 && v4->ok && f4->ok) {
             floors += f4->run.seconds <= v4->run.seconds ? "1e-4 as fast ✓" : "1e-4 slower ✗";
             if (ref.trusted)
                 floors += f4->errors.maxAbs < v4->errors.maxAbs ? ", smaller error ✓" : ", larger error ✗";
             else
-                floors += ", error unjudged (no trusted reference)";
+                floors += f4->closure < v4->closure ? ", smaller closure ✓" : ", larger closure ✗";
         }
         if (v6 && f8 && v6->ok && f8->ok) {
             const double ratio = f8->run.seconds / v6->run.seconds;
-            floors += "; 1e-8 at " + fmt(ratio, "%.2g") + "× View3D 1e-6 " + (ratio < 5.0 ? "✓" : "✗");
+            floors += "; 1e-8 at " + fmt(ratio, "%.2g") + "× View3D 1e-6";
+            if (f8->closure > 1e-6)
+                floors += " ✗ (its rows miss their sums by " + fmt(f8->closure, "%.1e") + ")";
+            else
+                floors += ratio < 5.0 ? " ✓" : " ✗";
         }
         if (floors.empty()) floors = "–";
         return "| " + room.name + " | " + std::to_string(n) + " | " + cell(v4, ref.trusted) + " | " +
