@@ -41,11 +41,14 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <condition_variable>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -170,18 +173,19 @@ Options parseOptions(int argc, char** argv) {
 
 struct Run {
     int status = -1;       // exit code, or 128 + signal
+    bool timedOut = false;  // killed by the watchdog
     double seconds = 0.0;  // wall clock, fork to wait4
     double peakRssMiB = 0.0;
 };
 
-// Runs argv[0] with its stdout and stderr in `logStem`.out/.err, in `cwd`. The CPU-time limit
-// (timeout x cores) stops a run that hangs: wall-clock watchdogs would need a second thread per call.
+// Runs argv[0] with its stdout and stderr in `logStem`.out/.err, in `cwd`. A watchdog thread kills
+// the child after `timeout` seconds of wall clock; the parent blocks in wait4, so the time measured is
+// the child's own.
 Run runOnce(const std::vector<std::string>& args, const fs::path& cwd, const std::string& logStem, double timeout) {
     std::vector<char*> argv;
     for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
     argv.push_back(nullptr);
     const std::string outPath = logStem + ".out", errPath = logStem + ".err";
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const auto t0 = Clock::now();
     const pid_t pid = fork();
     if (pid < 0) {
@@ -197,12 +201,35 @@ Run runOnce(const std::vector<std::string>& args, const fs::path& cwd, const std
         dup2(err, 2);
         const int devnull = open("/dev/null", O_RDONLY);
         if (devnull >= 0) dup2(devnull, 0);  // View3D asks for file names interactively when it has none
-        const rlim_t cpu = static_cast<rlim_t>(timeout * cores) + 1;
-        const rlimit limit{cpu, cpu + 5};
-        setrlimit(RLIMIT_CPU, &limit);
         execvp(argv[0], argv.data());
         _exit(127);
     }
+    std::mutex mutex;
+    std::condition_variable finished;
+    bool done = false, killed = false;
+    std::thread watchdog([&] {
+        std::unique_lock lock(mutex);
+        if (!finished.wait_for(lock, std::chrono::duration<double>(timeout), [&] { return done; })) {
+            kill(pid, SIGKILL);
+            killed = true;
+        }
+    });
+    // Wait for the exit without reaping, so the watchdog can never signal a recycled pid.
+    siginfo_t info{};
+    while (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) < 0) {
+        if (errno != EINTR) {
+            std::perror("waitid");
+            std::exit(1);
+        }
+    }
+    Run r;
+    r.seconds = since(t0);
+    {
+        std::lock_guard lock(mutex);
+        done = true;
+    }
+    finished.notify_one();
+    watchdog.join();
     int status = 0;
     rusage usage{};
     while (wait4(pid, &status, 0, &usage) < 0) {
@@ -211,9 +238,8 @@ Run runOnce(const std::vector<std::string>& args, const fs::path& cwd, const std
             std::exit(1);
         }
     }
-    Run r;
-    r.seconds = since(t0);
     r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.timedOut = killed;
     r.peakRssMiB = static_cast<double>(usage.ru_maxrss) / 1024.0;  // kB on Linux
     return r;
 }
@@ -421,7 +447,7 @@ struct Room {
 
 struct Reference {
     Matrix f;
-    std::string source;  // how it was computed
+    std::string source = "none";  // how it was computed
     bool trusted = false;
     std::string status;
     double seconds = 0.0;
@@ -549,6 +575,12 @@ private:
                                       "1e-10", "--threads", "0", "--output", npy.string(), "--quiet"},
                                      dir, (dir / "reference_adaptive").string(), o_.timeout);
         std::string problem;
+        if (adaptive.timedOut) {
+            r.status = "no reference: compute --method adaptive --tolerance 1e-10 timed out after " + fmt(o_.timeout) +
+                       " s";
+            r.f = Matrix(n);
+            return r;
+        }
         if (adaptive.status == 0) {
             r.f = readMatrix(npy.string());
             r.source = "formfactor compute --method adaptive --tolerance 1e-10 (binary64)";
@@ -562,7 +594,9 @@ private:
             if (v.status == 0) f = readView3DOutput(out, n, &problem);
             if (!f) {
                 r.status = "no reference: formfactor view3d at eps 1e-10 failed (" +
-                           (problem.empty() ? lastLine(dir / "reference_view3d.err") : problem) + ")";
+                           (v.timedOut ? "timed out after " + fmt(o_.timeout) + " s"
+                                       : problem.empty() ? lastLine(dir / "reference_view3d.err") : problem) +
+                           ")";
                 r.f = Matrix(n);
                 return r;
             }
@@ -588,7 +622,8 @@ private:
         r.closure = closureError(r.f, expected);
         if (c.status != 0) {
             r.status = "not trusted: the contour+visibility cross-check failed (" +
-                       lastLine(dir / "crosscheck.err") + ")";
+                       (c.timedOut ? "timed out after " + fmt(o_.timeout) + " s" : lastLine(dir / "crosscheck.err")) +
+                       ")";
             return r;
         }
         // An entry disagrees when |R - R_cv| > 3 sigma + F_unobstructed / K: sigma is zero where all
@@ -657,7 +692,9 @@ private:
         if (t.run.status == 0) {
             f = readView3DOutput(out, c.n, &t.problem);
         } else {
-            t.problem = "exit " + std::to_string(t.run.status) + ": " + lastLine(c.dir / (std::string(stem) + ".err"));
+            t.problem = t.run.timedOut ? "timed out after " + fmt(o_.timeout) + " s"
+                                       : "exit " + std::to_string(t.run.status) + ": " +
+                                             lastLine(c.dir / (std::string(stem) + ".err"));
         }
         if (f) {
             t.ok = true;
@@ -772,7 +809,7 @@ private:
     // "time s, max error" against a trusted reference, else "time s, closure C" (marked: no reference).
     static std::string cell(const ToolRun* t, bool trusted) {
         if (!t) return "–";
-        if (!t->ok) return "failed";
+        if (!t->ok) return t->run.timedOut ? "timed out" : "failed";
         return fmt(t->run.seconds, "%.3g") + " s, " +
                (trusted ? fmt(t->errors.maxAbs, "%.1e") : "closure " + fmt(t->closure, "%.1e") + "*");
     }
@@ -784,6 +821,7 @@ private:
         // needs none; a time counts only for an answer whose rows close (within 1e-6 at eps 1e-8: far
         // above that run's tolerance, far below a missed obstruction).
         std::string floors;
+        if (f4 && f4->run.timedOut) floors += "1e-4 timed out ✗";
         if (v4 && f4 && v4->ok && f4->ok) {
             floors += f4->run.seconds <= v4->run.seconds ? "1e-4 as fast ✓" : "1e-4 slower ✗";
             if (ref.trusted)
@@ -791,6 +829,7 @@ private:
             else
                 floors += f4->closure < v4->closure ? ", smaller closure ✓" : ", larger closure ✗";
         }
+        if (f8 && f8->run.timedOut) floors += std::string(floors.empty() ? "" : "; ") + "1e-8 timed out ✗";
         if (v6 && f8 && v6->ok && f8->ok) {
             const double ratio = f8->run.seconds / v6->run.seconds;
             floors += "; 1e-8 at " + fmt(ratio, "%.2g") + "× View3D 1e-6";
