@@ -63,6 +63,13 @@ bool notBehind(std::span<const Vec3> poly, const Vec3& planePoint, const Vec3& n
     return true;
 }
 
+bool sharesVertex(const Patch& a, const Patch& b) {
+    for (int x : a.vertexIds)
+        for (int y : b.vertexIds)
+            if (x == y) return true;
+    return false;
+}
+
 // Convex polygons stored back to back: piece k is v[start[k], start[k+1]).
 struct PolygonPool {
     std::vector<Vec3> v;
@@ -468,7 +475,10 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, double 
         const double centreDistance = length(po.centroid - pq.centroid);
         const double gap = centreDistance - po.radius - pq.radius;
         int order = 0;
-        if (gap > 0.0) {
+        // Rules are also tried on pairs whose bounding spheres overlap if they do not touch (no shared
+        // vertex) and their centres are apart by more than 3/4 of the outer map's size (ρ >= 3): closer,
+        // two low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests).
+        if (gap > 0.0 || (!sharesVertex(po, pq) && 4.0 * centreDistance >= 3.0 * shapes[o].mapRadius)) {
             const double planeTol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
             if (notBehind(po.vertices, pq.centroid, pq.normal, planeTol) &&
                 notBehind(pq.vertices, po.centroid, po.normal, planeTol)) {
