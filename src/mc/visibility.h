@@ -16,8 +16,9 @@
 //     actual error (tests/mc). It is zero when every or no segment is blocked and does not
 //     cover blockers that fall between the sample points.
 //   - Leaving out what a scene does not need: with sceneMayOcclude(scene) false nothing is cast and
-//     the matrix is computePairMatrix's exact one, bit for bit. Otherwise a pair needs visibility only when
-//     some other patch (a) has a bounding box overlapping the interior of the pair's joint bounding box
+//     the matrix is computePairMatrix's exact one, bit for bit. Otherwise (OcclusionCuller in
+//     core/occlusion_culler.h, so that `auto` can ask it without Embree) a pair needs visibility only
+//     when some other patch (a) has a bounding box overlapping the interior of the pair's joint bounding box
 //     (found in a BVH of patch boxes, core/patch_bvh.h), (b) has a vertex strictly in front of both
 //     patches' planes (the segments between facing points lie there), and (c) is not wholly outside any
 //     supporting plane of the pair's convex hull through an edge of one patch and a vertex of the other
@@ -29,24 +30,10 @@
 #include <functional>
 
 #include "core/matrix.h"
-#include "core/patch_bvh.h"
+#include "core/occlusion_culler.h"
 #include "core/scene.h"
 
 namespace ff {
-
-// The conservative test of the header: can a patch other than i and j block a segment between points
-// of i and j that face each other? False is a proof that none can (up to `margin` = 1e-9 of the
-// scene's size, the patches' own planarity slack); true may be a false alarm.
-class OcclusionCuller {
-public:
-    explicit OcclusionCuller(const Scene& scene);
-    bool mayBeOccluded(size_t i, size_t j) const;
-
-private:
-    const Scene& scene_;
-    PatchBoxTree tree_;
-    double margin_;
-};
 
 struct VisibilityOptions {
     int samples = 4;             // K: K×K points per patch, 1..32
