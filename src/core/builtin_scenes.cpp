@@ -240,6 +240,22 @@ void buildHinge(const Params& p, Geometry& g) {
     g.polygon({kO, b * d, b * d + l * kX, l * kX}, g.surface("flap"));  // normal d × x = (0, s, -c)
 }
 
+// The occluded oracle (tests/mc/mc_scenes.h): the blocker's shadow on the target's plane, seen from a
+// floor point x, is the square of centre x (1 - 2/z) and half-width 2h/z; while it lies inside the
+// target for every floor point, F(floor -> target) = F_unoccluded(floor -> target) - F(floor -> blocker)
+// exactly, so the whole matrix has a closed-form reference (the study's occluded reference is tested
+// against it).
+void buildBlocker(const Params& p, Geometry& g) {
+    const double f = p.real("f"), h = p.real("h"), z = p.real("z");
+    const auto quadDown = [&](double half, double height, const char* name) {
+        g.polygon({{-half, -half, height}, {-half, half, height}, {half, half, height}, {half, -half, height}},
+                  g.surface(name));
+    };
+    quadDown(1.0, 2.0, "target");
+    quadDown(h, z, "blocker");
+    g.polygon({{-f, -f, 0}, {f, -f, 0}, {f, f, 0}, {-f, f, 0}}, g.surface("floor"));
+}
+
 struct SceneDef {
     std::string name;
     std::string description;
@@ -343,6 +359,21 @@ const std::vector<SceneDef>& sceneDefs() {
                           positiveParam("b", 1.0, "width of patch 1 away from the edge"),
                           positiveParam("l", 1.0, "length of the common edge")},
                          buildHinge});
+        }
+        {
+            ParamSpec z{"z", 1.0, "1", "height of the blocker (between the floor and the target at z=2)"};
+            z.lo = 0.0;
+            z.hi = 2.0;
+            z.loOpen = z.hiOpen = true;
+            d.push_back({"blocker",
+                         "A blocker between a floor and a target: patch 0 (surface target) [-1,1]^2 at z=2 "
+                         "facing down, patch 1 (surface blocker) [-h,h]^2 at height z facing down, patch 2 "
+                         "(surface floor) [-f,f]^2 at z=0 facing up. While f*|1-2/z| + 2h/z <= 1 the "
+                         "blocker's shadow from every floor point lies inside the target, so F(floor -> "
+                         "target) = F(floor -> target, unoccluded) - F(floor -> blocker) exactly.",
+                         {positiveParam("f", 0.5, "half-width of the floor"),
+                          positiveParam("h", 0.25, "half-width of the blocker"), z},
+                         buildBlocker});
         }
         for (SceneDef& def : d)
             for (ParamSpec& c : commonParams()) def.params.push_back(std::move(c));

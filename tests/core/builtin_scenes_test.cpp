@@ -70,7 +70,8 @@ TEST(BuiltinScenes, ListingNamesEveryScene) {
                 << info.name << " lacks " << common;
     }
     EXPECT_EQ(names, (std::vector<std::string>{"cube", "cornell", "parallel-squares", "perpendicular-squares",
-                                               "coaxial-disks", "tetrahedron", "prism", "hinge"}));
+                                               "coaxial-disks", "tetrahedron", "prism", "hinge",
+                                               "blocker"}));
 }
 
 class EveryBuiltin : public testing::TestWithParam<BuiltinSceneInfo> {};
@@ -109,6 +110,20 @@ INSTANTIATE_TEST_SUITE_P(Builtin, EveryBuiltin, testing::ValuesIn(builtinScenes(
                          });
 
 // ---- scene by scene -----------------------------------------------------------------------------
+
+TEST(BuiltinScenes, BlockerIsTargetBlockerFloorInThatOrder) {
+    const Scene s = makeBuiltinScene("builtin:blocker?h=0.4&z=1.5");
+    ASSERT_EQ(s.patches.size(), 3u);
+    EXPECT_EQ(s.surfaces, (std::vector<std::string>{"target", "blocker", "floor"}));
+    EXPECT_EQ(s.patches[0].normal, Vec3(0, 0, -1));
+    EXPECT_EQ(s.patches[1].normal, Vec3(0, 0, -1));
+    EXPECT_EQ(s.patches[2].normal, Vec3(0, 0, 1));
+    EXPECT_NEAR(s.patches[0].area, 4.0, 1e-15);
+    EXPECT_NEAR(s.patches[1].area, 0.64, 1e-15);
+    EXPECT_NEAR(s.patches[2].area, 1.0, 1e-15);
+    EXPECT_NEAR(s.origin.z + s.patches[0].centroid.z, 2.0, 1e-15);
+    EXPECT_NEAR(s.origin.z + s.patches[1].centroid.z, 1.5, 1e-15);
+}
 
 TEST(BuiltinScenes, CubeSubdividedIsClosedAndFacesInward) {
     const Scene s = makeBuiltinScene("builtin:cube?n=3");
@@ -294,7 +309,7 @@ TEST_P(BuiltinSpecError, NamesTheSpecAndTheProblem) {
 
 const std::string kAllNames =
     "valid names: cube, cornell, parallel-squares, perpendicular-squares, coaxial-disks, tetrahedron, prism, "
-    "hinge";
+    "hinge, blocker";
 
 INSTANTIATE_TEST_SUITE_P(
     Builtin, BuiltinSpecError,
