@@ -81,7 +81,8 @@ if(FF_WITH_EMBREE)
 endif()
 
 # ff::study: the accuracy study (`formfactor study`), every method that is built against exact references.
-add_library(ff_study STATIC ${CMAKE_CURRENT_SOURCE_DIR}/study/study.cpp)
+file(GLOB FF_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
+add_library(ff_study STATIC ${FF_STUDY_SOURCES})
 add_library(ff::study ALIAS ff_study)
 target_link_libraries(ff_study PUBLIC ff::core PRIVATE ff_warnings)
 if(FF_WITH_GL)
