@@ -5,6 +5,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <queue>
 
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
@@ -287,35 +288,70 @@ struct Estimate {
     double value = 0.0, error = 0.0;
 };
 
-// Adaptive cubature: a Gauss rule of kCellOrder per direction on the cell and on its four children; where
-// the two differ by more than `density` × the cell's area the children are refined in turn, to kMaxDepth.
-// Returns the children's sum with the sum of those differences as its (conservative) error: the hidden
-// factor is smooth but for kinks along shadow edges, which the refinement follows.
+// Globally adaptive cubature: every cell carries a Gauss rule of kCellOrder per direction on itself and
+// on its four children, the children's sum as its value and the difference as its error; the cell of
+// the largest error is split until the errors sum to `target` or kMaxEvaluations is spent. Where the
+// integrand is singular along a line (a blocker's edge standing on the patch) a local criterion would
+// refine that line to the bottom; the global one stops once the whole is accurate enough.
 constexpr int kCellOrder = 4;
-constexpr int kMaxDepth = 7;
+constexpr size_t kMaxEvaluations = 400000;
+
+struct Node {
+    Cell cell;
+    std::array<double, 4> parts{};
+    double value = 0.0, error = 0.0;
+    bool operator<(const Node& o) const { return error < o.error; }
+};
 
 template <class F>
-Estimate adapt(const Cell& cell, const Vec3& normal, double whole, double density, int depth, F& f) {
+Node makeNode(const Cell& cell, const Vec3& normal, double whole, F& f) {
+    Node n;
+    n.cell = cell;
     const std::array<Cell, 4> kids = childrenOf(cell);
-    std::array<double, 4> parts{};
-    double sum = 0.0;
     for (size_t k = 0; k < 4; ++k) {
-        parts[k] = integrateOverPolygon(kids[k].polygon(), normal, kCellOrder, f);
-        sum += parts[k];
+        n.parts[k] = integrateOverPolygon(kids[k].polygon(), normal, kCellOrder, f);
+        n.value += n.parts[k];
     }
-    const double difference = std::abs(sum - whole);
-    if (depth >= kMaxDepth || difference <= density * length(areaVector(cell.polygon()))) return {sum, difference};
+    n.error = std::abs(n.value - whole);
+    return n;
+}
+
+template <class F>
+Estimate integrateAdaptively(const std::vector<Cell>& roots, const Vec3& normal, double target, F& f) {
+    std::priority_queue<Node> queue;
+    const size_t perNode = 4 * size_t(kCellOrder * kCellOrder);
+    size_t evaluations = 0;
+    double error = 0.0;
+    for (const Cell& c : roots) {
+        Node n = makeNode(c, normal, integrateOverPolygon(c.polygon(), normal, kCellOrder, f), f);
+        evaluations += perNode + size_t(kCellOrder * kCellOrder);
+        error += n.error;
+        queue.push(std::move(n));
+    }
+    while (error > target && evaluations + 4 * perNode <= kMaxEvaluations) {
+        const Node worst = queue.top();
+        queue.pop();
+        error -= worst.error;
+        const std::array<Cell, 4> kids = childrenOf(worst.cell);
+        for (size_t k = 0; k < 4; ++k) {
+            Node n = makeNode(kids[k], normal, worst.parts[k], f);
+            evaluations += perNode;
+            error += n.error;
+            queue.push(std::move(n));
+        }
+    }
+    // The sum of the errors again (the running one drifts by rounding).
     Estimate e;
-    for (size_t k = 0; k < 4; ++k) {
-        const Estimate c = adapt(kids[k], normal, parts[k], density, depth + 1, f);
-        e.value += c.value;
-        e.error += c.error;
+    while (!queue.empty()) {
+        e.value += queue.top().value;
+        e.error += queue.top().error;
+        queue.pop();
     }
     return e;
 }
 
-// ∫ over i (clipped to j's front) of F(dA_x -> hidden part of j), adaptively to `density` per unit area.
-Estimate hiddenExchange(const Scene& scene, size_t i, size_t j, std::span<const size_t> blockers, double density) {
+// ∫ over i (clipped to j's front) of F(dA_x -> hidden part of j), adaptively to an error of `target`.
+Estimate hiddenExchange(const Scene& scene, size_t i, size_t j, std::span<const size_t> blockers, double target) {
     const Patch& pi = scene.patches[i];
     const Patch& pj = scene.patches[j];
     const double tolerance = planeTolerance(pi.vertices, pi.radius, pj.vertices, pj.radius);
@@ -363,13 +399,7 @@ Estimate hiddenExchange(const Scene& scene, size_t i, size_t j, std::span<const 
                 cells.push_back({{piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])], Vec3{0.0}}, 3});
         }
     }
-    Estimate e;
-    for (const Cell& c : cells) {
-        const Estimate part = adapt(c, pi.normal, integrateOverPolygon(c.polygon(), pi.normal, kCellOrder, f), density, 0, f);
-        e.value += part.value;
-        e.error += part.error;
-    }
-    return e;
+    return integrateAdaptively(cells, pi.normal, target, f);
 }
 
 double sceneSize(const Scene& scene) {
@@ -396,9 +426,41 @@ double hiddenPointToPatchFormFactor(const Scene& scene, const Vec3& point, const
     return sumFactors(point, normal, frame, hidden);
 }
 
+std::vector<size_t> possibleBlockers(const Scene& scene, size_t i, size_t j) {
+    return blockersOf(scene, i, j, 1e-9 * sceneSize(scene));
+}
+
+Matrix visibleReceiverMatrix(const Scene& scene, const std::vector<Receiver>& receivers) {
+    const size_t n = scene.patches.size();
+    Matrix f(n);
+    const OcclusionCuller culler(scene);
+    std::vector<std::vector<size_t>> blockers(n * n);
+    std::vector<char> flagged(n * n, 0);
+    for (size_t i = 0; i < n; ++i) {
+        for (size_t j = 0; j < n; ++j) {
+            if (i == j || !culler.mayBeOccluded(i, j)) continue;
+            flagged[i * n + j] = 1;
+            blockers[i * n + j] = possibleBlockers(scene, i, j);
+        }
+    }
+    for (const Receiver& r : receivers) {
+        for (const auto& [patch, weight] : r.uses) {
+            const size_t i = size_t(patch);
+            for (size_t j = 0; j < n; ++j) {
+                if (j == i) continue;
+                const Patch& pj = scene.patches[j];
+                const double v = flagged[i * n + j]
+                                     ? visiblePointToPatchFormFactor(scene, r.point, r.normal, j, blockers[i * n + j])
+                                     : pointToPolygonFormFactor(r.point, r.normal, pj.vertices, pj.normal);
+                f(i, j) += weight * v / scene.patches[i].area;
+            }
+        }
+    }
+    return f;
+}
+
 OccludedReference computeOccludedReference(const Scene& scene, double tolerance, int threads) {
     FF_CHECK(tolerance, >, 0.0);
-    const double density = tolerance;
     const size_t n = scene.patches.size();
     OccludedReference r;
     r.tolerance = tolerance;
@@ -417,8 +479,10 @@ OccludedReference computeOccludedReference(const Scene& scene, double tolerance,
         // Integrated over each patch in turn: two independent evaluations of the same hidden exchange.
         // The one with the smaller error estimate is kept and its estimate stated, unless the two
         // disagree by more than their estimates allow: then the disagreement is stated.
-        const Estimate hi = hiddenExchange(scene, i, j, blockers, density);
-        const Estimate hj = hiddenExchange(scene, j, i, blockers, density);
+        // Entries F_ij and F_ji both within `tolerance`: A_i F_ij to tolerance × the smaller area.
+        const double target = tolerance * std::min(scene.patches[i].area, scene.patches[j].area);
+        const Estimate hi = hiddenExchange(scene, i, j, blockers, target);
+        const Estimate hj = hiddenExchange(scene, j, i, blockers, target);
         const Estimate& kept = hi.error <= hj.error ? hi : hj;
         const double gap = std::abs(hi.value - hj.value);
         const double stated = gap > hi.error + hj.error ? gap : kept.error;

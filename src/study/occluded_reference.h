@@ -11,10 +11,11 @@
 // pieces (Lambert's contour integral), exact up to rounding. Patches hide whatever side faces the point
 // (solid objects; the item buffers and the ray caster count back faces as occluders too).
 // How the reference differs from an exact method: the hidden part's factor is integrated over patch i
-// (clipped to j's front, as exact does) by adaptive cubature (a 4×4 Gauss rule on a cell against the
-// sum over its four children, refined where they differ by more than `tolerance` × the cell's area, at
-// most 7 levels). The integrand is smooth but for kinks where shadow edges meet the target's edges,
-// which the refinement follows. The same exchange is integrated over j too (reciprocity: an
+// (clipped to j's front, as exact does, and cut along every blocker edge standing on i, where the
+// integrand jumps) by globally adaptive cubature: a 4×4 Gauss rule on each cell against the sum over
+// its four children, the cell of the largest difference split until the differences sum to the
+// tolerance (at most 4e5 evaluations per pair and side). The integrand is smooth but for kinks where
+// shadow edges meet the target's edges, which the refinement follows. The same exchange is integrated over j too (reciprocity: an
 // independent second evaluation); the side with the smaller error estimate is kept and its estimate
 // stated, or, when the two disagree by more than their estimates allow, the disagreement.
 #pragma once
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "core/matrix.h"
+#include "core/receivers.h"
 #include "core/scene.h"
 
 namespace ff {
@@ -36,6 +38,15 @@ double visiblePointToPatchFormFactor(const Scene& scene, const Vec3& point, cons
 double hiddenPointToPatchFormFactor(const Scene& scene, const Vec3& point, const Vec3& normal, size_t j,
                                     std::span<const size_t> blockers);
 
+// The patches that may lie between i and j (box overlapping the pair's joint box, a vertex in front of
+// both planes): the blockers the functions above need for the pair.
+std::vector<size_t> possibleBlockers(const Scene& scene, size_t i, size_t j);
+
+// The receiver rule's own error where patches may hide one another: F_ij = Σ_r w_ir F(dA_r -> visible
+// part of j) / A_i, with shadow clipping for the pairs the culler flags and the plain exact point
+// factor elsewhere (core/receivers.h for the receivers and weights).
+Matrix visibleReceiverMatrix(const Scene& scene, const std::vector<Receiver>& receivers);
+
 struct OccludedReference {
     Matrix f;
     Matrix error;                  // stated error of each entry (0 where the culler cleared the pair)
@@ -45,7 +56,8 @@ struct OccludedReference {
     double tolerance = 0.0;
 };
 
-// tolerance > 0: the refinement threshold per unit area (so roughly the error asked of each entry).
+// tolerance > 0: the error asked of each entry (the refinement's target is tolerance × the smaller
+// patch's area for A_i F_ij); the stated errors say what was reached.
 // threads: 0 for all cores; the result does not depend on it.
 OccludedReference computeOccludedReference(const Scene& scene, double tolerance, int threads = 0);
 

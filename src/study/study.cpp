@@ -17,6 +17,7 @@
 
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
+#include "study/occluded_reference.h"
 #include "core/error.h"
 #include "core/matrix.h"
 #include "core/receivers.h"
@@ -27,6 +28,7 @@
 #endif
 #ifdef FF_WITH_EMBREE
 #include "mc/malley.h"
+#include "mc/visibility.h"
 #endif
 
 namespace ff {
@@ -41,7 +43,19 @@ struct Sweep {
     std::vector<double> planeExtents;
     std::vector<std::string> projectionReceivers;
     std::vector<int> rays;
+    // Monte Carlo's receiver rules, each with the most rays per receiver it runs.
+    std::vector<std::pair<std::string, int>> rayReceivers{{"gauss:2", 1 << 30}};
+    std::vector<int> visibilitySamples;  // contour+visibility's K (scenes that may occlude only)
 };
+
+// The reference's own error where nothing can occlude: the exact method's, ≤ 2e-14 relative on the
+// catalogue (README), so below 1e-13 for entries ≤ 1.
+constexpr double kExactError = 1e-13;
+// Where patches may hide one another: the error asked of each entry of the shadow-clipped reference.
+// Measured on cornell?n=2&blocks=1 (2 cores, loaded): 1e-6 states 2.4e-5 in 4.7 s, 1e-7 states 6.0e-6
+// in 24 s (the two differ by 7.8e-6, within the coarser one's statement): a 17th of the finest
+// tolerance auto is asked for.
+constexpr double kReferenceTolerance = 1e-7;
 
 const std::vector<std::string>& stiffScenes() {
     static const std::vector<std::string> scenes = {
@@ -87,6 +101,23 @@ Sweep suiteSweep(const std::string& suite) {
         s.projectionReceivers = {"gauss:2", "centroid"};
         s.rays = {100, 1000, 10000, 100000};
     }
+    return s;
+}
+
+// Where patches may hide one another: the receiver rule's error is what dominates the point methods
+// (visibility makes the integrand jump across a patch), so gauss:4 and gauss:8 join, Monte Carlo's only
+// up to 1e4 rays (the study's time), the single plane keeps its default extent only, and
+// contour+visibility runs K = 2..32 (its K = 32 is the reference's cross-check).
+Sweep occludedSweep(Sweep s) {
+    std::vector<std::string> rules;
+    for (const std::string& r : s.projectionReceivers)
+        if (r != "centroid") rules.push_back(r);
+    for (const char* r : {"gauss:4", "gauss:8"})
+        if (std::find(rules.begin(), rules.end(), r) == rules.end()) rules.push_back(r);
+    s.projectionReceivers = rules;
+    s.planeExtents = {10.0};
+    s.rayReceivers = {{"gauss:2", 1 << 30}, {"gauss:4", 10000}, {"gauss:8", 10000}};
+    s.visibilitySamples = {2, 4, 8, 16, 32};
     return s;
 }
 
@@ -301,12 +332,15 @@ bool isStiffStudyScene(const std::string& scene) {
 }
 
 std::vector<std::string> studySuiteScenes(const std::string& suite) {
+    // The blocker oracle is the occluded scene of the quick suite (3 patches; its reference has a
+    // closed form to check against), the Cornell box with its two blocks the default suite's furniture.
     std::vector<std::string> scenes = {"builtin:cube?n=2", "builtin:perpendicular-squares",
-                                       "builtin:parallel-squares?d=0.5"};
+                                       "builtin:parallel-squares?d=0.5", "builtin:blocker?h=0.4&z=1.5"};
     if (suite == "quick") return scenes;
     if (suite == "stiff") return stiffScenes();
     if (suite == "default" || suite == "all") {
-        scenes.insert(scenes.end(), {"builtin:cornell?n=3", "builtin:hinge?angle=120", "builtin:cube?n=4"});
+        scenes.insert(scenes.end(), {"builtin:cornell?n=3", "builtin:hinge?angle=120", "builtin:cube?n=4",
+                                     "builtin:cornell?n=2&blocks=1"});
         if (suite == "all") scenes.insert(scenes.end(), stiffScenes().begin(), stiffScenes().end());
         return scenes;
     }
@@ -348,33 +382,71 @@ StudyResult runStudy(const StudyOptions& options) {
     for (const std::string& spec : scenes) {
         const Scene scene = loadScene(spec);
         const std::vector<double> areas = patchAreas(scene);
+        const bool mayOcclude = sceneMayOcclude(scene);
         PairOptions exactOptions;
         exactOptions.method = PairMethod::Exact;
-        const Matrix exact = computePairMatrix(scene, exactOptions);
-        const Sweep sweep = options.suite == "stiff" || isStiffStudyScene(spec) ? stiffSweep() : suiteSweepOf;
-        bool closed = exact.n > 0;
-        for (size_t i = 0; i < exact.n && closed; ++i) {
+        StudyReference reference;
+        reference.scene = spec;
+        Matrix exact;
+        const double exactSeconds = timeRuns([&] { return computePairMatrix(scene, exactOptions); }, exact);
+        Matrix truth;
+        if (!mayOcclude) {
+            truth = exact;
+            reference.method = "exact (nothing can occlude)";
+            reference.statedError = kExactError;
+            reference.seconds = exactSeconds;
+        } else {
+            const auto t0 = Clock::now();
+            OccludedReference occluded = computeOccludedReference(scene, kReferenceTolerance);
+            reference.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+            char text[160];
+            std::snprintf(text, sizeof text,
+                          "exact minus shadow-clipped hidden parts, adaptive to %g per unit area (%zu of %zu pairs)",
+                          kReferenceTolerance, occluded.visibilityPairs, occluded.pairs);
+            reference.method = text;
+            reference.statedError = occluded.maxError;
+            truth = std::move(occluded.f);
+        }
+        {
+            char text[200];
+            std::snprintf(text, sizeof text, "reference: %s; stated error %.2e; %.2f s", reference.method.c_str(),
+                          reference.statedError, reference.seconds);
+            say(spec + " " + text);
+        }
+        const Sweep sweep = mayOcclude ? occludedSweep(options.suite == "stiff" || isStiffStudyScene(spec)
+                                                            ? stiffSweep()
+                                                            : suiteSweepOf)
+                            : options.suite == "stiff" || isStiffStudyScene(spec) ? stiffSweep()
+                                                                                  : suiteSweepOf;
+        bool closed = truth.n > 0;
+        for (size_t i = 0; i < truth.n && closed; ++i) {
             double row = 0.0;
-            for (size_t j = 0; j < exact.n; ++j) row += exact(i, j);
+            for (size_t j = 0; j < truth.n; ++j) row += truth(i, j);
             closed = std::abs(row - 1.0) < 1e-9;
         }
-        const std::string sceneWarning =
-            sceneMayOcclude(scene) ? "scene may occlude: the unoccluded reference is not the truth" : "";
+        // The unoccluded methods on a scene whose patches may hide one another.
+        const std::string blindWarning = mayOcclude ? "ignores visibility: patches of this scene may hide others" : "";
 
         std::map<std::string, Matrix> atReceivers;
-        const auto record = [&](StudyRun run, const Matrix& f) {
+        const auto record = [&](StudyRun run, const Matrix& f, const std::string& extraWarning = "") {
             run.scene = spec;
-            measure(run, f, exact, areas);
-            run.warnings = joinWarnings(sceneWarning, selfWarnings(f, areas, closed));
+            run.referenceError = reference.statedError;
+            measure(run, f, truth, areas);
+            run.warnings = joinWarnings(extraWarning, selfWarnings(f, areas, closed));
             run.receiverRmsError =
                 run.receivers.empty() ? run.rmsError : rmsDifference(f, atReceivers.at(run.receivers));
             say(line(spec, run));
             result.runs.push_back(run);
         };
 
-        // The receiver rules' exact matrices: the reference of receiver_rms_error. gauss:2 is among them
-        // (montecarlo's rule).
-        for (const std::string& rule : sweep.projectionReceivers) {
+        // The receiver rules' exact matrices (with exact point visibility where patches may hide one
+        // another): the reference of receiver_rms_error. gauss:2 is among them (montecarlo's rule).
+        std::vector<std::string> allRules = sweep.projectionReceivers;
+        for (const auto& [rule, rays] : sweep.rayReceivers) {
+            static_cast<void>(rays);
+            if (std::find(allRules.begin(), allRules.end(), rule) == allRules.end()) allRules.push_back(rule);
+        }
+        for (const std::string& rule : allRules) {
             const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rule));
             ExactPointRows estimator(scene);
             Matrix f;
@@ -382,11 +454,19 @@ StudyResult runStudy(const StudyOptions& options) {
             run.method = "receivers";
             run.parameter = double(receivers.size());
             run.receivers = rule;
-            run.seconds = timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
+            run.seconds = mayOcclude ? timeRuns([&] { return visibleReceiverMatrix(scene, receivers); }, f)
+                                     : timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
             atReceivers[rule] = f;
             record(run, f);
         }
 
+        {
+            StudyRun run;
+            run.method = "exact";
+            run.parameter = 0;
+            run.seconds = exactSeconds;
+            record(run, exact, blindWarning);
+        }
         for (PairMethod m : {PairMethod::Quadrature, PairMethod::Contour}) {
             for (int order : sweep.orders) {
                 PairOptions po;
@@ -397,9 +477,30 @@ StudyResult runStudy(const StudyOptions& options) {
                 run.method = pairMethodName(m);
                 run.parameter = order;
                 run.seconds = timeRuns([&] { return computePairMatrix(scene, po); }, f);
-                record(run, f);
+                record(run, f, blindWarning);
             }
         }
+
+#ifdef FF_WITH_EMBREE
+        double crossCheck = -1.0;
+        for (int k : sweep.visibilitySamples) {
+            VisibilityOptions vo;
+            vo.samples = k;
+            Matrix f;
+            StudyRun run;
+            run.method = "contour+visibility";
+            run.parameter = k;
+            run.seconds = timeRuns([&] { return computeContourVisibility(scene, vo).f; }, f);
+            record(run, f);
+            crossCheck = result.runs.back().maxAbsError;
+        }
+        if (crossCheck >= 0.0) {
+            char text[96];
+            std::snprintf(text, sizeof text, "contour+visibility K=%d", sweep.visibilitySamples.back());
+            reference.crossCheckMethod = text;
+            reference.crossCheckDifference = crossCheck;
+        }
+#endif
 
 #ifdef FF_WITH_GL
         for (const std::string& rules : sweep.projectionReceivers) {
@@ -432,11 +533,11 @@ StudyResult runStudy(const StudyOptions& options) {
 #endif
 
 #ifdef FF_WITH_EMBREE
-        {
-            const std::string rules = "gauss:2";
+        const RayScene rays(scene, 0);
+        for (const auto& [rules, maxRays] : sweep.rayReceivers) {
             const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rules));
-            const RayScene rays(scene, 0);
             for (int n : sweep.rays) {
+                if (n > maxRays) continue;
                 // One seed's error on scenes of a few patches swings by 2x; the errors are the RMS over
                 // kMonteCarloSeeds seeds (the time the median of their runs), so the law shows.
                 StudyRun run;
@@ -457,7 +558,7 @@ StudyResult runStudy(const StudyOptions& options) {
                     const Matrix f = assembleMonteCarlo(scene, receivers, estimator, 0).f;
                     seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                     StudyRun one = run;
-                    measure(one, f, exact, areas);
+                    measure(one, f, truth, areas);
                     // the first seed's symptoms that has any, and in how many seeds there were some
                     const std::string w = selfWarnings(f, areas, closed);
                     if (!w.empty()) {
@@ -480,29 +581,32 @@ StudyResult runStudy(const StudyOptions& options) {
                 run.reciprocityError = std::sqrt(sum.reciprocityError / k);
                 run.receiverRmsError = std::sqrt(sum.receiverRmsError / k);
                 if (seedsWarned > 0) {
-                    char seeds[96];
-                    std::snprintf(seeds, sizeof seeds, " (the first warned seed; %d of %d warned)", seedsWarned,
+                    char seedText[96];
+                    std::snprintf(seedText, sizeof seedText, " (the first warned seed; %d of %d warned)", seedsWarned,
                                   int(kMonteCarloSeeds));
-                    warnings += seeds;
+                    warnings += seedText;
                 }
-                run.warnings = joinWarnings(sceneWarning, warnings);
-                say(line(spec, run));
+                run.warnings = warnings;
                 run.scene = spec;
+                run.referenceError = reference.statedError;
+                say(line(spec, run));
                 result.runs.push_back(run);
             }
         }
 #endif
+        result.references.push_back(reference);
     }
 
     // CSV and the plot scripts.
     writeFileAtomically((dir / "study.csv").string(), [&](std::ostream& o) {
         o.precision(17);
         o << "scene,method,parameter,receivers,seconds,max_abs_error,rms_error,row_sum_deviation,reciprocity_error,"
-             "receiver_rms_error,warnings\n";
+             "receiver_rms_error,reference_error,warnings,note\n";
         for (const StudyRun& r : result.runs) {
             o << '"' << r.scene << "\"," << r.method << ',' << r.parameter << ',' << r.receivers << ',' << r.seconds
               << ',' << r.maxAbsError << ',' << r.rmsError << ',' << r.rowSumDeviation << ',' << r.reciprocityError
-              << ',' << r.receiverRmsError << ",\"" << r.warnings << "\"\n";
+              << ',' << r.receiverRmsError << ',' << r.referenceError << ",\"" << r.warnings << "\",\"" << r.note
+              << "\"\n";
         }
     });
     std::vector<std::string> scripts;
@@ -543,7 +647,19 @@ StudyResult runStudy(const StudyOptions& options) {
     j["formfactor_version"] = FF_VERSION;
     j["suite"] = options.suite;
     j["scenes"] = scenes;
-    j["reference"] = "computePairMatrix, exact (unoccluded scenes)";
+    j["reference"] = "exact where nothing can occlude; else exact minus the shadow-clipped hidden parts "
+                     "(study/occluded_reference.h), cross-checked by contour+visibility";
+    nlohmann::json refs = nlohmann::json::array();
+    for (const StudyReference& r : result.references) {
+        nlohmann::json one = {{"scene", r.scene},
+                              {"method", r.method},
+                              {"stated_error", r.statedError},
+                              {"seconds", r.seconds}};
+        if (r.crossCheckDifference >= 0.0)
+            one["cross_check"] = {{"method", r.crossCheckMethod}, {"max_abs_difference", r.crossCheckDifference}};
+        refs.push_back(one);
+    }
+    j["references"] = refs;
     j["skipped"] = result.skipped;
     j["plots"] = {{"drawn", result.plotted}, {"note", result.plotNote}, {"scripts", scripts}};
     j["seconds"] = result.seconds;
@@ -560,7 +676,9 @@ StudyResult runStudy(const StudyOptions& options) {
                         {"row_sum_deviation", r.rowSumDeviation},
                         {"reciprocity_error", r.reciprocityError},
                         {"receiver_rms_error", r.receiverRmsError},
-                        {"warnings", r.warnings}});
+                        {"reference_error", r.referenceError},
+                        {"warnings", r.warnings},
+                        {"note", r.note}});
     }
     j["runs"] = runs;
     writeFileAtomically((dir / "study.json").string(), j.dump(2) + "\n");

@@ -1,5 +1,7 @@
 // The accuracy study (`formfactor study`): every method over a sweep of its resolution on a suite of
-// unoccluded scenes whose exact matrix (computePairMatrix, PairMethod::Exact, ~1e-14) is the reference.
+// scenes whose reference is the exact matrix (computePairMatrix, PairMethod::Exact, ~1e-14) where
+// nothing can occlude, and the shadow-clipped occluded reference (study/occluded_reference.h, its
+// error stated) where patches may hide one another.
 // Each run records its wall time and its errors against that reference; runStudy writes them as
 // DIR/study.csv and DIR/study.json and, with gnuplot on PATH, draws error against time (log-log).
 #pragma once
@@ -30,11 +32,26 @@ struct StudyRun {
     // Point methods: RMS against the exact rows at the same receivers, the method's own error without
     // the receiver rule's; pair methods: rms_error.
     double receiverRmsError = 0;
-    // What the run itself (or the scene's reference) flags without the reference matrix: entries
-    // negative or not finite, a row sum above 1, reciprocity off by more than 1e-3, a closed scene's row
-    // sum off 1 by more than 1e-3, a scene that may occlude (the unoccluded reference is then not the
-    // truth). "; "-separated, "" when none.
+    double referenceError = 0;   // the scene's reference's stated error (StudyReference)
+    // What the run itself flags without the reference matrix: entries negative or not finite, a row
+    // sum above 1, reciprocity off by more than 1e-3, a closed scene's row sum off 1 by more than 1e-3,
+    // an unoccluded method on a scene whose patches may hide others; for auto, the study's check of it
+    // (tolerance not met, or more than kAutoCostSlack times the cheapest single method that met it).
+    // "; "-separated, "" when none.
     std::string warnings;
+    std::string note;  // auto: what it chose; else ""
+};
+
+// The reference of one scene: the exact matrix where nothing can occlude, else exact minus the hidden
+// parts by shadow clipping (study/occluded_reference.h), cross-checked by contour+visibility at K = 32
+// when Embree is built.
+struct StudyReference {
+    std::string scene;
+    std::string method;
+    double statedError = 0;
+    double seconds = 0;
+    std::string crossCheckMethod;       // "" when none ran
+    double crossCheckDifference = -1;   // max |F_check - F_reference|; < 0 when none ran
 };
 
 // True for the scenes of the stiff suite (they run its reduced sweep, also within "all").
@@ -51,6 +68,7 @@ struct StudyOptions {
 
 struct StudyResult {
     std::vector<StudyRun> runs;
+    std::vector<StudyReference> references;  // one per scene
     std::vector<std::string> skipped;  // methods whose layer is not built, one line each
     bool plotted = false;              // gnuplot ran and every plot was written
     std::string plotNote;              // why the plots were skipped or failed, else ""

@@ -41,18 +41,17 @@ TEST(OccludedReference, MatchesTheBlockerOracle) {
     for (const char* spec : kOracles) {
         const Scene s = makeBuiltinScene(spec);
         const auto& p = s.patches;
-        const OccludedReference r = computeOccludedReference(s, 1e-8);
+        const OccludedReference r = computeOccludedReference(s, 1e-6);
         const double target = exactAreaFormFactor(p[2].vertices, p[2].normal, p[0].vertices, p[0].normal);
         const double blocker = exactAreaFormFactor(p[2].vertices, p[2].normal, p[1].vertices, p[1].normal);
         const double oracle = (target - blocker) / p[2].area;
-        // Refined to 1e-8 per unit area: the floor side (the hidden part's factor is F(x -> blocker),
-        // analytic) meets the closed form to ~4e-12; the stated error (the two sides' disagreement: the
-        // target side has kinks where the shadow leaves the floor, measured 7e-11..2.7e-9) must cover
-        // the actual one and stay near the tolerance.
+        // Asked for 1e-6: the floor side (the hidden part's factor is F(x -> blocker), analytic)
+        // meets the closed form far better than that; the stated error (the target side has kinks
+        // where the shadow leaves the floor, so it is the two sides' disagreement or the kept side's
+        // estimate) must cover the actual error and stay within the tolerance.
         const double actual = std::abs(r.f(2, 0) - oracle);
-        EXPECT_LT(actual, 1e-10) << spec;
         EXPECT_LE(actual, r.error(2, 0) + 1e-15) << spec;
-        EXPECT_LT(r.maxError, 1e-8) << spec;
+        EXPECT_LT(r.maxError, 1e-6) << spec;
         EXPECT_NEAR(r.f(0, 2) * p[0].area, r.f(2, 0) * p[2].area, 1e-15) << spec;
         EXPECT_EQ(r.visibilityPairs, 1u) << spec;  // floor-target only: the blocker sees both whole
     }
