@@ -27,6 +27,7 @@
 #include "core/scene_hash.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
+#include "study/auto_method.h"
 #include "study/study.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
@@ -201,7 +202,10 @@ struct ComputeArgs {
     std::string scene = "builtin:cornell";
     std::string method = "exact";
     int order = 8;
+    double tolerance = 1e-3;       // --method auto
+    bool toleranceGiven = false;
     std::string receivers = "centroid";
+    bool receiversGiven = false;   // auto chooses gauss:K unless --receivers was given
     ProjectionArgs projection;
     RayArgs rays;
     std::string output;
@@ -222,6 +226,10 @@ int runCompute(const ComputeArgs& a) {
     if (!a.rays.errorOutput.empty()) matrixFormatForPath(a.rays.errorOutput);
     const bool projection = isProjectionMethod(a.method);
     const bool rayCast = isRayMethod(a.method);
+    const bool automatic = a.method == "auto";
+    if (a.toleranceGiven && !automatic)
+        throw InputError("--tolerance", 0, "applies to --method auto only (--method " + a.method + " has its own "
+                                           "resolution options)");
     std::vector<size_t> dumpList;
     if (!a.dumpReceivers.empty() && a.dumpDir.empty())
         throw InputError("--dump-receivers", 0, "needs --dump-item-buffers DIR");
@@ -248,7 +256,7 @@ int runCompute(const ComputeArgs& a) {
 
     bool occlusionChecked = false;
     const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
-    if (mayOcclude && !projection && !rayCast) {
+    if (mayOcclude && !projection && !rayCast && !automatic) {
         warnings.push_back(occlusionChecked
                                ? "some patches may block others; --method " + a.method +
                                      " ignores visibility (unoccluded factors)"
@@ -257,7 +265,7 @@ int runCompute(const ComputeArgs& a) {
     }
     const auto t1 = Clock::now();
     Matrix f, sigma;
-    nlohmann::json rasterReport, rayReport;
+    nlohmann::json rasterReport, rayReport, autoReport;
     size_t receiverCount = 0;
     ReceiverRule rule;
     if (a.method == "montecarlo") {
@@ -308,6 +316,20 @@ int runCompute(const ComputeArgs& a) {
 #else
         noEmbree(a.method);
 #endif
+    } else if (automatic) {
+        AutoOptions ao;
+        ao.tolerance = a.tolerance;
+        ao.threads = a.threads;
+        ao.backend = a.projection.backend;
+        ao.seed = a.rays.seed;
+        if (a.receiversGiven) ao.receivers = a.receivers;
+        ao.progress = options.progress;
+        AutoResult r = computeAuto(scene, ao);
+        f = std::move(r.f);
+        autoReport = std::move(r.report);
+        if (!r.plan.meetsTolerance) warnings.push_back("auto: " + r.plan.reason);
+        if (!autoReport["layers"].value("note", std::string()).empty())
+            warnings.push_back("auto: " + autoReport["layers"].value("note", std::string()));
     } else if (projection) {
         rule = parseReceiverRule(a.receivers);
 #ifdef FF_WITH_GL
@@ -376,6 +398,10 @@ int runCompute(const ComputeArgs& a) {
             report["rays"] = rayReport;
             report["visibility"] = "ray-cast";
             report["error_output"] = a.rays.errorOutput;
+        } else if (automatic) {
+            params = {{"tolerance", a.tolerance}, {"threads", threadsUsed}};
+            report["auto"] = autoReport;
+            report["visibility"] = autoReport["chosen"]["occluded_pairs"].is_null() ? "none" : "by auto's choice";
         } else if (projection) {
             params = {{"resolution", a.projection.resolution}, {"receivers", rule.describe()},
                       {"backend", a.projection.backend}, {"delta", a.projection.delta}};
@@ -426,6 +452,10 @@ int runCompute(const ComputeArgs& a) {
         } else if (projection) {
             detail = " (N=" + std::to_string(a.projection.resolution) + ", receivers " + rule.describe() + ", " +
                      std::to_string(receiverCount) + " rendered, " + rasterReport.value("backend", "?") + ")";
+        } else if (automatic) {
+            char buffer[64];
+            std::snprintf(buffer, sizeof buffer, " (tolerance %g): ", a.tolerance);
+            detail = buffer + autoReport.value("why", std::string());
         } else if (options.method != PairMethod::Exact) {
             detail = " (order " + std::to_string(a.order) + ")";
         }
@@ -646,9 +676,16 @@ int run(int argc, char** argv) {
                   "montecarlo: Malley's method, --rays cosine-distributed rays from each receiving point (Embree), "
                   "with a standard error per entry; "
                   "contour+visibility: exact factors times the visible fraction of K×K point pairs per patch, "
-                  "ray cast only for pairs some patch may block")
+                  "ray cast only for pairs some patch may block; "
+                  "auto: per pair the cheapest method the study's error model expects to meet --tolerance "
+                  "(exact or contour where nothing can block, else hemicube, plane, montecarlo or "
+                  "contour+visibility); the report says what was chosen and why")
         ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
-                               "contour+visibility"}))
+                               "contour+visibility", "auto"}))
+        ->capture_default_str();
+    c->add_option("--tolerance", compute.tolerance,
+                  "auto: the max error |F_ij - F_ij,true| asked of every entry (e.g. 1e-2, 1e-3, 1e-4)")
+        ->check(CLI::PositiveNumber)
         ->capture_default_str();
     c->add_option("--order", compute.order, "Gauss points per direction for contour and quadrature")
         ->check(CLI::Range(1, 64))
@@ -802,7 +839,11 @@ int run(int argc, char** argv) {
         return 2;
     }
     try {
-        if (c->parsed()) return runCompute(compute);
+        if (c->parsed()) {
+            compute.toleranceGiven = c->get_option("--tolerance")->count() > 0;
+            compute.receiversGiven = c->get_option("--receivers")->count() > 0;
+            return runCompute(compute);
+        }
         if (p->parsed()) return runPoint(point);
         if (d->parsed()) return runDump(dump);
         if (rd->parsed()) return runReduce(reduce);

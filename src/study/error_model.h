@@ -46,6 +46,7 @@ struct SceneFeatures {
     std::vector<char> rowFlagged;  // per patch: has a flagged pair
     size_t flaggedRows = 0;
     bool mayOcclude = false;       // sceneMayOcclude: false means no pair is flagged
+    size_t flaggedReceiverCells = 0;  // convex quads and triangles of the flagged rows (gauss:K: K² each)
     // Receivers of the flagged rows for gauss:K (K² per triangle or convex quad, as makeReceivers).
     size_t flaggedReceivers(int gaussOrder) const;
 };

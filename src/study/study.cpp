@@ -3,6 +3,7 @@
 #include "study/study.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -17,6 +18,8 @@
 
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
+#include "study/auto_method.h"
+#include "study/error_model.h"
 #include "study/occluded_reference.h"
 #include "core/error.h"
 #include "core/matrix.h"
@@ -121,15 +124,19 @@ Sweep occludedSweep(Sweep s) {
     return s;
 }
 
-// Median of 3 when the first run is under 0.2 s; the last run's matrix is returned through `out`.
+// Runs under 0.2 s are repeated, at least 3 times and on until 0.2 s of runs or 9 repeats, and the
+// median is the time: sub-millisecond runs on the loaded 2-core machine swing by milliseconds (thread
+// start-up), which 3 repeats did not tame. The last run's matrix is returned through `out`.
 template <class F>
 double timeRuns(F&& compute, Matrix& out) {
     std::vector<double> t;
-    for (int k = 0; k < 3; ++k) {
+    double total = 0.0;
+    for (int k = 0; k < 9; ++k) {
         const auto t0 = Clock::now();
         out = compute();
         t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-        if (t.front() >= 0.2) break;
+        total += t.back();
+        if (t.front() >= 0.2 || (k >= 2 && total >= 0.2)) break;
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
@@ -315,6 +322,203 @@ std::string plotScript(const std::string& name, const std::string& title, const 
     return o.str();
 }
 
+// Met for sure: the run's error plus the reference's own stays within the tolerance.
+bool metTolerance(const StudyRun& r, double tolerance) { return r.maxAbsError + r.referenceError <= tolerance; }
+
+// The families the summary and the cost table put side by side: the method, the point methods' runs
+// of every receiver rule together (the cheapest or most accurate of them counts).
+std::string familyOf(const StudyRun& r) { return r.method; }
+
+const std::vector<std::string>& summaryFamilies() {
+    static const std::vector<std::string> f = {"exact", "contour", "quadrature", "contour+visibility", "hemicube",
+                                               "plane(a=10)", "plane(a=3)", "montecarlo", "auto"};
+    return f;
+}
+
+// One panel per scene: per family the lower envelope of its runs (for each run time, the smallest
+// error any run of the family reached by then), so the point methods' receiver rules show as one line;
+// auto as its three tolerances, the tolerances as dashed lines.
+std::string summaryScript(const std::string& name, const std::string& title, const std::vector<std::string>& scenes,
+                          const std::vector<StudyRun>& runs) {
+    std::ostringstream o;
+    o.precision(6);
+    o << "# formfactor study summary: per scene, max |F - F_reference| against wall time, every method\n";
+    const std::vector<std::string>& families = summaryFamilies();
+    for (size_t s = 0; s < scenes.size(); ++s) {
+        for (size_t f = 0; f < families.size(); ++f) {
+            std::vector<std::pair<double, double>> points;
+            for (const StudyRun& r : runs)
+                if (r.scene == scenes[s] && familyOf(r) == families[f])
+                    points.push_back({std::max(r.seconds, 1e-7), std::max(r.maxAbsError, 1e-17)});
+            std::sort(points.begin(), points.end());
+            o << "$d" << s << "_" << f << " << EOD\n";
+            double best = INFINITY;
+            for (const auto& [t, e] : points) {
+                if (families[f] != "auto" && !(e < best)) continue;  // the envelope keeps improvements only
+                best = std::min(best, e);
+                o << t << ' ' << e << '\n';
+            }
+            if (points.empty()) o << "NaN NaN\n";
+            o << "EOD\n";
+        }
+    }
+    const size_t columns = scenes.size() <= 4 ? 2 : 3;
+    const size_t rows = (scenes.size() + 1 + columns - 1) / columns;  // one more panel for the key
+    const auto body = [&](std::ostream& out) {
+        out << "set multiplot layout " << rows << "," << columns << " title \"" << title
+            << ": max |F - F_{ref}| against wall time (lower envelope per method)\" noenhanced\n";
+        out << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\nset grid\n";
+        out << "set xlabel 'wall time (s)'\nset ylabel 'max error'\nunset key\n";
+        for (size_t s = 0; s < scenes.size(); ++s) {
+            out << "set title \"" << scenes[s] << "\" noenhanced\n";
+            out << "plot 1e-2 with lines lc rgb '#bbbbbb' dt 2 notitle, 1e-3 with lines lc rgb '#bbbbbb' dt 2 notitle, "
+                   "1e-4 with lines lc rgb '#bbbbbb' dt 2 notitle";
+            for (size_t f = 0; f < families.size(); ++f) {
+                out << ", $d" << s << "_" << f << " using 1:2 with "
+                    << (families[f] == "auto" ? "points pt 7 ps 1.6" : "linespoints pt 7 ps 0.5") << " lt " << f + 1
+                    << " title \"" << families[f] << "\" noenhanced";
+            }
+            out << "\n";
+        }
+        // The key alone in the last panel.
+        out << "set key center center font ',11'\nunset border\nunset tics\nunset xlabel\nunset ylabel\nunset grid\n"
+               "set title ''\nunset logscale\nset xrange [0:1]\nset yrange [0:1]\nplot ";
+        for (size_t f = 0; f < families.size(); ++f) {
+            if (f) out << ", ";
+            out << "NaN with " << (families[f] == "auto" ? "points pt 7 ps 1.6" : "linespoints pt 7 ps 0.5") << " lt "
+                << f + 1 << " title \"" << (families[f] == "auto" ? "auto (T = 1e-2, 1e-3, 1e-4)" : families[f])
+                << "\" noenhanced";
+        }
+        out << "\nunset multiplot\n";
+        out << "set border\nset tics\nunset xrange\nunset yrange\nset key default\n";
+    };
+    const char* colours[] = {"#000000", "#1f77b4", "#8c564b", "#17becf", "#d62728",
+                             "#ff7f0e", "#e6c229", "#2ca02c", "#9467bd"};
+    for (size_t f = 0; f < families.size(); ++f)
+        o << "set linetype " << f + 1 << " lc rgb '" << colours[f % 9] << "' lw 1.5\n";
+    o << "set terminal pngcairo size " << 520 * columns << "," << 400 * rows << " font ',9'\n";
+    o << "set output '" << name << ".png'\n";
+    body(o);
+    o << "set terminal svg size " << 520 * columns << "," << 400 * rows << " font ',9'\n";
+    o << "set output '" << name << ".svg'\n";
+    body(o);
+    o << "set output\n";
+    return o.str();
+}
+
+// Cost to reach each tolerance: per scene and family the fastest run whose max error plus the
+// reference's stated error is within it (for auto: its run at that tolerance, if it met it).
+struct CostCell {
+    const StudyRun* run = nullptr;
+};
+struct CostTable {
+    std::vector<std::string> families;
+    // [family][scene][tolerance]
+    std::vector<std::vector<std::array<CostCell, 3>>> cells;
+};
+
+CostTable costTable(const std::vector<std::string>& scenes, const std::vector<StudyRun>& runs) {
+    CostTable t;
+    t.families = summaryFamilies();
+    t.cells.assign(t.families.size(), std::vector<std::array<CostCell, 3>>(scenes.size()));
+    for (size_t f = 0; f < t.families.size(); ++f) {
+        for (size_t s = 0; s < scenes.size(); ++s) {
+            for (size_t k = 0; k < 3; ++k) {
+                const double tolerance = kAutoTolerances[k];
+                const StudyRun* best = nullptr;
+                for (const StudyRun& r : runs) {
+                    if (r.scene != scenes[s] || familyOf(r) != t.families[f]) continue;
+                    if (r.method == "auto" && r.parameter != tolerance) continue;
+                    if (!metTolerance(r, tolerance)) continue;
+                    if (!best || r.seconds < best->seconds) best = &r;
+                }
+                t.cells[f][s][k].run = best;
+            }
+        }
+    }
+    return t;
+}
+
+std::string runLabel(const StudyRun& r) {
+    char p[48];
+    std::snprintf(p, sizeof p, "%g", r.parameter);
+    std::string s = r.method == "auto" ? std::string("T=") + p : std::string(p);
+    if (!r.receivers.empty()) s += " " + r.receivers;
+    return s;
+}
+
+std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>& scenes, const std::string& suite) {
+    std::ostringstream o;
+    char text[160];
+    o << "# Cost to reach a max abs error of 1e-2, 1e-3, 1e-4 (" << suite << " suite)\n\n";
+    o << "Wall time (s) of the fastest run of each method whose max |F - F_ref| plus the reference's stated error "
+         "is within the tolerance; for auto, its run at that tolerance when it met it. — : no run of the sweep got "
+         "there. Geometric mean over the scenes the method reached (how many of "
+      << scenes.size() << ").\n\n";
+    o << "| method | 1e-2 | 1e-3 | 1e-4 |\n|---|---|---|---|\n";
+    for (size_t f = 0; f < t.families.size(); ++f) {
+        o << "| " << t.families[f];
+        for (size_t k = 0; k < 3; ++k) {
+            double logSum = 0.0;
+            size_t reached = 0;
+            for (size_t s = 0; s < scenes.size(); ++s) {
+                if (const StudyRun* r = t.cells[f][s][k].run) {
+                    logSum += std::log(std::max(r->seconds, 1e-7));
+                    ++reached;
+                }
+            }
+            if (reached == 0) {
+                o << " | —";
+            } else {
+                std::snprintf(text, sizeof text, " | %.2g s (%zu/%zu)", std::exp(logSum / double(reached)), reached,
+                              scenes.size());
+                o << text;
+            }
+        }
+        o << " |\n";
+    }
+    o << "\n## Per scene\n\nEach cell: seconds (the run) for 1e-2 / 1e-3 / 1e-4.\n\n| method |";
+    for (const std::string& s : scenes) o << " `" << s << "` |";
+    o << "\n|---|";
+    for (size_t s = 0; s < scenes.size(); ++s) o << "---|";
+    o << "\n";
+    for (size_t f = 0; f < t.families.size(); ++f) {
+        o << "| " << t.families[f] << " |";
+        for (size_t s = 0; s < scenes.size(); ++s) {
+            for (size_t k = 0; k < 3; ++k) {
+                if (k) o << " /";
+                if (const StudyRun* r = t.cells[f][s][k].run) {
+                    if (r->method == "exact") std::snprintf(text, sizeof text, " %.2g", r->seconds);
+                    else std::snprintf(text, sizeof text, " %.2g (%s)", r->seconds, runLabel(*r).c_str());
+                    o << text;
+                } else {
+                    o << " —";
+                }
+            }
+            o << " |";
+        }
+        o << "\n";
+    }
+    return o.str();
+}
+
+std::string costTableCsv(const CostTable& t) {
+    std::ostringstream o;
+    o.precision(17);
+    o << "scene,method,tolerance,seconds,parameter,receivers,max_abs_error\n";
+    for (size_t f = 0; f < t.families.size(); ++f) {
+        for (size_t s = 0; s < t.cells[f].size(); ++s) {
+            for (size_t k = 0; k < 3; ++k) {
+                const StudyRun* r = t.cells[f][s][k].run;
+                if (!r) continue;
+                o << '"' << r->scene << "\"," << t.families[f] << ',' << kAutoTolerances[k] << ',' << r->seconds << ','
+                  << r->parameter << ',' << r->receivers << ',' << r->maxAbsError << '\n';
+            }
+        }
+    }
+    return o.str();
+}
+
 std::string quoteShell(const std::string& s) {
     std::string q = "'";
     for (char c : s) {
@@ -322,6 +526,55 @@ std::string quoteShell(const std::string& s) {
         else q += c;
     }
     return q + "'";
+}
+
+// What auto chose, in one line: the occluded pairs' method (if any) and the analytic part.
+std::string autoChoice(const AutoPlan& plan) {
+    std::string s;
+    if (!plan.occluded.method.empty()) {
+        s = plan.occluded.method + " " + plan.occluded.parameters + " on the pairs that may be occluded; ";
+    }
+    s += plan.unoccluded.parameters;
+    if (!plan.meetsTolerance) s += " (none predicted to meet the tolerance)";
+    return s;
+}
+
+// The study's check of an auto run against the other runs of its scene (see StudyRun::warnings).
+std::string autoCheck(const std::vector<StudyRun>& runs, const StudyRun& a) {
+    const double tolerance = a.parameter;
+    const StudyRun* cheapest = nullptr;
+    for (const StudyRun& r : runs) {
+        if (r.scene != a.scene || r.method == "auto" || r.method == "receivers") continue;
+        if (metTolerance(r, tolerance) && (!cheapest || r.seconds < cheapest->seconds)) cheapest = &r;
+    }
+    char text[320];
+    std::vector<std::string> w;
+    if (!metTolerance(a, tolerance)) {
+        if (a.maxAbsError - a.referenceError <= tolerance) {
+            std::snprintf(text, sizeof text, "auto: error %.3g undecided against tolerance %g (reference error %.2g)",
+                          a.maxAbsError, tolerance, a.referenceError);
+        } else {
+            std::snprintf(text, sizeof text, "auto: error %.3g above tolerance %g%s", a.maxAbsError, tolerance,
+                          cheapest ? "" : " (no single run of the sweep met it either)");
+        }
+        w.push_back(text);
+    }
+    if (cheapest && a.seconds > kAutoCostSlack * cheapest->seconds + kAutoCostFloorSeconds) {
+        std::string name = cheapest->method;
+        if (cheapest->method != "exact") {
+            name += " ";
+            char p[32];
+            std::snprintf(p, sizeof p, "%g", cheapest->parameter);
+            name += p;
+        }
+        if (!cheapest->receivers.empty()) name += " " + cheapest->receivers;
+        std::snprintf(text, sizeof text, "auto: %.3g s, %.1fx the cheapest single run meeting %g (%s, %.3g s)",
+                      a.seconds, a.seconds / cheapest->seconds, tolerance, name.c_str(), cheapest->seconds);
+        w.push_back(text);
+    }
+    std::string out;
+    for (const std::string& s : w) out = joinWarnings(out, s);
+    return out;
 }
 
 }  // namespace
@@ -378,11 +631,38 @@ StudyResult runStudy(const StudyOptions& options) {
     result.skipped.push_back("montecarlo: built without Embree (ff::rays)");
 #endif
     for (const std::string& s : result.skipped) say("skipped " + s);
+    nlohmann::json featuresJson = nlohmann::json::array();
+    std::vector<double> glSetup, raySetup;
 
     for (const std::string& spec : scenes) {
         const Scene scene = loadScene(spec);
         const std::vector<double> areas = patchAreas(scene);
         const bool mayOcclude = sceneMayOcclude(scene);
+        {
+            const SceneFeatures f = sceneFeatures(scene);
+            featuresJson.push_back({{"scene", spec},
+                                    {"patches", f.patches},
+                                    {"triangles", f.triangles},
+                                    {"pairs", f.pairs.size()},
+                                    {"near_pairs", f.nearPairs},
+                                    {"flagged_pairs", f.flaggedPairs},
+                                    {"flagged_rows", f.flaggedRows}});
+        }
+#ifdef FF_WITH_GL
+        {
+            // What a first item buffer costs before any receiver: a context and the scene uploaded.
+            const auto t0 = Clock::now();
+            ProjectionRowEstimator estimator(scene, ProjectionOptions{});
+            glSetup.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+        }
+#endif
+#ifdef FF_WITH_EMBREE
+        {
+            const auto t0 = Clock::now();
+            const RayScene built(scene, 0);
+            raySetup.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+        }
+#endif
         PairOptions exactOptions;
         exactOptions.method = PairMethod::Exact;
         StudyReference reference;
@@ -594,6 +874,28 @@ StudyResult runStudy(const StudyOptions& options) {
             }
         }
 #endif
+        // auto at each tolerance, then the check: did it meet the tolerance, and did it cost more than
+        // kAutoCostSlack times the cheapest single run of this scene that met it?
+        for (double tolerance : kAutoTolerances) {
+            AutoOptions ao;
+            ao.tolerance = tolerance;
+            AutoResult last;
+            Matrix f;
+            StudyRun run;
+            run.method = "auto";
+            run.parameter = tolerance;
+            run.seconds = timeRuns(
+                [&] {
+                    last = computeAuto(scene, ao);
+                    return last.f;
+                },
+                f);
+            run.note = autoChoice(last.plan);
+            record(run, f);
+            StudyRun& recorded = result.runs.back();
+            recorded.warnings = joinWarnings(recorded.warnings, autoCheck(result.runs, recorded));
+            if (!recorded.warnings.empty()) say("  check: " + recorded.warnings);
+        }
         result.references.push_back(reference);
     }
 
@@ -619,8 +921,11 @@ StudyResult runStudy(const StudyOptions& options) {
         scripts.push_back(name);
     }
     writeFileAtomically((dir / "summary.gp").string(),
-                        plotScript("summary", "formfactor study (" + options.suite + " suite)", result.runs, true));
+                        summaryScript("summary", "formfactor study (" + options.suite + " suite)", scenes, result.runs));
     scripts.push_back("summary");
+    const CostTable costs = costTable(scenes, result.runs);
+    writeFileAtomically((dir / "cost_table.md").string(), costTableMarkdown(costs, scenes, options.suite));
+    writeFileAtomically((dir / "cost_table.csv").string(), costTableCsv(costs));
 
     if (!gnuplotOnPath()) {
         result.plotNote = "gnuplot not on PATH: plots skipped (the .gp scripts are written; apt-get install gnuplot-nox)";
@@ -660,10 +965,16 @@ StudyResult runStudy(const StudyOptions& options) {
         refs.push_back(one);
     }
     j["references"] = refs;
+    j["features"] = featuresJson;
+    const auto medianOf = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    };
+    j["setup_seconds"] = {{"gl", medianOf(glSetup)}, {"rays", medianOf(raySetup)}};
     j["skipped"] = result.skipped;
     j["plots"] = {{"drawn", result.plotted}, {"note", result.plotNote}, {"scripts", scripts}};
     j["seconds"] = result.seconds;
-    j["timing"] = "median of 3 repeats for runs under 0.2 s, else one run";
+    j["timing"] = "runs under 0.2 s: the median of 3 to 9 repeats (until 0.2 s of runs), else one run";
     nlohmann::json runs = nlohmann::json::array();
     for (const StudyRun& r : result.runs) {
         runs.push_back({{"scene", r.scene},

@@ -35,6 +35,7 @@ using QuickStudy = test::StudyFixture<QuickOptions>;
 constexpr double kHemicubeFactor = 4.0;
 #endif
 
+// The quick suite's scenes where nothing can occlude (the fourth, the blocker, has its own tests).
 const char* const kScenes[] = {"builtin:cube?n=2", "builtin:perpendicular-squares", "builtin:parallel-squares?d=0.5"};
 
 TEST_F(QuickStudy, HemicubeErrorFallsWithResolution) {
@@ -80,42 +81,115 @@ TEST_F(QuickStudy, MonteCarloErrorFallsPerDecadeOfRays) {
 #endif
 }
 
+// One CSV line into cells, honouring double quotes (warnings and notes may hold commas).
+std::vector<std::string> csvCells(const std::string& line) {
+    std::vector<std::string> cells(1);
+    bool quoted = false;
+    for (char c : line) {
+        if (c == '"') quoted = !quoted;
+        if (c == ',' && !quoted) cells.emplace_back();
+        else cells.back() += c;
+    }
+    return cells;
+}
+
 TEST_F(QuickStudy, CsvHasOneFiniteRowPerRun) {
     std::ifstream in(*dir_ + "/study.csv");
     ASSERT_TRUE(in) << *dir_;
     std::string line;
     std::getline(in, line);
     EXPECT_EQ(line, "scene,method,parameter,receivers,seconds,max_abs_error,rms_error,row_sum_deviation,"
-                    "reciprocity_error,receiver_rms_error,warnings");
+                    "reciprocity_error,receiver_rms_error,reference_error,warnings,note");
     size_t rows = 0;
     while (std::getline(in, line)) {
         ++rows;
-        std::vector<std::string> cells;
-        std::stringstream s(line);
-        std::string cell;
-        while (std::getline(s, cell, ',')) cells.push_back(cell);
-        ASSERT_EQ(cells.size(), 11u) << line;  // warnings hold no comma
-        EXPECT_EQ(cells[10].front(), '"') << line;
-        for (size_t k = 4; k < 10; ++k) {
+        const std::vector<std::string> cells = csvCells(line);
+        ASSERT_EQ(cells.size(), 13u) << line;
+        EXPECT_EQ(cells[11].front(), '"') << line;
+        EXPECT_EQ(cells[12].front(), '"') << line;
+        for (size_t k = 4; k < 11; ++k) {
             const double v = std::stod(cells[k]);
             EXPECT_TRUE(std::isfinite(v) && v >= 0.0) << line;
         }
     }
     EXPECT_EQ(rows, result_->runs.size());
-    // per scene: the receiver rule's floor, quadrature and contour 5 orders each; hemicube and plane 4 N
-    // each with GL; montecarlo 3 ray counts with Embree
-    size_t perScene = 11;
+    // Per scene where nothing can occlude: the receiver rule's floor, exact, quadrature and contour 5
+    // orders each, auto at 3 tolerances; hemicube and plane 4 N each with GL; montecarlo 3 ray counts
+    // with Embree. The blocker (patches hide others): the floors of gauss:2, 4 and 8, exact,
+    // quadrature and contour, auto; with GL hemicube and plane 4 N × 3 rules; with Embree
+    // contour+visibility K = 2..32 and montecarlo 3 ray counts × 3 rules.
+    size_t open = 1 + 1 + 10 + 3, occluded = 3 + 1 + 10 + 3;
 #ifdef FF_WITH_GL
-    perScene += 8;
+    open += 8;
+    occluded += 24;
 #endif
 #ifdef FF_WITH_EMBREE
-    perScene += 3;
+    open += 3;
+    occluded += 5 + 9;
 #endif
-    EXPECT_EQ(rows, 3u * perScene);
+    EXPECT_EQ(rows, 3u * open + occluded);
     std::ifstream json(*dir_ + "/study.json");
     const nlohmann::json j = nlohmann::json::parse(json);
     EXPECT_EQ(j["runs"].size(), rows);
     EXPECT_EQ(j["suite"], "quick");
+    ASSERT_EQ(j["references"].size(), 4u);
+    for (const auto& r : j["references"]) EXPECT_LT(r["stated_error"].get<double>(), 1e-6) << r.dump();
+}
+
+// The blocker's reference (shadow clipping) states its own error, and contour+visibility at K = 32,
+// ray cast, agrees within its own O(1/K) error: measured 5.9e-4 (contour+visibility's error against
+// the closed form is the same; tests/mc). Asserted: 2e-3.
+TEST_F(QuickStudy, OccludedReferenceIsCrossChecked) {
+    const StudyReference* ref = nullptr;
+    for (const StudyReference& r : result_->references)
+        if (r.scene == "builtin:blocker?h=0.4&z=1.5") ref = &r;
+    ASSERT_TRUE(ref);
+    EXPECT_LT(ref->statedError, 1e-6);
+#ifdef FF_WITH_EMBREE
+    EXPECT_EQ(ref->crossCheckMethod, "contour+visibility K=32");
+    EXPECT_GE(ref->crossCheckDifference, 0.0);
+    EXPECT_LT(ref->crossCheckDifference, 2e-3);
+#endif
+    // The unoccluded methods are told to ignore visibility there, and it shows.
+    const StudyRun* exact = find("builtin:blocker?h=0.4&z=1.5", "exact", 0);
+    ASSERT_TRUE(exact);
+    EXPECT_NE(exact->warnings.find("ignores visibility"), std::string::npos);
+    EXPECT_GT(exact->maxAbsError, 0.05);  // the hidden part of F(floor -> target): 0.0736
+}
+
+// auto's promise: where its plan says the tolerance is met, the run meets it (against the reference,
+// whose stated error is added), and the study's check of its cost (kAutoCostSlack times the cheapest
+// single run that met the tolerance, plus kAutoCostFloorSeconds) found nothing to say. Where the plan
+// says no candidate is predicted to meet the tolerance, a single run may still have met it on this
+// scene by luck the scene-independent tables cannot see (the blocker at 1e-3: Monte Carlo with gauss:8
+// receivers, 8.7e-4, where the tables' gauss:8 floor, from the Cornell box, is 7.4e-3); the study's
+// warnings column reports that cost, the test does not assert it.
+TEST_F(QuickStudy, AutoMeetsTheToleranceItPromisesAtNoMoreThanTheCheapestRunsCost) {
+    size_t checked = 0;
+    for (const StudyRun& r : result_->runs) {
+        if (r.method != "auto") continue;
+        ++checked;
+        if (r.note.find("none predicted to meet") != std::string::npos) continue;
+        EXPECT_LE(r.maxAbsError + r.referenceError, r.parameter) << r.scene << " T=" << r.parameter;
+        EXPECT_EQ(r.warnings.find("the cheapest single run"), std::string::npos) << r.scene << ": " << r.warnings;
+    }
+    EXPECT_EQ(checked, 3u * 4u);
+    // Where nothing can occlude every tolerance is promised; on the blocker 1e-2 is (the finer ones
+    // need contour+visibility beyond K = 32, which no built method reaches: stated in the note).
+    const StudyRun* blocker = find("builtin:blocker?h=0.4&z=1.5", "auto", 1e-2);
+    ASSERT_TRUE(blocker);
+#if defined(FF_WITH_EMBREE) || defined(FF_WITH_GL)
+    EXPECT_EQ(blocker->note.find("none predicted"), std::string::npos) << blocker->note;
+#endif
+}
+
+TEST_F(QuickStudy, CostTableNamesEveryMethod) {
+    std::ifstream in(*dir_ + "/cost_table.md");
+    ASSERT_TRUE(in);
+    std::stringstream text;
+    text << in.rdbuf();
+    for (const char* m : {"| exact", "| contour", "| auto"}) EXPECT_NE(text.str().find(m), std::string::npos) << m;
+    EXPECT_TRUE(std::filesystem::exists(*dir_ + "/cost_table.csv"));
 }
 
 TEST_F(QuickStudy, PlotsExistWhenGnuplotDoes) {
@@ -124,7 +198,7 @@ TEST_F(QuickStudy, PlotsExistWhenGnuplotDoes) {
     }
     if (!result_->plotted) GTEST_SKIP() << "plots not drawn: " << result_->plotNote;
     for (const char* name : {"summary", "builtin_cube_n_2", "builtin_perpendicular_squares",
-                             "builtin_parallel_squares_d_0_5"}) {
+                             "builtin_parallel_squares_d_0_5", "builtin_blocker_h_0_4_z_1_5"}) {
         for (const char* ext : {".png", ".svg"}) {
             EXPECT_GT(std::filesystem::file_size(*dir_ + "/" + name + ext), 1000u) << name << ext;
         }

@@ -1,0 +1,232 @@
+// `--method auto`: see auto_method.h.
+#include "study/auto_method.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "analytic/polygon_polygon.h"
+#include "core/error.h"
+#include "core/receivers.h"
+#include "core/row_estimator.h"
+#ifdef FF_WITH_GL
+#include "raster/gl/hemicube_estimator.h"
+#endif
+#ifdef FF_WITH_EMBREE
+#include "mc/malley.h"
+#include "mc/visibility.h"
+#endif
+
+namespace ff {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr double kOneThreadBelowSeconds = 0.01;  // predicted work under which auto runs on one thread
+
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+nlohmann::json candidateJson(const AutoCandidate& c) {
+    nlohmann::json j = {{"method", c.method},
+                        {"parameters", c.parameters},
+                        {"predicted_seconds", c.predictedSeconds},
+                        {"meets_tolerance", c.meetsTolerance},
+                        {"available", c.available},
+                        {"basis", c.basis}};
+    // Not modelled (no table covers it): null with the reason in the basis line.
+    if (std::isfinite(c.predictedError)) j["predicted_error"] = c.predictedError;
+    else j["predicted_error"] = nullptr;
+    return j;
+}
+
+AutoLayers builtLayers() {
+    AutoLayers l;
+#ifdef FF_WITH_GL
+    l.gl = true;
+#else
+    l.note = "built without GL: hemicube and plane not considered";
+#endif
+#ifdef FF_WITH_EMBREE
+    l.rays = true;
+#else
+    if (!l.note.empty()) l.note += "; ";
+    l.note += "built without Embree: montecarlo and contour+visibility not considered";
+#endif
+    return l;
+}
+
+// The analytic part: each pair of `features` exact or contour(order) per plan.pairOrder, on `threads`
+// threads over blocks of pairs (each pair writes its own two entries).
+void analyticPairs(const Scene& scene, const SceneFeatures& features, const AutoPlan& plan, bool flaggedToo,
+                   int threads, Matrix& f) {
+    const auto& p = scene.patches;
+    std::atomic<size_t> next{0};
+    constexpr size_t kBlock = 64;
+    auto work = [&] {
+        for (;;) {
+            const size_t first = next.fetch_add(kBlock);
+            if (first >= features.pairs.size()) return;
+            const size_t last = std::min(features.pairs.size(), first + kBlock);
+            for (size_t k = first; k < last; ++k) {
+                const PairFeature& pf = features.pairs[k];
+                if (pf.flagged && !flaggedToo) continue;
+                const Patch& a = p[pf.i];
+                const Patch& b = p[pf.j];
+                const int q = plan.pairOrder[k];
+                if (q == 0) {
+                    const double g = exactAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal);
+                    f(pf.i, pf.j) = g / a.area;
+                    f(pf.j, pf.i) = g / b.area;
+                } else {
+                    f(pf.i, pf.j) = contourAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal, q) / a.area;
+                    f(pf.j, pf.i) = contourAreaFormFactor(b.vertices, b.normal, a.vertices, a.normal, q) / b.area;
+                }
+            }
+        }
+    };
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    const size_t workers = std::min<size_t>(threads > 0 ? size_t(threads) : hw,
+                                            std::max<size_t>(1, features.pairs.size() / kBlock + 1));
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+}
+
+// The receivers of the rows that hold flagged pairs.
+std::vector<Receiver> flaggedReceivers(const Scene& scene, const SceneFeatures& features, int gaussOrder) {
+    ReceiverRule rule;
+    rule.kind = ReceiverRule::Gauss;
+    rule.order = gaussOrder;
+    std::vector<Receiver> all = makeReceivers(scene, rule), out;
+    for (Receiver& r : all) {
+        const bool wanted = std::any_of(r.uses.begin(), r.uses.end(),
+                                        [&](const auto& use) { return features.rowFlagged[size_t(use.first)] != 0; });
+        if (wanted) out.push_back(std::move(r));
+    }
+    return out;
+}
+
+// Copies the flagged pairs' entries of `from` into `to`.
+void takeFlagged(const SceneFeatures& features, const Matrix& from, Matrix& to) {
+    for (const PairFeature& pf : features.pairs) {
+        if (!pf.flagged) continue;
+        to(pf.i, pf.j) = from(pf.i, pf.j);
+        to(pf.j, pf.i) = from(pf.j, pf.i);
+    }
+}
+
+}  // namespace
+
+AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
+    if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance))
+        throw InputError("--tolerance", 0, "expected a positive number, the max error asked of each entry");
+    if (!options.receivers.empty()) parseReceiverRule(options.receivers);  // names --receivers when bad
+    const auto t0 = Clock::now();
+    const SceneFeatures features = sceneFeatures(scene);
+    const double featureSeconds = secondsSince(t0);
+    AutoLayers layers = builtLayers();
+    AutoResult result;
+    result.plan = planAuto(features, options.tolerance, layers, options.receivers);
+    const size_t n = scene.patches.size();
+
+#ifdef FF_WITH_GL
+    // A GL context can still be missing at run time: then plan again without the item buffers.
+    std::unique_ptr<ProjectionRowEstimator> projection;
+    const auto makeProjection = [&](const AutoCandidate& c) {
+        ProjectionOptions po;
+        po.method = c.method == "plane" ? ProjectionMethod::Plane : ProjectionMethod::Hemicube;
+        po.resolution = c.resolution;
+        po.planeHalfWidth = 10.0;
+        po.backend = parseGlBackend(options.backend);
+        projection = std::make_unique<ProjectionRowEstimator>(scene, po);
+    };
+    if (result.plan.occluded.method == "hemicube" || result.plan.occluded.method == "plane") {
+        try {
+            makeProjection(result.plan.occluded);
+        } catch (const InputError& e) {
+            layers.gl = false;
+            layers.note = std::string("no GL context (") + e.what() + "): hemicube and plane not considered";
+            result.plan = planAuto(features, options.tolerance, layers, options.receivers);
+        }
+    }
+#endif
+
+    const auto t1 = Clock::now();
+    const AutoPlan& plan = result.plan;
+    // Threads pay for themselves only on work longer than their start and join, which on the loaded
+    // 2-core build machine took 1-4 ms (measured: contour order 1 on cube?n=2, 0.15 ms on one thread,
+    // 4 ms on two). Results do not depend on the thread count.
+    const int threads = options.threads == 0 && plan.predictedSeconds < kOneThreadBelowSeconds ? 1 : options.threads;
+    const std::string& method = plan.occluded.method;
+    Matrix f(n);
+    nlohmann::json ran = nlohmann::json::object();
+    if (method == "contour+visibility") {
+#ifdef FF_WITH_EMBREE
+        VisibilityOptions vo;
+        vo.samples = plan.occluded.visibilitySamples;
+        vo.threads = threads;
+        vo.progress = options.progress;
+        VisibilityMatrix v = computeContourVisibility(scene, vo);
+        f = std::move(v.f);
+        ran = {{"rays_cast", v.raysCast}, {"visibility_pairs", v.visibilityPairs}};
+#endif
+    } else {
+        // No visibility method at all: every pair analytic (unoccluded), as the plan's reason says.
+        analyticPairs(scene, features, plan, method.empty(), threads, f);
+        if (method == "hemicube" || method == "plane") {
+#ifdef FF_WITH_GL
+            if (!projection) makeProjection(plan.occluded);
+            const std::vector<Receiver> receivers = flaggedReceivers(scene, features, plan.occluded.receiverOrder);
+            const Matrix rows = assembleFromReceivers(scene, receivers, *projection, options.progress);
+            takeFlagged(features, rows, f);
+            ran = {{"receivers", receivers.size()}, {"raster", projection->report()}};
+#endif
+        } else if (method == "montecarlo") {
+#ifdef FF_WITH_EMBREE
+            const std::vector<Receiver> receivers = flaggedReceivers(scene, features, plan.occluded.receiverOrder);
+            const RayScene rays(scene, threads);
+            MalleyOptions mo;
+            mo.rays = plan.occluded.rays;
+            mo.seed = options.seed;
+            const MalleyRowEstimator estimator(rays, mo);
+            const MonteCarloMatrix mc = assembleMonteCarlo(scene, receivers, estimator, threads, options.progress);
+            takeFlagged(features, mc.f, f);
+            ran = {{"receivers", receivers.size()}, {"rays_cast", mc.rays}};
+#endif
+        }
+    }
+    result.f = std::move(f);
+
+    nlohmann::json candidates = nlohmann::json::array();
+    for (const AutoCandidate& c : plan.candidates) candidates.push_back(candidateJson(c));
+    nlohmann::json chosen = {{"unoccluded_pairs", candidateJson(plan.unoccluded)}};
+    chosen["occluded_pairs"] = method.empty() ? nlohmann::json(nullptr) : candidateJson(plan.occluded);
+    result.report = {
+        {"tolerance", plan.tolerance},
+        {"why", plan.reason},
+        {"meets_tolerance", plan.meetsTolerance},
+        {"predicted_error", std::isfinite(plan.predictedError) ? nlohmann::json(plan.predictedError)
+                                                               : nlohmann::json(nullptr)},
+        {"predicted_seconds", plan.predictedSeconds},
+        {"chosen", chosen},
+        {"candidates_for_occluded_pairs", candidates},
+        {"pairs", {{"exchanging", features.pairs.size()},
+                   {"near", features.nearPairs},
+                   {"may_be_occluded", features.flaggedPairs},
+                   {"rows_with_such_pairs", features.flaggedRows}}},
+        {"layers", {{"gl", layers.gl}, {"rays", layers.rays}, {"note", layers.note}}},
+        {"ran", ran},
+        {"seconds", {{"plan", featureSeconds}, {"compute", secondsSince(t1)}}},
+        {"model", "study/error_model.h; tables in study/error_model_fit.h, fitted from `formfactor study --suite "
+                  "default` by scripts/fit_error_model.py"}};
+    return result;
+}
+
+}  // namespace ff

@@ -1,0 +1,40 @@
+// `formfactor compute --method auto --tolerance T`: the matrix from the plan of study/error_model.h.
+// The pairs nothing can block (core/occlusion_culler.h) get exact or, where the model says it is
+// enough and cheaper, the contour rule of the order it names; the pairs some patch may block get the
+// cheapest visibility method predicted to meet T: hemicube, single plane or Monte Carlo on the rows
+// that hold such pairs (their entries for those pairs only), or contour+visibility. Without GL or
+// Embree (or with no GL context at run time) the candidates that need them are left out, and the
+// report says so.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/matrix.h"
+#include "core/scene.h"
+#include "study/error_model.h"
+
+namespace ff {
+
+struct AutoOptions {
+    double tolerance = 1e-3;   // max |F_ij - F_ij,true| asked for
+    int threads = 0;           // 0: all cores; results do not depend on it
+    std::string backend = "auto";  // GL: auto, egl, osmesa
+    std::string receivers;     // "" lets the model choose gauss:K for the point methods
+    uint64_t seed = 1;         // Monte Carlo
+    std::function<void(size_t, size_t)> progress;  // rows or receivers done (the visibility part)
+};
+
+struct AutoResult {
+    Matrix f;
+    AutoPlan plan;
+    // The report's "auto" object: the choice with its parameters, every candidate's predicted error
+    // and cost, why, which layers were usable.
+    nlohmann::json report;
+};
+
+// Throws InputError for a tolerance that is not a positive finite number (naming --tolerance).
+AutoResult computeAuto(const Scene& scene, const AutoOptions& options);
+
+}  // namespace ff

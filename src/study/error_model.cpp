@@ -1,0 +1,472 @@
+// The error and cost model of `auto`: see error_model.h. The measured tables are in
+// study/error_model_fit.h, written by scripts/fit_error_model.py (which also says how to refit them).
+#include "study/error_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+
+#include "analytic/pair_matrix.h"
+#include "analytic/polygon_polygon.h"
+#include "core/occlusion_culler.h"
+#include "core/polygon.h"
+#include "study/error_model_fit.h"
+
+namespace ff {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kExactError = 1e-13;
+
+// --- pair geometry ------------------------------------------------------------------------------
+
+double segmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+    // Closest points of two segments (Ericson, Real-Time Collision Detection 5.1.9), clamped.
+    const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+    const double a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, r);
+    double s = 0.0, t = 0.0;
+    if (a <= 0.0 && e <= 0.0) return length(r);
+    if (a <= 0.0) {
+        t = std::clamp(f / e, 0.0, 1.0);
+    } else {
+        const double c = dot(d1, r);
+        if (e <= 0.0) {
+            s = std::clamp(-c / a, 0.0, 1.0);
+        } else {
+            const double b = dot(d1, d2), denom = a * e - b * b;
+            s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+            t = (b * s + f) / e;
+            if (t < 0.0) {
+                t = 0.0;
+                s = std::clamp(-c / a, 0.0, 1.0);
+            } else if (t > 1.0) {
+                t = 1.0;
+                s = std::clamp((b - c) / a, 0.0, 1.0);
+            }
+        }
+    }
+    return length(p0 + s * d1 - (q0 + t * d2));
+}
+
+// Distance from a point to a convex planar polygon (inside: the height over its plane).
+double pointPolygonDistance(const Vec3& x, const Patch& p) {
+    const double h = dot(x - p.centroid, p.normal);
+    const Vec3 y = x - h * p.normal;
+    bool inside = true;
+    const size_t m = p.vertices.size();
+    for (size_t k = 0; k < m && inside; ++k)
+        inside = dot(cross(p.vertices[(k + 1) % m] - p.vertices[k], y - p.vertices[k]), p.normal) >= 0.0;
+    if (inside) return std::abs(h);
+    double d = kInf;
+    for (size_t k = 0; k < m; ++k) d = std::min(d, segmentDistance(x, x, p.vertices[k], p.vertices[(k + 1) % m]));
+    return d;
+}
+
+// Distance between two convex polygons (the closest points lie on a vertex of one or on two edges).
+double polygonDistance(const Patch& a, const Patch& b) {
+    double d = kInf;
+    for (const Vec3& v : a.vertices) d = std::min(d, pointPolygonDistance(v, b));
+    for (const Vec3& v : b.vertices) d = std::min(d, pointPolygonDistance(v, a));
+    const size_t m = a.vertices.size(), n = b.vertices.size();
+    for (size_t e = 0; e < m; ++e)
+        for (size_t f = 0; f < n; ++f)
+            d = std::min(d, segmentDistance(a.vertices[e], a.vertices[(e + 1) % m], b.vertices[f], b.vertices[(f + 1) % n]));
+    return d;
+}
+
+bool isConvexPatch(const Patch& p) {
+    const size_t n = p.vertices.size();
+    for (size_t k = 0; k < n; ++k) {
+        const Vec3 e0 = p.vertices[(k + 1) % n] - p.vertices[k];
+        const Vec3 e1 = p.vertices[(k + 2) % n] - p.vertices[(k + 1) % n];
+        if (dot(cross(e0, e1), p.normal) < 0.0) return false;
+    }
+    return true;
+}
+
+// The tables were measured on squares, and a 2:1 rectangle (area 1.6 r², a square's is 2 r²) already
+// exceeds them by 2.5 to 5 times (test ErrorModel.ContourPredictionsCoverTheActualErrors): only
+// squares and rounder convex patches (area >= 1.95 r²: regular n-gons from n = 4) are modelled.
+bool squarish(const Patch& p) { return isConvexPatch(p) && p.area >= 1.95 * p.radius * p.radius; }
+
+// Do a and b share a whole edge (two consecutive vertex ids of both)?
+bool shareEdge(const Patch& a, const Patch& b) {
+    const size_t m = a.vertexIds.size(), n = b.vertexIds.size();
+    for (size_t e = 0; e < m; ++e) {
+        const int u = a.vertexIds[e], v = a.vertexIds[(e + 1) % m];
+        for (size_t f = 0; f < n; ++f) {
+            const int x = b.vertexIds[f], y = b.vertexIds[(f + 1) % n];
+            if ((u == x && v == y) || (u == y && v == x)) return true;
+        }
+    }
+    return false;
+}
+
+// Contour error tables (fit::kTouching*, fit::kSeparated*): see error_model_fit.h.
+double touchingError(double degrees, size_t q, bool rightAngle) {
+    if (rightAngle) return fit::kTouchingRightAngle[q];
+    const size_t rows = std::size(fit::kTouchingAngles);
+    if (degrees < fit::kTouchingAngles[0]) return kInf;  // sharper wedges were not measured
+    // The larger of the two measured angles around this one (the error is not monotone in the angle).
+    for (size_t r = 0; r + 1 < rows; ++r) {
+        if (degrees <= fit::kTouchingAngles[r + 1])
+            return std::max(fit::kTouchingError[r][q], fit::kTouchingError[r + 1][q]);
+    }
+    return fit::kTouchingError[rows - 1][q];  // flatter than the last row: F and its error shrink
+}
+
+// The largest error measured at this separation or any larger one (the tables are not monotone in the
+// separation at low order), so a pair between two nodes gets the nearer node's envelope.
+template <size_t R>
+double envelope(const double (&separations)[R], const double (&errors)[R][5], double gapOverRadius, size_t q) {
+    if (gapOverRadius < separations[0]) return kInf;  // closer than measured
+    size_t r = 0;
+    while (r + 1 < R && separations[r + 1] <= gapOverRadius) ++r;
+    double e = 0.0;
+    for (size_t k = r; k < R; ++k) e = std::max(e, errors[k][q]);
+    return e;
+}
+
+// Facing (normals opposite) and right-angled pairs have their own tables; any other orientation the
+// larger of the two.
+double separatedError(double gapOverRadius, double normalDot, size_t q) {
+    const double parallel = envelope(fit::kParallelSeparations, fit::kParallelSeparatedError, gapOverRadius, q);
+    const double perpendicular =
+        envelope(fit::kPerpendicularSeparations, fit::kPerpendicularSeparatedError, gapOverRadius, q);
+    if (std::abs(normalDot + 1.0) < 1e-12) return parallel;
+    if (std::abs(normalDot) < 1e-12) return perpendicular;
+    return std::max(parallel, perpendicular);
+}
+
+// Table lookup for the point methods: the entry of the largest tabulated parameter ≤ p, or infinity.
+template <size_t N>
+double atOrBelow(const int (&params)[N], const double (&values)[N], int p) {
+    double v = kInf;
+    for (size_t k = 0; k < N; ++k)
+        if (params[k] <= p) v = values[k];
+    return v;
+}
+
+double exactPairSeconds(const PairFeature& p) { return p.near ? fit::kExactNearPairSeconds : fit::kExactFarPairSeconds; }
+
+double contourPairSeconds(int q) { return 2.0 * double(q) * double(q) * fit::kContourPointSeconds; }
+
+std::string format(const char* f, double a) {
+    char text[64];
+    std::snprintf(text, sizeof text, f, a);
+    return text;
+}
+
+}  // namespace
+
+size_t SceneFeatures::flaggedReceivers(int gaussOrder) const {
+    return flaggedReceiverCells * size_t(gaussOrder) * size_t(gaussOrder);
+}
+
+SceneFeatures sceneFeatures(const Scene& scene) {
+    SceneFeatures f;
+    const auto& p = scene.patches;
+    const size_t n = p.size();
+    f.patches = n;
+    for (const Patch& q : p) f.triangles += q.vertices.size() - 2;
+    bool checked = false;
+    f.mayOcclude = sceneMayOcclude(scene, &checked);
+    const OcclusionCuller culler(scene);
+    f.rowFlagged.assign(n, 0);
+    for (size_t i = 0; i < n; ++i) {
+        for (size_t j = i + 1; j < n; ++j) {
+            // Pairs that exchange nothing (one wholly behind the other's plane) cost nothing.
+            const double tol = planeTolerance(p[i].vertices, p[i].radius, p[j].vertices, p[j].radius);
+            bool iSeesJ = false, jSeesI = false;
+            for (const Vec3& v : p[j].vertices) iSeesJ |= dot(p[i].normal, v - p[i].centroid) > tol;
+            for (const Vec3& v : p[i].vertices) jSeesI |= dot(p[j].normal, v - p[j].centroid) > tol;
+            if (!iSeesJ || !jSeesI) continue;
+            PairFeature pf;
+            pf.i = uint32_t(i);
+            pf.j = uint32_t(j);
+            pf.flagged = f.mayOcclude && culler.mayBeOccluded(i, j);
+            const double small = std::min(p[i].radius, p[j].radius);
+            const double centres = length(p[i].centroid - p[j].centroid);
+            pf.near = centres - p[i].radius - p[j].radius < kFarGap * small;
+            // Contour classes.
+            const double d = polygonDistance(p[i], p[j]);
+            const double scale = std::max(p[i].radius, p[j].radius);
+            const bool shapes = squarish(p[i]) && squarish(p[j]);
+            for (size_t k = 0; k < kContourOrders.size(); ++k) {
+                double e = kInf;
+                const double normalDot = dot(p[i].normal, p[j].normal);
+                if (shapes && d > 1e-9 * scale) {
+                    e = std::max(separatedError(d / p[i].radius, normalDot, k),
+                                 separatedError(d / p[j].radius, normalDot, k));
+                } else if (shapes && shareEdge(p[i], p[j]) && p[i].radius <= 2.0 * p[j].radius &&
+                           p[j].radius <= 2.0 * p[i].radius) {
+                    const double c = -normalDot;
+                    const double degrees = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+                    e = touchingError(degrees, k, std::abs(c) < 1e-12);
+                }
+                pf.contourError[k] = float(e);
+            }
+            if (pf.near) ++f.nearPairs;
+            if (pf.flagged) {
+                ++f.flaggedPairs;
+                f.rowFlagged[i] = f.rowFlagged[j] = 1;
+            }
+            f.pairs.push_back(pf);
+        }
+    }
+    for (size_t i = 0; i < n; ++i) {
+        if (!f.rowFlagged[i]) continue;
+        ++f.flaggedRows;
+        // makeReceivers' gauss:K: K² per convex quad, K² per triangle of anything else.
+        f.flaggedReceiverCells += p[i].vertices.size() == 4 && isConvexPatch(p[i]) ? 1 : p[i].vertices.size() - 2;
+    }
+    return f;
+}
+
+std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, double tolerance,
+                                              const AutoLayers& layers, const std::string& receiverRule) {
+    std::vector<AutoCandidate> out;
+    // Receiver orders the point methods may use: the model's, or the user's (only gauss:K modelled).
+    std::vector<int> orders(std::begin(fit::kRuleOrders), std::end(fit::kRuleOrders));
+    std::string ruleNote;
+    if (!receiverRule.empty()) {
+        orders.clear();
+        if (receiverRule.rfind("gauss:", 0) == 0) {
+            const int k = std::atoi(receiverRule.c_str() + 6);
+            if (atOrBelow(fit::kRuleOrders, fit::kRuleOccludedError, k) < kInf) orders.push_back(k);
+        }
+        if (orders.empty()) ruleNote = "receivers " + receiverRule + " are not modelled (gauss:2, 4 and 8 are)";
+    }
+    const auto ruleError = [&](int k) { return atOrBelow(fit::kRuleOrders, fit::kRuleOccludedError, k); };
+
+    // The point methods: the cheapest (N or rays, K) predicted to meet the tolerance, else the most
+    // accurate.
+    struct PointMethod {
+        const char* name;
+        bool available;
+        std::vector<int> params;
+        std::function<double(int)> excess;
+        std::function<double(int)> perReceiver;
+        double setup;
+        const char* basis;
+    };
+    std::vector<int> resolutions(std::begin(fit::kResolutions), std::end(fit::kResolutions));
+    resolutions.push_back(1024);
+    std::vector<int> rays(std::begin(fit::kRays), std::end(fit::kRays));
+    rays.push_back(1000000);
+    const size_t lastN = std::size(fit::kResolutions) - 1, lastR = std::size(fit::kRays) - 1;
+    std::vector<PointMethod> methods = {
+        {"hemicube", layers.gl, resolutions,
+         [&](int n) {
+             // 1024 beyond the sweep: the 1/N law from 512
+             return n > fit::kResolutions[lastN] ? fit::kHemicubeExcess[lastN] * fit::kResolutions[lastN] / n
+                                                 : atOrBelow(fit::kResolutions, fit::kHemicubeExcess, n);
+         },
+         [&](int n) { return fit::kHemicubeReceiver[0] + fit::kHemicubeReceiver[1] * double(n) * double(n); },
+         fit::kGlSetupSeconds, "gauss:K floor where patches may hide others + hemicube excess at N (study)"},
+        {"plane", layers.gl, std::vector<int>(std::begin(fit::kResolutions), std::end(fit::kResolutions)),
+         [&](int n) { return atOrBelow(fit::kResolutions, fit::kPlaneExcess, n); },
+         [&](int n) { return fit::kPlaneReceiver[0] + fit::kPlaneReceiver[1] * double(n) * double(n); },
+         fit::kGlSetupSeconds, "gauss:K floor + single-plane (a=10) excess at N (study)"},
+        {"montecarlo", layers.rays, rays,
+         [&](int r) {
+             // 1e6 beyond the sweep: jittered N^-3/4 from 1e5
+             return r > fit::kRays[lastR] ? fit::kMonteCarloExcess[lastR] * std::pow(double(fit::kRays[lastR]) / r, 0.75)
+                                          : atOrBelow(fit::kRays, fit::kMonteCarloExcess, r);
+         },
+         [&](int r) { return fit::kMonteCarloReceiver[0] + fit::kMonteCarloReceiver[1] * double(r); },
+         fit::kRaySetupSeconds, "gauss:K floor + jittered Monte Carlo excess at rays (study, RMS of 5 seeds)"},
+    };
+    for (const PointMethod& m : methods) {
+        AutoCandidate best;
+        best.method = m.name;
+        best.available = m.available && !orders.empty();
+        best.basis = m.basis;
+        if (!m.available) best.basis = layers.note.empty() ? "layer not built" : layers.note;
+        if (orders.empty()) best.basis = ruleNote;
+        bool haveMeeting = false;
+        double bestError = kInf, bestSeconds = kInf;
+        for (int k : orders) {
+            for (int param : m.params) {
+                const double e = ruleError(k) + m.excess(param);
+                const double t = m.setup + double(features.flaggedReceivers(k)) * m.perReceiver(param);
+                const bool meets = e <= tolerance;
+                const bool better = meets ? (!haveMeeting || t < bestSeconds)
+                                          : (!haveMeeting && (e < bestError || (e == bestError && t < bestSeconds)));
+                if (!better) continue;
+                haveMeeting |= meets;
+                bestError = e;
+                bestSeconds = t;
+                best.receiverOrder = k;
+                if (std::string(m.name) == "montecarlo") {
+                    best.rays = param;
+                    best.resolution = 0;
+                } else {
+                    best.resolution = param;
+                    best.rays = 0;
+                }
+            }
+        }
+        best.predictedError = bestError;
+        best.predictedSeconds = bestSeconds;
+        best.meetsTolerance = haveMeeting;
+        if (best.receiverOrder > 0) {
+            best.parameters = best.rays > 0 ? "rays=" + std::to_string(best.rays) : "N=" + std::to_string(best.resolution);
+            best.parameters += ", receivers gauss:" + std::to_string(best.receiverOrder);
+            if (std::string(m.name) == "plane") best.parameters += ", extent 10";
+        }
+        out.push_back(best);
+    }
+
+    // contour+visibility: exact on every pair (the cleared ones bit for bit) and K⁴ rays per flagged pair.
+    {
+        AutoCandidate c;
+        c.method = "contour+visibility";
+        c.available = layers.rays;
+        c.basis = layers.rays ? "measured max error at K on the occluded scenes (study)"
+                              : (layers.note.empty() ? "layer not built" : layers.note);
+        double exactSeconds = 0.0;
+        for (const PairFeature& p : features.pairs) exactSeconds += exactPairSeconds(p);
+        bool haveMeeting = false;
+        double bestError = kInf, bestSeconds = kInf;
+        for (size_t k = 0; k < std::size(fit::kVisibilitySamples); ++k) {
+            const double kk = fit::kVisibilitySamples[k];
+            const double e = fit::kContourVisibilityError[k];
+            const double t = fit::kRaySetupSeconds + exactSeconds +
+                             double(features.flaggedPairs) * kk * kk * kk * kk * fit::kVisibilityRaySeconds;
+            const bool meets = e <= tolerance;
+            const bool better = meets ? (!haveMeeting || t < bestSeconds)
+                                      : (!haveMeeting && (e < bestError || (e == bestError && t < bestSeconds)));
+            if (!better) continue;
+            haveMeeting |= meets;
+            bestError = e;
+            bestSeconds = t;
+            c.visibilitySamples = fit::kVisibilitySamples[k];
+        }
+        c.predictedError = bestError;
+        c.predictedSeconds = bestSeconds;
+        c.meetsTolerance = haveMeeting;
+        c.parameters = "K=" + std::to_string(c.visibilitySamples);
+        out.push_back(c);
+    }
+    // (The exact-obstruction `adaptive` method joins here when it lands: one more AutoCandidate.)
+    std::stable_sort(out.begin(), out.end(), [](const AutoCandidate& a, const AutoCandidate& b) {
+        if (a.available != b.available) return a.available;
+        if (a.meetsTolerance != b.meetsTolerance) return a.meetsTolerance;
+        if (a.meetsTolerance) return a.predictedSeconds < b.predictedSeconds;
+        return a.predictedError < b.predictedError;
+    });
+    return out;
+}
+
+AutoPlan planAuto(const SceneFeatures& features, double tolerance, const AutoLayers& layers,
+                  const std::string& receiverRule) {
+    AutoPlan plan;
+    plan.tolerance = tolerance;
+    plan.pairOrder.assign(features.pairs.size(), 0);
+
+    // The cleared pairs: per pair the cheapest of exact and contour(q) predicted to meet the tolerance.
+    double analyticError = 0.0, analyticSeconds = 0.0, exactSecondsAll = 0.0;
+    size_t cleared = 0, contourPairs = 0;
+    std::array<size_t, kContourOrders.size()> perOrder{};
+    for (size_t k = 0; k < features.pairs.size(); ++k) {
+        const PairFeature& p = features.pairs[k];
+        exactSecondsAll += exactPairSeconds(p);
+        if (p.flagged) continue;
+        ++cleared;
+        double seconds = exactPairSeconds(p), error = kExactError;
+        for (size_t q = 0; q < kContourOrders.size(); ++q) {
+            const double t = contourPairSeconds(kContourOrders[q]);
+            if (double(p.contourError[q]) <= tolerance && t < seconds) {
+                seconds = t;
+                error = double(p.contourError[q]);
+                plan.pairOrder[k] = kContourOrders[q];
+            }
+        }
+        if (plan.pairOrder[k] > 0) {
+            ++contourPairs;
+            for (size_t q = 0; q < kContourOrders.size(); ++q) perOrder[q] += kContourOrders[q] == plan.pairOrder[k];
+        }
+        analyticError = std::max(analyticError, error);
+        analyticSeconds += seconds;
+    }
+    plan.unoccluded.method = contourPairs == 0 ? "exact" : contourPairs == cleared ? "contour" : "exact+contour";
+    {
+        std::string text = std::to_string(cleared - contourPairs) + " pairs exact";
+        for (size_t q = 0; q < kContourOrders.size(); ++q) {
+            if (perOrder[q] == 0) continue;
+            text += ", " + std::to_string(perOrder[q]) + " contour order " + std::to_string(kContourOrders[q]);
+        }
+        plan.unoccluded.parameters = text;
+    }
+    plan.unoccluded.predictedError = cleared ? analyticError : 0.0;
+    plan.unoccluded.predictedSeconds = analyticSeconds;
+    plan.unoccluded.meetsTolerance = true;
+    plan.unoccluded.basis = "exact 1e-13; contour per pair from the shared-edge angle or the gap (tables)";
+
+    if (features.flaggedPairs == 0) {
+        plan.predictedError = plan.unoccluded.predictedError;
+        plan.predictedSeconds = plan.unoccluded.predictedSeconds;
+        plan.meetsTolerance = true;
+        plan.reason = (features.mayOcclude ? std::string("the culler cleared every pair")
+                                           : std::string("no patch can hide another (convex room)")) +
+                      ": " + plan.unoccluded.parameters + format(" (predicted %.3g s", plan.predictedSeconds) +
+                      format(", error %.2g)", plan.predictedError);
+        return plan;
+    }
+
+    plan.candidates = occludedCandidates(features, tolerance, layers, receiverRule);
+    // Total cost of each: contour+visibility computes exact on every pair itself; the point methods
+    // add to the cleared pairs' analytic cost.
+    for (AutoCandidate& c : plan.candidates) {
+        if (c.method != "contour+visibility") c.predictedSeconds += analyticSeconds;
+        c.predictedError = std::max(c.predictedError, c.method == "contour+visibility" ? kExactError : analyticError);
+    }
+    const AutoCandidate* chosen = nullptr;
+    for (const AutoCandidate& c : plan.candidates) {
+        if (!c.available) continue;
+        if (!chosen) {
+            chosen = &c;
+            continue;
+        }
+        const bool better = c.meetsTolerance ? (!chosen->meetsTolerance || c.predictedSeconds < chosen->predictedSeconds)
+                                             : (!chosen->meetsTolerance && c.predictedError < chosen->predictedError);
+        if (better) chosen = &c;
+    }
+    if (!chosen) {
+        // Nothing that sees visibility is built: the analytic part alone, unoccluded, said so.
+        plan.predictedError = kInf;
+        plan.predictedSeconds = analyticSeconds;
+        plan.meetsTolerance = false;
+        plan.reason = std::to_string(features.flaggedPairs) +
+                      " pairs may be occluded but no visibility method is available (" + layers.note +
+                      "): they are computed unoccluded";
+        return plan;
+    }
+    plan.occluded = *chosen;
+    if (chosen->method == "contour+visibility") {
+        std::fill(plan.pairOrder.begin(), plan.pairOrder.end(), 0);
+        plan.unoccluded.method = "exact";
+        plan.unoccluded.parameters = std::to_string(cleared) + " pairs exact (contour+visibility computes them)";
+        plan.unoccluded.predictedError = kExactError;
+        plan.unoccluded.predictedSeconds = exactSecondsAll;
+    }
+    plan.predictedError = chosen->predictedError;
+    plan.predictedSeconds = chosen->predictedSeconds;
+    plan.meetsTolerance = chosen->meetsTolerance;
+    plan.reason = std::to_string(features.flaggedPairs) + " of " + std::to_string(features.pairs.size()) +
+                  " pairs may be occluded (" + std::to_string(features.flaggedRows) + " rows): " + chosen->method +
+                  " " + chosen->parameters;
+    plan.reason += chosen->meetsTolerance ? ", the cheapest predicted to meet the tolerance"
+                                          : ", the most accurate available: no candidate is predicted to meet the "
+                                            "tolerance";
+    plan.reason += format(" (predicted %.3g s", plan.predictedSeconds) + format(", error %.2g)", plan.predictedError);
+    plan.reason += "; the other pairs: " + plan.unoccluded.parameters;
+    return plan;
+}
+
+}  // namespace ff

@@ -1,0 +1,159 @@
+// auto's error model and plan (study/error_model.h) and what computeAuto delivers: the promises the
+// model makes are checked against exact matrices on scenes its tables were not fitted on.
+#include "study/error_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "analytic/pair_matrix.h"
+#include "analytic/polygon_polygon.h"
+#include "core/builtin_scenes.h"
+#include "core/error.h"
+#include "core/occlusion_culler.h"
+#include "study/auto_method.h"
+
+namespace ff {
+namespace {
+
+double maxDifference(const Matrix& a, const Matrix& b) {
+    double d = 0.0;
+    for (size_t k = 0; k < a.values.size(); ++k) d = std::max(d, std::abs(a.values[k] - b.values[k]));
+    return d;
+}
+
+// Scenes the contour tables were not measured on (the calibration used unit squares alone, two at a
+// time): a finer cube, a finer room, hinges at angles between the tabulated ones, 2:1 rectangles
+// (which the shape guard must leave to exact: the tables underestimate them 2.5 to 5 times).
+const char* const kUnseen[] = {"builtin:cube?n=3", "builtin:cornell?n=2", "builtin:hinge?angle=100",
+                               "builtin:hinge?angle=45", "builtin:parallel-squares?d=0.3&b=0.5"};
+
+TEST(ErrorModel, ContourPredictionsCoverTheActualErrors) {
+    for (const char* spec : kUnseen) {
+        const Scene s = makeBuiltinScene(spec);
+        const SceneFeatures f = sceneFeatures(s);
+        const Matrix exact = computePairMatrix(s, PairOptions{});
+        for (size_t q = 0; q < kContourOrders.size(); ++q) {
+            const auto& p = s.patches;
+            for (const PairFeature& pf : f.pairs) {
+                const double predicted = pf.contourError[q];
+                if (!std::isfinite(predicted)) continue;
+                const double ij = contourAreaFormFactor(p[pf.i].vertices, p[pf.i].normal, p[pf.j].vertices,
+                                                        p[pf.j].normal, kContourOrders[q]) / p[pf.i].area;
+                const double ji = contourAreaFormFactor(p[pf.j].vertices, p[pf.j].normal, p[pf.i].vertices,
+                                                        p[pf.i].normal, kContourOrders[q]) / p[pf.j].area;
+                // The prediction is an upper bound by construction (max over a measured envelope); a
+                // rounding margin of 1e-15 for the pairs predicted at the level of rounding.
+                EXPECT_LE(std::abs(ij - exact(pf.i, pf.j)), predicted + 1e-15)
+                    << spec << " pair " << pf.i << "," << pf.j << " order " << kContourOrders[q];
+                EXPECT_LE(std::abs(ji - exact(pf.j, pf.i)), predicted + 1e-15)
+                    << spec << " pair " << pf.j << "," << pf.i << " order " << kContourOrders[q];
+            }
+        }
+    }
+}
+
+TEST(ErrorModel, NonSquarePatchesAreLeftToExact) {
+    const SceneFeatures f = sceneFeatures(makeBuiltinScene("builtin:parallel-squares?d=0.3&b=0.5"));
+    ASSERT_EQ(f.pairs.size(), 1u);
+    for (float e : f.pairs[0].contourError) EXPECT_TRUE(std::isinf(e));
+}
+
+TEST(ErrorModel, AutoMeetsTheToleranceWhereNothingCanOcclude) {
+    for (const char* spec : kUnseen) {
+        const Scene s = makeBuiltinScene(spec);
+        const Matrix exact = computePairMatrix(s, PairOptions{});
+        for (double t : {1e-2, 1e-3, 1e-4}) {
+            AutoOptions o;
+            o.tolerance = t;
+            const AutoResult r = computeAuto(s, o);
+            EXPECT_TRUE(r.plan.meetsTolerance) << spec;
+            EXPECT_TRUE(r.plan.occluded.method.empty()) << spec;
+            EXPECT_LE(maxDifference(r.f, exact), t) << spec << " T=" << t << ": " << r.plan.reason;
+            EXPECT_LE(r.plan.predictedError, t) << spec;
+        }
+    }
+}
+
+TEST(ErrorModel, FeaturesFlagWhatTheCullerFlags) {
+    const Scene s = makeBuiltinScene("builtin:cornell?n=2&blocks=1");
+    const SceneFeatures f = sceneFeatures(s);
+    const OcclusionCuller culler(s);
+    size_t flagged = 0;
+    for (const PairFeature& p : f.pairs) {
+        EXPECT_EQ(p.flagged, culler.mayBeOccluded(p.i, p.j)) << p.i << "," << p.j;
+        flagged += p.flagged;
+    }
+    EXPECT_EQ(flagged, f.flaggedPairs);
+    EXPECT_GT(f.flaggedPairs, 0u);
+    EXPECT_TRUE(f.mayOcclude);
+    // gauss:2 receivers of the flagged rows: 4 per quad (every patch of the room is a quad).
+    EXPECT_EQ(f.flaggedReceivers(2), 4 * f.flaggedRows);
+    const SceneFeatures convex = sceneFeatures(makeBuiltinScene("builtin:cube?n=2"));
+    EXPECT_EQ(convex.flaggedPairs, 0u);
+    EXPECT_FALSE(convex.mayOcclude);
+}
+
+TEST(ErrorModel, CandidatesFollowTheLayers) {
+    const SceneFeatures f = sceneFeatures(makeBuiltinScene("builtin:cornell?n=2&blocks=1"));
+    AutoLayers none;
+    none.note = "test: no layers";
+    const AutoPlan blind = planAuto(f, 1e-2, none);
+    EXPECT_TRUE(blind.occluded.method.empty());
+    EXPECT_FALSE(blind.meetsTolerance);
+    EXPECT_NE(blind.reason.find("no visibility method"), std::string::npos) << blind.reason;
+
+    AutoLayers rays;
+    rays.rays = true;
+    const AutoPlan r = planAuto(f, 1e-2, rays);
+    EXPECT_TRUE(r.occluded.method == "montecarlo" || r.occluded.method == "contour+visibility") << r.occluded.method;
+    AutoLayers gl;
+    gl.gl = true;
+    const AutoPlan g = planAuto(f, 1e-2, gl);
+    EXPECT_TRUE(g.occluded.method == "hemicube" || g.occluded.method == "plane") << g.occluded.method;
+
+    // Every candidate is listed with its prediction; the chosen one is the cheapest of those that are
+    // available and predicted to meet the tolerance.
+    AutoLayers all;
+    all.gl = all.rays = true;
+    const AutoPlan a = planAuto(f, 1e-2, all);
+    ASSERT_EQ(a.candidates.size(), 4u);
+    for (const AutoCandidate& c : a.candidates) {
+        EXPECT_GT(c.predictedSeconds, 0.0) << c.method;
+        if (c.available && c.meetsTolerance) {
+            EXPECT_LE(a.occluded.predictedSeconds, c.predictedSeconds) << c.method;
+        }
+    }
+    EXPECT_TRUE(a.meetsTolerance) << a.reason;
+}
+
+TEST(ErrorModel, OnlyGaussReceiversAreModelled) {
+    const SceneFeatures f = sceneFeatures(makeBuiltinScene("builtin:cornell?n=2&blocks=1"));
+    AutoLayers gl;
+    gl.gl = true;
+    const std::vector<AutoCandidate> c = occludedCandidates(f, 1e-2, gl, "centroid");
+    for (const AutoCandidate& x : c) {
+        EXPECT_FALSE(x.available) << x.method;
+        if (x.method == "hemicube") {
+            EXPECT_NE(x.basis.find("not modelled"), std::string::npos) << x.basis;
+        }
+    }
+}
+
+TEST(ErrorModel, BadToleranceIsAnInputError) {
+    const Scene s = makeBuiltinScene("builtin:cube");
+    for (double t : {0.0, -1e-3, double(INFINITY), double(NAN)}) {
+        AutoOptions o;
+        o.tolerance = t;
+        try {
+            computeAuto(s, o);
+            FAIL() << t << " accepted";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("--tolerance"), std::string::npos) << e.what();
+        }
+    }
+}
+
+}  // namespace
+}  // namespace ff
