@@ -124,7 +124,7 @@ Sweep occludedSweep(Sweep s) {
     return s;
 }
 
-// Runs under 0.2 s are repeated, at least 3 times and on until 0.2 s of runs or 9 repeats, and the
+// Runs under 0.2 s are repeated, at least 3 times and on until 0.05 s of runs or 9 repeats, and the
 // median is the time: sub-millisecond runs on the loaded 2-core machine swing by milliseconds (thread
 // start-up), which 3 repeats did not tame. The last run's matrix is returned through `out`.
 template <class F>
@@ -136,7 +136,7 @@ double timeRuns(F&& compute, Matrix& out) {
         out = compute();
         t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
         total += t.back();
-        if (t.front() >= 0.2 || (k >= 2 && total >= 0.2)) break;
+        if (t.front() >= 0.2 || (k >= 2 && total >= 0.05)) break;
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
@@ -974,7 +974,7 @@ StudyResult runStudy(const StudyOptions& options) {
     j["skipped"] = result.skipped;
     j["plots"] = {{"drawn", result.plotted}, {"note", result.plotNote}, {"scripts", scripts}};
     j["seconds"] = result.seconds;
-    j["timing"] = "runs under 0.2 s: the median of 3 to 9 repeats (until 0.2 s of runs), else one run";
+    j["timing"] = "runs under 0.2 s: the median of 3 to 9 repeats (until 0.05 s of runs), else one run";
     nlohmann::json runs = nlohmann::json::array();
     for (const StudyRun& r : result.runs) {
         runs.push_back({{"scene", r.scene},

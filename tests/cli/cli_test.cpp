@@ -1,6 +1,7 @@
 // End-to-end tests of the formfactor executable: the CLI contract later checks rely on.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -425,6 +426,67 @@ TEST_F(CliRays, RejectsBadRayOptions) {
 
 namespace ff {
 namespace {
+
+// --method auto: the report says what was chosen, for which pairs and why, with every candidate's
+// prediction; the matrix meets the tolerance against exact (a convex room: nothing to occlude).
+TEST(CliAuto, ConvexRoomIsAnalyticAndMeetsTheTolerance) {
+    const std::string dir = test::makeTempDir("ff-cli-auto");
+    const auto r = ff("compute 'builtin:cube?n=3' --method auto --tolerance 1e-3 --output " + dir +
+                      "/F.csv --report " + dir + "/r.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("method     auto (tolerance 0.001): no patch can hide another"), std::string::npos) << r.out;
+    ASSERT_EQ(ff("compute 'builtin:cube?n=3' --method exact --quiet --output " + dir + "/E.csv").exitCode, 0);
+    const Matrix f = readMatrix(dir + "/F.csv"), e = readMatrix(dir + "/E.csv");
+    double d = 0.0;
+    for (size_t k = 0; k < f.values.size(); ++k) d = std::max(d, std::abs(f.values[k] - e.values[k]));
+    EXPECT_LE(d, 1e-3);
+    const auto report = nlohmann::json::parse(slurp(dir + "/r.json"));
+    EXPECT_EQ(report["method"], "auto");
+    EXPECT_EQ(report["parameters"]["tolerance"], 1e-3);
+    const auto& a = report["auto"];
+    EXPECT_TRUE(a["meets_tolerance"].get<bool>());
+    EXPECT_TRUE(a["chosen"]["occluded_pairs"].is_null());
+    EXPECT_EQ(a["pairs"]["may_be_occluded"], 0);
+    EXPECT_LE(a["predicted_error"].get<double>(), 1e-3);
+    EXPECT_FALSE(a["why"].get<std::string>().empty());
+    std::filesystem::remove_all(dir);
+}
+
+TEST(CliAuto, OccludedPairsGetAVisibilityMethodAndTheCandidatesAreListed) {
+    const std::string dir = test::makeTempDir("ff-cli-auto");
+    const auto r = ff("compute 'builtin:blocker?h=0.4&z=1.5' --method auto --tolerance 1e-2 --quiet --output " + dir +
+                      "/F.csv --report " + dir + "/r.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto a = nlohmann::json::parse(slurp(dir + "/r.json"))["auto"];
+    EXPECT_EQ(a["pairs"]["may_be_occluded"], 1);  // floor-target, across the blocker
+    ASSERT_EQ(a["candidates_for_occluded_pairs"].size(), 4u);
+    for (const auto& c : a["candidates_for_occluded_pairs"]) {
+        EXPECT_TRUE(c.contains("predicted_error") && c.contains("predicted_seconds") && c.contains("basis")) << c;
+    }
+#if defined(FF_WITH_GL) || defined(FF_WITH_EMBREE)
+    EXPECT_FALSE(a["chosen"]["occluded_pairs"].is_null());
+    // The blocker's closed form (tests/study/occluded_reference_test): F(floor -> target) is the
+    // unoccluded factor less the blocker's, 0.15489 for these sizes.
+    const Matrix f = readMatrix(dir + "/F.csv");
+    EXPECT_NEAR(f(2, 0), 0.154884568782, 1e-2);
+#endif
+    std::filesystem::remove_all(dir);
+}
+
+TEST(CliAuto, BadToleranceAndMisplacedOptionsExitTwo) {
+    const auto zero = ff("compute builtin:cube --method auto --tolerance 0 --quiet");
+    EXPECT_EQ(zero.exitCode, 2);
+    EXPECT_NE(zero.err.find("--tolerance"), std::string::npos) << zero.err;
+    const auto other = ff("compute builtin:cube --method exact --tolerance 1e-3 --quiet");
+    EXPECT_EQ(other.exitCode, 2);
+    EXPECT_NE(other.err.find("--tolerance: applies to --method auto only"), std::string::npos) << other.err;
+    const auto rule = ff("compute builtin:cube --method auto --receivers gauss:x --quiet");
+    EXPECT_EQ(rule.exitCode, 2);
+    EXPECT_NE(rule.err.find("--receivers"), std::string::npos) << rule.err;
+    const auto sigma = ff("compute builtin:cube --method auto --error-output /tmp/ff-never.csv --quiet");
+    EXPECT_EQ(sigma.exitCode, 2);
+    EXPECT_NE(sigma.err.find("--error-output"), std::string::npos) << sigma.err;
+}
 
 TEST(CliStudy, BadSuiteAndUnwritableOutputExitTwo) {
     const auto bad = ff("study --suite huge --output /tmp/ff-never-written");
