@@ -184,8 +184,10 @@ def main():
     o.append("")
     o.append("inline constexpr double kNotMeasured = std::numeric_limits<double>::infinity();")
     o.append("")
-    o.append("// Where patches may hide one another (scenes %s): the receiver rule's own error" % ", ".join(sorted(occluded)))
-    o.append("// (the `receivers` runs: exact point visibility at the gauss:K points), max over those scenes.")
+    o.append("// Where patches may hide one another: the receiver rule's own error (the `receivers` runs: exact")
+    o.append("// point visibility at the gauss:K points), max over those scenes:")
+    for scene in sorted(occluded):
+        o.append("//   %s" % scene)
     o.append("inline constexpr int kRuleOrders[] = %s;" % cxx(rule_orders).replace(".0", ""))
     o.append("inline constexpr double kRuleOccludedError[] = %s;" % cxx(rule_error))
     o.append("// Each point method's excess over its receiver rule's floor (max over scenes and gauss rules of")

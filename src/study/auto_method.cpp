@@ -30,7 +30,9 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kOneThreadBelowSeconds = 0.01;  // predicted work under which auto runs on one thread
 
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double secondsSince(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 nlohmann::json candidateJson(const AutoCandidate& c) {
     nlohmann::json j = {{"method", c.method},
@@ -40,8 +42,10 @@ nlohmann::json candidateJson(const AutoCandidate& c) {
                         {"available", c.available},
                         {"basis", c.basis}};
     // Not modelled (no table covers it): null with the reason in the basis line.
-    if (std::isfinite(c.predictedError)) j["predicted_error"] = c.predictedError;
-    else j["predicted_error"] = nullptr;
+    if (std::isfinite(c.predictedError))
+        j["predicted_error"] = c.predictedError;
+    else
+        j["predicted_error"] = nullptr;
     return j;
 }
 
@@ -50,14 +54,14 @@ AutoLayers builtLayers() {
 #ifdef FF_WITH_GL
     l.gl = true;
 #else
-    l.note = "built without GL: hemicube and plane not considered";
+    l.glNote = "built without GL: hemicube and plane not considered";
 #endif
 #ifdef FF_WITH_EMBREE
     l.rays = true;
 #else
-    if (!l.note.empty()) l.note += "; ";
-    l.note += "built without Embree: montecarlo and contour+visibility not considered";
+    l.raysNote = "built without Embree: montecarlo and contour+visibility not considered";
 #endif
+    l.note = l.glNote.empty() ? l.raysNote : l.raysNote.empty() ? l.glNote : l.glNote + "; " + l.raysNote;
     return l;
 }
 
@@ -91,8 +95,8 @@ void analyticPairs(const Scene& scene, const SceneFeatures& features, const Auto
         }
     };
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const size_t workers = std::min<size_t>(threads > 0 ? size_t(threads) : hw,
-                                            std::max<size_t>(1, features.pairs.size() / kBlock + 1));
+    const size_t workers =
+        std::min<size_t>(threads > 0 ? size_t(threads) : hw, std::max<size_t>(1, features.pairs.size() / kBlock + 1));
     std::vector<std::thread> pool;
     for (size_t t = 1; t < workers; ++t) pool.emplace_back(work);
     work();
@@ -100,7 +104,8 @@ void analyticPairs(const Scene& scene, const SceneFeatures& features, const Auto
 }
 
 // The receivers of the rows that hold flagged pairs.
-std::vector<Receiver> flaggedReceivers(const Scene& scene, const SceneFeatures& features, int gaussOrder) {
+[[maybe_unused]] std::vector<Receiver> flaggedReceivers(const Scene& scene, const SceneFeatures& features,
+                                                        int gaussOrder) {
     ReceiverRule rule;
     rule.kind = ReceiverRule::Gauss;
     rule.order = gaussOrder;
@@ -114,7 +119,7 @@ std::vector<Receiver> flaggedReceivers(const Scene& scene, const SceneFeatures& 
 }
 
 // Copies the flagged pairs' entries of `from` into `to`.
-void takeFlagged(const SceneFeatures& features, const Matrix& from, Matrix& to) {
+[[maybe_unused]] void takeFlagged(const SceneFeatures& features, const Matrix& from, Matrix& to) {
     for (const PairFeature& pf : features.pairs) {
         if (!pf.flagged) continue;
         to(pf.i, pf.j) = from(pf.i, pf.j);
@@ -152,7 +157,8 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
             makeProjection(result.plan.occluded);
         } catch (const InputError& e) {
             layers.gl = false;
-            layers.note = std::string("no GL context (") + e.what() + "): hemicube and plane not considered";
+            layers.glNote = std::string("no GL context (") + e.what() + "): hemicube and plane not considered";
+            layers.note = layers.raysNote.empty() ? layers.glNote : layers.glNote + "; " + layers.raysNote;
             result.plan = planAuto(features, options.tolerance, layers, options.receivers);
         }
     }
@@ -208,24 +214,25 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
     for (const AutoCandidate& c : plan.candidates) candidates.push_back(candidateJson(c));
     nlohmann::json chosen = {{"unoccluded_pairs", candidateJson(plan.unoccluded)}};
     chosen["occluded_pairs"] = method.empty() ? nlohmann::json(nullptr) : candidateJson(plan.occluded);
-    result.report = {
-        {"tolerance", plan.tolerance},
-        {"why", plan.reason},
-        {"meets_tolerance", plan.meetsTolerance},
-        {"predicted_error", std::isfinite(plan.predictedError) ? nlohmann::json(plan.predictedError)
-                                                               : nlohmann::json(nullptr)},
-        {"predicted_seconds", plan.predictedSeconds},
-        {"chosen", chosen},
-        {"candidates_for_occluded_pairs", candidates},
-        {"pairs", {{"exchanging", features.pairs.size()},
-                   {"near", features.nearPairs},
-                   {"may_be_occluded", features.flaggedPairs},
-                   {"rows_with_such_pairs", features.flaggedRows}}},
-        {"layers", {{"gl", layers.gl}, {"rays", layers.rays}, {"note", layers.note}}},
-        {"ran", ran},
-        {"seconds", {{"plan", featureSeconds}, {"compute", secondsSince(t1)}}},
-        {"model", "study/error_model.h; tables in study/error_model_fit.h, fitted from `formfactor study --suite "
-                  "default` by scripts/fit_error_model.py"}};
+    result.report = {{"tolerance", plan.tolerance},
+                     {"why", plan.reason},
+                     {"meets_tolerance", plan.meetsTolerance},
+                     {"predicted_error", std::isfinite(plan.predictedError) ? nlohmann::json(plan.predictedError)
+                                                                            : nlohmann::json(nullptr)},
+                     {"predicted_seconds", plan.predictedSeconds},
+                     {"chosen", chosen},
+                     {"candidates_for_occluded_pairs", candidates},
+                     {"pairs",
+                      {{"exchanging", features.pairs.size()},
+                       {"near", features.nearPairs},
+                       {"may_be_occluded", features.flaggedPairs},
+                       {"rows_with_such_pairs", features.flaggedRows}}},
+                     {"layers", {{"gl", layers.gl}, {"rays", layers.rays}, {"note", layers.note}}},
+                     {"ran", ran},
+                     {"seconds", {{"plan", featureSeconds}, {"compute", secondsSince(t1)}}},
+                     {"model",
+                      "study/error_model.h; tables in study/error_model_fit.h, fitted from `formfactor study --suite "
+                      "default` by scripts/fit_error_model.py"}};
     return result;
 }
 

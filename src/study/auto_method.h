@@ -18,11 +18,11 @@
 namespace ff {
 
 struct AutoOptions {
-    double tolerance = 1e-3;   // max |F_ij - F_ij,true| asked for
-    int threads = 0;           // 0: all cores; results do not depend on it
-    std::string backend = "auto";  // GL: auto, egl, osmesa
-    std::string receivers;     // "" lets the model choose gauss:K for the point methods
-    uint64_t seed = 1;         // Monte Carlo
+    double tolerance = 1e-3;                       // max |F_ij - F_ij,true| asked for
+    int threads = 0;                               // 0: all cores; results do not depend on it
+    std::string backend = "auto";                  // GL: auto, egl, osmesa
+    std::string receivers;                         // "" lets the model choose gauss:K for the point methods
+    uint64_t seed = 1;                             // Monte Carlo
     std::function<void(size_t, size_t)> progress;  // rows or receivers done (the visibility part)
 };
 

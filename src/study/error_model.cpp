@@ -74,7 +74,8 @@ double polygonDistance(const Patch& a, const Patch& b) {
     const size_t m = a.vertices.size(), n = b.vertices.size();
     for (size_t e = 0; e < m; ++e)
         for (size_t f = 0; f < n; ++f)
-            d = std::min(d, segmentDistance(a.vertices[e], a.vertices[(e + 1) % m], b.vertices[f], b.vertices[(f + 1) % n]));
+            d = std::min(
+                d, segmentDistance(a.vertices[e], a.vertices[(e + 1) % m], b.vertices[f], b.vertices[(f + 1) % n]));
     return d;
 }
 
@@ -91,7 +92,9 @@ bool isConvexPatch(const Patch& p) {
 // The tables were measured on squares, and a 2:1 rectangle (area 1.6 r², a square's is 2 r²) already
 // exceeds them by 2.5 to 5 times (test ErrorModel.ContourPredictionsCoverTheActualErrors): only
 // squares and rounder convex patches (area >= 1.95 r²: regular n-gons from n = 4) are modelled.
-bool squarish(const Patch& p) { return isConvexPatch(p) && p.area >= 1.95 * p.radius * p.radius; }
+bool squarish(const Patch& p) {
+    return isConvexPatch(p) && p.area >= 1.95 * p.radius * p.radius;
+}
 
 // Do a and b share a whole edge (two consecutive vertex ids of both)?
 bool shareEdge(const Patch& a, const Patch& b) {
@@ -151,9 +154,13 @@ double atOrBelow(const int (&params)[N], const double (&values)[N], int p) {
     return v;
 }
 
-double exactPairSeconds(const PairFeature& p) { return p.near ? fit::kExactNearPairSeconds : fit::kExactFarPairSeconds; }
+double exactPairSeconds(const PairFeature& p) {
+    return p.near ? fit::kExactNearPairSeconds : fit::kExactFarPairSeconds;
+}
 
-double contourPairSeconds(int q) { return 2.0 * double(q) * double(q) * fit::kContourPointSeconds; }
+double contourPairSeconds(int q) {
+    return 2.0 * double(q) * double(q) * fit::kContourPointSeconds;
+}
 
 std::string format(const char* f, double a) {
     char text[64];
@@ -227,8 +234,8 @@ SceneFeatures sceneFeatures(const Scene& scene) {
     return f;
 }
 
-std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, double tolerance,
-                                              const AutoLayers& layers, const std::string& receiverRule) {
+std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, double tolerance, const AutoLayers& layers,
+                                              const std::string& receiverRule) {
     std::vector<AutoCandidate> out;
     // Receiver orders the point methods may use: the model's, or the user's (only gauss:K modelled).
     std::vector<int> orders(std::begin(fit::kRuleOrders), std::end(fit::kRuleOrders));
@@ -275,8 +282,9 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
         {"montecarlo", layers.rays, rays,
          [&](int r) {
              // 1e6 beyond the sweep: jittered N^-3/4 from 1e5
-             return r > fit::kRays[lastR] ? fit::kMonteCarloExcess[lastR] * std::pow(double(fit::kRays[lastR]) / r, 0.75)
-                                          : atOrBelow(fit::kRays, fit::kMonteCarloExcess, r);
+             return r > fit::kRays[lastR]
+                        ? fit::kMonteCarloExcess[lastR] * std::pow(double(fit::kRays[lastR]) / r, 0.75)
+                        : atOrBelow(fit::kRays, fit::kMonteCarloExcess, r);
          },
          [&](int r) { return fit::kMonteCarloReceiver[0] + fit::kMonteCarloReceiver[1] * double(r); },
          fit::kRaySetupSeconds, "gauss:K floor + jittered Monte Carlo excess at rays (study, RMS of 5 seeds)"},
@@ -286,7 +294,10 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
         best.method = m.name;
         best.available = m.available && !orders.empty();
         best.basis = m.basis;
-        if (!m.available) best.basis = layers.note.empty() ? "layer not built" : layers.note;
+        if (!m.available) {
+            const std::string& why = std::string(m.name) == "montecarlo" ? layers.raysNote : layers.glNote;
+            best.basis = why.empty() ? "layer not available" : why;
+        }
         if (orders.empty()) best.basis = ruleNote;
         bool haveMeeting = false;
         double bestError = kInf, bestSeconds = kInf;
@@ -315,7 +326,8 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
         best.predictedSeconds = bestSeconds;
         best.meetsTolerance = haveMeeting;
         if (best.receiverOrder > 0) {
-            best.parameters = best.rays > 0 ? "rays=" + std::to_string(best.rays) : "N=" + std::to_string(best.resolution);
+            best.parameters =
+                best.rays > 0 ? "rays=" + std::to_string(best.rays) : "N=" + std::to_string(best.resolution);
             best.parameters += ", receivers gauss:" + std::to_string(best.receiverOrder);
             if (std::string(m.name) == "plane") best.parameters += ", extent 10";
         }
@@ -328,7 +340,7 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
         c.method = "contour+visibility";
         c.available = layers.rays;
         c.basis = layers.rays ? "measured max error at K on the occluded scenes (study)"
-                              : (layers.note.empty() ? "layer not built" : layers.note);
+                              : (layers.raysNote.empty() ? "layer not available" : layers.raysNote);
         double exactSeconds = 0.0;
         for (const PairFeature& p : features.pairs) exactSeconds += exactPairSeconds(p);
         bool haveMeeting = false;
@@ -433,8 +445,9 @@ AutoPlan planAuto(const SceneFeatures& features, double tolerance, const AutoLay
             chosen = &c;
             continue;
         }
-        const bool better = c.meetsTolerance ? (!chosen->meetsTolerance || c.predictedSeconds < chosen->predictedSeconds)
-                                             : (!chosen->meetsTolerance && c.predictedError < chosen->predictedError);
+        const bool better = c.meetsTolerance
+                                ? (!chosen->meetsTolerance || c.predictedSeconds < chosen->predictedSeconds)
+                                : (!chosen->meetsTolerance && c.predictedError < chosen->predictedError);
         if (better) chosen = &c;
     }
     if (!chosen) {

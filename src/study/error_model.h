@@ -40,12 +40,12 @@ struct PairFeature {
 
 struct SceneFeatures {
     size_t patches = 0;
-    size_t triangles = 0;          // after fan triangulation (what GL and Embree get)
+    size_t triangles = 0;  // after fan triangulation (what GL and Embree get)
     std::vector<PairFeature> pairs;
     size_t nearPairs = 0, flaggedPairs = 0;
     std::vector<char> rowFlagged;  // per patch: has a flagged pair
     size_t flaggedRows = 0;
-    bool mayOcclude = false;       // sceneMayOcclude: false means no pair is flagged
+    bool mayOcclude = false;          // sceneMayOcclude: false means no pair is flagged
     size_t flaggedReceiverCells = 0;  // convex quads and triangles of the flagged rows (gauss:K: K² each)
     // Receivers of the flagged rows for gauss:K (K² per triangle or convex quad, as makeReceivers).
     size_t flaggedReceivers(int gaussOrder) const;
@@ -58,21 +58,22 @@ SceneFeatures sceneFeatures(const Scene& scene);
 struct AutoLayers {
     bool gl = false;
     bool rays = false;
-    std::string note;  // e.g. "built without GL: hemicube and plane not considered"
+    std::string glNote, raysNote;  // why not, e.g. "built without GL"
+    std::string note;              // both, for the report
 };
 
 struct AutoCandidate {
-    std::string method;      // exact, contour, hemicube, plane, montecarlo, contour+visibility
-    std::string parameters;  // e.g. "N=256, receivers gauss:4"
-    int resolution = 0;      // hemicube, plane
-    int receiverOrder = 0;   // gauss:K of the point methods
-    int rays = 0;            // montecarlo
+    std::string method;         // exact, contour, hemicube, plane, montecarlo, contour+visibility
+    std::string parameters;     // e.g. "N=256, receivers gauss:4"
+    int resolution = 0;         // hemicube, plane
+    int receiverOrder = 0;      // gauss:K of the point methods
+    int rays = 0;               // montecarlo
     int visibilitySamples = 0;  // contour+visibility
     double predictedError = 0.0;
     double predictedSeconds = 0.0;
-    bool available = true;   // its layer is built and usable
+    bool available = true;  // its layer is built and usable
     bool meetsTolerance = false;
-    std::string basis;       // where the prediction comes from, one line
+    std::string basis;  // where the prediction comes from, one line
 };
 
 // What auto does with a scene at a tolerance.
@@ -95,8 +96,8 @@ struct AutoPlan {
 // The candidates for the flagged pairs at `tolerance` (see AutoPlan::candidates). receiverRule: "" to
 // let the model choose gauss:K, else the user's rule (only gauss:K is modelled; others are refused in
 // the basis line and left unavailable).
-std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, double tolerance,
-                                              const AutoLayers& layers, const std::string& receiverRule = "");
+std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, double tolerance, const AutoLayers& layers,
+                                              const std::string& receiverRule = "");
 
 AutoPlan planAuto(const SceneFeatures& features, double tolerance, const AutoLayers& layers,
                   const std::string& receiverRule = "");

@@ -1,7 +1,7 @@
 // auto's measured error and cost tables (study/error_model.h). Generated, do not edit: refit with
 //   ./build/src/formfactor study --suite default --output study-results
 //   python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/study/error_model_fit.h
-// Fitted 2026-12-13 from the default suite (448 runs, formfactor 0.1.0) on the 2-core build machine (Release,
+// Fitted 2026-12-13 from the default suite (472 runs, formfactor 0.1.0) on the 2-core build machine (Release,
 // llvmpipe); costs are seconds there with all threads. Errors are max |F - F_reference| per entry.
 #pragma once
 #include <limits>
@@ -10,8 +10,10 @@ namespace ff::fit {
 
 inline constexpr double kNotMeasured = std::numeric_limits<double>::infinity();
 
-// Where patches may hide one another (scenes builtin:blocker?h=0.4&z=1.5, builtin:cornell?n=2&blocks=1): the receiver rule's own error
-// (the `receivers` runs: exact point visibility at the gauss:K points), max over those scenes.
+// Where patches may hide one another: the receiver rule's own error (the `receivers` runs: exact
+// point visibility at the gauss:K points), max over those scenes:
+//   builtin:blocker?h=0.4&z=1.5
+//   builtin:cornell?n=2&blocks=1
 inline constexpr int kRuleOrders[] = {2, 4, 8};
 inline constexpr double kRuleOccludedError[] = {0.0459, 0.0378, 0.00745};
 // Each point method's excess over its receiver rule's floor (max over scenes and gauss rules of
@@ -65,14 +67,14 @@ inline constexpr double kPerpendicularSeparatedError[][5] = {
 // contour: per point evaluation (median over the runs of order >= 4); the point methods per
 // receiver a + b N^2 (a + b rays), fitted; contour+visibility per ray beyond exact (median, K >= 8);
 // set-up: a GL context with the scene uploaded, an Embree scene (median over the scenes).
-inline constexpr double kExactNearPairSeconds = 2.68e-06;
-inline constexpr double kExactFarPairSeconds = 2.51e-05;
-inline constexpr double kContourPointSeconds = 2.2e-07;
-inline constexpr double kHemicubeReceiver[] = {1.94e-05, 5.46e-09};
-inline constexpr double kPlaneReceiver[] = {1.12e-05, 1.88e-09};
-inline constexpr double kMonteCarloReceiver[] = {8.52e-06, 5.64e-08};
-inline constexpr double kVisibilityRaySeconds = 1.13e-07;
-inline constexpr double kGlSetupSeconds = 0.0445;
-inline constexpr double kRaySetupSeconds = 0.000462;
+inline constexpr double kExactNearPairSeconds = 2.31e-06;
+inline constexpr double kExactFarPairSeconds = 2.49e-05;
+inline constexpr double kContourPointSeconds = 3e-07;
+inline constexpr double kHemicubeReceiver[] = {1.54e-05, 4.39e-09};
+inline constexpr double kPlaneReceiver[] = {8.35e-06, 1.31e-09};
+inline constexpr double kMonteCarloReceiver[] = {4.35e-06, 4.71e-08};
+inline constexpr double kVisibilityRaySeconds = 1.7e-07;
+inline constexpr double kGlSetupSeconds = 0.0463;
+inline constexpr double kRaySetupSeconds = 0.000527;
 
 }  // namespace ff::fit

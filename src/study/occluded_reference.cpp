@@ -374,7 +374,8 @@ Estimate hiddenExchange(const Scene& scene, size_t i, size_t j, std::span<const 
         for (size_t e = 0; e < pk.vertices.size(); ++e) {
             const Vec3& a = pk.vertices[e];
             const Vec3& b = pk.vertices[(e + 1) % pk.vertices.size()];
-            if (std::abs(dot(pi.normal, a - pi.centroid)) > onPlane || std::abs(dot(pi.normal, b - pi.centroid)) > onPlane)
+            if (std::abs(dot(pi.normal, a - pi.centroid)) > onPlane ||
+                std::abs(dot(pi.normal, b - pi.centroid)) > onPlane)
                 continue;
             Vec3 m = cross(b - a, pi.normal);
             const double len = length(m);

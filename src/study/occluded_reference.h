@@ -15,8 +15,8 @@
 // integrand jumps) by globally adaptive cubature: a 4×4 Gauss rule on each cell against the sum over
 // its four children, the cell of the largest difference split until the differences sum to the
 // tolerance (at most 4e5 evaluations per pair and side). The integrand is smooth but for kinks where
-// shadow edges meet the target's edges, which the refinement follows. The same exchange is integrated over j too (reciprocity: an
-// independent second evaluation); the side with the smaller error estimate is kept and its estimate
+// shadow edges meet the target's edges, which the refinement follows. The same exchange is integrated over j too
+// (reciprocity: an independent second evaluation); the side with the smaller error estimate is kept and its estimate
 // stated, or, when the two disagree by more than their estimates allow, the disagreement.
 #pragma once
 #include <cstddef>
@@ -49,10 +49,10 @@ Matrix visibleReceiverMatrix(const Scene& scene, const std::vector<Receiver>& re
 
 struct OccludedReference {
     Matrix f;
-    Matrix error;                  // stated error of each entry (0 where the culler cleared the pair)
-    double maxError = 0.0;         // max of `error`
-    size_t pairs = 0;              // unordered pairs that exchange energy
-    size_t visibilityPairs = 0;    // of those, the ones that needed shadow clipping
+    Matrix error;                // stated error of each entry (0 where the culler cleared the pair)
+    double maxError = 0.0;       // max of `error`
+    size_t pairs = 0;            // unordered pairs that exchange energy
+    size_t visibilityPairs = 0;  // of those, the ones that needed shadow clipping
     double tolerance = 0.0;
 };
 

@@ -681,7 +681,7 @@ StudyResult runStudy(const StudyOptions& options) {
             reference.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
             char text[160];
             std::snprintf(text, sizeof text,
-                          "exact minus shadow-clipped hidden parts, adaptive to %g per unit area (%zu of %zu pairs)",
+                          "exact minus shadow-clipped hidden parts, adaptive to %g per entry (%zu of %zu pairs)",
                           kReferenceTolerance, occluded.visibilityPairs, occluded.pairs);
             reference.method = text;
             reference.statedError = occluded.maxError;
@@ -920,8 +920,9 @@ StudyResult runStudy(const StudyOptions& options) {
         writeFileAtomically((dir / (name + ".gp")).string(), plotScript(name, spec, mine, false));
         scripts.push_back(name);
     }
-    writeFileAtomically((dir / "summary.gp").string(),
-                        summaryScript("summary", "formfactor study (" + options.suite + " suite)", scenes, result.runs));
+    writeFileAtomically(
+        (dir / "summary.gp").string(),
+        summaryScript("summary", "formfactor study (" + options.suite + " suite)", scenes, result.runs));
     scripts.push_back("summary");
     const CostTable costs = costTable(scenes, result.runs);
     writeFileAtomically((dir / "cost_table.md").string(), costTableMarkdown(costs, scenes, options.suite));

@@ -40,9 +40,11 @@ TEST(ErrorModel, ContourPredictionsCoverTheActualErrors) {
                 const double predicted = pf.contourError[q];
                 if (!std::isfinite(predicted)) continue;
                 const double ij = contourAreaFormFactor(p[pf.i].vertices, p[pf.i].normal, p[pf.j].vertices,
-                                                        p[pf.j].normal, kContourOrders[q]) / p[pf.i].area;
+                                                        p[pf.j].normal, kContourOrders[q]) /
+                                  p[pf.i].area;
                 const double ji = contourAreaFormFactor(p[pf.j].vertices, p[pf.j].normal, p[pf.i].vertices,
-                                                        p[pf.i].normal, kContourOrders[q]) / p[pf.j].area;
+                                                        p[pf.i].normal, kContourOrders[q]) /
+                                  p[pf.j].area;
                 // The prediction is an upper bound by construction (max over a measured envelope); a
                 // rounding margin of 1e-15 for the pairs predicted at the level of rounding.
                 EXPECT_LE(std::abs(ij - exact(pf.i, pf.j)), predicted + 1e-15)
@@ -98,11 +100,18 @@ TEST(ErrorModel, FeaturesFlagWhatTheCullerFlags) {
 TEST(ErrorModel, CandidatesFollowTheLayers) {
     const SceneFeatures f = sceneFeatures(makeBuiltinScene("builtin:cornell?n=2&blocks=1"));
     AutoLayers none;
+    none.glNote = "test: no GL";
+    none.raysNote = "test: no rays";
     none.note = "test: no layers";
     const AutoPlan blind = planAuto(f, 1e-2, none);
     EXPECT_TRUE(blind.occluded.method.empty());
     EXPECT_FALSE(blind.meetsTolerance);
     EXPECT_NE(blind.reason.find("no visibility method"), std::string::npos) << blind.reason;
+    for (const AutoCandidate& c : blind.candidates) {
+        EXPECT_FALSE(c.available) << c.method;
+        const bool rayCast = c.method == "montecarlo" || c.method == "contour+visibility";
+        EXPECT_EQ(c.basis, rayCast ? "test: no rays" : "test: no GL") << c.method;
+    }
 
     AutoLayers rays;
     rays.rays = true;
