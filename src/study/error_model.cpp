@@ -52,8 +52,28 @@ double segmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec
     return length(p0 + s * d1 - (q0 + t * d2));
 }
 
-// Distance from a point to a convex planar polygon (inside: the height over its plane).
-double pointPolygonDistance(const Vec3& x, const Patch& p) {
+// A convex patch's edges with their bounding spheres, for the distance queries below.
+struct EdgeSet {
+    const Patch* patch = nullptr;
+    std::vector<Vec3> mid;
+    std::vector<double> half;
+};
+
+EdgeSet edgeSet(const Patch& p) {
+    EdgeSet e;
+    e.patch = &p;
+    const size_t m = p.vertices.size();
+    for (size_t k = 0; k < m; ++k) {
+        e.mid.push_back(0.5 * (p.vertices[k] + p.vertices[(k + 1) % m]));
+        e.half.push_back(0.5 * length(p.vertices[(k + 1) % m] - p.vertices[k]));
+    }
+    return e;
+}
+
+// Distance from a point to a convex planar polygon (inside: the height over its plane). `best`: the
+// smallest distance known so far; edges whose bounding sphere lies beyond it are skipped.
+double pointPolygonDistance(const Vec3& x, const EdgeSet& edges, double best) {
+    const Patch& p = *edges.patch;
     const double h = dot(x - p.centroid, p.normal);
     const Vec3 y = x - h * p.normal;
     bool inside = true;
@@ -61,21 +81,33 @@ double pointPolygonDistance(const Vec3& x, const Patch& p) {
     for (size_t k = 0; k < m && inside; ++k)
         inside = dot(cross(p.vertices[(k + 1) % m] - p.vertices[k], y - p.vertices[k]), p.normal) >= 0.0;
     if (inside) return std::abs(h);
-    double d = kInf;
-    for (size_t k = 0; k < m; ++k) d = std::min(d, segmentDistance(x, x, p.vertices[k], p.vertices[(k + 1) % m]));
+    double d = best;
+    for (size_t k = 0; k < m; ++k) {
+        const double reach = d + edges.half[k];
+        const Vec3 r = x - edges.mid[k];
+        if (dot(r, r) >= reach * reach) continue;
+        d = std::min(d, segmentDistance(x, x, p.vertices[k], p.vertices[(k + 1) % m]));
+    }
     return d;
 }
 
-// Distance between two convex polygons (the closest points lie on a vertex of one or on two edges).
-double polygonDistance(const Patch& a, const Patch& b) {
+// Distance between two convex polygons (the closest points lie on a vertex of one or on two edges);
+// edge pairs whose bounding spheres are farther apart than the best so far are skipped.
+double polygonDistance(const EdgeSet& a, const EdgeSet& b) {
     double d = kInf;
-    for (const Vec3& v : a.vertices) d = std::min(d, pointPolygonDistance(v, b));
-    for (const Vec3& v : b.vertices) d = std::min(d, pointPolygonDistance(v, a));
-    const size_t m = a.vertices.size(), n = b.vertices.size();
-    for (size_t e = 0; e < m; ++e)
-        for (size_t f = 0; f < n; ++f)
-            d = std::min(
-                d, segmentDistance(a.vertices[e], a.vertices[(e + 1) % m], b.vertices[f], b.vertices[(f + 1) % n]));
+    for (const Vec3& v : a.patch->vertices) d = std::min(d, pointPolygonDistance(v, b, d));
+    for (const Vec3& v : b.patch->vertices) d = std::min(d, pointPolygonDistance(v, a, d));
+    const auto& va = a.patch->vertices;
+    const auto& vb = b.patch->vertices;
+    const size_t m = va.size(), n = vb.size();
+    for (size_t e = 0; e < m; ++e) {
+        for (size_t f = 0; f < n; ++f) {
+            const double reach = d + a.half[e] + b.half[f];
+            const Vec3 r = a.mid[e] - b.mid[f];
+            if (dot(r, r) >= reach * reach) continue;
+            d = std::min(d, segmentDistance(va[e], va[(e + 1) % m], vb[f], vb[(f + 1) % n]));
+        }
+    }
     return d;
 }
 
@@ -94,6 +126,20 @@ bool isConvexPatch(const Patch& p) {
 // squares and rounder convex patches (area >= 1.95 r²: regular n-gons from n = 4) are modelled.
 bool squarish(const Patch& p) {
     return isConvexPatch(p) && p.area >= 1.95 * p.radius * p.radius;
+}
+
+bool shareVertex(const Patch& a, const Patch& b) {
+    for (int u : a.vertexIds)
+        for (int v : b.vertexIds)
+            if (u == v) return true;
+    return false;
+}
+
+// A bound stored as float, rounded up so that it stays a bound.
+float roundedUp(double e) {
+    float f = float(e);
+    if (double(f) < e) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    return f;
 }
 
 // Do a and b share a whole edge (two consecutive vertex ids of both)?
@@ -184,6 +230,12 @@ SceneFeatures sceneFeatures(const Scene& scene) {
     f.mayOcclude = sceneMayOcclude(scene, &checked);
     const OcclusionCuller culler(scene);
     f.rowFlagged.assign(n, 0);
+    std::vector<char> shapeOk(n);
+    std::vector<EdgeSet> edges;
+    for (size_t i = 0; i < n; ++i) {
+        shapeOk[i] = squarish(p[i]);
+        edges.push_back(edgeSet(p[i]));
+    }
     for (size_t i = 0; i < n; ++i) {
         for (size_t j = i + 1; j < n; ++j) {
             // Pairs that exchange nothing (one wholly behind the other's plane) cost nothing.
@@ -199,23 +251,27 @@ SceneFeatures sceneFeatures(const Scene& scene) {
             const double small = std::min(p[i].radius, p[j].radius);
             const double centres = length(p[i].centroid - p[j].centroid);
             pf.near = centres - p[i].radius - p[j].radius < kFarGap * small;
-            // Contour classes.
-            const double d = polygonDistance(p[i], p[j]);
-            const double scale = std::max(p[i].radius, p[j].radius);
-            const bool shapes = squarish(p[i]) && squarish(p[j]);
-            for (size_t k = 0; k < kContourOrders.size(); ++k) {
-                double e = kInf;
+            // Contour classes (only squares and rounder patches are modelled; see squarish).
+            pf.contourError.fill(std::numeric_limits<float>::infinity());
+            if (shapeOk[i] && shapeOk[j]) {
                 const double normalDot = dot(p[i].normal, p[j].normal);
-                if (shapes && d > 1e-9 * scale) {
-                    e = std::max(separatedError(d / p[i].radius, normalDot, k),
-                                 separatedError(d / p[j].radius, normalDot, k));
-                } else if (shapes && shareEdge(p[i], p[j]) && p[i].radius <= 2.0 * p[j].radius &&
-                           p[j].radius <= 2.0 * p[i].radius) {
-                    const double c = -normalDot;
-                    const double degrees = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
-                    e = touchingError(degrees, k, std::abs(c) < 1e-12);
+                const bool touching = shareVertex(p[i], p[j]);
+                const double d = touching ? 0.0 : polygonDistance(edges[i], edges[j]);
+                const double scale = std::max(p[i].radius, p[j].radius);
+                const bool similar = p[i].radius <= 2.0 * p[j].radius && p[j].radius <= 2.0 * p[i].radius;
+                const bool edge = touching && similar && shareEdge(p[i], p[j]);
+                const double c = -normalDot;
+                const double degrees = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+                for (size_t k = 0; k < kContourOrders.size(); ++k) {
+                    double e = kInf;
+                    if (d > 1e-9 * scale) {
+                        e = std::max(separatedError(d / p[i].radius, normalDot, k),
+                                     separatedError(d / p[j].radius, normalDot, k));
+                    } else if (edge) {
+                        e = touchingError(degrees, k, std::abs(c) < 1e-12);
+                    }
+                    pf.contourError[k] = roundedUp(e);
                 }
-                pf.contourError[k] = float(e);
             }
             if (pf.near) ++f.nearPairs;
             if (pf.flagged) {

@@ -245,6 +245,11 @@ std::string line(const std::string& scene, const StudyRun& run) {
                   scene.c_str(), run.method.c_str(), run.parameter, run.receivers.c_str(), run.seconds,
                   run.maxAbsError, run.rmsError, run.receiverRmsError);
     std::string out = text;
+    if (!run.note.empty()) {
+        out += "  {";
+        out += run.note;
+        out += "}";
+    }
     if (!run.warnings.empty()) {
         out += "  [";
         out += run.warnings;

@@ -19,10 +19,13 @@ std::vector<std::string> studySuiteScenes(const std::string& suite);
 
 struct StudyRun {
     std::string scene;      // builtin spec
-    // quadrature, contour, hemicube, plane(a=10), montecarlo; "receivers": exact rows at the receiving
-    // points, the receiver rule's own error (the floor under the point methods)
+    // exact, quadrature, contour, contour+visibility, hemicube, plane(a=10), plane(a=3), montecarlo,
+    // auto; "receivers": exact rows (with exact point visibility where patches may hide one another)
+    // at the receiving points, the receiver rule's own error (the floor under the point methods)
     std::string method;
-    double parameter = 0;   // order, N, rays per receiver, or (receivers) the number of receivers
+    // order, N, rays per receiver, K (contour+visibility), the tolerance (auto), 0 (exact), or
+    // (receivers) the number of receivers
+    double parameter = 0;
     std::string receivers;  // receiver rule of the point methods, "" for the pair methods
     double seconds = 0;     // median of 3 repeats when one run takes under 0.2 s, else one run
     double maxAbsError = 0;      // max_ij |F_ij - F_exact_ij|
