@@ -180,15 +180,13 @@ double envelope(const double (&separations)[R], const double (&errors)[R][5], do
     return e;
 }
 
-// Facing (normals opposite) and right-angled pairs have their own tables; any other orientation the
-// larger of the two.
-double separatedError(double gapOverRadius, double normalDot, size_t q) {
-    const double parallel = envelope(fit::kParallelSeparations, fit::kParallelSeparatedError, gapOverRadius, q);
-    const double perpendicular =
-        envelope(fit::kPerpendicularSeparations, fit::kPerpendicularSeparatedError, gapOverRadius, q);
-    if (std::abs(normalDot + 1.0) < 1e-12) return parallel;
-    if (std::abs(normalDot) < 1e-12) return perpendicular;
-    return std::max(parallel, perpendicular);
+// The larger of the facing (parallel-squares) and right-angled (perpendicular-squares with a gap)
+// tables, whatever the pair's orientation: right-angled pairs offset sideways exceed the aligned
+// right-angled table (cube?n=8: 1.07e-4 at order 1, 5.8 radii apart, where it says 5.5e-5), and
+// facing squares, which see each other most, bound them (3.8e-4 there).
+double separatedError(double gapOverRadius, size_t q) {
+    return std::max(envelope(fit::kParallelSeparations, fit::kParallelSeparatedError, gapOverRadius, q),
+                    envelope(fit::kPerpendicularSeparations, fit::kPerpendicularSeparatedError, gapOverRadius, q));
 }
 
 // Table lookup for the point methods: the entry of the largest tabulated parameter ≤ p, or infinity.
@@ -265,8 +263,7 @@ SceneFeatures sceneFeatures(const Scene& scene) {
                 for (size_t k = 0; k < kContourOrders.size(); ++k) {
                     double e = kInf;
                     if (d > 1e-9 * scale) {
-                        e = std::max(separatedError(d / p[i].radius, normalDot, k),
-                                     separatedError(d / p[j].radius, normalDot, k));
+                        e = std::max(separatedError(d / p[i].radius, k), separatedError(d / p[j].radius, k));
                     } else if (edge) {
                         e = touchingError(degrees, k, std::abs(c) < 1e-12);
                     }

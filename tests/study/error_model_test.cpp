@@ -56,6 +56,26 @@ TEST(ErrorModel, ContourPredictionsCoverTheActualErrors) {
     }
 }
 
+// Right-angled pairs offset sideways (not the aligned configuration of the calibration): every pair of
+// cube?n=8 at orders 1 and 2, where such pairs once exceeded their prediction (1.07e-4 against 5.5e-5).
+TEST(ErrorModel, ContourPredictionsCoverSidewaysPairs) {
+    const Scene s = makeBuiltinScene("builtin:cube?n=8");
+    const SceneFeatures f = sceneFeatures(s);
+    const Matrix exact = computePairMatrix(s, PairOptions{});
+    const auto& p = s.patches;
+    for (size_t q = 0; q < 2; ++q) {
+        double worst = 0.0;
+        for (const PairFeature& pf : f.pairs) {
+            const double predicted = pf.contourError[q];
+            if (!std::isfinite(predicted)) continue;
+            const double ij = contourAreaFormFactor(p[pf.i].vertices, p[pf.i].normal, p[pf.j].vertices,
+                                                    p[pf.j].normal, kContourOrders[q]) / p[pf.i].area;
+            worst = std::max(worst, std::abs(ij - exact(pf.i, pf.j)) / predicted);
+        }
+        EXPECT_LE(worst, 1.0) << "order " << kContourOrders[q] << ": worst error / prediction";
+    }
+}
+
 TEST(ErrorModel, NonSquarePatchesAreLeftToExact) {
     const SceneFeatures f = sceneFeatures(makeBuiltinScene("builtin:parallel-squares?d=0.3&b=0.5"));
     ASSERT_EQ(f.pairs.size(), 1u);
