@@ -198,7 +198,14 @@ double atOrBelow(const int (&params)[N], const double (&values)[N], int p) {
     return v;
 }
 
+// A nearly flat crease makes exact's contour sum cancel (F ∝ θ²), so it is evaluated again in long
+// double and binary128: measured 7-11 ms for one pair of unit squares at 179.9° and 179.94°, 0.3-0.4 ms
+// up to 179.5° (hinge, one thread; the stiff suite's grazing hinges).
+constexpr double kGrazingDegrees = 0.3;
+constexpr double kExactGrazingPairSeconds = 1e-2;
+
 double exactPairSeconds(const PairFeature& p) {
+    if (p.grazing) return kExactGrazingPairSeconds;
     return p.near ? fit::kExactNearPairSeconds : fit::kExactFarPairSeconds;
 }
 
@@ -260,6 +267,7 @@ SceneFeatures sceneFeatures(const Scene& scene) {
                 const bool edge = touching && similar && shareEdge(p[i], p[j]);
                 const double c = -normalDot;
                 const double degrees = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+                pf.grazing = edge && degrees > 180.0 - kGrazingDegrees;
                 for (size_t k = 0; k < kContourOrders.size(); ++k) {
                     double e = kInf;
                     if (d > 1e-9 * scale) {

@@ -33,6 +33,7 @@ struct PairFeature {
     uint32_t i = 0, j = 0;
     bool flagged = false;  // some third patch may block it (the culler could not clear it)
     bool near = false;     // closer than kFarGap radii: exact's closed-form branch, else its area rule
+    bool grazing = false;  // sharing an edge within 0.3° of flat: exact re-evaluates in binary128
     // Predicted max error of the contour rule of kContourOrders[k] on this pair (both directions);
     // infinity where the pair's geometry is not modelled.
     std::array<float, kContourOrders.size()> contourError{};
