@@ -28,7 +28,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr double kOneThreadBelowSeconds = 0.01;  // predicted work under which auto runs on one thread
+constexpr double kOneThreadBelowSeconds = 1e-3;  // predicted work under which auto runs on one thread
 
 double secondsSince(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
@@ -168,7 +168,8 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
     const AutoPlan& plan = result.plan;
     // Threads pay for themselves only on work longer than their start and join, which on the loaded
     // 2-core build machine took 1-4 ms (measured: contour order 1 on cube?n=2, 0.15 ms on one thread,
-    // 4 ms on two). Results do not depend on the thread count.
+    // 4 ms on two); the predictions are seconds with all threads, so from 1 ms predicted, threads.
+    // Results do not depend on the thread count.
     const int threads = options.threads == 0 && plan.predictedSeconds < kOneThreadBelowSeconds ? 1 : options.threads;
     const std::string& method = plan.occluded.method;
     Matrix f(n);
