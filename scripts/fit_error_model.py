@@ -122,7 +122,8 @@ def main():
     floor = floors(runs)
 
     rule_orders = [2, 4, 8]
-    rule_error = [max(floor.get((s, "gauss:%d" % k), 0.0) for s in occluded) for k in rule_orders]
+    # A rule some occluded scene did not run is not measured (infinity), never 0.
+    rule_error = [max(floor.get((s, "gauss:%d" % k), float("inf")) for s in occluded) for k in rule_orders]
 
     def excess(r):
         return max(0.0, r["max_abs_error"] - floor[(r["scene"], r["receivers"])])

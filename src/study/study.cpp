@@ -109,9 +109,9 @@ Sweep suiteSweep(const std::string& suite) {
 
 // Where patches may hide one another: the receiver rule's error is what dominates the point methods
 // (visibility makes the integrand jump across a patch), so gauss:4 and gauss:8 join, Monte Carlo's only
-// up to 1e4 rays (the study's time), the single plane keeps its default extent only, and
+// up to 1e4 rays (1e3 in the quick suite; the study's time), the single plane keeps its default extent only, and
 // contour+visibility runs K = 2..32 (its K = 32 is the reference's cross-check).
-Sweep occludedSweep(Sweep s) {
+Sweep occludedSweep(Sweep s, bool quick) {
     std::vector<std::string> rules;
     for (const std::string& r : s.projectionReceivers)
         if (r != "centroid") rules.push_back(r);
@@ -119,13 +119,14 @@ Sweep occludedSweep(Sweep s) {
         if (std::find(rules.begin(), rules.end(), r) == rules.end()) rules.push_back(r);
     s.projectionReceivers = rules;
     s.planeExtents = {10.0};
-    s.rayReceivers = {{"gauss:2", 1 << 30}, {"gauss:4", 10000}, {"gauss:8", 10000}};
+    const int most = quick ? 1000 : 10000;  // the quick suite is the CI test: its time counts
+    s.rayReceivers = {{"gauss:2", 1 << 30}, {"gauss:4", most}, {"gauss:8", most}};
     s.visibilitySamples = {2, 4, 8, 16, 32};
     return s;
 }
 
-// Runs under 0.2 s are repeated, at least 3 times and on until 0.05 s of runs or 9 repeats, and the
-// median is the time: sub-millisecond runs on the loaded 2-core machine swing by milliseconds (thread
+// Runs under 0.2 s are repeated 3 times and the median is the time; sub-millisecond runs on until 9
+// repeats or 5 ms of runs, since on the loaded 2-core machine they swing by milliseconds (thread
 // start-up), which 3 repeats did not tame. The last run's matrix is returned through `out`.
 template <class F>
 double timeRuns(F&& compute, Matrix& out) {
@@ -136,7 +137,7 @@ double timeRuns(F&& compute, Matrix& out) {
         out = compute();
         t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
         total += t.back();
-        if (t.front() >= 0.2 || (k >= 2 && total >= 0.05)) break;
+        if (t.front() >= 0.2 || (k >= 2 && (t.front() >= 1e-3 || total >= 5e-3))) break;
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
@@ -700,7 +701,8 @@ StudyResult runStudy(const StudyOptions& options) {
         }
         const Sweep sweep = mayOcclude ? occludedSweep(options.suite == "stiff" || isStiffStudyScene(spec)
                                                             ? stiffSweep()
-                                                            : suiteSweepOf)
+                                                            : suiteSweepOf,
+                                                        options.suite == "quick")
                             : options.suite == "stiff" || isStiffStudyScene(spec) ? stiffSweep()
                                                                                   : suiteSweepOf;
         bool closed = truth.n > 0;
@@ -980,7 +982,7 @@ StudyResult runStudy(const StudyOptions& options) {
     j["skipped"] = result.skipped;
     j["plots"] = {{"drawn", result.plotted}, {"note", result.plotNote}, {"scripts", scripts}};
     j["seconds"] = result.seconds;
-    j["timing"] = "runs under 0.2 s: the median of 3 to 9 repeats (until 0.05 s of runs), else one run";
+    j["timing"] = "runs under 0.2 s: the median of 3 repeats (under 1 ms: up to 9, until 5 ms of runs), else one run";
     nlohmann::json runs = nlohmann::json::array();
     for (const StudyRun& r : result.runs) {
         runs.push_back({{"scene", r.scene},

@@ -61,11 +61,12 @@ struct StudyReference {
 // up to kAutoCostSlack times the cheapest single run that met the tolerance plus kAutoCostFloorSeconds.
 // The ratio because the machine's run-to-run noise is ±15-25 % (README) and auto's time includes its
 // plan (the culler over all pairs) and the GL context or Embree scene it builds, which the single runs'
-// times leave out; the floor because sub-millisecond runs swing by 1-4 ms there (thread start-up on
-// the loaded 2-core machine), so their ratios say nothing.
+// times leave out; the floor because sub-millisecond runs swing by milliseconds there (thread start-up
+// on the loaded 2-core machine: 1-4 ms; a 0.5 ms auto run measured 3.2 ms while CTest ran two tests
+// at once), so their ratios say nothing.
 inline constexpr double kAutoTolerances[] = {1e-2, 1e-3, 1e-4};
 inline constexpr double kAutoCostSlack = 1.5;
-inline constexpr double kAutoCostFloorSeconds = 2e-3;
+inline constexpr double kAutoCostFloorSeconds = 5e-3;
 
 // True for the scenes of the stiff suite (they run its reduced sweep, also within "all").
 bool isStiffStudyScene(const std::string& scene);

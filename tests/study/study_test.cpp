@@ -117,7 +117,7 @@ TEST_F(QuickStudy, CsvHasOneFiniteRowPerRun) {
     // orders each, auto at 3 tolerances; hemicube and plane 4 N each with GL; montecarlo 3 ray counts
     // with Embree. The blocker (patches hide others): the floors of gauss:2, 4 and 8, exact,
     // quadrature and contour, auto; with GL hemicube and plane 4 N × 3 rules; with Embree
-    // contour+visibility K = 2..32 and montecarlo 3 ray counts × 3 rules.
+    // contour+visibility K = 2..32 and montecarlo 7 runs.
     size_t open = 1 + 1 + 10 + 3, occluded = 3 + 1 + 10 + 3;
 #ifdef FF_WITH_GL
     open += 8;
@@ -125,7 +125,7 @@ TEST_F(QuickStudy, CsvHasOneFiniteRowPerRun) {
 #endif
 #ifdef FF_WITH_EMBREE
     open += 3;
-    occluded += 5 + 9;
+    occluded += 5 + 7;  // montecarlo: gauss:2 at 1e2..1e4, gauss:4 and gauss:8 at 1e2 and 1e3 (quick)
 #endif
     EXPECT_EQ(rows, 3u * open + occluded);
     std::ifstream json(*dir_ + "/study.json");
@@ -139,7 +139,15 @@ TEST_F(QuickStudy, CsvHasOneFiniteRowPerRun) {
 // The blocker's reference (shadow clipping) states its own error, and contour+visibility at K = 32,
 // ray cast, agrees within its own O(1/K) error: measured 5.9e-4 (contour+visibility's error against
 // the closed form is the same; tests/mc). Asserted: 2e-3.
-TEST_F(QuickStudy, OccludedReferenceIsCrossChecked) {
+// auto's promise: where its plan says the tolerance is met, the run meets it (against the reference,
+// whose stated error is added), and the study's check of its cost (kAutoCostSlack times the cheapest
+// single run that met the tolerance, plus kAutoCostFloorSeconds) found nothing to say. Where the plan
+// says no candidate is predicted to meet the tolerance, a single run may still have met it on this
+// scene by luck the scene-independent tables cannot see (the blocker at 1e-3: Monte Carlo with gauss:8
+// receivers, 8.7e-4, where the tables' gauss:8 floor, from the Cornell box, is 7.4e-3); the study's
+// warnings column reports that cost, the test does not assert it.
+// (One test for both: under CTest every test of this fixture runs the quick suite in its own process.)
+TEST_F(QuickStudy, OccludedReferenceAndAuto) {
     const StudyReference* ref = nullptr;
     for (const StudyReference& r : result_->references)
         if (r.scene == "builtin:blocker?h=0.4&z=1.5") ref = &r;
@@ -155,16 +163,7 @@ TEST_F(QuickStudy, OccludedReferenceIsCrossChecked) {
     ASSERT_TRUE(exact);
     EXPECT_NE(exact->warnings.find("ignores visibility"), std::string::npos);
     EXPECT_GT(exact->maxAbsError, 0.05);  // the hidden part of F(floor -> target): 0.0736
-}
 
-// auto's promise: where its plan says the tolerance is met, the run meets it (against the reference,
-// whose stated error is added), and the study's check of its cost (kAutoCostSlack times the cheapest
-// single run that met the tolerance, plus kAutoCostFloorSeconds) found nothing to say. Where the plan
-// says no candidate is predicted to meet the tolerance, a single run may still have met it on this
-// scene by luck the scene-independent tables cannot see (the blocker at 1e-3: Monte Carlo with gauss:8
-// receivers, 8.7e-4, where the tables' gauss:8 floor, from the Cornell box, is 7.4e-3); the study's
-// warnings column reports that cost, the test does not assert it.
-TEST_F(QuickStudy, AutoMeetsTheToleranceItPromisesAtNoMoreThanTheCheapestRunsCost) {
     size_t checked = 0;
     for (const StudyRun& r : result_->runs) {
         if (r.method != "auto") continue;
@@ -183,16 +182,13 @@ TEST_F(QuickStudy, AutoMeetsTheToleranceItPromisesAtNoMoreThanTheCheapestRunsCos
 #endif
 }
 
-TEST_F(QuickStudy, CostTableNamesEveryMethod) {
+TEST_F(QuickStudy, CostTableAndPlotsExist) {
     std::ifstream in(*dir_ + "/cost_table.md");
     ASSERT_TRUE(in);
     std::stringstream text;
     text << in.rdbuf();
     for (const char* m : {"| exact", "| contour", "| auto"}) EXPECT_NE(text.str().find(m), std::string::npos) << m;
     EXPECT_TRUE(std::filesystem::exists(*dir_ + "/cost_table.csv"));
-}
-
-TEST_F(QuickStudy, PlotsExistWhenGnuplotDoes) {
     for (const char* name : {"summary", "builtin_cube_n_2"}) {
         EXPECT_TRUE(std::filesystem::exists(*dir_ + "/" + name + ".gp")) << name;
     }
