@@ -31,6 +31,7 @@
 #include "io/view3d.h"
 #include "io/vs3_reader.h"
 #include "io/vs3_writer.h"
+#include "study/auto_method.h"
 #include "study/study.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
@@ -233,8 +234,10 @@ struct ComputeArgs {
     std::string scene = "builtin:cornell";
     std::string method = "exact";
     int order = 8;
-    double tolerance = 0.0;  // --tolerance; 0: the method's default (adaptive: 1e-4)
+    double tolerance = 0.0;  // --tolerance; 0: the method's default (auto 1e-3, adaptive 1e-4)
+    bool toleranceGiven = false;
     std::string receivers = "centroid";
+    bool receiversGiven = false;   // auto chooses gauss:K unless --receivers was given
     ProjectionArgs projection;
     RayArgs rays;
     std::string output;
@@ -265,6 +268,10 @@ int runCompute(const ComputeArgs& a) {
                                                                   : matrixFormatForPath(a.rays.errorOutput);
     const bool projection = isProjectionMethod(a.method);
     const bool rayCast = isRayMethod(a.method);
+    const bool automatic = a.method == "auto";
+    if (a.toleranceGiven && !automatic && a.method != "adaptive")
+        throw InputError("--tolerance", 0, "applies to --method auto and adaptive only (--method " + a.method +
+                                               " has its own resolution options)");
     std::vector<size_t> dumpList;
     if (!a.dumpReceivers.empty() && a.dumpDir.empty())
         throw InputError("--dump-receivers", 0, "needs --dump-item-buffers DIR");
@@ -303,7 +310,7 @@ int runCompute(const ComputeArgs& a) {
     bool occlusionChecked = false;
     const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
     const bool adaptive = a.method == "adaptive";
-    if (mayOcclude && !projection && !rayCast && !adaptive) {
+    if (mayOcclude && !projection && !rayCast && !automatic && !adaptive) {
         warnings.push_back(occlusionChecked
                                ? "some patches may block others; --method " + a.method +
                                      " ignores visibility (unoccluded factors)"
@@ -312,7 +319,7 @@ int runCompute(const ComputeArgs& a) {
     }
     const auto t1 = Clock::now();
     Matrix f, sigma;
-    nlohmann::json rasterReport, rayReport, adaptiveReport;
+    nlohmann::json rasterReport, rayReport, adaptiveReport, autoReport;
     size_t receiverCount = 0;
     ReceiverRule rule;
     if (a.method == "montecarlo") {
@@ -364,6 +371,20 @@ int runCompute(const ComputeArgs& a) {
 #else
         noEmbree(a.method);
 #endif
+    } else if (automatic) {
+        AutoOptions ao;
+        ao.tolerance = a.tolerance > 0.0 ? a.tolerance : 1e-3;
+        ao.threads = a.threads;
+        ao.backend = a.projection.backend;
+        ao.seed = a.rays.seed;
+        if (a.receiversGiven) ao.receivers = a.receivers;
+        ao.progress = options.progress;
+        AutoResult r = computeAuto(scene, ao);
+        f = std::move(r.f);
+        autoReport = std::move(r.report);
+        if (!r.plan.meetsTolerance) warnings.push_back("auto: " + r.plan.reason);
+        if (!autoReport["layers"].value("note", std::string()).empty())
+            warnings.push_back("auto: " + autoReport["layers"].value("note", std::string()));
     } else if (projection) {
         rule = parseReceiverRule(a.receivers);
 #ifdef FF_WITH_GL
@@ -464,6 +485,10 @@ int runCompute(const ComputeArgs& a) {
             report["rays"] = rayReport;
             report["visibility"] = "ray-cast";
             report["error_output"] = a.rays.errorOutput;
+        } else if (automatic) {
+            params = {{"tolerance", a.tolerance}, {"threads", threadsUsed}};
+            report["auto"] = autoReport;
+            report["visibility"] = autoReport["chosen"]["occluded_pairs"].is_null() ? "none" : "by auto's choice";
         } else if (projection) {
             params = {{"resolution", a.projection.resolution}, {"receivers", rule.describe()},
                       {"backend", a.projection.backend}, {"delta", a.projection.delta}};
@@ -520,6 +545,10 @@ int runCompute(const ComputeArgs& a) {
         } else if (projection) {
             detail = " (N=" + std::to_string(a.projection.resolution) + ", receivers " + rule.describe() + ", " +
                      std::to_string(receiverCount) + " rendered, " + rasterReport.value("backend", "?") + ")";
+        } else if (automatic) {
+            char buffer[64];
+            std::snprintf(buffer, sizeof buffer, " (tolerance %g): ", a.tolerance);
+            detail = buffer + autoReport.value("why", std::string());
         } else if (options.method != PairMethod::Exact) {
             detail = " (order " + std::to_string(a.order) + ")";
         }
@@ -825,16 +854,20 @@ int run(int argc, char** argv) {
                   "contour+visibility: exact factors times the visible fraction of K×K point pairs per patch, "
                   "ray cast only for pairs some patch may block; "
                   "adaptive: per pair the cheapest analytic rule whose error bound meets --tolerance, obstruction "
-                  "by exact shadow clipping (View3D-class)")
+                  "by exact shadow clipping (View3D-class); "
+                  "auto: per pair the cheapest method the study's error model expects to meet --tolerance "
+                  "(exact or contour where nothing can block, else hemicube, plane, montecarlo or "
+                  "contour+visibility); the report says what was chosen and why")
         ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
-                               "contour+visibility", "adaptive"}))
+                               "contour+visibility", "adaptive", "auto"}))
         ->capture_default_str();
     c->add_option("--order", compute.order, "Gauss points per direction for contour and quadrature")
         ->check(CLI::Range(1, 64))
         ->capture_default_str();
     c->add_option("--tolerance", compute.tolerance,
-                  "adaptive: absolute bound on every entry's error (default 1e-4, 1e-13..0.1)")
-        ->check(CLI::Range(1e-13, 0.1));
+                  "auto: the max error |F_ij - F_ij,true| asked of every entry (default 1e-3); adaptive: absolute "
+                  "bound on every entry's error (default 1e-4, 1e-13..0.1)")
+        ->check(CLI::PositiveNumber);
     c->add_option("--output", compute.output, "Write the matrix: F.csv (17 digits), F.mtx (Matrix Market), F.npy");
     c->add_option("--output-format", compute.outputFormat,
                   "Format of --output and --error-output instead of their extension: csv, mtx, npy, or view3d "
@@ -1012,7 +1045,11 @@ int run(int argc, char** argv) {
         return 2;
     }
     try {
-        if (c->parsed()) return runCompute(compute);
+        if (c->parsed()) {
+            compute.toleranceGiven = c->get_option("--tolerance")->count() > 0;
+            compute.receiversGiven = c->get_option("--receivers")->count() > 0;
+            return runCompute(compute);
+        }
         if (p->parsed()) return runPoint(point);
         if (d->parsed()) return runDump(dump);
         if (rd->parsed()) return runReduce(reduce);

@@ -3,6 +3,7 @@
 #include "study/study.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -17,6 +18,9 @@
 
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
+#include "study/auto_method.h"
+#include "study/error_model.h"
+#include "study/occluded_reference.h"
 #include "core/error.h"
 #include "core/matrix.h"
 #include "core/receivers.h"
@@ -27,6 +31,7 @@
 #endif
 #ifdef FF_WITH_EMBREE
 #include "mc/malley.h"
+#include "mc/visibility.h"
 #endif
 
 namespace ff {
@@ -41,8 +46,19 @@ struct Sweep {
     std::vector<double> planeExtents;
     std::vector<std::string> projectionReceivers;
     std::vector<int> rays;
-    std::vector<std::string> rayReceivers{"gauss:2"};  // receiver rules of montecarlo
+    // Monte Carlo's receiver rules, each with the most rays per receiver it runs.
+    std::vector<std::pair<std::string, int>> rayReceivers{{"gauss:2", 1 << 30}};
+    std::vector<int> visibilitySamples;  // contour+visibility's K (scenes that may occlude only)
 };
+
+// The reference's own error where nothing can occlude: the exact method's, ≤ 2e-14 relative on the
+// catalogue (README), so below 1e-13 for entries ≤ 1.
+constexpr double kExactError = 1e-13;
+// Where patches may hide one another: the error asked of each entry of the shadow-clipped reference.
+// Measured on cornell?n=2&blocks=1 (2 cores, loaded): 1e-6 states 2.4e-5 in 4.7 s, 1e-7 states 6.0e-6
+// in 24 s (the two differ by 7.8e-6, within the coarser one's statement): a 17th of the finest
+// tolerance auto is asked for.
+constexpr double kReferenceTolerance = 1e-7;
 
 const std::vector<std::string>& stiffScenes() {
     static const std::vector<std::string> scenes = {
@@ -113,15 +129,37 @@ Sweep suiteSweep(const std::string& suite) {
     return s;
 }
 
-// Median of 3 when the first run is under 0.2 s; the last run's matrix is returned through `out`.
+// Where patches may hide one another: the receiver rule's error is what dominates the point methods
+// (visibility makes the integrand jump across a patch), so gauss:4 and gauss:8 join, Monte Carlo's only
+// up to 1e4 rays (1e3 in the quick suite; the study's time), the single plane keeps its default extent only, and
+// contour+visibility runs K = 2..32 (its K = 32 is the reference's cross-check).
+Sweep occludedSweep(Sweep s, bool quick) {
+    std::vector<std::string> rules;
+    for (const std::string& r : s.projectionReceivers)
+        if (r != "centroid") rules.push_back(r);
+    for (const char* r : {"gauss:4", "gauss:8"})
+        if (std::find(rules.begin(), rules.end(), r) == rules.end()) rules.push_back(r);
+    s.projectionReceivers = rules;
+    s.planeExtents = {10.0};
+    const int most = quick ? 1000 : 10000;  // the quick suite is the CI test: its time counts
+    s.rayReceivers = {{"gauss:2", 1 << 30}, {"gauss:4", most}, {"gauss:8", most}};
+    s.visibilitySamples = {2, 4, 8, 16, 32};
+    return s;
+}
+
+// Runs under 0.2 s are repeated 3 times and the median is the time; sub-millisecond runs on until 9
+// repeats or 5 ms of runs, since on the loaded 2-core machine they swing by milliseconds (thread
+// start-up), which 3 repeats did not tame. The last run's matrix is returned through `out`.
 template <class F>
 double timeRuns(F&& compute, Matrix& out) {
     std::vector<double> t;
-    for (int k = 0; k < 3; ++k) {
+    double total = 0.0;
+    for (int k = 0; k < 9; ++k) {
         const auto t0 = Clock::now();
         out = compute();
         t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-        if (t.front() >= 0.2) break;
+        total += t.back();
+        if (t.front() >= 0.2 || (k >= 2 && (t.front() >= 1e-3 || total >= 5e-3))) break;
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
@@ -230,6 +268,11 @@ std::string line(const std::string& scene, const StudyRun& run) {
                   scene.c_str(), run.method.c_str(), run.parameter, run.receivers.c_str(), run.seconds,
                   run.maxAbsError, run.rmsError, run.receiverRmsError);
     std::string out = text;
+    if (!run.note.empty()) {
+        out += "  {";
+        out += run.note;
+        out += "}";
+    }
     if (!run.warnings.empty()) {
         out += "  [";
         out += run.warnings;
@@ -307,6 +350,203 @@ std::string plotScript(const std::string& name, const std::string& title, const 
     return o.str();
 }
 
+// Met for sure: the run's error plus the reference's own stays within the tolerance.
+bool metTolerance(const StudyRun& r, double tolerance) { return r.maxAbsError + r.referenceError <= tolerance; }
+
+// The families the summary and the cost table put side by side: the method, the point methods' runs
+// of every receiver rule together (the cheapest or most accurate of them counts).
+std::string familyOf(const StudyRun& r) { return r.method; }
+
+const std::vector<std::string>& summaryFamilies() {
+    static const std::vector<std::string> f = {"exact", "contour", "quadrature", "contour+visibility", "hemicube",
+                                               "plane(a=10)", "plane(a=3)", "montecarlo", "auto"};
+    return f;
+}
+
+// One panel per scene: per family the lower envelope of its runs (for each run time, the smallest
+// error any run of the family reached by then), so the point methods' receiver rules show as one line;
+// auto as its three tolerances, the tolerances as dashed lines.
+std::string summaryScript(const std::string& name, const std::string& title, const std::vector<std::string>& scenes,
+                          const std::vector<StudyRun>& runs) {
+    std::ostringstream o;
+    o.precision(6);
+    o << "# formfactor study summary: per scene, max |F - F_reference| against wall time, every method\n";
+    const std::vector<std::string>& families = summaryFamilies();
+    for (size_t s = 0; s < scenes.size(); ++s) {
+        for (size_t f = 0; f < families.size(); ++f) {
+            std::vector<std::pair<double, double>> points;
+            for (const StudyRun& r : runs)
+                if (r.scene == scenes[s] && familyOf(r) == families[f])
+                    points.push_back({std::max(r.seconds, 1e-7), std::max(r.maxAbsError, 1e-17)});
+            std::sort(points.begin(), points.end());
+            o << "$d" << s << "_" << f << " << EOD\n";
+            double best = INFINITY;
+            for (const auto& [t, e] : points) {
+                if (families[f] != "auto" && !(e < best)) continue;  // the envelope keeps improvements only
+                best = std::min(best, e);
+                o << t << ' ' << e << '\n';
+            }
+            if (points.empty()) o << "NaN NaN\n";
+            o << "EOD\n";
+        }
+    }
+    const size_t columns = scenes.size() <= 4 ? 2 : 3;
+    const size_t rows = (scenes.size() + 1 + columns - 1) / columns;  // one more panel for the key
+    const auto body = [&](std::ostream& out) {
+        out << "set multiplot layout " << rows << "," << columns << " title \"" << title
+            << ": max |F - F_{ref}| against wall time (lower envelope per method)\" noenhanced\n";
+        out << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\nset grid\n";
+        out << "set xlabel 'wall time (s)'\nset ylabel 'max error'\nunset key\n";
+        for (size_t s = 0; s < scenes.size(); ++s) {
+            out << "set title \"" << scenes[s] << "\" noenhanced\n";
+            out << "plot 1e-2 with lines lc rgb '#bbbbbb' dt 2 notitle, 1e-3 with lines lc rgb '#bbbbbb' dt 2 notitle, "
+                   "1e-4 with lines lc rgb '#bbbbbb' dt 2 notitle";
+            for (size_t f = 0; f < families.size(); ++f) {
+                out << ", $d" << s << "_" << f << " using 1:2 with "
+                    << (families[f] == "auto" ? "points pt 7 ps 1.6" : "linespoints pt 7 ps 0.5") << " lt " << f + 1
+                    << " title \"" << families[f] << "\" noenhanced";
+            }
+            out << "\n";
+        }
+        // The key alone in the last panel.
+        out << "set key center center font ',11'\nunset border\nunset tics\nunset xlabel\nunset ylabel\nunset grid\n"
+               "set title ''\nunset logscale\nset xrange [0:1]\nset yrange [0:1]\nplot ";
+        for (size_t f = 0; f < families.size(); ++f) {
+            if (f) out << ", ";
+            out << "NaN with " << (families[f] == "auto" ? "points pt 7 ps 1.6" : "linespoints pt 7 ps 0.5") << " lt "
+                << f + 1 << " title \"" << (families[f] == "auto" ? "auto (T = 1e-2, 1e-3, 1e-4)" : families[f])
+                << "\" noenhanced";
+        }
+        out << "\nunset multiplot\n";
+        out << "set border\nset tics\nunset xrange\nunset yrange\nset key default\n";
+    };
+    const char* colours[] = {"#000000", "#1f77b4", "#8c564b", "#17becf", "#d62728",
+                             "#ff7f0e", "#e6c229", "#2ca02c", "#9467bd"};
+    for (size_t f = 0; f < families.size(); ++f)
+        o << "set linetype " << f + 1 << " lc rgb '" << colours[f % 9] << "' lw 1.5\n";
+    o << "set terminal pngcairo size " << 520 * columns << "," << 400 * rows << " font ',9'\n";
+    o << "set output '" << name << ".png'\n";
+    body(o);
+    o << "set terminal svg size " << 520 * columns << "," << 400 * rows << " font ',9'\n";
+    o << "set output '" << name << ".svg'\n";
+    body(o);
+    o << "set output\n";
+    return o.str();
+}
+
+// Cost to reach each tolerance: per scene and family the fastest run whose max error plus the
+// reference's stated error is within it (for auto: its run at that tolerance, if it met it).
+struct CostCell {
+    const StudyRun* run = nullptr;
+};
+struct CostTable {
+    std::vector<std::string> families;
+    // [family][scene][tolerance]
+    std::vector<std::vector<std::array<CostCell, 3>>> cells;
+};
+
+CostTable costTable(const std::vector<std::string>& scenes, const std::vector<StudyRun>& runs) {
+    CostTable t;
+    t.families = summaryFamilies();
+    t.cells.assign(t.families.size(), std::vector<std::array<CostCell, 3>>(scenes.size()));
+    for (size_t f = 0; f < t.families.size(); ++f) {
+        for (size_t s = 0; s < scenes.size(); ++s) {
+            for (size_t k = 0; k < 3; ++k) {
+                const double tolerance = kAutoTolerances[k];
+                const StudyRun* best = nullptr;
+                for (const StudyRun& r : runs) {
+                    if (r.scene != scenes[s] || familyOf(r) != t.families[f]) continue;
+                    if (r.method == "auto" && r.parameter != tolerance) continue;
+                    if (!metTolerance(r, tolerance)) continue;
+                    if (!best || r.seconds < best->seconds) best = &r;
+                }
+                t.cells[f][s][k].run = best;
+            }
+        }
+    }
+    return t;
+}
+
+std::string runLabel(const StudyRun& r) {
+    char p[48];
+    std::snprintf(p, sizeof p, "%g", r.parameter);
+    std::string s = r.method == "auto" ? std::string("T=") + p : std::string(p);
+    if (!r.receivers.empty()) s += " " + r.receivers;
+    return s;
+}
+
+std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>& scenes, const std::string& suite) {
+    std::ostringstream o;
+    char text[160];
+    o << "# Cost to reach a max abs error of 1e-2, 1e-3, 1e-4 (" << suite << " suite)\n\n";
+    o << "Wall time (s) of the fastest run of each method whose max |F - F_ref| plus the reference's stated error "
+         "is within the tolerance; for auto, its run at that tolerance when it met it. — : no run of the sweep got "
+         "there. Geometric mean over the scenes the method reached (how many of "
+      << scenes.size() << ").\n\n";
+    o << "| method | 1e-2 | 1e-3 | 1e-4 |\n|---|---|---|---|\n";
+    for (size_t f = 0; f < t.families.size(); ++f) {
+        o << "| " << t.families[f];
+        for (size_t k = 0; k < 3; ++k) {
+            double logSum = 0.0;
+            size_t reached = 0;
+            for (size_t s = 0; s < scenes.size(); ++s) {
+                if (const StudyRun* r = t.cells[f][s][k].run) {
+                    logSum += std::log(std::max(r->seconds, 1e-7));
+                    ++reached;
+                }
+            }
+            if (reached == 0) {
+                o << " | —";
+            } else {
+                std::snprintf(text, sizeof text, " | %.2g s (%zu/%zu)", std::exp(logSum / double(reached)), reached,
+                              scenes.size());
+                o << text;
+            }
+        }
+        o << " |\n";
+    }
+    o << "\n## Per scene\n\nEach cell: seconds (the run) for 1e-2 / 1e-3 / 1e-4.\n\n| method |";
+    for (const std::string& s : scenes) o << " `" << s << "` |";
+    o << "\n|---|";
+    for (size_t s = 0; s < scenes.size(); ++s) o << "---|";
+    o << "\n";
+    for (size_t f = 0; f < t.families.size(); ++f) {
+        o << "| " << t.families[f] << " |";
+        for (size_t s = 0; s < scenes.size(); ++s) {
+            for (size_t k = 0; k < 3; ++k) {
+                if (k) o << " /";
+                if (const StudyRun* r = t.cells[f][s][k].run) {
+                    if (r->method == "exact") std::snprintf(text, sizeof text, " %.2g", r->seconds);
+                    else std::snprintf(text, sizeof text, " %.2g (%s)", r->seconds, runLabel(*r).c_str());
+                    o << text;
+                } else {
+                    o << " —";
+                }
+            }
+            o << " |";
+        }
+        o << "\n";
+    }
+    return o.str();
+}
+
+std::string costTableCsv(const CostTable& t) {
+    std::ostringstream o;
+    o.precision(17);
+    o << "scene,method,tolerance,seconds,parameter,receivers,max_abs_error\n";
+    for (size_t f = 0; f < t.families.size(); ++f) {
+        for (size_t s = 0; s < t.cells[f].size(); ++s) {
+            for (size_t k = 0; k < 3; ++k) {
+                const StudyRun* r = t.cells[f][s][k].run;
+                if (!r) continue;
+                o << '"' << r->scene << "\"," << t.families[f] << ',' << kAutoTolerances[k] << ',' << r->seconds << ','
+                  << r->parameter << ',' << r->receivers << ',' << r->maxAbsError << '\n';
+            }
+        }
+    }
+    return o.str();
+}
+
 std::string quoteShell(const std::string& s) {
     std::string q = "'";
     for (char c : s) {
@@ -314,6 +554,55 @@ std::string quoteShell(const std::string& s) {
         else q += c;
     }
     return q + "'";
+}
+
+// What auto chose, in one line: the occluded pairs' method (if any) and the analytic part.
+std::string autoChoice(const AutoPlan& plan) {
+    std::string s;
+    if (!plan.occluded.method.empty()) {
+        s = plan.occluded.method + " " + plan.occluded.parameters + " on the pairs that may be occluded; ";
+    }
+    s += plan.unoccluded.parameters;
+    if (!plan.meetsTolerance) s += " (none predicted to meet the tolerance)";
+    return s;
+}
+
+// The study's check of an auto run against the other runs of its scene (see StudyRun::warnings).
+std::string autoCheck(const std::vector<StudyRun>& runs, const StudyRun& a) {
+    const double tolerance = a.parameter;
+    const StudyRun* cheapest = nullptr;
+    for (const StudyRun& r : runs) {
+        if (r.scene != a.scene || r.method == "auto" || r.method == "receivers") continue;
+        if (metTolerance(r, tolerance) && (!cheapest || r.seconds < cheapest->seconds)) cheapest = &r;
+    }
+    char text[320];
+    std::vector<std::string> w;
+    if (!metTolerance(a, tolerance)) {
+        if (a.maxAbsError - a.referenceError <= tolerance) {
+            std::snprintf(text, sizeof text, "auto: error %.3g undecided against tolerance %g (reference error %.2g)",
+                          a.maxAbsError, tolerance, a.referenceError);
+        } else {
+            std::snprintf(text, sizeof text, "auto: error %.3g above tolerance %g%s", a.maxAbsError, tolerance,
+                          cheapest ? "" : " (no single run of the sweep met it either)");
+        }
+        w.push_back(text);
+    }
+    if (cheapest && a.seconds > kAutoCostSlack * cheapest->seconds + kAutoCostFloorSeconds) {
+        std::string name = cheapest->method;
+        if (cheapest->method != "exact") {
+            name += " ";
+            char p[32];
+            std::snprintf(p, sizeof p, "%g", cheapest->parameter);
+            name += p;
+        }
+        if (!cheapest->receivers.empty()) name += " " + cheapest->receivers;
+        std::snprintf(text, sizeof text, "auto: %.3g s, %.1fx the cheapest single run meeting %g (%s, %.3g s)",
+                      a.seconds, a.seconds / cheapest->seconds, tolerance, name.c_str(), cheapest->seconds);
+        w.push_back(text);
+    }
+    std::string out;
+    for (const std::string& s : w) out = joinWarnings(out, s);
+    return out;
 }
 
 }  // namespace
@@ -324,12 +613,15 @@ bool isStiffStudyScene(const std::string& scene) {
 }
 
 std::vector<std::string> studySuiteScenes(const std::string& suite) {
+    // The blocker oracle is the occluded scene of the quick suite (3 patches; its reference has a
+    // closed form to check against), the Cornell box with its two blocks the default suite's furniture.
     std::vector<std::string> scenes = {"builtin:cube?n=2", "builtin:perpendicular-squares",
-                                       "builtin:parallel-squares?d=0.5"};
+                                       "builtin:parallel-squares?d=0.5", "builtin:blocker?h=0.4&z=1.5"};
     if (suite == "quick") return scenes;
     if (suite == "stiff") return stiffScenes();
     if (suite == "default" || suite == "all") {
-        scenes.insert(scenes.end(), {"builtin:cornell?n=3", "builtin:hinge?angle=120", "builtin:cube?n=4"});
+        scenes.insert(scenes.end(), {"builtin:cornell?n=3", "builtin:hinge?angle=120", "builtin:cube?n=4",
+                                     "builtin:cornell?n=2&blocks=1"});
         if (suite == "all") scenes.insert(scenes.end(), stiffScenes().begin(), stiffScenes().end());
         return scenes;
     }
@@ -367,33 +659,94 @@ StudyResult runStudy(const StudyOptions& options) {
     result.skipped.push_back("montecarlo: built without Embree (ff::rays)");
 #endif
     for (const std::string& s : result.skipped) say("skipped " + s);
+    nlohmann::json featuresJson = nlohmann::json::array();
+    std::vector<double> glSetup, raySetup;
 
     for (const std::string& spec : scenes) {
         const Scene scene = loadScene(studySceneSource(spec));
         const std::vector<double> areas = patchAreas(scene);
+        const bool mayOcclude = sceneMayOcclude(scene);
+        {
+            const SceneFeatures f = sceneFeatures(scene);
+            featuresJson.push_back({{"scene", spec},
+                                    {"patches", f.patches},
+                                    {"triangles", f.triangles},
+                                    {"pairs", f.pairs.size()},
+                                    {"near_pairs", f.nearPairs},
+                                    {"flagged_pairs", f.flaggedPairs},
+                                    {"flagged_rows", f.flaggedRows}});
+        }
+#ifdef FF_WITH_GL
+        {
+            // What a first item buffer costs before any receiver: a context and the scene uploaded.
+            const auto t0 = Clock::now();
+            ProjectionRowEstimator estimator(scene, ProjectionOptions{});
+            glSetup.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+        }
+#endif
+#ifdef FF_WITH_EMBREE
+        {
+            const auto t0 = Clock::now();
+            const RayScene built(scene, 0);
+            raySetup.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+        }
+#endif
         PairOptions exactOptions;
         exactOptions.method = PairMethod::Exact;
-        const Matrix exact = computePairMatrix(scene, exactOptions);
-        Sweep sweep = options.suite == "stiff" || isStiffStudyScene(spec) ? stiffSweep() : suiteSweepOf;
+        StudyReference reference;
+        reference.scene = spec;
+        Matrix exact;
+        const double exactSeconds = timeRuns([&] { return computePairMatrix(scene, exactOptions); }, exact);
+        Matrix truth;
+        if (!mayOcclude) {
+            truth = exact;
+            reference.method = "exact (nothing can occlude)";
+            reference.statedError = kExactError;
+            reference.seconds = exactSeconds;
+        } else {
+            const auto t0 = Clock::now();
+            OccludedReference occluded = computeOccludedReference(scene, kReferenceTolerance);
+            reference.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+            char text[160];
+            std::snprintf(text, sizeof text,
+                          "exact minus shadow-clipped hidden parts, adaptive to %g per entry (%zu of %zu pairs)",
+                          kReferenceTolerance, occluded.visibilityPairs, occluded.pairs);
+            reference.method = text;
+            reference.statedError = occluded.maxError;
+            truth = std::move(occluded.f);
+        }
+        {
+            char text[200];
+            std::snprintf(text, sizeof text, "reference: %s; stated error %.2e; %.2f s", reference.method.c_str(),
+                          reference.statedError, reference.seconds);
+            say(spec + " " + text);
+        }
+        Sweep sweep = mayOcclude ? occludedSweep(options.suite == "stiff" || isStiffStudyScene(spec)
+                                                            ? stiffSweep()
+                                                            : suiteSweepOf,
+                                                        options.suite == "quick")
+                            : options.suite == "stiff" || isStiffStudyScene(spec) ? stiffSweep()
+                                                                                  : suiteSweepOf;
         if (isStiffStudyScene(spec) && stiffVertexReceivers(spec)) {
             sweep.projectionReceivers.push_back("vertices");
-            sweep.rayReceivers.push_back("vertices");
+            sweep.rayReceivers.push_back({"vertices", 1 << 30});
         }
-        bool closed = exact.n > 0;
-        for (size_t i = 0; i < exact.n && closed; ++i) {
+        bool closed = truth.n > 0;
+        for (size_t i = 0; i < truth.n && closed; ++i) {
             double row = 0.0;
-            for (size_t j = 0; j < exact.n; ++j) row += exact(i, j);
+            for (size_t j = 0; j < truth.n; ++j) row += truth(i, j);
             closed = std::abs(row - 1.0) < 1e-9;
         }
-        const std::string sceneWarning =
-            sceneMayOcclude(scene) ? "scene may occlude: the unoccluded reference is not the truth" : "";
+        // The unoccluded methods on a scene whose patches may hide one another.
+        const std::string blindWarning = mayOcclude ? "ignores visibility: patches of this scene may hide others" : "";
 
         std::map<std::string, Matrix> atReceivers;
         // methodWarnings: what the method itself reported (pairMethodWarnings, the point methods' report).
-        const auto record = [&](StudyRun run, const Matrix& f, const std::vector<std::string>& methodWarnings) {
+        const auto record = [&](StudyRun run, const Matrix& f, const std::vector<std::string>& methodWarnings = {}) {
             run.scene = spec;
-            measure(run, f, exact, areas);
-            run.warnings = sceneWarning;
+            run.referenceError = reference.statedError;
+            measure(run, f, truth, areas);
+            run.warnings.clear();
             for (const std::string& w : methodWarnings) run.warnings = joinWarnings(run.warnings, w);
             run.warnings = joinWarnings(run.warnings, selfWarnings(f, areas, closed));
             run.receiverRmsError =
@@ -402,9 +755,14 @@ StudyResult runStudy(const StudyOptions& options) {
             result.runs.push_back(run);
         };
 
-        // The receiver rules' exact matrices: the reference of receiver_rms_error. gauss:2 is among them
-        // (montecarlo's rule).
-        for (const std::string& rule : sweep.projectionReceivers) {
+        // The receiver rules' exact matrices (with exact point visibility where patches may hide one
+        // another): the reference of receiver_rms_error. gauss:2 is among them (montecarlo's rule).
+        std::vector<std::string> allRules = sweep.projectionReceivers;
+        for (const auto& [rule, rays] : sweep.rayReceivers) {
+            static_cast<void>(rays);
+            if (std::find(allRules.begin(), allRules.end(), rule) == allRules.end()) allRules.push_back(rule);
+        }
+        for (const std::string& rule : allRules) {
             const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rule));
             ExactPointRows estimator(scene);
             Matrix f;
@@ -412,11 +770,19 @@ StudyResult runStudy(const StudyOptions& options) {
             run.method = "receivers";
             run.parameter = double(receivers.size());
             run.receivers = rule;
-            run.seconds = timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
+            run.seconds = mayOcclude ? timeRuns([&] { return visibleReceiverMatrix(scene, receivers); }, f)
+                                     : timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
             atReceivers[rule] = f;
             record(run, f, {});
         }
 
+        {
+            StudyRun run;
+            run.method = "exact";
+            run.parameter = 0;
+            run.seconds = exactSeconds;
+            record(run, exact, blindWarning.empty() ? std::vector<std::string>{} : std::vector<std::string>{blindWarning});
+        }
         for (PairMethod m : {PairMethod::Quadrature, PairMethod::Contour}) {
             for (int order : sweep.orders) {
                 PairOptions po;
@@ -427,9 +793,32 @@ StudyResult runStudy(const StudyOptions& options) {
                 run.method = pairMethodName(m);
                 run.parameter = order;
                 run.seconds = timeRuns([&] { return computePairMatrix(scene, po); }, f);
-                record(run, f, pairMethodWarnings(scene, po));
+                std::vector<std::string> warned = pairMethodWarnings(scene, po);
+                if (!blindWarning.empty()) warned.insert(warned.begin(), blindWarning);
+                record(run, f, warned);
             }
         }
+
+#ifdef FF_WITH_EMBREE
+        double crossCheck = -1.0;
+        for (int k : sweep.visibilitySamples) {
+            VisibilityOptions vo;
+            vo.samples = k;
+            Matrix f;
+            StudyRun run;
+            run.method = "contour+visibility";
+            run.parameter = k;
+            run.seconds = timeRuns([&] { return computeContourVisibility(scene, vo).f; }, f);
+            record(run, f);
+            crossCheck = result.runs.back().maxAbsError;
+        }
+        if (crossCheck >= 0.0) {
+            char text[96];
+            std::snprintf(text, sizeof text, "contour+visibility K=%d", sweep.visibilitySamples.back());
+            reference.crossCheckMethod = text;
+            reference.crossCheckDifference = crossCheck;
+        }
+#endif
 
 #ifdef FF_WITH_GL
         for (const std::string& rules : sweep.projectionReceivers) {
@@ -463,9 +852,10 @@ StudyResult runStudy(const StudyOptions& options) {
 
 #ifdef FF_WITH_EMBREE
         const RayScene rays(scene, 0);
-        for (const std::string& rules : sweep.rayReceivers) {
+        for (const auto& [rules, maxRays] : sweep.rayReceivers) {
             const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rules));
             for (int n : sweep.rays) {
+                if (n > maxRays) continue;
                 // One seed's error on scenes of a few patches swings by 2x; the errors are the RMS over
                 // kMonteCarloSeeds seeds (the time the median of their runs), so the law shows.
                 StudyRun run;
@@ -486,7 +876,7 @@ StudyResult runStudy(const StudyOptions& options) {
                     const Matrix f = assembleMonteCarlo(scene, receivers, estimator, 0).f;
                     seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                     StudyRun one = run;
-                    measure(one, f, exact, areas);
+                    measure(one, f, truth, areas);
                     // the first seed's symptoms that has any, and in how many seeds there were some
                     std::string w;
                     const nlohmann::json report = estimator.report();
@@ -512,29 +902,54 @@ StudyResult runStudy(const StudyOptions& options) {
                 run.reciprocityError = std::sqrt(sum.reciprocityError / k);
                 run.receiverRmsError = std::sqrt(sum.receiverRmsError / k);
                 if (seedsWarned > 0) {
-                    char seeds[96];
-                    std::snprintf(seeds, sizeof seeds, " (the first warned seed; %d of %d warned)", seedsWarned,
+                    char seedText[96];
+                    std::snprintf(seedText, sizeof seedText, " (the first warned seed; %d of %d warned)", seedsWarned,
                                   int(kMonteCarloSeeds));
-                    warnings += seeds;
+                    warnings += seedText;
                 }
-                run.warnings = joinWarnings(sceneWarning, warnings);
-                say(line(spec, run));
+                run.warnings = warnings;
                 run.scene = spec;
+                run.referenceError = reference.statedError;
+                say(line(spec, run));
                 result.runs.push_back(run);
             }
         }
 #endif
+        // auto at each tolerance, then the check: did it meet the tolerance, and did it cost more than
+        // kAutoCostSlack times the cheapest single run of this scene that met it?
+        for (double tolerance : kAutoTolerances) {
+            AutoOptions ao;
+            ao.tolerance = tolerance;
+            AutoResult last;
+            Matrix f;
+            StudyRun run;
+            run.method = "auto";
+            run.parameter = tolerance;
+            run.seconds = timeRuns(
+                [&] {
+                    last = computeAuto(scene, ao);
+                    return last.f;
+                },
+                f);
+            run.note = autoChoice(last.plan);
+            record(run, f);
+            StudyRun& recorded = result.runs.back();
+            recorded.warnings = joinWarnings(recorded.warnings, autoCheck(result.runs, recorded));
+            if (!recorded.warnings.empty()) say("  check: " + recorded.warnings);
+        }
+        result.references.push_back(reference);
     }
 
     // CSV and the plot scripts.
     writeFileAtomically((dir / "study.csv").string(), [&](std::ostream& o) {
         o.precision(17);
         o << "scene,method,parameter,receivers,seconds,max_abs_error,rms_error,row_sum_deviation,reciprocity_error,"
-             "receiver_rms_error,warnings\n";
+             "receiver_rms_error,reference_error,warnings,note\n";
         for (const StudyRun& r : result.runs) {
             o << '"' << r.scene << "\"," << r.method << ',' << r.parameter << ',' << r.receivers << ',' << r.seconds
               << ',' << r.maxAbsError << ',' << r.rmsError << ',' << r.rowSumDeviation << ',' << r.reciprocityError
-              << ',' << r.receiverRmsError << ",\"" << r.warnings << "\"\n";
+              << ',' << r.receiverRmsError << ',' << r.referenceError << ",\"" << r.warnings << "\",\"" << r.note
+              << "\"\n";
         }
     });
     std::vector<std::string> scripts;
@@ -546,9 +961,13 @@ StudyResult runStudy(const StudyOptions& options) {
         writeFileAtomically((dir / (name + ".gp")).string(), plotScript(name, spec, mine, false));
         scripts.push_back(name);
     }
-    writeFileAtomically((dir / "summary.gp").string(),
-                        plotScript("summary", "formfactor study (" + options.suite + " suite)", result.runs, true));
+    writeFileAtomically(
+        (dir / "summary.gp").string(),
+        summaryScript("summary", "formfactor study (" + options.suite + " suite)", scenes, result.runs));
     scripts.push_back("summary");
+    const CostTable costs = costTable(scenes, result.runs);
+    writeFileAtomically((dir / "cost_table.md").string(), costTableMarkdown(costs, scenes, options.suite));
+    writeFileAtomically((dir / "cost_table.csv").string(), costTableCsv(costs));
 
     if (!gnuplotOnPath()) {
         result.plotNote = "gnuplot not on PATH: plots skipped (the .gp scripts are written; apt-get install gnuplot-nox)";
@@ -575,11 +994,29 @@ StudyResult runStudy(const StudyOptions& options) {
     j["formfactor_version"] = FF_VERSION;
     j["suite"] = options.suite;
     j["scenes"] = scenes;
-    j["reference"] = "computePairMatrix, exact (unoccluded scenes)";
+    j["reference"] = "exact where nothing can occlude; else exact minus the shadow-clipped hidden parts "
+                     "(study/occluded_reference.h), cross-checked by contour+visibility";
+    nlohmann::json refs = nlohmann::json::array();
+    for (const StudyReference& r : result.references) {
+        nlohmann::json one = {{"scene", r.scene},
+                              {"method", r.method},
+                              {"stated_error", r.statedError},
+                              {"seconds", r.seconds}};
+        if (r.crossCheckDifference >= 0.0)
+            one["cross_check"] = {{"method", r.crossCheckMethod}, {"max_abs_difference", r.crossCheckDifference}};
+        refs.push_back(one);
+    }
+    j["references"] = refs;
+    j["features"] = featuresJson;
+    const auto medianOf = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    };
+    j["setup_seconds"] = {{"gl", medianOf(glSetup)}, {"rays", medianOf(raySetup)}};
     j["skipped"] = result.skipped;
     j["plots"] = {{"drawn", result.plotted}, {"note", result.plotNote}, {"scripts", scripts}};
     j["seconds"] = result.seconds;
-    j["timing"] = "median of 3 repeats for runs under 0.2 s, else one run";
+    j["timing"] = "runs under 0.2 s: the median of 3 repeats (under 1 ms: up to 9, until 5 ms of runs), else one run";
     nlohmann::json runs = nlohmann::json::array();
     for (const StudyRun& r : result.runs) {
         runs.push_back({{"scene", r.scene},
@@ -592,7 +1029,9 @@ StudyResult runStudy(const StudyOptions& options) {
                         {"row_sum_deviation", r.rowSumDeviation},
                         {"reciprocity_error", r.reciprocityError},
                         {"receiver_rms_error", r.receiverRmsError},
-                        {"warnings", r.warnings}});
+                        {"reference_error", r.referenceError},
+                        {"warnings", r.warnings},
+                        {"note", r.note}});
     }
     j["runs"] = runs;
     writeFileAtomically((dir / "study.json").string(), j.dump(2) + "\n");

@@ -1,5 +1,7 @@
 // The accuracy study (`formfactor study`): every method over a sweep of its resolution on a suite of
-// unoccluded scenes whose exact matrix (computePairMatrix, PairMethod::Exact, ~1e-14) is the reference.
+// scenes whose reference is the exact matrix (computePairMatrix, PairMethod::Exact, ~1e-14) where
+// nothing can occlude, and the shadow-clipped occluded reference (study/occluded_reference.h, its
+// error stated) where patches may hide one another.
 // Each run records its wall time and its errors against that reference; runStudy writes them as
 // DIR/study.csv and DIR/study.json and, with gnuplot on PATH, draws error against time (log-log).
 #pragma once
@@ -17,10 +19,13 @@ std::vector<std::string> studySuiteScenes(const std::string& suite);
 
 struct StudyRun {
     std::string scene;      // builtin spec
-    // quadrature, contour, hemicube, plane(a=10), montecarlo; "receivers": exact rows at the receiving
-    // points, the receiver rule's own error (the floor under the point methods)
+    // exact, quadrature, contour, contour+visibility, hemicube, plane(a=10), plane(a=3), montecarlo,
+    // auto; "receivers": exact rows (with exact point visibility where patches may hide one another)
+    // at the receiving points, the receiver rule's own error (the floor under the point methods)
     std::string method;
-    double parameter = 0;   // order, N, rays per receiver, or (receivers) the number of receivers
+    // order, N, rays per receiver, K (contour+visibility), the tolerance (auto), 0 (exact), or
+    // (receivers) the number of receivers
+    double parameter = 0;
     std::string receivers;  // receiver rule of the point methods, "" for the pair methods
     double seconds = 0;     // median of 3 repeats when one run takes under 0.2 s, else one run
     double maxAbsError = 0;      // max_ij |F_ij - F_exact_ij|
@@ -30,12 +35,38 @@ struct StudyRun {
     // Point methods: RMS against the exact rows at the same receivers, the method's own error without
     // the receiver rule's; pair methods: rms_error.
     double receiverRmsError = 0;
-    // What the run itself (or the scene's reference) flags without the reference matrix: entries
-    // negative or not finite, a row sum above 1, reciprocity off by more than 1e-3, a closed scene's row
-    // sum off 1 by more than 1e-3, a scene that may occlude (the unoccluded reference is then not the
-    // truth). "; "-separated, "" when none.
+    double referenceError = 0;   // the scene's reference's stated error (StudyReference)
+    // What the run itself flags without the reference matrix: entries negative or not finite, a row
+    // sum above 1, reciprocity off by more than 1e-3, a closed scene's row sum off 1 by more than 1e-3,
+    // an unoccluded method on a scene whose patches may hide others; for auto, the study's check of it
+    // (tolerance not met, or more than kAutoCostSlack times the cheapest single method that met it).
+    // "; "-separated, "" when none.
     std::string warnings;
+    std::string note;  // auto: what it chose; else ""
 };
+
+// The reference of one scene: the exact matrix where nothing can occlude, else exact minus the hidden
+// parts by shadow clipping (study/occluded_reference.h), cross-checked by contour+visibility at K = 32
+// when Embree is built.
+struct StudyReference {
+    std::string scene;
+    std::string method;
+    double statedError = 0;
+    double seconds = 0;
+    std::string crossCheckMethod;       // "" when none ran
+    double crossCheckDifference = -1;   // max |F_check - F_reference|; < 0 when none ran
+};
+
+// The tolerances auto runs at in every suite, and the slack of the study's cost check: auto may take
+// up to kAutoCostSlack times the cheapest single run that met the tolerance plus kAutoCostFloorSeconds.
+// The ratio because the machine's run-to-run noise is ±15-25 % (README) and auto's time includes its
+// plan (the culler over all pairs) and the GL context or Embree scene it builds, which the single runs'
+// times leave out; the floor because sub-millisecond runs swing by milliseconds there (thread start-up
+// on the loaded 2-core machine: 1-4 ms; a 0.5 ms auto run measured 3.2 ms while CTest ran two tests
+// at once), so their ratios say nothing.
+inline constexpr double kAutoTolerances[] = {1e-2, 1e-3, 1e-4};
+inline constexpr double kAutoCostSlack = 1.5;
+inline constexpr double kAutoCostFloorSeconds = 5e-3;
 
 // True for the scenes of the stiff suite (they run its reduced sweep, also within "all").
 bool isStiffStudyScene(const std::string& scene);
@@ -51,6 +82,7 @@ struct StudyOptions {
 
 struct StudyResult {
     std::vector<StudyRun> runs;
+    std::vector<StudyReference> references;  // one per scene
     std::vector<std::string> skipped;  // methods whose layer is not built, one line each
     bool plotted = false;              // gnuplot ran and every plot was written
     std::string plotNote;              // why the plots were skipped or failed, else ""
