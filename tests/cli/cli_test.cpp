@@ -516,7 +516,7 @@ TEST(CliAuto, BadToleranceAndMisplacedOptionsExitTwo) {
     EXPECT_NE(zero.err.find("--tolerance"), std::string::npos) << zero.err;
     const auto other = ff("compute builtin:cube --method exact --tolerance 1e-3 --quiet");
     EXPECT_EQ(other.exitCode, 2);
-    EXPECT_NE(other.err.find("--tolerance: applies to --method auto only"), std::string::npos) << other.err;
+    EXPECT_NE(other.err.find("--tolerance: applies to --method auto and adaptive only"), std::string::npos) << other.err;
     const auto rule = ff("compute builtin:cube --method auto --receivers gauss:x --quiet");
     EXPECT_EQ(rule.exitCode, 2);
     EXPECT_NE(rule.err.find("--receivers"), std::string::npos) << rule.err;

@@ -41,7 +41,7 @@ protected:
 // The manual's cube: header as View3D writes it, F14 and F12 against C-11 and C-14 (the exact method
 // reproduces closed forms to ~1e-15; the enclosure normalisation moves them by rounding only).
 TEST_F(View3DCli, CubeLikeView3D) {
-    const auto r = ff("view3d " + kVs3 + "/cube.vs3 " + path("cube.out"));
+    const auto r = ff("view3d " + kVs3 + "/cube.vs3 " + path("cube.out") + " --method exact");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.out.find("6 surfaces, text, enclosure"), std::string::npos) << r.out;
     EXPECT_TRUE(r.err.empty()) << r.err;  // a convex room: nothing for the unoccluded method to miss
@@ -56,6 +56,13 @@ TEST_F(View3DCli, CubeLikeView3D) {
     EXPECT_LE(test::relativeError(f.f(0, 3), catalogue::parallelAlignedRectangles(1, 1, 1)), 1e-13);
     EXPECT_LE(test::relativeError(f.f(0, 1), catalogue::perpendicularSharedEdge(1, 1, 1)), 1e-13);
     EXPECT_EQ(f.emissivity, std::vector<double>(6, 0.5));
+    // The default method, adaptive, to the file's eps (View3D's default 1e-4), absolute per entry.
+    const auto a = ff("view3d " + kVs3 + "/cube.vs3 " + path("cube-adaptive.out") + " --quiet");
+    ASSERT_EQ(a.exitCode, 0) << a.err;
+    const View3DFile fa = readView3DFile(path("cube-adaptive.out"));
+    ASSERT_EQ(fa.f.n, 6u);
+    EXPECT_NEAR(fa.f(0, 3), catalogue::parallelAlignedRectangles(1, 1, 1), 1e-4);
+    EXPECT_NEAR(fa.f(0, 1), catalogue::perpendicularSharedEdge(1, 1, 1), 1e-4);
 }
 
 // convert keeps View3D's numbering, so view3d on the converted file equals compute on the scene
