@@ -1,6 +1,8 @@
 #include "core/quadrature.h"
 
+#include <array>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 
 #include "core/error.h"
@@ -55,12 +57,12 @@ constexpr int kMaxGaussOrder = 256;
 const GaussRule& gaussLegendre(int n) {
     FF_CHECK(n, >=, 1);
     FF_CHECK(n, <=, kMaxGaussOrder);
-    static const std::vector<GaussRule> rules = [] {
-        std::vector<GaussRule> all(kMaxGaussOrder + 1);
-        for (int k = 1; k <= kMaxGaussOrder; ++k) all[k] = computeGaussLegendre(k);
-        return all;
-    }();
-    return rules[n];
+    // Each order on first use: computing all 256 up front (Newton on every node) cost ~50 ms at start-up,
+    // five times View3D's whole run on a 96-patch room.
+    static std::array<std::once_flag, kMaxGaussOrder + 1> once;
+    static std::array<GaussRule, kMaxGaussOrder + 1> rules;
+    std::call_once(once[size_t(n)], [n] { rules[size_t(n)] = computeGaussLegendre(n); });
+    return rules[size_t(n)];
 }
 
 bool isConvexQuad(std::span<const Vec3> q, const Vec3& normal) {
