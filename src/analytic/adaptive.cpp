@@ -507,44 +507,40 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     const Patch& pq = p[q];
     const double lengthTolerance = ctx.lengthTolerance;
     const int obstructedOrder = ctx.obstructedOrder;
-        PairOutcome out = un;
-        {
-            {
-                ShadowPair pair;
-                pair.outer = &po;
-                pair.viewNormal = po.normal;
-                pair.inner = &pq;
-                pair.lengthTolerance = lengthTolerance;
-                const double tol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
-                pair.target = clipToHalfSpace(pq.vertices, po.centroid, po.normal, tol);
-                const std::vector<Vec3> viewpoints = clipToHalfSpace(po.vertices, pq.centroid, pq.normal, tol);
-                for (uint32_t k : candidates) pair.blockers.push_back(&p[k]);
-                prepareBlockers(pair);
-                ObstructedTally tally;
-                double g = 0.0;
-                if (pair.target.size() >= 3 && viewpoints.size() >= 3) {
-                    const double vpArea = polygonArea(viewpoints);
-                    if (viewpoints.size() <= 4 && (viewpoints.size() == 3 || isConvexQuad(viewpoints, po.normal))) {
-                        g = refineElement(viewpoints, 0, target, obstructedOrder, ctx.maxDepth, pair, scratch,
-                                          tally);
-                    } else {
-                        for (const auto& t : triangulatePolygon(viewpoints, po.normal)) {
-                            const std::vector<Vec3> tri{viewpoints[t[0]], viewpoints[t[1]], viewpoints[t[2]]};
-                            const double share = vpArea > 0.0 ? polygonArea(tri) / vpArea : 1.0;
-                            g += refineElement(tri, 0, target * share, obstructedOrder, ctx.maxDepth, pair,
-                                               scratch, tally);
-                        }
-                    }
-                }
-                // Shadows only remove: the unobstructed value (and its bound) caps the result.
-                out.g = std::clamp(g, 0.0, un.g);
-                out.bound = tally.bound + un.bound;
-                ++row.obstructedPairs;
-                if (out.g == 0.0) ++row.hiddenPairs;
-                if (tally.unconverged) ++row.unconvergedPairs;
-                row.shadowEvaluations += tally.evaluations;
+    PairOutcome out = un;
+    ShadowPair pair;
+    pair.outer = &po;
+    pair.viewNormal = po.normal;
+    pair.inner = &pq;
+    pair.lengthTolerance = lengthTolerance;
+    const double tol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
+    pair.target = clipToHalfSpace(pq.vertices, po.centroid, po.normal, tol);
+    const std::vector<Vec3> viewpoints = clipToHalfSpace(po.vertices, pq.centroid, pq.normal, tol);
+    for (uint32_t k : candidates) pair.blockers.push_back(&p[k]);
+    prepareBlockers(pair);
+    ObstructedTally tally;
+    double g = 0.0;
+    if (pair.target.size() >= 3 && viewpoints.size() >= 3) {
+        const double vpArea = polygonArea(viewpoints);
+        if (viewpoints.size() <= 4 && (viewpoints.size() == 3 || isConvexQuad(viewpoints, po.normal))) {
+            g = refineElement(viewpoints, 0, target, obstructedOrder, ctx.maxDepth, pair, scratch,
+                              tally);
+        } else {
+            for (const auto& t : triangulatePolygon(viewpoints, po.normal)) {
+                const std::vector<Vec3> tri{viewpoints[t[0]], viewpoints[t[1]], viewpoints[t[2]]};
+                const double share = vpArea > 0.0 ? polygonArea(tri) / vpArea : 1.0;
+                g += refineElement(tri, 0, target * share, obstructedOrder, ctx.maxDepth, pair,
+                                   scratch, tally);
             }
         }
+    }
+    // Shadows only remove: the unobstructed value (and its bound) caps the result.
+    out.g = std::clamp(g, 0.0, un.g);
+    out.bound = tally.bound + un.bound;
+    ++row.obstructedPairs;
+    if (out.g == 0.0) ++row.hiddenPairs;
+    if (tally.unconverged) ++row.unconvergedPairs;
+    row.shadowEvaluations += tally.evaluations;
     return out;
 }
 

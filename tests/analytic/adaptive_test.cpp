@@ -215,6 +215,27 @@ TEST(Adaptive, StiffPairsMeetTheTolerance) {
     }
 }
 
+// The rigorous Bernstein-ellipse bound (a test oracle, not the driver): above the actual error of the
+// order-m rule of the point factor on separated parallel squares, for every ellipse tried.
+TEST(GaussRuleBound, BoundsTheRuleError) {
+    for (double d : {2.0, 4.0, 10.0}) {
+        const Scene s = makeBuiltinScene("builtin:parallel-squares?d=" + std::to_string(d));
+        const Patch& a = s.patches[0];
+        const Patch& b = s.patches[1];
+        const double exact = exactAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal);
+        const double centres = length(a.centroid - b.centroid);
+        const double gap = centres - a.radius - b.radius, span = centres + a.radius + b.radius;
+        ASSERT_GT(gap, 0.0);
+        for (int m = 1; m <= 4; ++m) {
+            const double rule = contourAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal, m);
+            for (double c : {2.3, 3.0, 4.0, 10.0}) {
+                const double bound = gaussRuleBound(1.0, true, a.area, b.area, gap, span, m, c);
+                EXPECT_LE(std::abs(rule - exact), bound) << "d=" << d << " m=" << m << " c=" << c;
+            }
+        }
+    }
+}
+
 TEST(Adaptive, ThreadCountDoesNotChangeABit) {
     const Scene s = roomWithBlock(3, 0.3);
     const AdaptiveResult one = adaptive(s, 1e-4, 1), two = adaptive(s, 1e-4, 2);
