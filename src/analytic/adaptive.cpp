@@ -9,6 +9,9 @@
 #include <numbers>
 #include <vector>
 
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
 #include "analytic/polygon_polygon.h"
@@ -40,27 +43,50 @@ constexpr double kObstructedShare = 1.0;
 struct PatchShape {
     double mapRadius;  // largest displacement per unit of the reference square (see gaussRuleBound)
     bool convexQuad;
+    // Moments about the area centroid c, for the centroid rules' Taylor terms and bounds.
+    glm::dmat3 moment{0.0};      // M = ∫ (x - c)(x - c)ᵀ dA
+    double polarMoment = 0.0;    // J = tr M = ∫ |x - c|² dA
+    double fourthMoment = 0.0;   // Q = ∫ |x - c|⁴ dA
+    bool centrallySymmetric = false;  // odd moments about c vanish (parallelograms)
+    double maxCoordinate = 0.0;  // max |coordinate| of a vertex (planeTolerance's float floor)
 };
 
+// M, J and Q exactly: Gauss order 3 is exact for degree 5 per direction on the triangles' collapsed
+// squares, and |x - c|⁴ times the Duffy Jacobian has degree 5.
+void momentsOf(const Patch& p, PatchShape& shape) {
+    std::vector<AreaSample> samples;
+    for (const auto& t : triangulatePolygon(p.vertices, p.normal)) {
+        const Vec3 tri[3] = {p.vertices[size_t(t[0])], p.vertices[size_t(t[1])], p.vertices[size_t(t[2])]};
+        polygonQuadrature(tri, p.normal, 3, samples);
+    }
+    for (const AreaSample& a : samples) {
+        const Vec3 d = a.point - p.centroid;
+        const double dd = dot(d, d);
+        shape.moment += a.weight * glm::outerProduct(d, d);
+        shape.polarMoment += a.weight * dd;
+        shape.fourthMoment += a.weight * dd * dd;
+    }
+    const size_t n = p.vertices.size();
+    shape.centrallySymmetric = n % 2 == 0;
+    for (size_t k = 0; k < n / 2 && shape.centrallySymmetric; ++k) {
+        const Vec3 mid = 0.5 * (p.vertices[k] + p.vertices[k + n / 2]);
+        shape.centrallySymmetric = length(mid - p.centroid) <= 1e-12 * p.radius;
+    }
+}
+
 PatchShape shapeOf(const Patch& p) {
+    PatchShape shape{2.0 * p.radius, false};
     if (isConvexQuad(p.vertices, p.normal)) {
         const Vec3& a = p.vertices[0];
         const double e1 = 0.5 * std::max(length(p.vertices[1] - a), length(p.vertices[2] - p.vertices[3]));
         const double e2 = 0.5 * std::max(length(p.vertices[3] - a), length(p.vertices[2] - p.vertices[1]));
-        return {e1 + e2, true};
+        shape.mapRadius = e1 + e2;
+        shape.convexQuad = true;
     }
-    // Duffy fans from vertex 0: the collapsed square's derivatives are at most the fan's edge lengths,
-    // half of them per unit of the reference coordinates; the bounding diameter bounds those.
-    return {2.0 * p.radius, false};
-}
-
-// No vertex of `poly` behind (plane, normal) beyond `tolerance`: then the point factor has no clipping
-// kink inside the polygon (vertices on the plane only make it vanish smoothly there).
-bool notBehind(std::span<const Vec3> poly, const Vec3& planePoint, const Vec3& normal, double tolerance) {
-    for (const Vec3& v : poly) {
-        if (dot(normal, v - planePoint) < -tolerance) return false;
-    }
-    return true;
+    // Otherwise Duffy fans from vertex 0: the collapsed square's derivatives are at most the fan's edge
+    // lengths, half of them per unit of the reference coordinates; the bounding diameter bounds those.
+    momentsOf(p, shape);
+    return shape;
 }
 
 bool sharesVertex(const Patch& a, const Patch& b) {
@@ -462,38 +488,104 @@ size_t outerOf(const PairContext& ctx, size_t i, size_t j) {
     return ctx.shapes[i].mapRadius <= ctx.shapes[j].mapRadius ? i : j;
 }
 
-// Unoccluded A_i F_ij (i < j) to `target` (absolute, on A_i F_ij), tallying into `row`.
-PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, double target, AdaptiveStats& row) {
+// Heights of b's vertices above a's plane: lowest and highest.
+struct Heights {
+    double lo, hi;
+};
+Heights heightsOver(const Patch& a, const Patch& b) {
+    Heights h{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (const Vec3& v : b.vertices) {
+        const double t = dot(a.normal, v - a.centroid);
+        h.lo = std::min(h.lo, t);
+        h.hi = std::max(h.hi, t);
+    }
+    return h;
+}
+
+// Unoccluded A_i F_ij (i < j) to `target` (absolute, on A_i F_ij), tallying into `row`. front: no
+// vertex of either polygon behind the other's plane (then the kernel has no clipping kink).
+//
+// The cheapest rules come with an a-priori bound. Over the region where both cosines are positive,
+// the kernel K(x, y) = k(y - x), k(r) = (n_o·r)(-n_q·r) / (π |r|⁴), has |v·D²k(r) v| <= 6 |v|² / (π |r|⁴)
+// for every direction v (the maximum of a homogeneous function of degree -2 with unit-vector
+// cosines, reached along r: (1 + t)^-2 has second derivative 6). The midpoint rule at the area
+// centroids has no linear error term, so with d the gap between the bounding spheres (a lower bound on
+// |y - x| over the segments the Taylor remainder runs along) and J = ∫|x - c|² dA:
+//   centroid × centroid:           |A_o A_q k(c_q - c_o) - g| <= 3 (A_q J_o + A_o J_q) / (π d⁴);
+//   centroid × the exact contour:  |A_o F(c_o -> q) - g|      <= 3 A_q J_o / (π d⁴)  (the point factor's
+//                                   Hessian is bounded by A_q times the kernel's).
+PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool front, double target,
+                             AdaptiveStats& row) {
     const auto& p = ctx.scene.patches;
     const auto& shapes = ctx.shapes;
-        const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
-        const Patch& po = p[o];
-        const Patch& pq = p[q];
-
-        // Unobstructed value and its bound.
-        PairOutcome un;
-        const double centreDistance = length(po.centroid - pq.centroid);
-        const double gap = centreDistance - po.radius - pq.radius;
-        int order = 0;
-        // Rules are also tried on pairs whose bounding spheres overlap if they do not touch (no shared
-        // vertex) and their centres are apart by more than 3/4 of the outer map's size (ρ >= 3): closer,
-        // two low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests).
-        if (gap > 0.0 || (!sharesVertex(po, pq) && 4.0 * centreDistance >= 3.0 * shapes[o].mapRadius)) {
-            const double planeTol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
-            if (notBehind(po.vertices, pq.centroid, pq.normal, planeTol) &&
-                notBehind(pq.vertices, po.centroid, po.normal, planeTol)) {
-                order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
-            }
+    const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
+    const Patch& po = p[o];
+    const Patch& pq = p[q];
+    PairOutcome un;
+    const Vec3 r = pq.centroid - po.centroid;
+    const double rr = dot(r, r);
+    const double centreDistance = std::sqrt(rr);
+    const double gap = centreDistance - po.radius - pq.radius;
+    if (front && gap > 0.0) {
+        const double d4 = gap * gap * gap * gap;
+        // Second-order Taylor at the centroids: g ≈ A_o A_q k(r) + ½ tr(D²k(r) (A_q M_o + A_o M_q)) with
+        // a = n_o, b = -n_q, u = a·r, w = b·r, D²k = [G(abᵀ + baᵀ) + u(b∇Gᵀ + ∇G bᵀ) + w(a∇Gᵀ + ∇G aᵀ)
+        // + uw D²G] / π, G = |r|⁻⁴. The remainder: fourth order when both polygons are centrally
+        // symmetric (the third-order term then integrates to 0), |D⁴k| <= 120/(π|r|⁶); else third,
+        // |D³k| <= 24/(π|r|⁵) (the maxima of (1+t)^-2's derivatives, as for the 6 above), with
+        // W4 = ∫∫|w|⁴ = A_q Q_o + A_o Q_q + 2 J_o J_q + 4 tr(M_o M_q) and ∫∫|w|³ <= sqrt(W2 W4).
+        const PatchShape& so = shapes[o];
+        const PatchShape& sq = shapes[q];
+        const Vec3 a = po.normal, b = -pq.normal;
+        const double u = dot(a, r), w = dot(b, r);
+        const double inv = 1.0 / rr, G = inv * inv;
+        const glm::dmat3 m = pq.area * so.moment + po.area * sq.moment;
+        const Vec3 mr = m * r;
+        const double trace = m[0][0] + m[1][1] + m[2][2];
+        const double trHM = 2.0 * G * dot(a, m * b) - 8.0 * G * inv * (u * dot(b, mr) + w * dot(a, mr)) +
+                            u * w * G * inv * (-4.0 * trace + 24.0 * inv * dot(r, mr));
+        const double value = po.area * pq.area * u * w * G / std::numbers::pi;
+        const double correction = 0.5 * trHM / std::numbers::pi;
+        const double w2 = pq.area * so.polarMoment + po.area * sq.polarMoment;
+        double traceMM = 0.0;
+        for (int x = 0; x < 3; ++x)
+            for (int y = 0; y < 3; ++y) traceMM += so.moment[x][y] * sq.moment[y][x];
+        const double w4 = pq.area * so.fourthMoment + po.area * sq.fourthMoment +
+                          2.0 * so.polarMoment * sq.polarMoment + 4.0 * traceMM;
+        const double remainder = so.centrallySymmetric && sq.centrallySymmetric
+                                     ? 5.0 * w4 / (std::numbers::pi * d4 * gap * gap)
+                                     : 4.0 * std::sqrt(w2 * w4) / (std::numbers::pi * d4 * gap);
+        const double byCentroids = std::min(remainder, 3.0 * w2 / (std::numbers::pi * d4) + std::abs(correction));
+        if (byCentroids <= target) {
+            ++row.centroidPairs;
+            return {std::max(0.0, value + correction), byCentroids};
         }
-        if (order > 0) {
-            ++row.rulePairs;
-            ++row.orderCounts[order];
-        } else {
-            un.g = exactAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal);
-            un.bound = kExactRelativeBound * un.g;
-            ++row.exactPairs;
+        // The exact contour from the centroid of the polygon whose J weighs less.
+        const bool outerO = pq.area * shapes[o].polarMoment <= po.area * shapes[q].polarMoment;
+        const Patch& from = outerO ? po : pq;
+        const Patch& to = outerO ? pq : po;
+        const double byPoint = 3.0 * to.area * shapes[outerO ? o : q].polarMoment / (std::numbers::pi * d4);
+        if (byPoint <= target) {
+            const double g = from.area * pointToPolygonFormFactor(from.centroid, from.normal, to.vertices, to.normal);
+            ++row.centroidPointPairs;
+            ++row.pointEvaluations;
+            return {std::max(0.0, g), byPoint};
         }
-
+    }
+    int order = 0;
+    // Rules are also tried on pairs whose bounding spheres overlap if they do not touch (no shared
+    // vertex) and their centres are apart by more than 3/4 of the outer map's size (ρ >= 3): closer,
+    // two low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests).
+    if (front && (gap > 0.0 || (!sharesVertex(po, pq) && 4.0 * centreDistance >= 3.0 * shapes[o].mapRadius)))
+        order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
+    if (order > 0) {
+        ++row.rulePairs;
+        ++row.orderCounts[order];
+    } else {
+        un.g = exactAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal);
+        un.bound = kExactRelativeBound * un.g;
+        ++row.exactPairs;
+    }
     return un;
 }
 
@@ -536,7 +628,8 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     }
     // Shadows only remove: the unobstructed value (and its bound) caps the result.
     out.g = std::clamp(g, 0.0, un.g);
-    out.bound = tally.bound + un.bound;
+    // Clamped, the result is within the larger of the two bounds; otherwise the cap played no part.
+    out.bound = g > un.g ? std::max(tally.bound, un.bound) : tally.bound;
     ++row.obstructedPairs;
     if (out.g == 0.0) ++row.hiddenPairs;
     if (tally.unconverged) ++row.unconvergedPairs;
@@ -554,13 +647,26 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     const size_t n = scene.patches.size();
     const auto& p = scene.patches;
     AdaptiveResult result;
+    // While the pairs are computed, f(i, j) for i < j holds g = A_i F_ij and the upper triangle of
+    // `bounds` (packed, float: an estimate needs no more) its bound; both directions are filled at the
+    // end. Rows write only their own row: no strided stores, no shared cache lines but at row ends.
     result.f = Matrix(n);
-    Matrix bound(n);
+    Matrix& g = result.f;
+    std::vector<float> bounds(n > 1 ? n * (n - 1) / 2 : 0, 0.0f);
+    auto packed = [n](size_t i, size_t j) { return i * (2 * n - i - 1) / 2 + (j - i - 1); };
+    auto storeBound = [&](size_t i, size_t j, double b) {
+        float f = static_cast<float>(b);
+        if (double(f) < b) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+        bounds[packed(i, j)] = f;
+    };
 
     PairContext ctx{scene, std::vector<PatchShape>(n), nullptr};
     double sceneSize = 0.0;
     for (size_t i = 0; i < n; ++i) {
         ctx.shapes[i] = shapeOf(p[i]);
+        for (const Vec3& v : p[i].vertices)
+            ctx.shapes[i].maxCoordinate =
+                std::max({ctx.shapes[i].maxCoordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
         sceneSize = std::max(sceneSize, length(p[i].centroid) + p[i].radius);
     }
     if (options.visibility && sceneMayOcclude(scene)) ctx.culler = std::make_unique<OcclusionCuller>(scene);
@@ -574,6 +680,8 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     auto merge = [&](const AdaptiveStats& row) {
         std::lock_guard<std::mutex> lock(tallyMutex);
         total.pairs += row.pairs;
+        total.centroidPairs += row.centroidPairs;
+        total.centroidPointPairs += row.centroidPointPairs;
         total.rulePairs += row.rulePairs;
         total.exactPairs += row.exactPairs;
         total.obstructedPairs += row.obstructedPairs;
@@ -583,28 +691,34 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         total.shadowEvaluations += row.shadowEvaluations;
         for (int m = 0; m < 9; ++m) total.orderCounts[m] += row.orderCounts[m];
     };
-    auto store = [&](size_t i, size_t j, const PairOutcome& out) {
-        result.f(i, j) = out.g / p[i].area;
-        result.f(j, i) = out.g / p[j].area;
-        bound(i, j) = out.bound / p[i].area;
-        bound(j, i) = out.bound / p[j].area;
-    };
 
     // Targets per entry, as View3D's eps · min area (|ΔF| <= T in both directions). Row-safe shares
     // (T/2 relative for unobstructed pairs, T/2 of the unoccluded share for obstructed ones, so that a
     // row's bounds add up to T) were measured 3x slower on a 12×12 cube and 60-100x on a 3×3 room with a
     // block; unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests).
+    constexpr double kUnitRoundoff = 1.1102230246251565e-16;
     std::vector<std::vector<std::pair<uint32_t, uint32_t>>> rowObstructed(n);
     forEachRowParallel(n, options.threads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;
         AdaptiveStats row;
-        std::vector<uint32_t> candidates;
+        const Patch& pi = p[i];
         for (size_t j = i + 1; j < n; ++j) {
-            if (p[j].obstruction) continue;
-            if (patchEntirelyBehind(p[i], p[j]) || patchEntirelyBehind(p[j], p[i])) continue;
+            const Patch& pj = p[j];
+            if (pj.obstruction) continue;
+            // patchEntirelyBehind both ways and the clipping test from one pass over the vertices, with
+            // planeTolerance's value (its float floor from the precomputed coordinates).
+            const double tol = std::max(1e-13 * std::max(pi.radius, pj.radius),
+                                        64.0 * kUnitRoundoff *
+                                            std::max(ctx.shapes[i].maxCoordinate, ctx.shapes[j].maxCoordinate));
+            const Heights hij = heightsOver(pi, pj);
+            if (hij.hi <= tol) continue;
+            const Heights hji = heightsOver(pj, pi);
+            if (hji.hi <= tol) continue;
             ++row.pairs;
-            const PairOutcome un = unobstructedPair(ctx, i, j, tolerance * std::min(p[i].area, p[j].area), row);
-            store(i, j, un);
+            const bool front = hij.lo >= -tol && hji.lo >= -tol;
+            const PairOutcome un = unobstructedPair(ctx, i, j, front, tolerance * std::min(pi.area, pj.area), row);
+            g(i, j) = un.g;
+            storeBound(i, j, un.bound);
             if (ctx.culler && un.g > 0.0 && ctx.culler->mayBeOccluded(i, j))
                 rowObstructed[i].emplace_back(uint32_t(i), uint32_t(j));
         }
@@ -619,23 +733,37 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         Scratch scratch;
         std::vector<uint32_t> candidates;
         ctx.culler->candidateBlockers(i, j, candidates);
-        PairOutcome un{result.f(i, j) * p[i].area, bound(i, j) * p[i].area};
+        const PairOutcome un{g(i, j), double(bounds[packed(i, j)])};
         const double target = kObstructedShare * tolerance * std::min(p[i].area, p[j].area);
-        store(i, j, obstructedPair(ctx, i, j, un, target, candidates, scratch, row));
+        const PairOutcome out = obstructedPair(ctx, i, j, un, target, candidates, scratch, row);
+        g(i, j) = out.g;
+        storeBound(i, j, out.bound);
         merge(row);
     });
 
-    for (size_t i = 0; i < n; ++i) {
-        double rowBound = 0.0;
-        for (size_t j = 0; j < n; ++j) {
-            const double b = bound(i, j);
-            rowBound += b;
-            if (b == 0.0) continue;
-            total.maxBound = std::max(total.maxBound, b);
-        }
-        total.maxRowBound = std::max(total.maxRowBound, rowBound);
-    }
-    if (options.keepBounds) result.bound = std::move(bound);
+    // Both directions, by tiles (the lower triangle is written column-wise), and the rows' bounds.
+    std::vector<double> rowBound(n, 0.0);
+    if (options.keepBounds) result.bound = Matrix(n);
+    constexpr size_t kTile = 64;
+    for (size_t i0 = 0; i0 < n; i0 += kTile)
+        for (size_t j0 = i0; j0 < n; j0 += kTile)
+            for (size_t i = i0; i < std::min(n, i0 + kTile); ++i)
+                for (size_t j = std::max(j0, i + 1); j < std::min(n, j0 + kTile); ++j) {
+                    const double v = g(i, j);
+                    const double b = bounds[packed(i, j)];
+                    g(i, j) = v / p[i].area;
+                    g(j, i) = v / p[j].area;
+                    if (b == 0.0) continue;
+                    const double bi = b / p[i].area, bj = b / p[j].area;
+                    rowBound[i] += bi;
+                    rowBound[j] += bj;
+                    total.maxBound = std::max({total.maxBound, bi, bj});
+                    if (options.keepBounds) {
+                        result.bound(i, j) = bi;
+                        result.bound(j, i) = bj;
+                    }
+                }
+    for (double b : rowBound) total.maxRowBound = std::max(total.maxRowBound, b);
     total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
 }

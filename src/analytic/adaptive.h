@@ -2,15 +2,22 @@
 // NISTIR 6925: pick the cheapest rule per pair, clip obstruction shadows exactly) driven by an error
 // bound per entry instead of fixed separation thresholds, in double precision throughout.
 //
-// Unobstructed pairs (no patch passes the shaft test of core/occlusion_culler.h):
-//   - separated pairs (disjoint bounding spheres, neither polygon behind the other's plane) get Gauss
-//     rules of orders m and m + 1 over the smaller polygon of the exact point-to-polygon factor
-//     (Lambert's contour integral inside), m predicted from ρ ≈ 4 d / size; the higher rule is kept once
-//     the two differ by less than the target, and the difference (4x from one point to four) is the
-//     stated error. The point factor is analytic there, so the rules converge like ρ^(-2m): measured, the
-//     kept rule's error is at most 0.51 of the stated one (tests). gaussRuleBound is the rigorous
-//     Bernstein-ellipse bound (Trefethen 2008); it is 1e3..1e5 times the actual error on rooms, so it is
-//     a test oracle, not the driver. View3D chooses between its rules from relSep thresholds instead.
+// Unobstructed pairs (no patch passes the shaft test of core/occlusion_culler.h), cheapest first:
+//   - far pairs (disjoint bounding spheres, neither polygon behind the other's plane) whose a-priori
+//     bound allows it get the kernel at the two area centroids with its second-order Taylor correction
+//     (the patches' second moments against the kernel's Hessian, ~60 flops); the bound is the Taylor
+//     remainder, fourth order for centrally symmetric polygons and third otherwise, from the maxima of
+//     the kernel's derivatives (|D^m k| <= (m+1)!/(π|r|^(m+2))) over the gap between the spheres. It is
+//     rigorous; on a 24×24 cube at T = 1e-4 it takes 99% of the pairs. Failing that, the exact point
+//     factor at one centroid (second-order bound);
+//   - then Gauss rules of orders m and m + 1 over the smaller polygon of the exact point-to-polygon
+//     factor (Lambert's contour integral inside), m predicted from ρ ≈ 4 d / size; the higher rule is
+//     kept once the two differ by less than the target, and the difference (4x from one point to four)
+//     is the stated error. The point factor is analytic there, so the rules converge like ρ^(-2m):
+//     measured, the kept rule's error is at most 0.51 of the stated one (tests). gaussRuleBound is the
+//     rigorous Bernstein-ellipse bound (Trefethen 2008); it is 1e3..1e5 times the actual error on
+//     rooms, so it is a test oracle, not the driver. View3D chooses between its rules from relSep
+//     thresholds instead.
 //   - touching, straddling or near pairs, and those no order <= 5 meets, get exactAreaFormFactor (the
 //     double contour integral, stated 1e-12 relative).
 // Obstructed pairs: the visible point factor at a viewpoint x of the smaller polygon o is the exact
@@ -53,6 +60,8 @@ struct AdaptiveOptions {
 
 struct AdaptiveStats {
     size_t pairs = 0;             // unordered pairs in front of each other (the rest exchange nothing)
+    size_t centroidPairs = 0;       // unobstructed, by the kernel at the two centroids (a-priori bound)
+    size_t centroidPointPairs = 0;  // unobstructed, by the exact point factor at one centroid (a-priori bound)
     size_t rulePairs = 0;         // unobstructed, by a Gauss rule of the point factor
     size_t exactPairs = 0;        // unobstructed, by the closed form
     size_t obstructedPairs = 0;   // with candidate blockers, by shadow clipping

@@ -215,9 +215,12 @@ nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
     return {{"tolerance", o.tolerance},
             {"achieved_bound", s.maxBound},
             {"achieved_row_bound", s.maxRowBound},
-            {"bound_meaning", "max over entries of the stated |F_ij error| bound: a-priori Gauss bound or the closed "
-                              "form's 1e-12 relative (unobstructed), refinement difference (obstructed)"},
+            {"bound_meaning", "max over entries of the stated |F_ij error| bound: the centroid rules' a-priori Taylor "
+                              "bound, the Gauss rules' difference or the closed form's 1e-12 relative (unobstructed), "
+                              "the refinement's difference (obstructed)"},
             {"pairs", s.pairs},
+            {"centroid_pairs", s.centroidPairs},
+            {"centroid_point_pairs", s.centroidPointPairs},
             {"rule_pairs", s.rulePairs},
             {"rule_orders", orders},
             {"exact_pairs", s.exactPairs},
@@ -750,6 +753,7 @@ struct View3DArgs {
     std::string output;
     std::string method = "adaptive";
     int threads = 0;
+    std::optional<int> decimals;  // unset: auto
     bool quiet = false;
 };
 
@@ -767,7 +771,7 @@ int runView3D(const View3DArgs& a) {
                          obstructions ? "the model has O (obstruction) surfaces" : "some surfaces may block others");
     }
     const auto t1 = Clock::now();
-    const Matrix raw = computeView3DMatrix(model, c.eps, a.threads, a.method == "adaptive");
+    Matrix raw = computeView3DMatrix(model, c.eps, a.threads, a.method == "adaptive");
     const double tCompute = secondsSince(t1);
     if (c.row > 0) {
         // View3D leaves its output file empty in row mode and logs the row; we write that log's lines.
@@ -776,7 +780,12 @@ int runView3D(const View3DArgs& a) {
         if (!a.quiet) std::printf("%s", report.c_str());
         return 0;
     }
-    const View3DResult r = view3dPostProcess(model, raw);
+    View3DResult r = view3dPostProcess(model, std::move(raw));
+    if (a.decimals)
+        r.file.decimals = *a.decimals;
+    else if (a.method == "adaptive")
+        r.file.decimals = std::clamp(int(std::ceil(-std::log10(std::clamp(c.eps, 1e-13, 0.1)) - 1e-9)) + 2, 0,
+                                     kMaxDecimals);
     for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     writeView3DFile(a.output, r.file);
     if (!a.quiet) {
@@ -1005,6 +1014,11 @@ int run(int argc, char** argv) {
     v3->add_option("--threads", view3d.threads, "Worker threads (0: all cores); results do not depend on it")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
+    v3->add_option("--decimals", view3d.decimals,
+                   "Decimals of the factors in the text output: -1 writes the shortest form that reads back to "
+                   "the same double; the default (auto) is 2 places below eps for adaptive (rounding adds at most "
+                   "eps/200) and -1 for exact")
+        ->check(CLI::Range(-1, kMaxDecimals));
     v3->add_flag("--quiet", view3d.quiet, "No summary");
 
     StudyArgs study;

@@ -101,7 +101,7 @@ Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads,
     return computePairMatrix(view3dComputeScene(model), options);
 }
 
-View3DResult view3dPostProcess(const Vs3Model& model, const Matrix& raw) {
+View3DResult view3dPostProcess(const Vs3Model& model, Matrix raw) {
     View3DResult result;
     const size_t r = radiatingCount(model);
     const std::vector<Vs3Surface>& surf = model.surfaces;
@@ -119,89 +119,112 @@ View3DResult view3dPostProcess(const Vs3Model& model, const Matrix& raw) {
         }
     }
 
-    // 1. masks and nulls
-    Matrix af = maskedInterchange(model, raw, r);
-    std::vector<double> area(r);
-    for (size_t k = 0; k < r; ++k) area[k] = model.scene.patches[k].area;
+    // A model of plain surfaces only (no masks, nulls, subsurfaces, combinations, O surfaces) skips
+    // steps 1 to 4, which are identities then, and works in place: no N×N copy.
+    bool plain = r == surf.size();
+    for (size_t k = 0; k < r && plain; ++k)
+        plain = surf[k].type == Vs3Type::Surface && surf[k].base == 0 && surf[k].cmb == 0;
+    size_t m = 0;
+    Matrix g;
+    std::vector<double> ag, eg;
+    if (plain) {
+        FF_CHECK(raw.n, ==, r);
+        m = r;
+        ag.resize(m);
+        for (size_t i = 0; i < m; ++i) {
+            ag[i] = model.scene.patches[i].area;
+            for (size_t j = 0; j < m; ++j) raw(i, j) *= ag[i];
+            result.names.push_back(surf[i].name);
+        }
+        g = std::move(raw);
+        eg = emit;
+        result.outputOf.resize(m);
+        for (size_t i = 0; i < m; ++i) result.outputOf[i] = static_cast<int>(i);
+    } else {
+        // 1. masks and nulls
+        Matrix af = maskedInterchange(model, raw, r);
+        std::vector<double> area(r);
+        for (size_t k = 0; k < r; ++k) area[k] = model.scene.patches[k].area;
 
-    // 2. nulls leave; their area leaves their base
-    std::vector<size_t> alive;
-    for (size_t k = 0; k < r; ++k) {
-        if (surf[k].type == Vs3Type::Null)
-            area[size_t(surf[k].base - 1)] -= area[k];
-        else
-            alive.push_back(k);
-    }
-    std::vector<int> index(r, -1);  // model surface -> row of the reduced matrix
-    for (size_t i = 0; i < alive.size(); ++i) index[alive[i]] = static_cast<int>(i);
-    const size_t n = alive.size();
-    Matrix a(n);
-    std::vector<double> ar(n);
-    for (size_t i = 0; i < n; ++i) {
-        ar[i] = area[alive[i]];
-        for (size_t j = 0; j < n; ++j) a(i, j) = af(alive[i], alive[j]);
-    }
-
-    // 3. separation: b' = b − Σ subsurfaces, P·AF·Pᵀ, from the unseparated values
-    {
-        std::vector<std::pair<size_t, size_t>> subOf;  // (sub, base) rows of the reduced matrix
+        // 2. nulls leave; their area leaves their base
+        std::vector<size_t> alive;
+        for (size_t k = 0; k < r; ++k) {
+            if (surf[k].type == Vs3Type::Null)
+                area[size_t(surf[k].base - 1)] -= area[k];
+            else
+                alive.push_back(k);
+        }
+        std::vector<int> index(r, -1);  // model surface -> row of the reduced matrix
+        for (size_t i = 0; i < alive.size(); ++i) index[alive[i]] = static_cast<int>(i);
+        const size_t n = alive.size();
+        Matrix a(n);
+        std::vector<double> ar(n);
         for (size_t i = 0; i < n; ++i) {
-            const Vs3Surface& s = surf[alive[i]];
-            if (s.type != Vs3Type::Surface || s.base == 0 || size_t(s.base) > r) continue;  // base O: no separation
-            subOf.emplace_back(i, size_t(index[size_t(s.base - 1)]));
+            ar[i] = area[alive[i]];
+            for (size_t j = 0; j < n; ++j) a(i, j) = af(alive[i], alive[j]);
         }
-        if (!subOf.empty()) {
-            Matrix rows = a;
-            std::vector<double> net = ar;
-            for (const auto& [k, b] : subOf) {
-                for (size_t j = 0; j < n; ++j) rows(b, j) -= a(k, j);
-                net[b] -= ar[k];
-            }
-            Matrix both = rows;
-            for (const auto& [k, b] : subOf)
-                for (size_t j = 0; j < n; ++j) both(j, b) -= rows(j, k);
-            a = std::move(both);
-            ar = std::move(net);
-        }
-    }
 
-    // 4. combination into the first piece: Q·AF·Qᵀ
-    std::vector<int> group(n);
-    std::vector<size_t> outputs;  // reduced row of each output surface
-    for (size_t i = 0; i < n; ++i) {
-        if (surf[alive[i]].cmb == 0) {
-            group[i] = static_cast<int>(outputs.size());
-            outputs.push_back(i);
+        // 3. separation: b' = b − Σ subsurfaces, P·AF·Pᵀ, from the unseparated values
+        {
+            std::vector<std::pair<size_t, size_t>> subOf;  // (sub, base) rows of the reduced matrix
+            for (size_t i = 0; i < n; ++i) {
+                const Vs3Surface& s = surf[alive[i]];
+                if (s.type != Vs3Type::Surface || s.base == 0 || size_t(s.base) > r) continue;  // base O: no separation
+                subOf.emplace_back(i, size_t(index[size_t(s.base - 1)]));
+            }
+            if (!subOf.empty()) {
+                Matrix rows = a;
+                std::vector<double> net = ar;
+                for (const auto& [k, b] : subOf) {
+                    for (size_t j = 0; j < n; ++j) rows(b, j) -= a(k, j);
+                    net[b] -= ar[k];
+                }
+                Matrix both = rows;
+                for (const auto& [k, b] : subOf)
+                    for (size_t j = 0; j < n; ++j) both(j, b) -= rows(j, k);
+                a = std::move(both);
+                ar = std::move(net);
+            }
         }
+
+        // 4. combination into the first piece: Q·AF·Qᵀ
+        std::vector<int> group(n);
+        std::vector<size_t> outputs;  // reduced row of each output surface
+        for (size_t i = 0; i < n; ++i) {
+            if (surf[alive[i]].cmb == 0) {
+                group[i] = static_cast<int>(outputs.size());
+                outputs.push_back(i);
+            }
+        }
+        for (size_t i = 0; i < n; ++i) {
+            const int c = surf[alive[i]].cmb;
+            if (c != 0) group[i] = group[size_t(index[size_t(c - 1)])];
+        }
+        m = outputs.size();
+        g = Matrix(m);
+        ag.assign(m, 0.0);
+        for (size_t i = 0; i < n; ++i) {
+            ag[size_t(group[i])] += ar[i];
+            for (size_t j = 0; j < n; ++j) g(size_t(group[i]), size_t(group[j])) += a(i, j);
+        }
+        eg.resize(m);
+        for (size_t o = 0; o < m; ++o) {
+            const size_t target = alive[outputs[o]];
+            eg[o] = emit[target];
+            result.names.push_back(surf[target].name);
+        }
+        for (size_t i = 0; i < n; ++i) {
+            const size_t k = alive[i];
+            const double e = eg[size_t(group[i])];
+            if (surf[k].cmb != 0 && emit[k] != e)
+                result.warnings.push_back(model.scene.source + ":" + std::to_string(surf[k].line) + ": surface " +
+                                          std::to_string(k + 1) + " has emissivity " + number(emit[k]) +
+                                          " but is combined into surface " + std::to_string(surf[k].cmb) + ", whose " +
+                                          number(e) + " the combination keeps");
+        }
+        result.outputOf.assign(surf.size(), -1);
+        for (size_t i = 0; i < n; ++i) result.outputOf[alive[i]] = group[i];
     }
-    for (size_t i = 0; i < n; ++i) {
-        const int c = surf[alive[i]].cmb;
-        if (c != 0) group[i] = group[size_t(index[size_t(c - 1)])];
-    }
-    const size_t m = outputs.size();
-    Matrix g(m);
-    std::vector<double> ag(m, 0.0);
-    for (size_t i = 0; i < n; ++i) {
-        ag[size_t(group[i])] += ar[i];
-        for (size_t j = 0; j < n; ++j) g(size_t(group[i]), size_t(group[j])) += a(i, j);
-    }
-    std::vector<double> eg(m);
-    for (size_t o = 0; o < m; ++o) {
-        const size_t target = alive[outputs[o]];
-        eg[o] = emit[target];
-        result.names.push_back(surf[target].name);
-    }
-    for (size_t i = 0; i < n; ++i) {
-        const size_t k = alive[i];
-        const double e = eg[size_t(group[i])];
-        if (surf[k].cmb != 0 && emit[k] != e)
-            result.warnings.push_back(model.scene.source + ":" + std::to_string(surf[k].line) + ": surface " +
-                                      std::to_string(k + 1) + " has emissivity " + number(emit[k]) +
-                                      " but is combined into surface " + std::to_string(surf[k].cmb) + ", whose " +
-                                      number(e) + " the combination keeps");
-    }
-    result.outputOf.assign(surf.size(), -1);
-    for (size_t i = 0; i < n; ++i) result.outputOf[alive[i]] = group[i];
 
     // 5. exact symmetry
     double largest = 0.0, asym = 0.0;
@@ -242,9 +265,9 @@ View3DResult view3dPostProcess(const Vs3Model& model, const Matrix& raw) {
     f.emit = c.emit ? 1 : 0;
     f.area = ag;
     f.emissivity = eg;
-    f.f = Matrix(m);
     for (size_t i = 0; i < m; ++i)
-        for (size_t j = 0; j < m; ++j) f.f(i, j) = g(i, j) / ag[i];
+        for (size_t j = 0; j < m; ++j) g(i, j) /= ag[i];
+    f.f = std::move(g);
     return result;
 }
 

@@ -64,7 +64,7 @@ struct View3DResult {
 
 // Steps 0..8 on `raw` = computeView3DMatrix's matrix (F over all model surfaces). Throws InputError
 // when encl=1 meets a surface that sees nothing.
-View3DResult view3dPostProcess(const Vs3Model& model, const Matrix& raw);
+View3DResult view3dPostProcess(const Vs3Model& model, Matrix raw);
 
 // View3D with row (and col) set computes one row and writes no output file (its VIEW3D.LOG gets
 // "F[row][m] = value" lines for m = 1..radiating surfaces, with "sum = ..." after a whole row). This is

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <sstream>
 #include <string_view>
@@ -42,14 +43,95 @@ std::string header(const View3DFile& f) {
 void checkShape(const View3DFile& f) {
     FF_CHECK(f.area.size(), ==, f.f.n);
     FF_CHECK(f.emissivity.size(), ==, f.f.n);
+    FF_CHECK(f.decimals, >=, -1);
+    FF_CHECK(f.decimals, <=, kMaxDecimals);
 }
 
-void appendLine(std::string& out, const double* v, size_t n) {
+
+// v rounded to `decimals` places, trailing zeros dropped ("0.25", "0.000123", "0"): integer
+// arithmetic, ~10x faster than to_chars' shortest form, for the factors whose stated error makes
+// further digits noise. Falls back to to_chars (fixed) where the scaled value leaves 2^53.
+void appendFixed(std::string& out, double v, int decimals) {
+    static constexpr uint64_t kPow10[] = {1ULL,
+                                          10ULL,
+                                          100ULL,
+                                          1000ULL,
+                                          10000ULL,
+                                          100000ULL,
+                                          1000000ULL,
+                                          10000000ULL,
+                                          100000000ULL,
+                                          1000000000ULL,
+                                          10000000000ULL,
+                                          100000000000ULL,
+                                          1000000000000ULL,
+                                          10000000000000ULL,
+                                          100000000000000ULL,
+                                          1000000000000000ULL};
+    const double scaled = std::abs(v) * static_cast<double>(kPow10[decimals]);
+    if (!(scaled < 9.0e15)) {
+        char buf[400];
+        const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+        out.append(buf, r.ptr);
+        return;
+    }
+    const uint64_t x = static_cast<uint64_t>(std::llround(scaled));
+    if (x == 0) {
+        out.push_back('0');
+        return;
+    }
+    if (v < 0.0) out.push_back('-');
+    const uint64_t whole = x / kPow10[decimals];
+    uint64_t fraction = x % kPow10[decimals];
+    char buf[24];
+    auto r = std::to_chars(buf, buf + sizeof buf, whole);
+    out.append(buf, r.ptr);
+    if (fraction == 0) return;
+    int digits = decimals;
+    while (fraction % 10 == 0) {
+        fraction /= 10;
+        --digits;
+    }
+    out.push_back('.');
+    char* end = buf + digits;
+    for (char* c = end; c != buf;) {
+        *--c = static_cast<char>('0' + fraction % 10);
+        fraction /= 10;
+    }
+    out.append(buf, end);
+}
+
+void appendLine(std::string& out, const double* v, size_t n, int decimals = -1) {
     for (size_t k = 0; k < n; ++k) {
         if (k) out.push_back(' ');
-        appendNumber(out, v[k]);
+        if (decimals >= 0)
+            appendFixed(out, v[k], decimals);
+        else
+            appendNumber(out, v[k]);
     }
     out.push_back('\n');
+}
+
+// The text form, row by row into `sink` (whole rows, about 1 MiB at a time).
+void writeText(const View3DFile& f, const std::function<void(const std::string&)>& sink) {
+    View3DFile text;
+    text.program = f.program;
+    text.version = f.version;
+    text.encl = f.encl;
+    text.emit = f.emit;
+    text.f.n = f.f.n;
+    std::string out = header(text);
+    out.push_back('\n');
+    appendLine(out, f.area.data(), f.area.size());
+    for (size_t i = 0; i < f.f.n; ++i) {
+        appendLine(out, f.f.values.data() + i * f.f.n, f.f.n, f.decimals);
+        if (out.size() >= (1u << 20)) {
+            sink(out);
+            out.clear();
+        }
+    }
+    appendLine(out, f.emissivity.data(), f.emissivity.size());
+    sink(out);
 }
 
 std::string binary(const View3DFile& f) {
@@ -89,15 +171,9 @@ View3DFile parseHeader(const std::string& line, const std::string& path) {
 
 std::string formatView3DText(const View3DFile& f) {
     checkShape(f);
-    View3DFile text = f;
-    text.format = 0;
-    std::string out = header(text);
-    out.push_back('\n');
-    out.reserve(out.size() + (f.f.n + 2) * f.f.n * 20);
-    appendLine(out, f.area.data(), f.area.size());
-    for (size_t i = 0; i < f.f.n; ++i) appendLine(out, f.f.values.data() + i * f.f.n, f.f.n);
-    appendLine(out, f.emissivity.data(), f.emissivity.size());
-    return out;
+    std::string all;
+    writeText(f, [&all](const std::string& part) { all += part; });
+    return all;
 }
 
 void writeView3DFile(const std::string& path, const View3DFile& f) {
@@ -111,7 +187,9 @@ void writeView3DFile(const std::string& path, const View3DFile& f) {
         }
         writeFileAtomically(path, data);
     } else {
-        writeFileAtomically(path, formatView3DText(f));
+        writeFileAtomically(path, [&f](std::ostream& out) {
+            writeText(f, [&out](const std::string& part) { out.write(part.data(), std::streamsize(part.size())); });
+        });
     }
 }
 

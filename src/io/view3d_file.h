@@ -28,7 +28,13 @@ struct View3DFile {
     std::vector<double> area;        // N
     Matrix f;                        // N×N, F[i][j] heat-transfer convention
     std::vector<double> emissivity;  // N
+    // Text form: the factors rounded to this many decimals (trailing zeros dropped), -1 for the
+    // shortest round-trip form. `formfactor view3d` rounds adaptive results 2 places below their eps
+    // (the rounding adds at most eps/200 to the stated error) and writes exact ones in full.
+    int decimals = -1;
 };
+
+constexpr int kMaxDecimals = 15;
 
 // The text form (format 0), whatever `format` says.
 std::string formatView3DText(const View3DFile& file);

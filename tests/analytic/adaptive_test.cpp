@@ -194,6 +194,33 @@ TEST(Adaptive, UnobstructedCubeMeetsTheToleranceAndItsBounds) {
     }
 }
 
+// The centroid rules' a-priori bounds (second-order Taylor with a third- or fourth-order remainder)
+// hold on far pairs of every shape they apply to: parallelograms (fourth order), a triangle and a
+// trapezoid (third order), tilted against each other, with the closed form as the truth (~1e-14).
+TEST(Adaptive, CentroidRulesMeetTheirAprioriBounds) {
+    SceneBuilder b("test:centroid-pairs");
+    const int s = b.surface("s");
+    auto add = [&](std::vector<Vec3> v) {
+        std::vector<int> ids;
+        for (const Vec3& x : v) ids.push_back(b.addVertex(x));
+        b.addPatch(ids, s);
+    };
+    add({{0, 0, 0}, {1, 0, 0}, {1.3, 1, 0}, {0.3, 1, 0}});                  // parallelogram, up
+    add({{0.5, 1.1, 6.5}, {0.9, 0.4, 6}, {0.2, 0.1, 6}});                    // triangle, tilted down
+    add({{4.2, 0.2, 4}, {4.2, 1.0, 4}, {4, 1.5, 3}, {4, 0, 3}});            // trapezoid, facing -x
+    add({{-3, 0.7, 2}, {-3, 0.7, 3}, {-3, 0, 3}, {-3, 0, 2}});               // rectangle, facing +x
+    const Scene scene = b.build();
+    const Matrix exact = exactMatrix(scene);
+    for (double t : {1e-2, 1e-3, 1e-4}) {
+        const AdaptiveResult r = adaptive(scene, t);
+        EXPECT_GT(r.stats.centroidPairs, 0u) << "T=" << t << " pairs " << r.stats.pairs << " rule " << r.stats.rulePairs << " exact " << r.stats.exactPairs << " point " << r.stats.centroidPointPairs;
+        for (size_t k = 0; k < exact.values.size(); ++k) {
+            EXPECT_LE(std::abs(r.f.values[k] - exact.values[k]), r.bound.values[k] + 1e-15) << "T=" << t << " k=" << k;
+            EXPECT_LE(r.bound.values[k], t);
+        }
+    }
+}
+
 // The stiff pairs: touching along an edge, 1e-6 gaps, aspect 1e3, grazing: against the closed form.
 TEST(Adaptive, StiffPairsMeetTheTolerance) {
     for (const char* spec : {"builtin:perpendicular-squares", "builtin:perpendicular-squares?gap=1e-6",

@@ -72,7 +72,7 @@ TEST_F(View3DCli, ConvertThenView3DEqualsCompute) {
     ASSERT_EQ(ff("convert " + scene + " " + path("d.vs3")).exitCode, 0);
     const Vs3Model m = readVs3(path("d.vs3"));
     EXPECT_EQ(m.surfaces.size(), 4u);  // two hexagons, each a quadrilateral and a combined one
-    const auto v = ff("view3d " + path("d.vs3") + " " + path("d.out") + " --threads 2 --quiet");
+    const auto v = ff("view3d " + path("d.vs3") + " " + path("d.out") + " --threads 2 --quiet --decimals -1");
     ASSERT_EQ(v.exitCode, 0) << v.err;
     EXPECT_TRUE(v.out.empty()) << v.out;
     ASSERT_EQ(ff("compute " + scene + " --quiet --output " + path("d.csv")).exitCode, 0);
@@ -81,6 +81,25 @@ TEST_F(View3DCli, ConvertThenView3DEqualsCompute) {
     ASSERT_EQ(got.f.n, expected.n);
     for (size_t k = 0; k < expected.values.size(); ++k)
         EXPECT_NEAR(got.f.values[k], expected.values[k], 1e-15 * std::max(1.0, expected.values[k]));
+
+    // By default the factors are rounded 2 places below the file's eps (1e-4: 6 decimals), trailing
+    // zeros dropped: each within 5e-7 of the full value, and no factor written with more digits.
+    ASSERT_EQ(ff("view3d " + path("d.vs3") + " " + path("r.out") + " --quiet").exitCode, 0);
+    const View3DFile rounded = readView3DFile(path("r.out"));
+    for (size_t k = 0; k < expected.values.size(); ++k)
+        EXPECT_NEAR(rounded.f.values[k], expected.values[k], 5e-7 + 1e-16);
+    std::ifstream text(path("r.out"));
+    std::string line;
+    for (int k = 0; k < 2; ++k) std::getline(text, line);  // header, areas
+    size_t fields = 0;
+    for (size_t row = 0; row < expected.n && std::getline(text, line); ++row) {
+        std::istringstream numbers(line);
+        for (std::string field; numbers >> field; ++fields) {
+            const size_t dot = field.find('.');
+            EXPECT_TRUE(dot == std::string::npos || field.size() - dot - 1 <= 6) << field;
+        }
+    }
+    EXPECT_EQ(fields, expected.values.size());
 }
 
 TEST_F(View3DCli, ComputeOnVs3WithView3DFormat) {

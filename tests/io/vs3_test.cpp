@@ -544,6 +544,29 @@ TEST_F(View3DFileTest, TextLayoutAndExactRoundTrip) {
     EXPECT_EQ(readMatrix(path("m.txt"), MatrixFormat::View3D).values, f.f.values);
 }
 
+TEST_F(View3DFileTest, FixedDecimalsRoundAndDropTrailingZeros) {
+    View3DFile f;
+    f.f = Matrix(3);
+    // Halves away from 0 are avoided: their binary values sit on either side of the tie.
+    const double v[9] = {0.25, 1.4e-7, -3e-7, 0.1234566, 2.6e-6, 12.5, -0.75, 1e20, 0.0};
+    for (size_t k = 0; k < 9; ++k) f.f.values[k] = v[k];
+    f.area = {1.0, 2.0, 0.5};
+    f.emissivity = {0.9, 0.9, 0.9};
+    f.decimals = 6;
+    std::istringstream text(formatView3DText(f));
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(text, l);) lines.push_back(l);
+    ASSERT_EQ(lines.size(), 6u);
+    EXPECT_EQ(lines[1], "1 2 0.5");  // areas and emissivities keep the shortest form
+    EXPECT_EQ(lines[2], "0.25 0 0");
+    EXPECT_EQ(lines[3], "0.123457 0.000003 12.5");
+    EXPECT_EQ(lines[4], "-0.75 100000000000000000000.000000 0");  // past 2^53: to_chars' fixed form
+    f.decimals = 0;
+    std::istringstream whole(formatView3DText(f));
+    for (int k = 0; k < 3; ++k) std::getline(whole, lines[0]);
+    EXPECT_EQ(lines[0], "0 0 0");
+}
+
 TEST_F(View3DFileTest, ReadsView3DsOwnDigits) {
     // The manual's output for the cube (View3D 3.3.1, %.6f): our reader takes View3D's files too.
     std::ofstream(path("cube.out")) << "View3D 3.3.1 0 1 0 2          \n1 1\n0.000000 0.200044\n0.200044 0.000000\n"
