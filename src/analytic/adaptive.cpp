@@ -15,6 +15,7 @@
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
 #include "analytic/polygon_polygon.h"
+#include "core/closed_solids.h"
 #include "core/error.h"
 #include "core/occlusion_culler.h"
 #include "core/parallel_rows.h"
@@ -181,9 +182,14 @@ struct ShadowPair {
         const Patch* patch;
         std::vector<Vec3> vertices;
         double maxHeight;
+        bool skipBackFacing = false;  // a face of a closed solid whose R+ holds the viewpoints
     };
     std::vector<Prepared> prepared;
     double lengthTolerance;  // absolute, scene units
+    // Back-face skipping (core/closed_solids.h): the scene's patches and solids, with the viewpoints'
+    // patch; null without them.
+    const ClosedSolids* solids = nullptr;
+    const Patch* scenePatches = nullptr;
 };
 
 struct Scratch {
@@ -231,13 +237,15 @@ void prepareBlockers(ShadowPair& pair) {
             hi = std::max(hi, h);
         }
         if (!(hi > pair.lengthTolerance)) continue;  // on or behind q's plane: hides nothing of q
+        const bool skip = pair.solids && pair.solids->backFacesSkippable(size_t(pair.outer - pair.scenePatches),
+                                                                         size_t(b - pair.scenePatches));
         if (lo >= pair.lengthTolerance) {
-            pair.prepared.push_back({b, b->vertices, hi});
+            pair.prepared.push_back({b, b->vertices, hi, skip});
             continue;
         }
         clipToSlab(b->vertices, q.centroid, q.normal, pair.lengthTolerance, std::numeric_limits<double>::infinity(),
                    tmp, clipped);
-        if (clipped.size() >= 3) pair.prepared.push_back({b, clipped, hi});
+        if (clipped.size() >= 3) pair.prepared.push_back({b, clipped, hi, skip});
     }
 }
 
@@ -262,6 +270,8 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
         // Seen edge-on from x the blocker hides nothing of positive measure.
         const double side = dot(b->normal, x - b->centroid);
         if (std::abs(side) <= tol) continue;
+        // Seen from behind, a closed solid's face is never the first it meets (core/closed_solids.h).
+        if (prep.skipBackFacing && side < 0.0) continue;
         // Only the part between q's plane and x can block a ray from x to q.
         if (prep.maxHeight < height - tol) {
             s.clipped.assign(prep.vertices.begin(), prep.vertices.end());
@@ -477,6 +487,7 @@ struct PairContext {
     const Scene& scene;
     std::vector<PatchShape> shapes;
     std::unique_ptr<OcclusionCuller> culler;
+    std::unique_ptr<ClosedSolids> solids;
     int obstructedOrder = 1;
     int maxDepth = 8;
     double lengthTolerance = 0.0;
@@ -605,6 +616,8 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     pair.viewNormal = po.normal;
     pair.inner = &pq;
     pair.lengthTolerance = lengthTolerance;
+    pair.solids = ctx.solids.get();
+    pair.scenePatches = p.data();
     const double tol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
     pair.target = clipToHalfSpace(pq.vertices, po.centroid, po.normal, tol);
     const std::vector<Vec3> viewpoints = clipToHalfSpace(po.vertices, pq.centroid, pq.normal, tol);
@@ -660,7 +673,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         bounds[packed(i, j)] = f;
     };
 
-    PairContext ctx{scene, std::vector<PatchShape>(n), nullptr};
+    PairContext ctx{scene, std::vector<PatchShape>(n), nullptr, nullptr};
     double sceneSize = 0.0;
     for (size_t i = 0; i < n; ++i) {
         ctx.shapes[i] = shapeOf(p[i]);
@@ -669,7 +682,10 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
                 std::max({ctx.shapes[i].maxCoordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
         sceneSize = std::max(sceneSize, length(p[i].centroid) + p[i].radius);
     }
-    if (options.visibility && sceneMayOcclude(scene)) ctx.culler = std::make_unique<OcclusionCuller>(scene);
+    if (options.visibility && sceneMayOcclude(scene)) {
+        ctx.culler = std::make_unique<OcclusionCuller>(scene);
+        ctx.solids = std::make_unique<ClosedSolids>(scene);
+    }
     // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
     ctx.obstructedOrder = tolerance >= 1e-5 ? 1 : 2;
     ctx.maxDepth = options.maxDepth;

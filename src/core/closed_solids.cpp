@@ -1,0 +1,114 @@
+#include "core/closed_solids.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <tuple>
+
+namespace ff {
+
+namespace {
+
+// Work caps: the winding numbers cost (patches outside a group) × (its faces) solid angles, the side
+// table patches × groups bytes. Groups past them are left out (no skipping for them).
+constexpr double kMaxWindingWork = 2e7;
+constexpr double kMaxSideTable = 5e7;
+
+int findRoot(std::vector<int>& parent, int x) {
+    while (parent[size_t(x)] != x) {
+        parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+        x = parent[size_t(x)];
+    }
+    return x;
+}
+
+}  // namespace
+
+double signedSolidAngle(const Vec3& p, std::span<const Vec3> polygon) {
+    double omega = 0.0;
+    const Vec3 a = polygon[0] - p;
+    const double la = length(a);
+    for (size_t k = 1; k + 1 < polygon.size(); ++k) {
+        const Vec3 b = polygon[k] - p, c = polygon[k + 1] - p;
+        const double lb = length(b), lc = length(c);
+        const double numerator = dot(a, cross(b, c));
+        const double denominator = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+        // Positive numerator: p sees the triangle's back (its normal (b - a) × (c - a) points away).
+        omega -= 2.0 * std::atan2(numerator, denominator);
+    }
+    return omega;
+}
+
+ClosedSolids::ClosedSolids(const Scene& scene) {
+    const auto& p = scene.patches;
+    const size_t n = p.size();
+    component_.assign(n, -1);
+    // Vertices by exact position.
+    std::map<std::tuple<double, double, double>, int> ids;
+    auto idOf = [&](const Vec3& v) {
+        return ids.try_emplace({v.x, v.y, v.z}, static_cast<int>(ids.size())).first->second;
+    };
+    // Directed edges: (from, to) -> patches using it that way.
+    std::map<std::pair<int, int>, std::vector<int>> edges;
+    for (size_t i = 0; i < n; ++i) {
+        const auto& v = p[i].vertices;
+        for (size_t k = 0; k < v.size(); ++k)
+            edges[{idOf(v[k]), idOf(v[(k + 1) % v.size()])}].push_back(static_cast<int>(i));
+    }
+    std::vector<int> parent(n);
+    std::iota(parent.begin(), parent.end(), 0);
+    std::vector<uint8_t> open(n, 0);
+    for (const auto& [edge, users] : edges) {
+        const auto reverse = edges.find({edge.second, edge.first});
+        const bool paired = users.size() == 1 && reverse != edges.end() && reverse->second.size() == 1;
+        if (!paired) {
+            for (int u : users) open[size_t(u)] = 1;
+            continue;
+        }
+        const int a = findRoot(parent, users[0]), b = findRoot(parent, reverse->second[0]);
+        if (a != b) parent[size_t(a)] = b;
+    }
+    // Groups without an open patch.
+    std::vector<uint8_t> groupOpen(n, 0);
+    for (size_t i = 0; i < n; ++i)
+        if (open[i]) groupOpen[size_t(findRoot(parent, int(i)))] = 1;
+    std::map<int, std::vector<size_t>> members;
+    for (size_t i = 0; i < n; ++i) {
+        const int r = findRoot(parent, int(i));
+        if (!groupOpen[size_t(r)]) members[r].push_back(i);
+    }
+    std::vector<std::vector<size_t>> groups;
+    for (auto& [root, list] : members) {
+        if (list.size() < 2) continue;
+        if (double(n - list.size()) * double(list.size()) > kMaxWindingWork) continue;
+        if (double(n) * double(groups.size() + 1) > kMaxSideTable) break;
+        groups.push_back(std::move(list));
+    }
+    count_ = groups.size();
+    positive_.assign(n * count_, 0);
+    for (size_t c = 0; c < count_; ++c) {
+        const auto& list = groups[c];
+        for (size_t i : list) component_[i] = static_cast<int>(c);
+        // Orientation from the enclosed volume (divergence theorem): positive for outward normals.
+        double volume = 0.0;
+        for (size_t i : list) volume += p[i].area * dot(p[i].normal, p[i].centroid) / 3.0;
+        const bool outward = volume > 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            if (component_[i] == static_cast<int>(c)) {
+                positive_[i * count_ + c] = 1;  // on the surface, facing R+ (the group is oriented)
+                continue;
+            }
+            double omega = 0.0;
+            for (size_t f : list) omega += signedSolidAngle(p[i].centroid, p[f].vertices);
+            const double w = omega / (4.0 * std::numbers::pi);
+            const double rounded = std::round(w);
+            if (std::abs(w - rounded) > 0.1) continue;  // on the surface or not a simple solid: unknown
+            // R+: outside an outward solid (w = 0), inside an inward one (w = 1).
+            positive_[i * count_ + c] = (outward && rounded == 0.0) || (!outward && rounded == 1.0) ? 1 : 0;
+        }
+    }
+}
+
+}  // namespace ff

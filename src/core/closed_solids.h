@@ -1,0 +1,47 @@
+// Closed, consistently oriented groups of patches (a box's six faces, a room's walls), found from the
+// mesh's edges, for back-face skipping in shadow computations: a ray that starts on the side a closed
+// surface's normals face (R+) and meets the surface meets it first at a face seen from the front,
+// since a back-face crossing goes from R- into R+. So, seen from such a viewpoint, the union of the
+// faces' shadows is the union of the front faces' shadows, and the back faces can be skipped.
+//
+// A group is closed when every edge of its patches (vertices matched by exact position, so duplicated
+// vertices join) is used by exactly two of them, in opposite directions: T-junctions, open boxes and
+// non-manifold edges leave it out (no skipping, the shadows are then computed from every face). Which
+// side of a group a patch lies on comes from the winding number at its centroid (the signed solid
+// angles of the group's faces over 4π); a centroid on the surface or a winding number that is not
+// within 0.1 of an integer counts as unknown (no skipping). Assumes patches do not pass through closed
+// solids (a scene whose surfaces interpenetrate is malformed anyway).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/scene.h"
+
+namespace ff {
+
+class ClosedSolids {
+public:
+    explicit ClosedSolids(const Scene& scene);
+
+    // The blocker's faces seen from behind can be skipped for viewpoints on `viewer`.
+    bool backFacesSkippable(size_t viewer, size_t blocker) const {
+        const int c = component_[blocker];
+        return c >= 0 && positive_[viewer * count_ + size_t(c)] != 0;
+    }
+    size_t count() const { return count_; }
+    // -1 for patches in no closed group.
+    int component(size_t patch) const { return component_[patch]; }
+
+private:
+    std::vector<int> component_;
+    size_t count_ = 0;
+    std::vector<uint8_t> positive_;  // [patch * count_ + group]: the patch lies in the group's R+
+};
+
+// Signed solid angle of the planar polygon seen from p, positive when p sees its front (the side its
+// normal points to); |value| <= 2π. Exact (Van Oosterom and Strackee 1983 on the fan's triangles).
+double signedSolidAngle(const Vec3& p, std::span<const Vec3> polygon);
+
+}  // namespace ff
