@@ -1,6 +1,7 @@
 #include "analytic/adaptive.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -36,8 +37,9 @@ constexpr int kMaxRuleOrder = 4;
 // fraction of their target: measured on a room with a block (tests/analytic/adaptive_test.cpp), the
 // error of the higher rule was up to 7x the difference there, and within 1x where nothing was hidden.
 constexpr double kKinkSafety = 0.25;
-// Levels of refinement before an element seen hidden at every point counts as hidden.
-constexpr int kHiddenDepth = 1;
+// Levels of refinement before an element seen hidden at every point, by several blockers together,
+// counts as hidden (one convex blocker or shell proves it at any level).
+constexpr int kUnprovenHiddenDepth = 2;
 // Obstructed pairs' share of T · min area: 1 (a quarter was tried: no better rows, 3x the time).
 constexpr double kObstructedShare = 1.0;
 
@@ -183,6 +185,7 @@ struct ShadowPair {
         std::vector<Vec3> vertices;
         double maxHeight;
         bool skipBackFacing = false;  // a face of a closed solid whose R+ holds the viewpoints
+        int hider = -1;               // its convex solid (ClosedSolids::convexShell), else unique to it
     };
     std::vector<Prepared> prepared;
     double lengthTolerance;  // absolute, scene units
@@ -197,7 +200,11 @@ struct Scratch {
     std::vector<Vec3> current, spare, blocker, clipped;
     std::vector<ConePlane> cone;
     std::vector<AreaSample> samples;
+    // Set by visiblePointFactor: the hider id of the one convex set that hid all of q from the point
+    // (a blocker polygon or a convex solid: every cut was its), or kNoHider.
+    int lastHider = -1;
 };
+constexpr int kNoHider = -1;
 
 // Keeps the part of `poly` with lo <= dot(n, x - p) <= hi, into out.
 void clipToSlab(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double lo, double hi,
@@ -239,13 +246,19 @@ void prepareBlockers(ShadowPair& pair) {
         if (!(hi > pair.lengthTolerance)) continue;  // on or behind q's plane: hides nothing of q
         const bool skip = pair.solids && pair.solids->backFacesSkippable(size_t(pair.outer - pair.scenePatches),
                                                                          size_t(b - pair.scenePatches));
+        // Hider ids: convex solids by their group, other blockers one each (after the groups).
+        int hider = static_cast<int>(pair.prepared.size()) + (1 << 20);
+        if (pair.solids) {
+            const int shell = pair.solids->convexShell(size_t(b - pair.scenePatches));
+            hider = shell >= 0 ? shell : static_cast<int>(pair.solids->shellCount() + size_t(b - pair.scenePatches));
+        }
         if (lo >= pair.lengthTolerance) {
-            pair.prepared.push_back({b, b->vertices, hi, skip});
+            pair.prepared.push_back({b, b->vertices, hi, skip, hider});
             continue;
         }
         clipToSlab(b->vertices, q.centroid, q.normal, pair.lengthTolerance, std::numeric_limits<double>::infinity(),
                    tmp, clipped);
-        if (clipped.size() >= 3) pair.prepared.push_back({b, clipped, hi, skip});
+        if (clipped.size() >= 3) pair.prepared.push_back({b, clipped, hi, skip, hider});
     }
 }
 
@@ -258,8 +271,11 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
     const double height = dot(nq, x - q.centroid);  // x above q's plane
     // On or behind q's plane (a corner on the crease of two walls): q is seen edge-on, which says nothing
     // about shadows either way.
+    s.lastHider = kNoHider;
     if (!(height > 0.0)) return 0.0;
     bool shadowed = false;
+    int cutter = kNoHider;  // the hider of every blocker that cut something, while there is one
+    bool severalCutters = false;
     const double tol = pair.lengthTolerance;
     s.pieces.clear();
     s.pieces.v.assign(pair.target.begin(), pair.target.end());
@@ -301,6 +317,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
             for (ConePlane& c : s.cone) c.normal = -c.normal;
         // Cut every piece: what lies outside some plane stays visible, what is inside all is shadow.
         s.next.clear();
+        bool cut = false;
         for (size_t k = 0; k < s.pieces.size(); ++k) {
             const std::span<const Vec3> piece = s.pieces.piece(k);
             s.current.assign(piece.begin(), piece.end());
@@ -311,10 +328,16 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
                 }
                 std::swap(s.current, s.spare);
             }
-            shadowed |= !s.current.empty();
+            cut |= !s.current.empty();
         }
+        if (cut) {
+            severalCutters |= cutter != kNoHider && cutter != prep.hider;
+            cutter = prep.hider;
+        }
+        shadowed |= cut;
         std::swap(s.pieces, s.next);
     }
+    if (s.pieces.size() == 0 && !severalCutters) s.lastHider = cutter;
     seen |= (shadowed ? kShadowed : 0u) | (s.pieces.size() > 0 ? kVisible : 0u);
     double sum = 0.0;
     for (size_t k = 0; k < s.pieces.size(); ++k)
@@ -328,8 +351,20 @@ struct ObstructedTally {
     uint64_t evaluations = 0;
 };
 
+// Range of the values seen over an element, and whether one convex set hid q from every point.
+struct Range {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    int hider = -2;  // -2 none yet, kNoHider when the points disagree or one was not provably hidden
+    void add(double v, int pointHider) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+        hider = hider == -2 ? pointHider : (hider == pointHider ? hider : kNoHider);
+    }
+};
+
 double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPair& pair, Scratch& s,
-                       ObstructedTally& tally, unsigned& seen) {
+                       ObstructedTally& tally, unsigned& seen, Range& range) {
     std::vector<AreaSample>& samples = s.samples;
     samples.clear();
     polygonQuadrature(element, pair.outer->normal, order, samples);
@@ -337,67 +372,139 @@ double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPai
     thread_local std::vector<AreaSample> local;
     local.assign(samples.begin(), samples.end());
     double sum = 0.0;
-    for (const AreaSample& a : local) sum += a.weight * visiblePointFactor(a.point, pair, s, seen);
+    for (const AreaSample& a : local) {
+        const double f = visiblePointFactor(a.point, pair, s, seen);
+        range.add(f, s.lastHider);
+        sum += a.weight * f;
+    }
     tally.evaluations += local.size();
     return sum;
 }
 
-double polygonArea(std::span<const Vec3> p) { return length(areaVector(p)); }
+// One element of a pair's viewpoint polygon o (a triangle or a convex quad) with its two rules.
+struct Element {
+    std::array<Vec3, 4> v;
+    uint8_t corners = 0;  // 3 or 4
+    uint8_t depth = 0;
+    double high = 0.0;       // the higher rule
+    double difference = 0.0;  // |high - low|
+    double indicator = 0.0;  // what the element is charged against the pair's target
+    std::span<const Vec3> span() const { return {v.data(), corners}; }
+};
 
-// Adaptive refinement of one element (a triangle or a convex quad of o).
-double refineElement(const std::vector<Vec3>& element, int depth, double target, int order, int maxDepth,
-                     const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
+// Rules and corners over one element; the indicator says how much of the target its error may take:
+// the difference where nothing was hidden (the integrand is smooth there, as far as the points tell),
+// 1/kKinkSafety of it where a shadow boundary crosses (kinks, on which two rules can agree by chance),
+// the element's area times the range of the values seen where a corner sees what no rule point sees
+// (a shadow or a window the rules cannot have integrated), and for elements hidden at every point 0
+// or infinity (below).
+Element evaluateElement(const std::array<Vec3, 4>& v, size_t corners, int depth, int order, const ShadowPair& pair,
+                        Scratch& s, ObstructedTally& tally) {
+    Element e;
+    e.v = v;
+    e.corners = uint8_t(corners);
+    e.depth = uint8_t(depth);
     unsigned seen = 0;
-    const double low = ruleOverElement(element, order, pair, s, tally, seen);
-    const double high = ruleOverElement(element, order + 1, pair, s, tally, seen);
-    const double difference = std::abs(high - low);
-    // The corners too: a shadow that only grazes the element (a sliver seen from near a corner) can
-    // fall between all rule points, where two rules agree on the unshadowed value.
-    unsigned corners = 0;
-    for (const Vec3& v : element) visiblePointFactor(v, pair, s, corners);
-    tally.evaluations += element.size();
-    bool accept = false;
-    if (corners & ~seen) {
-        // A corner sees what no rule point sees (a shadow, or a window past the blockers): the rules
-        // cannot have integrated it; refine.
-        accept = false;
-    } else if (!(seen & kShadowed)) {
-        // Nothing hidden at any point: the integrand is (as far as the points tell) analytic here, and
-        // the rules' difference is reliable.
-        accept = difference <= target;
-    } else if (!(seen & kVisible)) {
-        // Hidden everywhere it was looked at, corners included. For one convex blocker (or a convex
-        // solid) the viewpoints that see nothing of q form a convex set, so that would prove it; with
-        // several separate blockers it does not, so a whole pair is never declared hidden without
-        // looking at its four quarters.
-        accept = depth >= kHiddenDepth;
-    } else {
-        // A shadow boundary crosses the element or q: the integrand has kinks, on which two Gauss rules
-        // can agree by chance; the difference must be well inside the target.
-        accept = difference <= kKinkSafety * target;
+    Range range;
+    const double low = ruleOverElement(e.span(), order, pair, s, tally, seen, range);
+    e.high = ruleOverElement(e.span(), order + 1, pair, s, tally, seen, range);
+    e.difference = std::abs(e.high - low);
+    unsigned cornerSeen = 0;
+    // Corners pulled in by 1e-6 of the way to the centre: o is cut where blockers stand on it, and on
+    // such a cut the integrand jumps, so an exact corner would see either side.
+    Vec3 centre{0.0};
+    for (size_t k = 0; k < corners; ++k) centre += v[k];
+    centre /= double(corners);
+    for (size_t k = 0; k < corners; ++k) {
+        const double f = visiblePointFactor(v[k] + 1e-6 * (centre - v[k]), pair, s, cornerSeen);
+        range.add(f, s.lastHider);
     }
-    if (accept || depth >= maxDepth) {
-        tally.bound += difference;
-        if (difference > target) tally.unconverged = true;
-        return high;
+    tally.evaluations += corners;
+    constexpr double kMust = std::numeric_limits<double>::infinity();
+    if (cornerSeen & ~seen)
+        e.indicator = std::max(e.difference / kKinkSafety, length(areaVector(e.span())) * (range.hi - range.lo));
+    else if (!(seen & kShadowed))
+        e.indicator = e.difference;
+    else if (!(seen & kVisible)) {
+        // Hidden at every point. By one convex set at all corners (and the rule points), the element is
+        // hidden from every point (ClosedSolids::convexShell): exactly 0. Otherwise (several blockers
+        // hide q together) a gap between them could open inside it; such elements are looked at
+        // kUnprovenHiddenDepth levels down before they count as hidden. (Charging them their unoccluded
+        // share instead refines every such region to maxDepth: 30 s for the 30-patch Cornell box.)
+        e.indicator = range.hider >= 0 || depth >= kUnprovenHiddenDepth ? 0.0 : kMust;
     }
-    std::vector<std::vector<Vec3>> children;
-    if (element.size() == 4) {
-        const Vec3 &a = element[0], &b = element[1], &c = element[2], &d = element[3];
-        const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), cd = 0.5 * (c + d), da = 0.5 * (d + a);
-        const Vec3 m = 0.25 * (a + b + c + d);
-        children = {{a, ab, m, da}, {ab, b, bc, m}, {m, bc, c, cd}, {da, m, cd, d}};
-    } else {
-        const Vec3 &a = element[0], &b = element[1], &c = element[2];
-        const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
-        children = {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
+    else
+        e.indicator = e.difference / kKinkSafety;
+    return e;
+}
+
+// ∫_o F_vis(x -> q) dA_x over `roots`, refining the element with the largest indicator four ways
+// until the indicators add up to at most `target` (a global budget: the error goes where it is
+// cheapest to leave, shadow boundaries mostly), or every element left over it is at maxDepth.
+double integrateViewpoints(const std::vector<std::vector<Vec3>>& roots, double target, int order, int maxDepth,
+                           const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
+    std::vector<Element> heap;
+    auto less = [](const Element& a, const Element& b) { return a.indicator < b.indicator; };
+    double budget = 0.0;  // Σ indicators over the refinable elements
+    double sum = 0.0, bound = 0.0;  // over the elements at maxDepth
+    bool unconverged = false;
+    auto push = [&](const Element& e) {
+        if (e.depth >= maxDepth) {
+            sum += e.high;
+            bound += std::isinf(e.indicator) ? e.difference : e.indicator;
+            unconverged = unconverged || std::isinf(e.indicator);
+            return;
+        }
+        budget += e.indicator;
+        heap.push_back(e);
+        std::push_heap(heap.begin(), heap.end(), less);
+    };
+    for (const auto& r : roots) {
+        std::array<Vec3, 4> v{};
+        std::copy(r.begin(), r.end(), v.begin());
+        push(evaluateElement(v, r.size(), 0, order, pair, s, tally));
     }
-    const double area = polygonArea(element);
-    double sum = 0.0;
-    for (const auto& child : children) {
-        const double share = area > 0.0 ? polygonArea(child) / area : 0.25;
-        sum += refineElement(child, depth + 1, target * share, order, maxDepth, pair, s, tally);
+    // Refine while the indicators exceed the target, unless the elements already at maxDepth alone do
+    // (then nothing can meet it: the pair is reported unconverged).
+    while (!heap.empty() && budget + bound > target && bound < target) {
+        std::pop_heap(heap.begin(), heap.end(), less);
+        const Element e = heap.back();
+        heap.pop_back();
+        budget -= e.indicator;
+        if (!(e.indicator > 0.0)) {
+            // Nothing left worth refining: put it back and stop.
+            budget += e.indicator;
+            heap.push_back(e);
+            std::push_heap(heap.begin(), heap.end(), less);
+            break;
+        }
+        std::array<std::array<Vec3, 4>, 4> child{};
+        if (e.corners == 4) {
+            const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2], &d = e.v[3];
+            const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), cd = 0.5 * (c + d), da = 0.5 * (d + a);
+            const Vec3 m = 0.25 * (a + b + c + d);
+            child = {{{a, ab, m, da}, {ab, b, bc, m}, {m, bc, c, cd}, {da, m, cd, d}}};
+        } else {
+            const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2];
+            const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+            child = {{{a, ab, ca, Vec3{0.0}}, {ab, b, bc, Vec3{0.0}}, {ca, bc, c, Vec3{0.0}}, {ab, bc, ca, Vec3{0.0}}}};
+        }
+        for (const auto& c : child) push(evaluateElement(c, e.corners, e.depth + 1, order, pair, s, tally));
+        // An infinite indicator subtracted from an infinite budget leaves NaN: recount then.
+        if (!std::isfinite(budget)) {
+            budget = 0.0;
+            for (const Element& x : heap) budget += x.indicator;
+        }
     }
+    const bool over = budget + bound > target;
+    // The stated error: the indicators (a rule difference, 1/kKinkSafety of it across shadow
+    // boundaries, what an unproven hidden element could lose).
+    for (const Element& e : heap) {
+        sum += e.high;
+        bound += std::isinf(e.indicator) ? e.difference : e.indicator;
+    }
+    tally.bound += bound;
+    if (over || unconverged) tally.unconverged = true;
     return sum;
 }
 
@@ -626,18 +733,41 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     ObstructedTally tally;
     double g = 0.0;
     if (pair.target.size() >= 3 && viewpoints.size() >= 3) {
-        const double vpArea = polygonArea(viewpoints);
-        if (viewpoints.size() <= 4 && (viewpoints.size() == 3 || isConvexQuad(viewpoints, po.normal))) {
-            g = refineElement(viewpoints, 0, target, obstructedOrder, ctx.maxDepth, pair, scratch,
-                              tally);
-        } else {
-            for (const auto& t : triangulatePolygon(viewpoints, po.normal)) {
-                const std::vector<Vec3> tri{viewpoints[t[0]], viewpoints[t[1]], viewpoints[t[2]]};
-                const double share = vpArea > 0.0 ? polygonArea(tri) / vpArea : 1.0;
-                g += refineElement(tri, 0, target * share, obstructedOrder, ctx.maxDepth, pair,
-                                   scratch, tally);
+        // Blockers that touch or cross o's plane (a box standing on the floor o) make the integrand
+        // jump where they meet o: under the box nothing is seen. No rule point need fall in a small
+        // footprint, so o is first cut along the planes of those blockers, and every jump lies on the
+        // elements' edges.
+        PolygonPool cut, next;
+        cut.v = viewpoints;
+        cut.close();
+        std::vector<Vec3> inside;
+        for (const Patch* b : pair.blockers) {
+            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+            for (const Vec3& v : b->vertices) {
+                const double h = dot(po.normal, v - po.centroid);
+                lo = std::min(lo, h);
+                hi = std::max(hi, h);
             }
+            if (lo > tol || hi < -tol || std::abs(dot(b->normal, po.normal)) > 1.0 - 1e-12) continue;
+            next.clear();
+            for (size_t k = 0; k < cut.size(); ++k) {
+                if (splitByPlane(cut.piece(k), b->centroid, b->normal, lengthTolerance, next, inside)) {
+                    next.v.insert(next.v.end(), inside.begin(), inside.end());
+                    next.close();
+                }
+            }
+            std::swap(cut, next);
         }
+        std::vector<std::vector<Vec3>> roots;
+        for (size_t k = 0; k < cut.size(); ++k) {
+            const std::span<const Vec3> piece = cut.piece(k);
+            if (piece.size() <= 4 && (piece.size() == 3 || isConvexQuad(piece, po.normal)))
+                roots.emplace_back(piece.begin(), piece.end());
+            else
+                for (const auto& t : triangulatePolygon(piece, po.normal))
+                    roots.push_back({piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])]});
+        }
+        g = integrateViewpoints(roots, target, obstructedOrder, ctx.maxDepth, pair, scratch, tally);
     }
     // Shadows only remove: the unobstructed value (and its bound) caps the result.
     out.g = std::clamp(g, 0.0, un.g);
@@ -687,7 +817,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         ctx.solids = std::make_unique<ClosedSolids>(scene);
     }
     // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
-    ctx.obstructedOrder = tolerance >= 1e-5 ? 1 : 2;
+    ctx.obstructedOrder = options.obstructedOrder > 0 ? options.obstructedOrder : (tolerance >= 1e-5 ? 1 : 2);
     ctx.maxDepth = options.maxDepth;
     ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);
 
@@ -743,19 +873,60 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     std::vector<std::pair<uint32_t, uint32_t>> obstructed;
     for (const auto& r : rowObstructed) obstructed.insert(obstructed.end(), r.begin(), r.end());
     rowObstructed = {};
-    forEachRowParallel(obstructed.size(), options.threads, nullptr, [&](size_t k) {
+    // Obstructed pairs, then the row repair: an entry within its target can still leave a row above
+    // 1 + T, since the obstructed entries' errors share a sign (a shadow missed adds, none is
+    // invented); the rows that exceed 1 + kRowSlack·T (the true sum of any row is at most 1) get their
+    // obstructed pairs recomputed to an eighth of their target, up to kRepairRounds times. The rows are
+    // judged from the matrix alone, so the result does not depend on the thread count.
+    constexpr double kRowSlack = 0.5;
+    constexpr int kRepairRounds = 3;
+    constexpr double kRepairFactor = 0.125;
+    std::vector<PairOutcome> unobstructedOf(obstructed.size());
+    for (size_t k = 0; k < obstructed.size(); ++k) {
+        const auto [i, j] = obstructed[k];
+        unobstructedOf[k] = {g(i, j), double(bounds[packed(i, j)])};
+    }
+    std::vector<double> share(obstructed.size(), kObstructedShare);
+    std::vector<uint8_t> flags(obstructed.size(), 0);  // 1 hidden, 2 unconverged
+    auto solve = [&](size_t k) {
         const auto [i, j] = obstructed[k];
         AdaptiveStats row;
         Scratch scratch;
         std::vector<uint32_t> candidates;
         ctx.culler->candidateBlockers(i, j, candidates);
-        const PairOutcome un{g(i, j), double(bounds[packed(i, j)])};
-        const double target = kObstructedShare * tolerance * std::min(p[i].area, p[j].area);
-        const PairOutcome out = obstructedPair(ctx, i, j, un, target, candidates, scratch, row);
+        const double target = share[k] * tolerance * std::min(p[i].area, p[j].area);
+        const PairOutcome out = obstructedPair(ctx, i, j, unobstructedOf[k], target, candidates, scratch, row);
         g(i, j) = out.g;
         storeBound(i, j, out.bound);
-        merge(row);
-    });
+        flags[k] = uint8_t((row.hiddenPairs ? 1 : 0) | (row.unconvergedPairs ? 2 : 0));
+        std::lock_guard<std::mutex> lock(tallyMutex);
+        total.shadowEvaluations += row.shadowEvaluations;
+    };
+    forEachRowParallel(obstructed.size(), options.threads, nullptr, solve);
+    for (int round = 0; round < kRepairRounds && !obstructed.empty(); ++round) {
+        std::vector<double> sum(n, 0.0);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t j = i + 1; j < n; ++j) {
+                sum[i] += g(i, j) / p[i].area;
+                sum[j] += g(i, j) / p[j].area;
+            }
+        std::vector<size_t> redo;
+        for (size_t k = 0; k < obstructed.size(); ++k) {
+            const auto [i, j] = obstructed[k];
+            if (sum[i] > 1.0 + kRowSlack * tolerance || sum[j] > 1.0 + kRowSlack * tolerance) {
+                share[k] *= kRepairFactor;
+                redo.push_back(k);
+            }
+        }
+        if (redo.empty()) break;
+        total.repairedPairs += redo.size();
+        forEachRowParallel(redo.size(), options.threads, nullptr, [&](size_t r) { solve(redo[r]); });
+    }
+    total.obstructedPairs = obstructed.size();
+    for (uint8_t f : flags) {
+        total.hiddenPairs += f & 1;
+        total.unconvergedPairs += (f >> 1) & 1;
+    }
 
     // Both directions, by tiles (the lower triangle is written column-wise), and the rows' bounds.
     std::vector<double> rowBound(n, 0.0);

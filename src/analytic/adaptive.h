@@ -54,6 +54,7 @@ struct AdaptiveOptions {
     bool visibility = true;   // false: every pair as if nothing could occlude it
     int maxDepth = 8;         // refinement levels of an obstructed pair's viewpoint polygon (View3D's maxO)
     bool keepBounds = false;  // fill AdaptiveResult::bound
+    int obstructedOrder = 0;  // lower Gauss order of the obstructed pairs' rule pair; 0: by the tolerance
     // From worker threads, serialised: (rows done, total rows).
     std::function<void(size_t, size_t)> progress;
 };
@@ -67,6 +68,7 @@ struct AdaptiveStats {
     size_t obstructedPairs = 0;   // with candidate blockers, by shadow clipping
     size_t hiddenPairs = 0;       // of those, found wholly hidden (0)
     size_t unconvergedPairs = 0;  // obstructed pairs that reached maxDepth above their share of the target
+    size_t repairedPairs = 0;     // obstructed pair recomputations for rows above 1 + T/2 (all rounds)
     uint64_t pointEvaluations = 0;     // point-to-polygon factors (unobstructed rules)
     uint64_t shadowEvaluations = 0;    // visible point factors (obstructed viewpoints)
     size_t orderCounts[9] = {};        // rule pairs by order 1..8 (index = order)

@@ -227,6 +227,7 @@ nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
             {"obstructed_pairs", s.obstructedPairs},
             {"hidden_pairs", s.hiddenPairs},
             {"unconverged_pairs", s.unconvergedPairs},
+            {"repaired_pairs", s.repairedPairs},
             {"point_evaluations", s.pointEvaluations},
             {"shadow_evaluations", s.shadowEvaluations},
             {"max_depth", o.maxDepth},

@@ -15,6 +15,7 @@ namespace {
 // table patches × groups bytes. Groups past them are left out (no skipping for them).
 constexpr double kMaxWindingWork = 2e7;
 constexpr double kMaxSideTable = 5e7;
+constexpr size_t kMaxConvexFaces = 2000;  // the convexity test costs faces × vertices
 
 int findRoot(std::vector<int>& parent, int x) {
     while (parent[size_t(x)] != x) {
@@ -41,6 +42,55 @@ double signedSolidAngle(const Vec3& p, std::span<const Vec3> polygon) {
     return omega;
 }
 
+void ClosedSolids::findConvexShells(const std::vector<Patch>& p,
+                                    const std::map<std::pair<int, int>, std::vector<int>>& edges,
+                                    std::vector<int>& parent) {
+    const size_t n = p.size();
+    shell_.assign(n, -1);
+    std::vector<uint8_t> bad(n, 0);
+    std::map<int, std::vector<std::pair<int, int>>> boundary;  // root -> edges used once
+    for (const auto& [edge, users] : edges) {
+        const auto reverse = edges.find({edge.second, edge.first});
+        if (users.size() > 1 || (reverse != edges.end() && reverse->second.size() > 1)) {
+            for (int u : users) bad[size_t(findRoot(parent, u))] = 1;
+        } else if (reverse == edges.end()) {
+            boundary[findRoot(parent, users[0])].push_back(edge);
+        }
+    }
+    std::map<int, std::vector<size_t>> members;
+    for (size_t i = 0; i < n; ++i) members[findRoot(parent, int(i))].push_back(i);
+    for (const auto& [root, list] : members) {
+        if (list.size() < 2 || list.size() > kMaxConvexFaces || bad[size_t(root)]) continue;
+        double size = 0.0;
+        for (size_t i : list) size = std::max(size, length(p[i].centroid - p[list[0]].centroid) + p[i].radius);
+        const double tol = 1e-9 * size;
+        bool convex = true;
+        for (size_t f : list)
+            for (size_t i : list)
+                for (const Vec3& v : p[i].vertices) convex = convex && dot(p[f].normal, v - p[f].centroid) <= tol;
+        if (!convex) continue;
+        // The edges used once must close one planar hole (the hull's missing face), or none.
+        const auto hole = boundary.find(root);
+        if (hole != boundary.end()) {
+            std::vector<Vec3> points;
+            for (const auto& [a, b] : hole->second) {
+                points.push_back(position_[size_t(a)]);
+                points.push_back(position_[size_t(b)]);
+            }
+            Vec3 normal{0.0};
+            for (size_t k = 2; k < points.size() && length(normal) <= tol * size; ++k)
+                normal = cross(points[1] - points[0], points[k] - points[0]);
+            if (!(length(normal) > tol * size)) continue;
+            normal /= length(normal);
+            bool planar = true;
+            for (const Vec3& v : points) planar = planar && std::abs(dot(normal, v - points[0])) <= tol;
+            if (!planar) continue;
+        }
+        for (size_t i : list) shell_[i] = static_cast<int>(shells_);
+        ++shells_;
+    }
+}
+
 ClosedSolids::ClosedSolids(const Scene& scene) {
     const auto& p = scene.patches;
     const size_t n = p.size();
@@ -48,7 +98,9 @@ ClosedSolids::ClosedSolids(const Scene& scene) {
     // Vertices by exact position.
     std::map<std::tuple<double, double, double>, int> ids;
     auto idOf = [&](const Vec3& v) {
-        return ids.try_emplace({v.x, v.y, v.z}, static_cast<int>(ids.size())).first->second;
+        const auto [it, added] = ids.try_emplace({v.x, v.y, v.z}, static_cast<int>(ids.size()));
+        if (added) position_.push_back(v);
+        return it->second;
     };
     // Directed edges: (from, to) -> patches using it that way.
     std::map<std::pair<int, int>, std::vector<int>> edges;
@@ -70,6 +122,7 @@ ClosedSolids::ClosedSolids(const Scene& scene) {
         const int a = findRoot(parent, users[0]), b = findRoot(parent, reverse->second[0]);
         if (a != b) parent[size_t(a)] = b;
     }
+    findConvexShells(p, edges, parent);
     // Groups without an open patch.
     std::vector<uint8_t> groupOpen(n, 0);
     for (size_t i = 0; i < n; ++i)
@@ -93,8 +146,13 @@ ClosedSolids::ClosedSolids(const Scene& scene) {
         for (size_t i : list) component_[i] = static_cast<int>(c);
         // Orientation from the enclosed volume (divergence theorem): positive for outward normals.
         double volume = 0.0;
-        for (size_t i : list) volume += p[i].area * dot(p[i].normal, p[i].centroid) / 3.0;
+        double size = 0.0;
+        for (size_t i : list) {
+            volume += p[i].area * dot(p[i].normal, p[i].centroid) / 3.0;
+            size = std::max(size, length(p[i].centroid - p[list[0]].centroid) + p[i].radius);
+        }
         const bool outward = volume > 0.0;
+
         for (size_t i = 0; i < n; ++i) {
             if (component_[i] == static_cast<int>(c)) {
                 positive_[i * count_ + c] = 1;  // on the surface, facing R+ (the group is oriented)

@@ -14,6 +14,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <span>
 #include <vector>
 
@@ -33,11 +34,26 @@ public:
     size_t count() const { return count_; }
     // -1 for patches in no closed group.
     int component(size_t patch) const { return component_[patch]; }
+    // The patch's convex shell, else -1: a group joined by edges used once each way, with outward
+    // normals (every vertex of the group on or behind every face's plane, to 1e-9 of the group's
+    // size; groups up to 2000 faces), closed or open where one planar hole is missing (a box without
+    // its bottom). A segment between two points outside the shell's hull that meets the hull meets
+    // the shell (a line crosses the hole's plane once), so the shell blocks as the convex hull does, and
+    // the viewpoints that see none of a target past a convex set form a convex set (a segment from
+    // between two hidden viewpoints to a target point crosses the chord of their blocking points). So
+    // a target hidden at an element's corners by one shell alone is hidden from all of the element.
+    int convexShell(size_t patch) const { return shell_[patch]; }
+    size_t shellCount() const { return shells_; }
 
 private:
     std::vector<int> component_;
     size_t count_ = 0;
     std::vector<uint8_t> positive_;  // [patch * count_ + group]: the patch lies in the group's R+
+    std::vector<int> shell_;         // per patch: its convex shell, or -1
+    size_t shells_ = 0;
+    std::vector<Vec3> position_;     // per vertex id (matched by position)
+    void findConvexShells(const std::vector<Patch>& patches,
+                          const std::map<std::pair<int, int>, std::vector<int>>& edges, std::vector<int>& parent);
 };
 
 // Signed solid angle of the planar polygon seen from p, positive when p sees its front (the side its
