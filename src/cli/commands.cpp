@@ -383,6 +383,7 @@ int runCompute(const ComputeArgs& a) {
         f = std::move(r.f);
         autoReport = std::move(r.report);
         if (!r.plan.meetsTolerance) warnings.push_back("auto: " + r.plan.reason);
+        for (const std::string& w : r.warnings) warnings.push_back("auto: " + w);
         if (!autoReport["layers"].value("note", std::string()).empty())
             warnings.push_back("auto: " + autoReport["layers"].value("note", std::string()));
     } else if (projection) {

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "analytic/adaptive.h"
 #include "analytic/polygon_polygon.h"
 #include "core/error.h"
 #include "core/receivers.h"
@@ -174,7 +175,38 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
     const std::string& method = plan.occluded.method;
     Matrix f(n);
     nlohmann::json ran = nlohmann::json::object();
-    if (method == "contour+visibility") {
+    if (const AutoCandidate* a = plan.adaptive()) {
+        // At T first where the measured error asks for less (see error_model.h): kept if every pair
+        // converged and the stated bound is within T.
+        AdaptiveOptions ao;
+        ao.threads = threads;
+        ao.progress = options.progress;
+        nlohmann::json runs = nlohmann::json::array();
+        AdaptiveResult r;
+        for (double t : {a->adaptiveFirstTolerance, a->adaptiveTolerance}) {
+            if (!(t > 0.0)) continue;
+            ao.tolerance = t;
+            r = computeAdaptiveMatrix(scene, ao);
+            const AdaptiveStats& s = r.stats;
+            const bool kept = t == a->adaptiveTolerance || (s.unconvergedPairs == 0 && s.maxBound <= options.tolerance);
+            runs.push_back({{"tolerance", t},
+                            {"stated_bound", s.maxBound},
+                            {"obstructed_pairs", s.obstructedPairs},
+                            {"unconverged_pairs", s.unconvergedPairs},
+                            {"seconds", s.seconds},
+                            {"kept", kept}});
+            if (kept) break;
+        }
+        f = std::move(r.f);
+        ran = {{"adaptive_runs", runs}};
+        // Where the kept run's own bound exceeds T (its measured error asked for this tolerance), say so.
+        if (r.stats.maxBound > options.tolerance) {
+            char text[200];
+            std::snprintf(text, sizeof text, "adaptive at tolerance %.3g stated a bound of %.3g, above %.3g",
+                          ao.tolerance, r.stats.maxBound, options.tolerance);
+            result.warnings.push_back(text);
+        }
+    } else if (method == "contour+visibility") {
 #ifdef FF_WITH_EMBREE
         VisibilityOptions vo;
         vo.samples = plan.occluded.visibilitySamples;
@@ -215,6 +247,7 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
     for (const AutoCandidate& c : plan.candidates) candidates.push_back(candidateJson(c));
     nlohmann::json chosen = {{"unoccluded_pairs", candidateJson(plan.unoccluded)}};
     chosen["occluded_pairs"] = method.empty() ? nlohmann::json(nullptr) : candidateJson(plan.occluded);
+    chosen["whole_matrix"] = plan.wholeMatrix().empty() ? nlohmann::json(nullptr) : nlohmann::json(plan.wholeMatrix());
     result.report = {{"tolerance", plan.tolerance},
                      {"why", plan.reason},
                      {"meets_tolerance", plan.meetsTolerance},
@@ -230,6 +263,7 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
                        {"rows_with_such_pairs", features.flaggedRows}}},
                      {"layers", {{"gl", layers.gl}, {"rays", layers.rays}, {"note", layers.note}}},
                      {"ran", ran},
+                     {"warnings", result.warnings},
                      {"seconds", {{"plan", featureSeconds}, {"compute", secondsSince(t1)}}},
                      {"model",
                       "study/error_model.h; tables in study/error_model_fit.h, fitted from `formfactor study --suite "

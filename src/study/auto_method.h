@@ -2,7 +2,9 @@
 // The pairs nothing can block (core/occlusion_culler.h) get exact or, where the model says it is
 // enough and cheaper, the contour rule of the order it names; the pairs some patch may block get the
 // cheapest visibility method predicted to meet T: hemicube, single plane or Monte Carlo on the rows
-// that hold such pairs (their entries for those pairs only), or contour+visibility. Without GL or
+// that hold such pairs (their entries for those pairs only), or, computing the whole matrix,
+// contour+visibility or adaptive (exact shadow clipping; also where no pair is flagged, when it is
+// predicted cheaper than exact and contour per pair). Without GL or
 // Embree (or with no GL context at run time) the candidates that need them are left out, and the
 // report says so.
 #pragma once
@@ -10,6 +12,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "core/matrix.h"
 #include "core/scene.h"
@@ -32,6 +35,7 @@ struct AutoResult {
     // The report's "auto" object: the choice with its parameters, every candidate's predicted error
     // and cost, why, which layers were usable.
     nlohmann::json report;
+    std::vector<std::string> warnings;  // what the run found against its plan (also in report["warnings"])
 };
 
 // Throws InputError for a tolerance that is not a positive finite number (naming --tolerance).

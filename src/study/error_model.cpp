@@ -169,25 +169,33 @@ double touchingError(double degrees, size_t q, bool rightAngle) {
 }
 
 // The largest error measured at this separation or any larger one (the tables are not monotone in the
-// separation at low order), so a pair between two nodes gets the nearer node's envelope.
+// separation at low order), so a pair between two nodes gets the nearer node's envelope; into `e`
+// (max with what is there), every order at once.
 template <size_t R>
-double envelope(const double (&separations)[R], const double (&errors)[R][5], double gapOverRadius, size_t q) {
-    if (gapOverRadius < separations[0]) return kInf;  // closer than measured
+void envelope(const double (&separations)[R], const double (&errors)[R][5], double gapOverRadius,
+              std::array<double, kContourOrders.size()>& e) {
+    if (gapOverRadius < separations[0]) {  // closer than measured
+        e.fill(kInf);
+        return;
+    }
     size_t r = 0;
     while (r + 1 < R && separations[r + 1] <= gapOverRadius) ++r;
-    double e = 0.0;
-    for (size_t k = r; k < R; ++k) e = std::max(e, errors[k][q]);
-    return e;
+    for (size_t k = r; k < R; ++k)
+        for (size_t q = 0; q < kContourOrders.size(); ++q) e[q] = std::max(e[q], errors[k][q]);
 }
 
 // The larger of the facing (parallel-squares) and right-angled (perpendicular-squares with a gap)
 // tables, whatever the pair's orientation: right-angled pairs offset sideways exceed the aligned
 // right-angled table (cube?n=8: 1.07e-4 at order 1, 5.8 radii apart, where it says 5.5e-5), and
 // facing squares, which see each other most, bound them (3.8e-4 there).
-double separatedError(double gapOverRadius, size_t q) {
-    return std::max(envelope(fit::kParallelSeparations, fit::kParallelSeparatedError, gapOverRadius, q),
-                    envelope(fit::kPerpendicularSeparations, fit::kPerpendicularSeparatedError, gapOverRadius, q));
+void separatedErrors(double gapOverRadius, std::array<double, kContourOrders.size()>& e) {
+    envelope(fit::kParallelSeparations, fit::kParallelSeparatedError, gapOverRadius, e);
+    envelope(fit::kPerpendicularSeparations, fit::kPerpendicularSeparatedError, gapOverRadius, e);
 }
+
+// Beyond this gap over radius both separated tables are at their last row.
+constexpr double kLastSeparation = std::max(fit::kParallelSeparations[std::size(fit::kParallelSeparations) - 1],
+                                            fit::kPerpendicularSeparations[std::size(fit::kPerpendicularSeparations) - 1]);
 
 // Table lookup for the point methods: the entry of the largest tabulated parameter ≤ p, or infinity.
 template <size_t N>
@@ -218,6 +226,48 @@ std::string format(const char* f, double a) {
     std::snprintf(text, sizeof text, f, a);
     return text;
 }
+
+// --- adaptive (fit::kAdaptive*, by run tolerance, coarsest first) --------------------------------
+
+constexpr size_t kAdaptiveRows = std::size(fit::kAdaptiveTolerances);
+
+// Its predicted max error run at t: never below t (the per-entry target its bounds are meant to meet),
+// else what the study measured at t. Between two measured tolerances the larger of their errors,
+// since the error need not fall with t (the occluded Cornell box: 1.2e-3 at both 1e-3 and 1e-4, 3e-5
+// at 1e-5); coarser than the table, t times the coarsest row's ratio; finer, not modelled.
+double adaptiveError(double t) {
+    const auto& ts = fit::kAdaptiveTolerances;
+    const auto& e = fit::kAdaptiveError;
+    if (t > ts[0]) return t * std::max(1.0, e[0] / ts[0]);
+    for (size_t k = 0; k < kAdaptiveRows; ++k) {
+        if (t == ts[k]) return std::max(t, e[k]);
+        if (k + 1 < kAdaptiveRows && t > ts[k + 1]) return std::max({t, e[k], e[k + 1]});
+    }
+    return kInf;
+}
+
+// Its predicted seconds at t: a + b·pairs + c·flagged pairs, each coefficient interpolated log-log in
+// t between the measured tolerances (the end rows outside them).
+double adaptiveSeconds(const SceneFeatures& f, double t) {
+    const auto& ts = fit::kAdaptiveTolerances;
+    size_t k = 0;
+    double w = 0.0;
+    if (t <= ts[kAdaptiveRows - 1]) {
+        k = kAdaptiveRows - 1;
+    } else if (t < ts[0]) {
+        while (t < ts[k + 1]) ++k;
+        w = std::log(t / ts[k]) / std::log(ts[k + 1] / ts[k]);
+    }
+    const auto at = [&](const double (&c)[kAdaptiveRows]) {
+        if (w == 0.0) return c[k];
+        if (!(c[k] > 0.0) || !(c[k + 1] > 0.0)) return (1.0 - w) * c[k] + w * c[k + 1];
+        return std::exp((1.0 - w) * std::log(c[k]) + w * std::log(c[k + 1]));
+    };
+    return at(fit::kAdaptiveSetupSeconds) + double(f.pairs.size()) * at(fit::kAdaptivePairSeconds) +
+           double(f.flaggedPairs) * at(fit::kAdaptiveObstructedPairSeconds);
+}
+
+bool computesWholeMatrix(const std::string& method) { return method == "contour+visibility" || method == "adaptive"; }
 
 }  // namespace
 
@@ -256,27 +306,36 @@ SceneFeatures sceneFeatures(const Scene& scene) {
             const double small = std::min(p[i].radius, p[j].radius);
             const double centres = length(p[i].centroid - p[j].centroid);
             pf.near = centres - p[i].radius - p[j].radius < kFarGap * small;
-            // Contour classes (only squares and rounder patches are modelled; see squarish).
+            // Contour classes (only squares and rounder patches are modelled; see squarish), for the
+            // pairs the culler cleared: the plan gives the flagged ones a visibility method.
             pf.contourError.fill(std::numeric_limits<float>::infinity());
             if (shapeOk[i] && shapeOk[j]) {
-                const double normalDot = dot(p[i].normal, p[j].normal);
                 const bool touching = shareVertex(p[i], p[j]);
-                const double d = touching ? 0.0 : polygonDistance(edges[i], edges[j]);
-                const double scale = std::max(p[i].radius, p[j].radius);
                 const bool similar = p[i].radius <= 2.0 * p[j].radius && p[j].radius <= 2.0 * p[i].radius;
                 const bool edge = touching && similar && shareEdge(p[i], p[j]);
-                const double c = -normalDot;
+                const double c = -dot(p[i].normal, p[j].normal);
                 const double degrees = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
                 pf.grazing = edge && degrees > 180.0 - kGrazingDegrees;
-                for (size_t k = 0; k < kContourOrders.size(); ++k) {
-                    double e = kInf;
-                    if (d > 1e-9 * scale) {
-                        e = std::max(separatedError(d / p[i].radius, k), separatedError(d / p[j].radius, k));
-                    } else if (edge) {
-                        e = touchingError(degrees, k, std::abs(c) < 1e-12);
-                    }
-                    pf.contourError[k] = roundedUp(e);
+                const double scale = std::max(p[i].radius, p[j].radius);
+                // The gap between the bounding spheres is a lower bound on the distance; where it is
+                // beyond the tables' last separation for both patches, the tables' answer is the same
+                // for either, and the distance query (half the features' time) is not needed.
+                const double sphereGap = centres - p[i].radius - p[j].radius;
+                const double d = pf.flagged || touching              ? 0.0
+                                 : sphereGap >= kLastSeparation * scale ? sphereGap
+                                                                        : polygonDistance(edges[i], edges[j]);
+                std::array<double, kContourOrders.size()> e;
+                e.fill(kInf);
+                if (pf.flagged) {
+                    // not used
+                } else if (d > 1e-9 * scale) {
+                    e.fill(0.0);
+                    separatedErrors(d / p[i].radius, e);
+                    separatedErrors(d / p[j].radius, e);
+                } else if (edge) {
+                    for (size_t k = 0; k < kContourOrders.size(); ++k) e[k] = touchingError(degrees, k, std::abs(c) < 1e-12);
                 }
+                for (size_t k = 0; k < kContourOrders.size(); ++k) pf.contourError[k] = roundedUp(e[k]);
             }
             if (pf.near) ++f.nearPairs;
             if (pf.flagged) {
@@ -426,7 +485,7 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
         c.parameters = "K=" + std::to_string(c.visibilitySamples);
         out.push_back(c);
     }
-    // (The exact-obstruction `adaptive` method joins here when it lands: one more AutoCandidate.)
+    out.push_back(adaptiveCandidate(features, tolerance));
     std::stable_sort(out.begin(), out.end(), [](const AutoCandidate& a, const AutoCandidate& b) {
         if (a.available != b.available) return a.available;
         if (a.meetsTolerance != b.meetsTolerance) return a.meetsTolerance;
@@ -434,6 +493,52 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
         return a.predictedError < b.predictedError;
     });
     return out;
+}
+
+AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance) {
+    AutoCandidate c;
+    c.method = "adaptive";
+    c.basis = "max of the run tolerance and the error measured there on the suite (study); its stated bound is "
+              "an estimate, exceeded on the occluded Cornell box";
+    // Run tolerances: T itself (within adaptive's range) and every measured one below it.
+    std::vector<double> runs{std::clamp(tolerance, 1e-13, 0.1)};
+    for (double t : fit::kAdaptiveTolerances)
+        if (t < runs.front()) runs.push_back(t);
+    const double first = runs.front();
+    bool haveMeeting = false;
+    double bestError = kInf, bestSeconds = kInf;
+    for (double t : runs) {
+        const double e = adaptiveError(t);
+        // Below T, the run at T comes first (its check may spare the run at t): both counted.
+        const double seconds = adaptiveSeconds(features, t) + (t < first ? adaptiveSeconds(features, first) : 0.0);
+        const bool meets = e <= tolerance;
+        const bool better = meets ? (!haveMeeting || seconds < bestSeconds)
+                                  : (!haveMeeting && (e < bestError || (e == bestError && seconds < bestSeconds)));
+        if (!better) continue;
+        haveMeeting |= meets;
+        bestError = e;
+        bestSeconds = seconds;
+        c.adaptiveTolerance = t;
+    }
+    c.predictedError = bestError;
+    c.predictedSeconds = bestSeconds;
+    c.meetsTolerance = haveMeeting;
+    c.parameters = format("tolerance %.3g", c.adaptiveTolerance);
+    if (c.adaptiveTolerance < first) {
+        c.adaptiveFirstTolerance = first;
+        c.parameters = format("tolerance %.3g", first) + " if every pair converges within it, else " + c.parameters;
+    }
+    return c;
+}
+
+std::string AutoPlan::wholeMatrix() const {
+    if (computesWholeMatrix(occluded.method)) return occluded.method;
+    return unoccluded.method == "adaptive" ? "adaptive" : "";
+}
+
+const AutoCandidate* AutoPlan::adaptive() const {
+    if (occluded.method == "adaptive") return &occluded;
+    return unoccluded.method == "adaptive" ? &unoccluded : nullptr;
 }
 
 AutoPlan planAuto(const SceneFeatures& features, double tolerance, const AutoLayers& layers,
@@ -482,22 +587,37 @@ AutoPlan planAuto(const SceneFeatures& features, double tolerance, const AutoLay
     plan.unoccluded.basis = "exact 1e-13; contour per pair from the shared-edge angle or the gap (tables)";
 
     if (features.flaggedPairs == 0) {
+        plan.reason = features.mayOcclude ? std::string("the culler cleared every pair")
+                                          : std::string("no patch can hide another (convex room)");
+        // The whole matrix by adaptive where it is predicted to meet T for less.
+        const AutoCandidate whole = adaptiveCandidate(features, tolerance);
+        if (whole.meetsTolerance && whole.predictedSeconds < plan.unoccluded.predictedSeconds) {
+            plan.reason += ": adaptive " + whole.parameters + " on every pair" +
+                           format(" (predicted %.3g s", whole.predictedSeconds) +
+                           format(", error %.2g)", whole.predictedError) + ", cheaper than " +
+                           plan.unoccluded.parameters + format(" (%.3g s)", plan.unoccluded.predictedSeconds);
+            std::fill(plan.pairOrder.begin(), plan.pairOrder.end(), 0);
+            plan.unoccluded = whole;
+            plan.unoccluded.parameters = whole.parameters + ", " + std::to_string(cleared) + " pairs";
+        } else {
+            plan.reason += ": " + plan.unoccluded.parameters +
+                           format(" (predicted %.3g s", plan.unoccluded.predictedSeconds) +
+                           format(", error %.2g)", plan.unoccluded.predictedError);
+        }
         plan.predictedError = plan.unoccluded.predictedError;
         plan.predictedSeconds = plan.unoccluded.predictedSeconds;
         plan.meetsTolerance = true;
-        plan.reason = (features.mayOcclude ? std::string("the culler cleared every pair")
-                                           : std::string("no patch can hide another (convex room)")) +
-                      ": " + plan.unoccluded.parameters + format(" (predicted %.3g s", plan.predictedSeconds) +
-                      format(", error %.2g)", plan.predictedError);
         return plan;
     }
 
     plan.candidates = occludedCandidates(features, tolerance, layers, receiverRule);
-    // Total cost of each: contour+visibility computes exact on every pair itself; the point methods
-    // add to the cleared pairs' analytic cost.
+    // Total cost of each: contour+visibility (exact) and adaptive (its own rules) compute every pair
+    // themselves; the point methods add to the cleared pairs' analytic cost.
     for (AutoCandidate& c : plan.candidates) {
-        if (c.method != "contour+visibility") c.predictedSeconds += analyticSeconds;
-        c.predictedError = std::max(c.predictedError, c.method == "contour+visibility" ? kExactError : analyticError);
+        const bool whole = computesWholeMatrix(c.method);
+        if (!whole) c.predictedSeconds += analyticSeconds;
+        if (c.method == "contour+visibility") c.predictedError = std::max(c.predictedError, kExactError);
+        if (!whole) c.predictedError = std::max(c.predictedError, analyticError);
     }
     const AutoCandidate* chosen = nullptr;
     for (const AutoCandidate& c : plan.candidates) {
@@ -528,6 +648,13 @@ AutoPlan planAuto(const SceneFeatures& features, double tolerance, const AutoLay
         plan.unoccluded.parameters = std::to_string(cleared) + " pairs exact (contour+visibility computes them)";
         plan.unoccluded.predictedError = kExactError;
         plan.unoccluded.predictedSeconds = exactSecondsAll;
+    } else if (chosen->method == "adaptive") {
+        // One adaptive run gives every entry (its unobstructed ones bounded too), cheaper than adaptive
+        // on the flagged pairs and the analytic plan on the others.
+        std::fill(plan.pairOrder.begin(), plan.pairOrder.end(), 0);
+        plan.unoccluded = *chosen;
+        plan.unoccluded.parameters = std::to_string(cleared) + " pairs in the same adaptive run";
+        plan.unoccluded.predictedSeconds = 0.0;  // in the occluded pairs' prediction
     }
     plan.predictedError = chosen->predictedError;
     plan.predictedSeconds = chosen->predictedSeconds;

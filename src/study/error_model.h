@@ -10,10 +10,19 @@
 //     exact;
 //   - on the pairs some patch may block (core/occlusion_culler.h): hemicube, single plane and Monte
 //     Carlo as the receiver rule's error there (tabulated by gauss:K) plus the method's own excess over
-//     that floor (tabulated by N or rays); contour+visibility tabulated by K.
+//     that floor (tabulated by N or rays); contour+visibility tabulated by K; adaptive (the whole
+//     matrix, exact shadow clipping) at a run tolerance t as the larger of t, the per-entry target its
+//     stated bounds meet, and the error the study measured at t (max over the suite's scenes, the
+//     reference's error added): its stated bound is an estimate that the occluded Cornell box
+//     exceeds (an entry 1.3e-3 off at bounds of 2.6e-5, at every tolerance from 1e-3 to 1e-4), so the
+//     measurement, not the bound, sets the margin. Where that asks for t < T, adaptive runs at T first
+//     and keeps it if every pair converged and the bound is within T (measured there: error ≤ 0.1 of
+//     the bound on the blocker, ≤ 0.51 where nothing occludes; the Cornell box, the one scene whose
+//     bound failed, is also the one with unconverged pairs at every tolerance), else runs at t.
 // Cost (seconds on the 2-core build machine, all threads): per pair for exact (near and far pairs
 // apart) and per point evaluation for contour, per receiver for the point methods (a + b·N², a + b·rays),
-// per ray for contour+visibility, plus the set-up of a GL context or an Embree scene.
+// per ray for contour+visibility, per pair and per flagged pair for adaptive (by tolerance), plus the
+// set-up of a GL context or an Embree scene.
 #pragma once
 #include <array>
 #include <cstddef>
@@ -35,7 +44,7 @@ struct PairFeature {
     bool near = false;     // closer than kFarGap radii: exact's closed-form branch, else its area rule
     bool grazing = false;  // sharing an edge within 0.3° of flat: exact re-evaluates in binary128
     // Predicted max error of the contour rule of kContourOrders[k] on this pair (both directions);
-    // infinity where the pair's geometry is not modelled.
+    // infinity where the pair's geometry is not modelled, and on flagged pairs (not used there).
     std::array<float, kContourOrders.size()> contourError{};
 };
 
@@ -64,12 +73,17 @@ struct AutoLayers {
 };
 
 struct AutoCandidate {
-    std::string method;         // exact, contour, hemicube, plane, montecarlo, contour+visibility
+    std::string method;         // exact, contour, adaptive, hemicube, plane, montecarlo, contour+visibility
     std::string parameters;     // e.g. "N=256, receivers gauss:4"
     int resolution = 0;         // hemicube, plane
     int receiverOrder = 0;      // gauss:K of the point methods
     int rays = 0;               // montecarlo
     int visibilitySamples = 0;  // contour+visibility
+    // adaptive: the tolerance whose measured error meets T (≤ T); and, when that is below T, the
+    // tolerance T run first, kept where every pair converged within its bound ≤ T (else the run at
+    // adaptiveTolerance follows: the prediction counts both).
+    double adaptiveTolerance = 0.0;
+    double adaptiveFirstTolerance = 0.0;  // 0: none
     double predictedError = 0.0;
     double predictedSeconds = 0.0;
     bool available = true;  // its layer is built and usable
@@ -81,18 +95,28 @@ struct AutoCandidate {
 struct AutoPlan {
     double tolerance = 0.0;
     // Per entry of SceneFeatures::pairs: 0 = exact, q = contour of order q. Used for the pairs the
-    // culler cleared (and for all pairs unless `occluded` is contour+visibility, which is exact on them).
+    // culler cleared (and for all pairs unless wholeMatrix(): contour+visibility and adaptive compute
+    // every pair themselves).
     std::vector<int> pairOrder;
-    AutoCandidate unoccluded;  // the analytic part, summed over the cleared pairs
-    AutoCandidate occluded;    // the flagged pairs' method; method "" when no pair is flagged
+    // The analytic part, summed over the cleared pairs; method "adaptive" where no pair is flagged and
+    // the whole matrix by adaptive is predicted cheaper than exact and contour per pair.
+    AutoCandidate unoccluded;
+    AutoCandidate occluded;  // the flagged pairs' method; method "" when no pair is flagged
     // Every candidate for the flagged pairs, each at its cheapest parameters predicted to meet the
-    // tolerance (or its most accurate ones when none is), cheapest first. Extend here: a new method
-    // (the exact-obstruction `adaptive`) is one more entry of occludedCandidates().
+    // tolerance (or its most accurate ones when none is), cheapest first.
     std::vector<AutoCandidate> candidates;
     double predictedError = 0.0, predictedSeconds = 0.0;
     bool meetsTolerance = false;
     std::string reason;  // one sentence: what was chosen and why
+    // The method that computes the whole matrix, or "" (analytic per pair, and a point method on the
+    // flagged pairs' rows): contour+visibility, or adaptive at `adaptiveTolerance()`.
+    std::string wholeMatrix() const;
+    const AutoCandidate* adaptive() const;  // the adaptive candidate chosen, or nullptr
 };
+
+// adaptive at its cheapest run tolerance predicted to meet `tolerance` (or its most accurate one),
+// for the whole matrix of a scene with these features.
+AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance);
 
 // The candidates for the flagged pairs at `tolerance` (see AutoPlan::candidates). receiverRule: "" to
 // let the model choose gauss:K, else the user's rule (only gauss:K is modelled; others are refused in

@@ -26,6 +26,12 @@ inline constexpr double kMonteCarloExcess[] = {0.0186, 0.00438, 0.000547, 0.0001
 // contour+visibility's max error on the occluded scenes (exact on the cleared pairs).
 inline constexpr int kVisibilitySamples[] = {2, 4, 8, 16, 32};
 inline constexpr double kContourVisibilityError[] = {0.0279, 0.0152, 0.00762, 0.00274, 0.00128};
+// adaptive (the whole matrix, exact shadow clipping) at each tolerance asked: the max over the suite's
+// scenes of its measured error plus the reference's stated error, and the largest ratio of its measured
+// error to the bound it stated.
+inline constexpr double kAdaptiveTolerances[] = {0.01, 0.001, 0.0001, 1e-05, 1e-06};
+inline constexpr double kAdaptiveError[] = {0.00802, 0.00123, 0.00127, 3.65e-05, 9.99e-05};
+inline constexpr double kAdaptiveErrorOverBound = 497;
 
 // contour, order 1, 2, 4, 8, 16: two unit squares sharing an edge at an included angle (hinge),
 // at exactly 90 degrees (perpendicular-squares: much smaller, a cancellation of that angle alone),
@@ -74,6 +80,11 @@ inline constexpr double kHemicubeReceiver[] = {1.54e-05, 4.39e-09};
 inline constexpr double kPlaneReceiver[] = {8.35e-06, 1.31e-09};
 inline constexpr double kMonteCarloReceiver[] = {4.35e-06, 4.71e-08};
 inline constexpr double kVisibilityRaySeconds = 1.7e-07;
+// adaptive: a + b pairs per tolerance over the scenes nothing can occlude, plus per pair the culler
+// flags (median over the occluded scenes of what is left per flagged pair).
+inline constexpr double kAdaptiveSetupSeconds[] = {0.0003, 0.0003, 0.0003, 0.0003, 0.0003};
+inline constexpr double kAdaptivePairSeconds[] = {4e-06, 5e-06, 8e-06, 1e-05, 1.2e-05};
+inline constexpr double kAdaptiveObstructedPairSeconds[] = {0.0008, 0.002, 0.0068, 0.04, 0.04};
 inline constexpr double kGlSetupSeconds = 0.0463;
 inline constexpr double kRaySetupSeconds = 0.000527;
 

@@ -16,6 +16,7 @@
 #include <span>
 #include <sstream>
 
+#include "analytic/adaptive.h"
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
 #include "study/auto_method.h"
@@ -49,6 +50,8 @@ struct Sweep {
     // Monte Carlo's receiver rules, each with the most rays per receiver it runs.
     std::vector<std::pair<std::string, int>> rayReceivers{{"gauss:2", 1 << 30}};
     std::vector<int> visibilitySamples;  // contour+visibility's K (scenes that may occlude only)
+    // adaptive's tolerances (its per-entry target; exact shadow clipping where patches may hide others)
+    std::vector<double> adaptiveTolerances{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
 };
 
 // The reference's own error where nothing can occlude: the exact method's, ≤ 2e-14 relative on the
@@ -110,12 +113,14 @@ Sweep stiffSweep() {
     s.planeExtents = {10.0};
     s.projectionReceivers = {"gauss:2"};
     s.rays = {1000, 10000};
+    s.adaptiveTolerances.clear();  // not part of the stiff study (its own tests cover those pairs)
     return s;
 }
 
 Sweep suiteSweep(const std::string& suite) {
     Sweep s;
     if (suite == "quick") {
+        s.adaptiveTolerances = {1e-2, 1e-3, 1e-4};
         s.resolutions = {16, 32, 64, 128};
         s.planeExtents = {10.0};
         s.projectionReceivers = {"gauss:2"};
@@ -358,8 +363,8 @@ bool metTolerance(const StudyRun& r, double tolerance) { return r.maxAbsError + 
 std::string familyOf(const StudyRun& r) { return r.method; }
 
 const std::vector<std::string>& summaryFamilies() {
-    static const std::vector<std::string> f = {"exact", "contour", "quadrature", "contour+visibility", "hemicube",
-                                               "plane(a=10)", "plane(a=3)", "montecarlo", "auto"};
+    static const std::vector<std::string> f = {"exact",    "contour",     "quadrature", "adaptive",   "contour+visibility",
+                                               "hemicube", "plane(a=10)", "plane(a=3)", "montecarlo", "auto"};
     return f;
 }
 
@@ -420,10 +425,10 @@ std::string summaryScript(const std::string& name, const std::string& title, con
         out << "\nunset multiplot\n";
         out << "set border\nset tics\nunset xrange\nunset yrange\nset key default\n";
     };
-    const char* colours[] = {"#000000", "#1f77b4", "#8c564b", "#17becf", "#d62728",
-                             "#ff7f0e", "#e6c229", "#2ca02c", "#9467bd"};
+    const char* colours[] = {"#000000", "#1f77b4", "#8c564b", "#e377c2", "#17becf",
+                             "#d62728", "#ff7f0e", "#e6c229", "#2ca02c", "#9467bd"};
     for (size_t f = 0; f < families.size(); ++f)
-        o << "set linetype " << f + 1 << " lc rgb '" << colours[f % 9] << "' lw 1.5\n";
+        o << "set linetype " << f + 1 << " lc rgb '" << colours[f % 10] << "' lw 1.5\n";
     o << "set terminal pngcairo size " << 520 * columns << "," << 400 * rows << " font ',9'\n";
     o << "set output '" << name << ".png'\n";
     body(o);
@@ -470,7 +475,7 @@ CostTable costTable(const std::vector<std::string>& scenes, const std::vector<St
 std::string runLabel(const StudyRun& r) {
     char p[48];
     std::snprintf(p, sizeof p, "%g", r.parameter);
-    std::string s = r.method == "auto" ? std::string("T=") + p : std::string(p);
+    std::string s = r.method == "auto" || r.method == "adaptive" ? std::string("T=") + p : std::string(p);
     if (!r.receivers.empty()) s += " " + r.receivers;
     return s;
 }
@@ -797,6 +802,31 @@ StudyResult runStudy(const StudyOptions& options) {
                 if (!blindWarning.empty()) warned.insert(warned.begin(), blindWarning);
                 record(run, f, warned);
             }
+        }
+        // adaptive (analytic/adaptive.h): its parameter is the tolerance asked of each entry, its note the
+        // bound it stated (max over entries), which the fit compares with the measured error.
+        for (double tolerance : sweep.adaptiveTolerances) {
+            AdaptiveOptions ao;
+            ao.tolerance = tolerance;
+            AdaptiveStats stats;
+            Matrix f;
+            StudyRun run;
+            run.method = "adaptive";
+            run.parameter = tolerance;
+            run.seconds = timeRuns(
+                [&] {
+                    AdaptiveResult r = computeAdaptiveMatrix(scene, ao);
+                    stats = r.stats;
+                    return std::move(r.f);
+                },
+                f);
+            char text[160];
+            std::snprintf(text, sizeof text, "stated bound %.3g; %zu obstructed pairs, %zu unconverged", stats.maxBound,
+                          stats.obstructedPairs, stats.unconvergedPairs);
+            run.note = text;
+            std::vector<std::string> warned;
+            if (stats.unconvergedPairs > 0) warned.push_back("obstructed pairs reached the refinement limit");
+            record(run, f, warned);
         }
 
 #ifdef FF_WITH_EMBREE

@@ -19,11 +19,11 @@ std::vector<std::string> studySuiteScenes(const std::string& suite);
 
 struct StudyRun {
     std::string scene;      // builtin spec
-    // exact, quadrature, contour, contour+visibility, hemicube, plane(a=10), plane(a=3), montecarlo,
-    // auto; "receivers": exact rows (with exact point visibility where patches may hide one another)
+    // exact, quadrature, contour, adaptive, contour+visibility, hemicube, plane(a=10), plane(a=3),
+    // montecarlo, auto; "receivers": exact rows (with exact point visibility where patches may hide one another)
     // at the receiving points, the receiver rule's own error (the floor under the point methods)
     std::string method;
-    // order, N, rays per receiver, K (contour+visibility), the tolerance (auto), 0 (exact), or
+    // order, N, rays per receiver, K (contour+visibility), the tolerance (adaptive, auto), 0 (exact), or
     // (receivers) the number of receivers
     double parameter = 0;
     std::string receivers;  // receiver rule of the point methods, "" for the pair methods
@@ -42,7 +42,7 @@ struct StudyRun {
     // (tolerance not met, or more than kAutoCostSlack times the cheapest single method that met it).
     // "; "-separated, "" when none.
     std::string warnings;
-    std::string note;  // auto: what it chose; else ""
+    std::string note;  // auto: what it chose; adaptive: the bound it stated; else ""
 };
 
 // The reference of one scene: the exact matrix where nothing can occlude, else exact minus the hidden

@@ -496,7 +496,7 @@ TEST(CliAuto, OccludedPairsGetAVisibilityMethodAndTheCandidatesAreListed) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto a = nlohmann::json::parse(slurp(dir + "/r.json"))["auto"];
     EXPECT_EQ(a["pairs"]["may_be_occluded"], 1);  // floor-target, across the blocker
-    ASSERT_EQ(a["candidates_for_occluded_pairs"].size(), 4u);
+    ASSERT_EQ(a["candidates_for_occluded_pairs"].size(), 5u);
     for (const auto& c : a["candidates_for_occluded_pairs"]) {
         EXPECT_TRUE(c.contains("predicted_error") && c.contains("predicted_seconds") && c.contains("basis")) << c;
     }

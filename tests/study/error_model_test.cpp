@@ -117,6 +117,22 @@ TEST(ErrorModel, FeaturesFlagWhatTheCullerFlags) {
     EXPECT_FALSE(convex.mayOcclude);
 }
 
+// The chosen candidate is the cheapest of those that are available and predicted to meet the
+// tolerance; the layers a build lacks leave their candidates unavailable, with the layer's note, and
+// adaptive (no layer) is always there, so the flagged pairs always get a visibility method.
+void expectCheapestAvailable(const AutoPlan& plan, const char* what) {
+    ASSERT_FALSE(plan.occluded.method.empty()) << what;
+    for (const AutoCandidate& c : plan.candidates) {
+        EXPECT_GT(c.predictedSeconds, 0.0) << what << " " << c.method;
+        if (c.method == plan.occluded.method) {
+            EXPECT_TRUE(c.available) << what << " " << c.method;
+        }
+        if (c.available && c.meetsTolerance && plan.occluded.meetsTolerance) {
+            EXPECT_LE(plan.occluded.predictedSeconds, c.predictedSeconds) << what << " " << c.method;
+        }
+    }
+}
+
 TEST(ErrorModel, CandidatesFollowTheLayers) {
     const SceneFeatures f = sceneFeatures(makeBuiltinScene("builtin:cornell?n=2&blocks=1"));
     AutoLayers none;
@@ -124,36 +140,34 @@ TEST(ErrorModel, CandidatesFollowTheLayers) {
     none.raysNote = "test: no rays";
     none.note = "test: no layers";
     const AutoPlan blind = planAuto(f, 1e-2, none);
-    EXPECT_TRUE(blind.occluded.method.empty());
-    EXPECT_FALSE(blind.meetsTolerance);
-    EXPECT_NE(blind.reason.find("no visibility method"), std::string::npos) << blind.reason;
+    EXPECT_EQ(blind.occluded.method, "adaptive") << blind.reason;
+    EXPECT_TRUE(blind.meetsTolerance) << blind.reason;
     for (const AutoCandidate& c : blind.candidates) {
+        if (c.method == "adaptive") continue;
         EXPECT_FALSE(c.available) << c.method;
         const bool rayCast = c.method == "montecarlo" || c.method == "contour+visibility";
         EXPECT_EQ(c.basis, rayCast ? "test: no rays" : "test: no GL") << c.method;
     }
+    expectCheapestAvailable(blind, "none");
 
     AutoLayers rays;
     rays.rays = true;
     const AutoPlan r = planAuto(f, 1e-2, rays);
-    EXPECT_TRUE(r.occluded.method == "montecarlo" || r.occluded.method == "contour+visibility") << r.occluded.method;
+    EXPECT_NE(r.occluded.method, "hemicube");
+    EXPECT_NE(r.occluded.method, "plane");
+    expectCheapestAvailable(r, "rays");
     AutoLayers gl;
     gl.gl = true;
     const AutoPlan g = planAuto(f, 1e-2, gl);
-    EXPECT_TRUE(g.occluded.method == "hemicube" || g.occluded.method == "plane") << g.occluded.method;
+    EXPECT_NE(g.occluded.method, "montecarlo");
+    EXPECT_NE(g.occluded.method, "contour+visibility");
+    expectCheapestAvailable(g, "gl");
 
-    // Every candidate is listed with its prediction; the chosen one is the cheapest of those that are
-    // available and predicted to meet the tolerance.
     AutoLayers all;
     all.gl = all.rays = true;
     const AutoPlan a = planAuto(f, 1e-2, all);
-    ASSERT_EQ(a.candidates.size(), 4u);
-    for (const AutoCandidate& c : a.candidates) {
-        EXPECT_GT(c.predictedSeconds, 0.0) << c.method;
-        if (c.available && c.meetsTolerance) {
-            EXPECT_LE(a.occluded.predictedSeconds, c.predictedSeconds) << c.method;
-        }
-    }
+    ASSERT_EQ(a.candidates.size(), 5u);
+    expectCheapestAvailable(a, "all");
     EXPECT_TRUE(a.meetsTolerance) << a.reason;
 }
 
@@ -163,6 +177,7 @@ TEST(ErrorModel, OnlyGaussReceiversAreModelled) {
     gl.gl = true;
     const std::vector<AutoCandidate> c = occludedCandidates(f, 1e-2, gl, "centroid");
     for (const AutoCandidate& x : c) {
+        if (x.method == "adaptive") continue;  // no receivers
         EXPECT_FALSE(x.available) << x.method;
         if (x.method == "hemicube") {
             EXPECT_NE(x.basis.find("not modelled"), std::string::npos) << x.basis;
