@@ -5,7 +5,7 @@
     python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/study/error_model_fit.h
 
 From the study (DIR/study.csv and DIR/study.json): the receiver rule's error where patches may hide one
-another, each point method's excess over that floor, contour+visibility's error, and every cost. From
+another, each point method's excess over that floor, contour+visibility's and adaptive's error, and every cost. From
 `formfactor compute` runs on calibration scenes (two squares sharing an edge at 10..170 degrees, apart
 by a gap): the contour rule's error per pair class. Plain Python 3, no packages.
 """
@@ -160,6 +160,33 @@ def main():
                   for r in cv if r["method"] == "contour+visibility" and r["parameter"] >= 8])
     setup = meta["setup_seconds"]
 
+    # adaptive, per tolerance asked (coarsest first): the max over every scene of its error plus the
+    # reference's, the largest measured error over its stated bound (the run's note), and its cost
+    # a + b pairs over the scenes nothing can occlude, plus per flagged pair the median over the
+    # occluded scenes of what is left.
+    ad = [r for r in runs if r["method"] == "adaptive"]
+    ad_tolerances = sorted({r["parameter"] for r in ad}, reverse=True)
+    def ad_max(t, want_occluded):
+        vals = [r["max_abs_error"] + r["reference_error"] for r in ad
+                if r["parameter"] == t and (r["scene"] in occluded) == want_occluded]
+        return max(vals) if vals else float("inf")
+    ad_error = [ad_max(t, True) for t in ad_tolerances]
+    ad_open_error = [ad_max(t, False) for t in ad_tolerances]
+    over_bound = 0.0
+    for r in ad:
+        bound = float(r["note"].split("stated bound ")[1].split(";")[0])
+        if bound > 0.0:
+            over_bound = max(over_bound, r["max_abs_error"] / bound)
+    ad_setup, ad_pair, ad_flagged = [], [], []
+    for t in ad_tolerances:
+        open_runs = [r for r in ad if r["parameter"] == t and r["scene"] not in occluded]
+        a, b = fit_line([features[r["scene"]]["pairs"] for r in open_runs], [r["seconds"] for r in open_runs])
+        left = [max(0.0, r["seconds"] - a - b * features[r["scene"]]["pairs"]) / features[r["scene"]]["flagged_pairs"]
+                for r in ad if r["parameter"] == t and r["scene"] in occluded]
+        ad_setup.append(a)
+        ad_pair.append(b)
+        ad_flagged.append(median(left) if left else float("inf"))
+
     # Contour per pair class (calibration scenes, unit squares).
     orders = [1, 2, 4, 8, 16]
     angles = [10, 30, 60, 120, 150, 170]
@@ -201,6 +228,14 @@ def main():
     o.append("// contour+visibility's max error on the occluded scenes (exact on the cleared pairs).")
     o.append("inline constexpr int kVisibilitySamples[] = {%s};" % ", ".join(str(k) for k in samples))
     o.append("inline constexpr double kContourVisibilityError[] = %s;" % cxx(cv_error))
+    o.append("// adaptive (the whole matrix, exact shadow clipping) at each tolerance asked: the max over the suite's")
+    o.append("// scenes where patches may hide one another (kAdaptiveError) and over the others (kAdaptiveOpenError)")
+    o.append("// of its measured error plus the reference's stated error, and the largest ratio of a run's max error")
+    o.append("// to the max bound it stated.")
+    o.append("inline constexpr double kAdaptiveTolerances[] = {%s};" % ", ".join("%g" % t for t in ad_tolerances))
+    o.append("inline constexpr double kAdaptiveError[] = %s;" % cxx(ad_error))
+    o.append("inline constexpr double kAdaptiveOpenError[] = %s;" % cxx(ad_open_error))
+    o.append("inline constexpr double kAdaptiveErrorOverBound = %.3g;" % up(over_bound))
     o.append("")
     o.append("// contour, order 1, 2, 4, 8, 16: two unit squares sharing an edge at an included angle (hinge),")
     o.append("// at exactly 90 degrees (perpendicular-squares: much smaller, a cancellation of that angle alone),")
@@ -230,6 +265,11 @@ def main():
     o.append("inline constexpr double kPlaneReceiver[] = {%.3g, %.3g};" % plane)
     o.append("inline constexpr double kMonteCarloReceiver[] = {%.3g, %.3g};" % mc)
     o.append("inline constexpr double kVisibilityRaySeconds = %.3g;" % ray)
+    o.append("// adaptive: a + b pairs per tolerance over the scenes nothing can occlude, plus per pair the culler")
+    o.append("// flags (median over the occluded scenes of what is left per flagged pair).")
+    o.append("inline constexpr double kAdaptiveSetupSeconds[] = {%s};" % ", ".join("%.3g" % v for v in ad_setup))
+    o.append("inline constexpr double kAdaptivePairSeconds[] = {%s};" % ", ".join("%.3g" % v for v in ad_pair))
+    o.append("inline constexpr double kAdaptiveObstructedPairSeconds[] = %s;" % cxx(ad_flagged))
     o.append("inline constexpr double kGlSetupSeconds = %.3g;" % setup["gl"])
     o.append("inline constexpr double kRaySetupSeconds = %.3g;" % setup["rays"])
     o.append("")

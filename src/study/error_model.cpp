@@ -235,9 +235,13 @@ constexpr size_t kAdaptiveRows = std::size(fit::kAdaptiveTolerances);
 // else what the study measured at t. Between two measured tolerances the larger of their errors,
 // since the error need not fall with t (the occluded Cornell box: 1.2e-3 at both 1e-3 and 1e-4, 3e-5
 // at 1e-5); coarser than the table, t times the coarsest row's ratio; finer, not modelled.
-double adaptiveError(double t) {
+// `occluded`: the scene has flagged pairs, which the shadow clipping computes; else adaptive runs its
+// unobstructed rules alone, measured apart (kAdaptiveOpenError).
+double adaptiveError(double t, bool occluded) {
     const auto& ts = fit::kAdaptiveTolerances;
-    const auto& e = fit::kAdaptiveError;
+    double e[kAdaptiveRows];
+    for (size_t k = 0; k < kAdaptiveRows; ++k)
+        e[k] = occluded ? std::max(fit::kAdaptiveError[k], fit::kAdaptiveOpenError[k]) : fit::kAdaptiveOpenError[k];
     if (t > ts[0]) return t * std::max(1.0, e[0] / ts[0]);
     for (size_t k = 0; k < kAdaptiveRows; ++k) {
         if (t == ts[k]) return std::max(t, e[k]);
@@ -498,8 +502,10 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
 AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance) {
     AutoCandidate c;
     c.method = "adaptive";
-    c.basis = "max of the run tolerance and the error measured there on the suite (study); its stated bound is "
-              "an estimate, exceeded on the occluded Cornell box";
+    c.basis = std::string("max of the run tolerance and the error measured there (study: scenes ") +
+              (features.flaggedPairs > 0 ? "where patches may hide others" : "nothing can occlude") +
+              "); its stated bound is an estimate: the suite's max error reached " +
+              format("%.3g", fit::kAdaptiveErrorOverBound) + "x its max bound";
     // Run tolerances: T itself (within adaptive's range) and every measured one below it.
     std::vector<double> runs{std::clamp(tolerance, 1e-13, 0.1)};
     for (double t : fit::kAdaptiveTolerances)
@@ -508,7 +514,7 @@ AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance)
     bool haveMeeting = false;
     double bestError = kInf, bestSeconds = kInf;
     for (double t : runs) {
-        const double e = adaptiveError(t);
+        const double e = adaptiveError(t, features.flaggedPairs > 0);
         // Below T, the run at T comes first (its check may spare the run at t): both counted.
         const double seconds = adaptiveSeconds(features, t) + (t < first ? adaptiveSeconds(features, first) : 0.0);
         const bool meets = e <= tolerance;

@@ -12,8 +12,8 @@
 //     Carlo as the receiver rule's error there (tabulated by gauss:K) plus the method's own excess over
 //     that floor (tabulated by N or rays); contour+visibility tabulated by K; adaptive (the whole
 //     matrix, exact shadow clipping) at a run tolerance t as the larger of t, the per-entry target its
-//     stated bounds meet, and the error the study measured at t (max over the suite's scenes, the
-//     reference's error added): its stated bound is an estimate that the occluded Cornell box
+//     stated bounds meet, and the error the study measured at t (max over the suite's occluded scenes,
+//     or over the others for a scene with no flagged pair, the reference's error added): its stated bound is an estimate that the occluded Cornell box
 //     exceeds (an entry 1.3e-3 off at bounds of 2.6e-5, at every tolerance from 1e-3 to 1e-4), so the
 //     measurement, not the bound, sets the margin. Where that asks for t < T, adaptive runs at T first
 //     and keeps it if every pair converged and the bound is within T (measured there: error ≤ 0.1 of

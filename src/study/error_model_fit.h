@@ -1,7 +1,7 @@
 // auto's measured error and cost tables (study/error_model.h). Generated, do not edit: refit with
 //   ./build/src/formfactor study --suite default --output study-results
 //   python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/study/error_model_fit.h
-// Fitted 2026-12-13 from the default suite (472 runs, formfactor 0.1.0) on the 2-core build machine (Release,
+// Fitted 2026-12-13 from the default suite (512 runs, formfactor 0.1.0) on the 2-core build machine (Release,
 // llvmpipe); costs are seconds there with all threads. Errors are max |F - F_reference| per entry.
 #pragma once
 #include <limits>
@@ -27,11 +27,13 @@ inline constexpr double kMonteCarloExcess[] = {0.0186, 0.00438, 0.000547, 0.0001
 inline constexpr int kVisibilitySamples[] = {2, 4, 8, 16, 32};
 inline constexpr double kContourVisibilityError[] = {0.0279, 0.0152, 0.00762, 0.00274, 0.00128};
 // adaptive (the whole matrix, exact shadow clipping) at each tolerance asked: the max over the suite's
-// scenes of its measured error plus the reference's stated error, and the largest ratio of its measured
-// error to the bound it stated.
+// scenes where patches may hide one another (kAdaptiveError) and over the others (kAdaptiveOpenError)
+// of its measured error plus the reference's stated error, and the largest ratio of a run's max error
+// to the max bound it stated.
 inline constexpr double kAdaptiveTolerances[] = {0.01, 0.001, 0.0001, 1e-05, 1e-06};
-inline constexpr double kAdaptiveError[] = {0.00802, 0.00123, 0.00127, 3.65e-05, 9.99e-05};
-inline constexpr double kAdaptiveErrorOverBound = 497;
+inline constexpr double kAdaptiveError[] = {0.00802, 0.00123, 0.00127, 3.64e-05, 0.0001};
+inline constexpr double kAdaptiveOpenError[] = {0.000151, 4.23e-05, 1.55e-06, 3.83e-07, 3.1e-08};
+inline constexpr double kAdaptiveErrorOverBound = 6.12;
 
 // contour, order 1, 2, 4, 8, 16: two unit squares sharing an edge at an included angle (hinge),
 // at exactly 90 degrees (perpendicular-squares: much smaller, a cancellation of that angle alone),
@@ -73,19 +75,19 @@ inline constexpr double kPerpendicularSeparatedError[][5] = {
 // contour: per point evaluation (median over the runs of order >= 4); the point methods per
 // receiver a + b N^2 (a + b rays), fitted; contour+visibility per ray beyond exact (median, K >= 8);
 // set-up: a GL context with the scene uploaded, an Embree scene (median over the scenes).
-inline constexpr double kExactNearPairSeconds = 2.31e-06;
-inline constexpr double kExactFarPairSeconds = 2.49e-05;
-inline constexpr double kContourPointSeconds = 3e-07;
-inline constexpr double kHemicubeReceiver[] = {1.54e-05, 4.39e-09};
-inline constexpr double kPlaneReceiver[] = {8.35e-06, 1.31e-09};
-inline constexpr double kMonteCarloReceiver[] = {4.35e-06, 4.71e-08};
-inline constexpr double kVisibilityRaySeconds = 1.7e-07;
+inline constexpr double kExactNearPairSeconds = 2.27e-06;
+inline constexpr double kExactFarPairSeconds = 2.29e-05;
+inline constexpr double kContourPointSeconds = 1.75e-07;
+inline constexpr double kHemicubeReceiver[] = {1.77e-05, 6.51e-09};
+inline constexpr double kPlaneReceiver[] = {1.13e-05, 1.59e-09};
+inline constexpr double kMonteCarloReceiver[] = {5.9e-06, 3.68e-08};
+inline constexpr double kVisibilityRaySeconds = 6.61e-08;
 // adaptive: a + b pairs per tolerance over the scenes nothing can occlude, plus per pair the culler
 // flags (median over the occluded scenes of what is left per flagged pair).
-inline constexpr double kAdaptiveSetupSeconds[] = {0.0003, 0.0003, 0.0003, 0.0003, 0.0003};
-inline constexpr double kAdaptivePairSeconds[] = {4e-06, 5e-06, 8e-06, 1e-05, 1.2e-05};
-inline constexpr double kAdaptiveObstructedPairSeconds[] = {0.0008, 0.002, 0.0068, 0.04, 0.04};
-inline constexpr double kGlSetupSeconds = 0.0463;
-inline constexpr double kRaySetupSeconds = 0.000527;
+inline constexpr double kAdaptiveSetupSeconds[] = {4e-05, 3.96e-05, 3.91e-05, 3.9e-05, 3.85e-05};
+inline constexpr double kAdaptivePairSeconds[] = {9.41e-07, 1.49e-06, 2.15e-06, 2.8e-06, 3.54e-06};
+inline constexpr double kAdaptiveObstructedPairSeconds[] = {0.00091, 0.00219, 0.00762, 0.039, 0.0205};
+inline constexpr double kGlSetupSeconds = 0.0331;
+inline constexpr double kRaySetupSeconds = 0.00169;
 
 }  // namespace ff::fit

@@ -185,6 +185,44 @@ TEST(ErrorModel, OnlyGaussReceiversAreModelled) {
     }
 }
 
+// A blocker configuration the study does not run (h = 0.25), against its closed form (the floor sees
+// the target less the blocker: tests/study/occluded_reference_test) and exact on the pairs nothing
+// blocks. At 1e-4 no visibility table but adaptive's reaches T (the point methods' gauss:8 floor and
+// contour+visibility at K = 32 stop near 1e-3), so adaptive must be the choice, and at 1e-3 it must be
+// wherever it is the only candidate predicted to; either way the matrix meets T, and adaptive's
+// first run is at T itself.
+TEST(ErrorModel, AutoTakesAdaptiveWhereOnlyItMeetsTheTolerance) {
+    const Scene s = makeBuiltinScene("builtin:blocker?h=0.25&z=1.5");
+    const auto& p = s.patches;
+    Matrix oracle = computePairMatrix(s, PairOptions{});
+    const double visible = exactAreaFormFactor(p[2].vertices, p[2].normal, p[0].vertices, p[0].normal) -
+                           exactAreaFormFactor(p[2].vertices, p[2].normal, p[1].vertices, p[1].normal);
+    oracle(2, 0) = visible / p[2].area;
+    oracle(0, 2) = visible / p[0].area;
+    for (double t : {1e-3, 1e-4}) {
+        AutoOptions o;
+        o.tolerance = t;
+        const AutoResult r = computeAuto(s, o);
+        size_t othersMeeting = 0;
+        for (const AutoCandidate& c : r.plan.candidates)
+            othersMeeting += c.method != "adaptive" && c.available && c.meetsTolerance;
+        if (t == 1e-4) {
+            EXPECT_EQ(othersMeeting, 0u) << r.plan.reason;
+        }
+        if (othersMeeting == 0) {
+            EXPECT_EQ(r.plan.occluded.method, "adaptive") << r.plan.reason;
+        }
+        EXPECT_TRUE(r.plan.meetsTolerance) << r.plan.reason;
+        EXPECT_LE(maxDifference(r.f, oracle), t) << "T=" << t << ": " << r.plan.reason;
+        if (r.plan.occluded.method == "adaptive") {
+            const auto& runs = r.report["ran"]["adaptive_runs"];
+            ASSERT_FALSE(runs.empty()) << r.report.dump();
+            EXPECT_EQ(runs[0]["tolerance"].get<double>(), t);
+            EXPECT_TRUE(runs.back()["kept"].get<bool>());
+        }
+    }
+}
+
 TEST(ErrorModel, BadToleranceIsAnInputError) {
     const Scene s = makeBuiltinScene("builtin:cube");
     for (double t : {0.0, -1e-3, double(INFINITY), double(NAN)}) {

@@ -114,11 +114,11 @@ TEST_F(QuickStudy, CsvHasOneFiniteRowPerRun) {
     }
     EXPECT_EQ(rows, result_->runs.size());
     // Per scene where nothing can occlude: the receiver rule's floor, exact, quadrature and contour 5
-    // orders each, auto at 3 tolerances; hemicube and plane 4 N each with GL; montecarlo 3 ray counts
+    // orders each, adaptive and auto at 3 tolerances each; hemicube and plane 4 N each with GL; montecarlo 3 ray counts
     // with Embree. The blocker (patches hide others): the floors of gauss:2, 4 and 8, exact,
-    // quadrature and contour, auto; with GL hemicube and plane 4 N × 3 rules; with Embree
+    // quadrature and contour, adaptive, auto; with GL hemicube and plane 4 N × 3 rules; with Embree
     // contour+visibility K = 2..32 and montecarlo 7 runs.
-    size_t open = 1 + 1 + 10 + 3, occluded = 3 + 1 + 10 + 3;
+    size_t open = 1 + 1 + 10 + 3 + 3, occluded = 3 + 1 + 10 + 3 + 3;
 #ifdef FF_WITH_GL
     open += 8;
     occluded += 24;
