@@ -194,8 +194,9 @@ void separatedErrors(double gapOverRadius, std::array<double, kContourOrders.siz
 }
 
 // Beyond this gap over radius both separated tables are at their last row.
-constexpr double kLastSeparation = std::max(fit::kParallelSeparations[std::size(fit::kParallelSeparations) - 1],
-                                            fit::kPerpendicularSeparations[std::size(fit::kPerpendicularSeparations) - 1]);
+constexpr double kLastSeparation =
+    std::max(fit::kParallelSeparations[std::size(fit::kParallelSeparations) - 1],
+             fit::kPerpendicularSeparations[std::size(fit::kPerpendicularSeparations) - 1]);
 
 // Table lookup for the point methods: the entry of the largest tabulated parameter ≤ p, or infinity.
 template <size_t N>
@@ -262,7 +263,7 @@ double adaptiveSeconds(const SceneFeatures& f, double t) {
         while (t < ts[k + 1]) ++k;
         w = std::log(t / ts[k]) / std::log(ts[k + 1] / ts[k]);
     }
-    const auto at = [&](const double (&c)[kAdaptiveRows]) {
+    const auto at = [&](const double(&c)[kAdaptiveRows]) {
         if (w == 0.0) return c[k];
         if (!(c[k] > 0.0) || !(c[k + 1] > 0.0)) return (1.0 - w) * c[k] + w * c[k + 1];
         return std::exp((1.0 - w) * std::log(c[k]) + w * std::log(c[k + 1]));
@@ -271,7 +272,9 @@ double adaptiveSeconds(const SceneFeatures& f, double t) {
            double(f.flaggedPairs) * at(fit::kAdaptiveObstructedPairSeconds);
 }
 
-bool computesWholeMatrix(const std::string& method) { return method == "contour+visibility" || method == "adaptive"; }
+bool computesWholeMatrix(const std::string& method) {
+    return method == "contour+visibility" || method == "adaptive";
+}
 
 }  // namespace
 
@@ -325,7 +328,7 @@ SceneFeatures sceneFeatures(const Scene& scene) {
                 // beyond the tables' last separation for both patches, the tables' answer is the same
                 // for either, and the distance query (half the features' time) is not needed.
                 const double sphereGap = centres - p[i].radius - p[j].radius;
-                const double d = pf.flagged || touching              ? 0.0
+                const double d = pf.flagged || touching                 ? 0.0
                                  : sphereGap >= kLastSeparation * scale ? sphereGap
                                                                         : polygonDistance(edges[i], edges[j]);
                 std::array<double, kContourOrders.size()> e;
@@ -337,7 +340,8 @@ SceneFeatures sceneFeatures(const Scene& scene) {
                     separatedErrors(d / p[i].radius, e);
                     separatedErrors(d / p[j].radius, e);
                 } else if (edge) {
-                    for (size_t k = 0; k < kContourOrders.size(); ++k) e[k] = touchingError(degrees, k, std::abs(c) < 1e-12);
+                    for (size_t k = 0; k < kContourOrders.size(); ++k)
+                        e[k] = touchingError(degrees, k, std::abs(c) < 1e-12);
                 }
                 for (size_t k = 0; k < kContourOrders.size(); ++k) pf.contourError[k] = roundedUp(e[k]);
             }

@@ -19,14 +19,14 @@
 #include "analytic/adaptive.h"
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
-#include "study/auto_method.h"
-#include "study/error_model.h"
-#include "study/occluded_reference.h"
 #include "core/error.h"
 #include "core/matrix.h"
 #include "core/receivers.h"
 #include "core/row_estimator.h"
 #include "io/scene_loader.h"
+#include "study/auto_method.h"
+#include "study/error_model.h"
+#include "study/occluded_reference.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
 #endif
@@ -363,8 +363,9 @@ bool metTolerance(const StudyRun& r, double tolerance) { return r.maxAbsError + 
 std::string familyOf(const StudyRun& r) { return r.method; }
 
 const std::vector<std::string>& summaryFamilies() {
-    static const std::vector<std::string> f = {"exact",    "contour",     "quadrature", "adaptive",   "contour+visibility",
-                                               "hemicube", "plane(a=10)", "plane(a=3)", "montecarlo", "auto"};
+    static const std::vector<std::string> f = {
+        "exact",    "contour",     "quadrature", "adaptive",   "contour+visibility",
+        "hemicube", "plane(a=10)", "plane(a=3)", "montecarlo", "auto"};
     return f;
 }
 
