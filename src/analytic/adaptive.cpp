@@ -186,8 +186,12 @@ struct ShadowPair {
         double maxHeight;
         bool skipBackFacing = false;  // a face of a closed solid whose R+ holds the viewpoints
         int hider = -1;               // its convex solid (ClosedSolids::convexShell), else unique to it
+        Vec3 centre{0.0};             // bounding sphere of `vertices`
+        double radius = 0.0;
     };
     std::vector<Prepared> prepared;
+    Vec3 targetCentre{0.0};  // bounding sphere of `target`
+    double targetRadius = 0.0;
     double lengthTolerance;  // absolute, scene units
     // Back-face skipping (core/closed_solids.h): the scene's patches and solids, with the viewpoints'
     // patch; null without them.
@@ -254,12 +258,36 @@ void prepareBlockers(ShadowPair& pair) {
         }
         if (lo >= pair.lengthTolerance) {
             pair.prepared.push_back({b, b->vertices, hi, skip, hider});
-            continue;
+        } else {
+            clipToSlab(b->vertices, q.centroid, q.normal, pair.lengthTolerance,
+                       std::numeric_limits<double>::infinity(), tmp, clipped);
+            if (clipped.size() < 3) continue;
+            pair.prepared.push_back({b, clipped, hi, skip, hider});
         }
-        clipToSlab(b->vertices, q.centroid, q.normal, pair.lengthTolerance, std::numeric_limits<double>::infinity(),
-                   tmp, clipped);
-        if (clipped.size() >= 3) pair.prepared.push_back({b, clipped, hi, skip, hider});
+        ShadowPair::Prepared& prep = pair.prepared.back();
+        for (const Vec3& v : prep.vertices) prep.centre += v;
+        prep.centre /= double(prep.vertices.size());
+        for (const Vec3& v : prep.vertices) prep.radius = std::max(prep.radius, length(v - prep.centre));
     }
+    // The target's bounding sphere, for the per-viewpoint cone test.
+    pair.targetCentre = Vec3{0.0};
+    for (const Vec3& v : pair.target) pair.targetCentre += v;
+    if (!pair.target.empty()) pair.targetCentre /= double(pair.target.size());
+    pair.targetRadius = 0.0;
+    for (const Vec3& v : pair.target) pair.targetRadius = std::max(pair.targetRadius, length(v - pair.targetCentre));
+}
+
+// Whether the cones from x around two spheres can share a direction: the angle between the centres
+// against the sum of the half-angles, in cosines (no trigonometry), with 1e-9 of slack.
+bool conesMayOverlap(const Vec3& x, const Vec3& c1, double r1, const Vec3& c2, double r2) {
+    const Vec3 u = c1 - x, w = c2 - x;
+    const double lu = length(u), lw = length(w);
+    if (!(lu > r1) || !(lw > r2)) return true;
+    const double s1 = r1 / lu, s2 = r2 / lw;
+    const double k1 = std::sqrt(1.0 - s1 * s1), k2 = std::sqrt(1.0 - s2 * s2);
+    const double cosSum = k1 * k2 - s1 * s2;  // cos(β1 + β2), both half-angles below π/2
+    if (cosSum <= -1.0 + 1e-9) return true;
+    return dot(u, w) / (lu * lw) >= cosSum - 1e-9;
 }
 
 // What a viewpoint saw: bits of kShadowed (some of q hidden), kVisible (some of q left).
@@ -288,6 +316,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
         if (std::abs(side) <= tol) continue;
         // Seen from behind, a closed solid's face is never the first it meets (core/closed_solids.h).
         if (prep.skipBackFacing && side < 0.0) continue;
+        if (!conesMayOverlap(x, prep.centre, prep.radius, pair.targetCentre, pair.targetRadius)) continue;
         // Only the part between q's plane and x can block a ray from x to q.
         if (prep.maxHeight < height - tol) {
             s.clipped.assign(prep.vertices.begin(), prep.vertices.end());
