@@ -932,6 +932,8 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         total.shadowEvaluations += row.shadowEvaluations;
     };
     forEachRowParallel(obstructed.size(), options.threads, nullptr, solve);
+    // In an enclosure (core/closed_solids.h) a row below 1 - T/2 is as wrong as one above 1 + T/2.
+    const bool enclosed = ctx.solids && ctx.solids->enclosed();
     for (int round = 0; round < kRepairRounds && !obstructed.empty(); ++round) {
         std::vector<double> sum(n, 0.0);
         for (size_t i = 0; i < n; ++i)
@@ -942,7 +944,11 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         std::vector<size_t> redo;
         for (size_t k = 0; k < obstructed.size(); ++k) {
             const auto [i, j] = obstructed[k];
-            if (sum[i] > 1.0 + kRowSlack * tolerance || sum[j] > 1.0 + kRowSlack * tolerance) {
+            auto off = [&](size_t r) {
+                return sum[r] > 1.0 + kRowSlack * tolerance ||
+                       (enclosed && sum[r] < 1.0 - kRowSlack * tolerance);
+            };
+            if (off(i) || off(j)) {
                 share[k] *= kRepairFactor;
                 redo.push_back(k);
             }

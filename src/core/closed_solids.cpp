@@ -141,6 +141,7 @@ ClosedSolids::ClosedSolids(const Scene& scene) {
     }
     count_ = groups.size();
     positive_.assign(n * count_, 0);
+    std::vector<size_t> inward;
     for (size_t c = 0; c < count_; ++c) {
         const auto& list = groups[c];
         for (size_t i : list) component_[i] = static_cast<int>(c);
@@ -152,6 +153,7 @@ ClosedSolids::ClosedSolids(const Scene& scene) {
             size = std::max(size, length(p[i].centroid - p[list[0]].centroid) + p[i].radius);
         }
         const bool outward = volume > 0.0;
+        if (!outward) inward.push_back(c);
 
         for (size_t i = 0; i < n; ++i) {
             if (component_[i] == static_cast<int>(c)) {
@@ -166,6 +168,14 @@ ClosedSolids::ClosedSolids(const Scene& scene) {
             // R+: outside an outward solid (w = 0), inside an inward one (w = 1).
             positive_[i * count_ + c] = (outward && rounded == 0.0) || (!outward && rounded == 1.0) ? 1 : 0;
         }
+    }
+    // Enclosed: every patch in a closed group and in the R+ of one inward group (a closed room).
+    bool allClosed = true;
+    for (size_t i = 0; i < n; ++i) allClosed = allClosed && component_[i] >= 0;
+    for (size_t c : inward) {
+        bool all = allClosed;
+        for (size_t i = 0; i < n && all; ++i) all = positive_[i * count_ + c] != 0;
+        enclosed_ = enclosed_ || all;
     }
 }
 

@@ -43,6 +43,10 @@ public:
     // between two hidden viewpoints to a target point crosses the chord of their blocking points). So
     // a target hidden at an element's corners by one shell alone is hidden from all of the element.
     int convexShell(size_t patch) const { return shell_[patch]; }
+    // Every patch lies in a closed group and inside one inward closed group (a closed room with closed
+    // solids in it): then a row of F can only sum to 1, less what faces touching it hide (none unless
+    // two patches lie face to face on one plane).
+    bool enclosed() const { return enclosed_; }
     size_t shellCount() const { return shells_; }
 
 private:
@@ -51,6 +55,7 @@ private:
     std::vector<uint8_t> positive_;  // [patch * count_ + group]: the patch lies in the group's R+
     std::vector<int> shell_;         // per patch: its convex shell, or -1
     size_t shells_ = 0;
+    bool enclosed_ = false;
     std::vector<Vec3> position_;     // per vertex id (matched by position)
     void findConvexShells(const std::vector<Patch>& patches,
                           const std::map<std::pair<int, int>, std::vector<int>>& edges, std::vector<int>& parent);

@@ -309,6 +309,36 @@ TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
             // Capped by the pair's unoccluded value as computed, itself within T of the closed form.
             ASSERT_LE(r.f.values[k], unoccluded.values[k] + t);
         }
+        // The room is closed: every row sums to 1 within T (the row repair recomputes the obstructed
+        // pairs of rows off by more than T/2).
+        for (size_t i = 0; i < n; ++i) {
+            double sum = 0.0;
+            for (size_t j = 0; j < n; ++j) sum += r.f(i, j);
+            EXPECT_NEAR(sum, 1.0, t) << "row " << i << " T=" << t;
+        }
+    }
+}
+
+// Blocks standing on the viewpoint patch (the Cornell box's, without bottoms): under them nothing is
+// seen, and the footprint's edge is a jump that no rule point need find (a corner of the tall block
+// reaches 0.017 into floor patch 3: F to the ceiling above was 1.8e-4 high). Two blocks together hide
+// the right wall from the floor beyond them (no one convex shell proves it). Against a 64×64
+// midpoint rule of the exact point oracle (its error ~1e-6 here: 64 against 256 differ by 1e-6).
+TEST(Adaptive, BlocksStandingOnTheViewpointPatch) {
+    const Scene s = makeBuiltinScene("builtin:cornell?n=2&blocks=1");
+    const double t = 1e-3;
+    const AdaptiveResult r = adaptive(s, t);
+    std::vector<const Patch*> blockers;
+    for (size_t k = 20; k < s.patches.size(); ++k) blockers.push_back(&s.patches[k]);  // the blocks' faces
+    ASSERT_EQ(blockers.size(), 10u);
+    std::vector<AreaSample> pts;
+    for (const auto& [i, j] : std::vector<std::pair<size_t, size_t>>{{3, 7}, {3, 18}, {1, 4}, {2, 16}, {2, 6}}) {
+        pts.clear();
+        polygonMidpointSamples(s.patches[i].vertices, s.patches[i].normal, 64, pts);
+        double g = 0.0;
+        for (const AreaSample& a : pts)
+            g += a.weight * visiblePointFactor(a.point, s.patches[i].normal, s.patches[j], blockers, 1e-12);
+        EXPECT_NEAR(r.f(i, j), g / s.patches[i].area, t) << i << " -> " << j;
     }
 }
 

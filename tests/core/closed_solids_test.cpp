@@ -53,6 +53,7 @@ TEST(ClosedSolids, BoxInsideARoomBothOrientations) {
             EXPECT_TRUE(solids.backFacesSkippable(i, j)) << i << " " << j;
         }
     }
+    EXPECT_TRUE(solids.enclosed());  // every row of this scene sums to 1
 }
 
 TEST(ClosedSolids, OpenBoxAndAPatchInsideABoxAreNotSkipped) {
@@ -71,6 +72,7 @@ TEST(ClosedSolids, OpenBoxAndAPatchInsideABoxAreNotSkipped) {
     EXPECT_EQ(solids.component(11), -1);
     EXPECT_FALSE(solids.backFacesSkippable(11, 5));  // inside: a ray may leave through a back face
     EXPECT_TRUE(solids.backFacesSkippable(0, 5));    // outside
+    EXPECT_FALSE(solids.enclosed());
 }
 
 TEST(ClosedSolids, SubdividedRoomWithBlockIsTwoClosedGroups) {
