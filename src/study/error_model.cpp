@@ -515,12 +515,17 @@ AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance)
     for (double t : fit::kAdaptiveTolerances)
         if (t < runs.front()) runs.push_back(t);
     const double first = runs.front();
-    bool haveMeeting = false;
+    bool haveMeeting = false, bestTries = false;
     double bestError = kInf, bestSeconds = kInf;
+    const double firstSeconds = adaptiveSeconds(features, first);
     for (double t : runs) {
         const double e = adaptiveError(t, features.flaggedPairs > 0);
-        // Below T, the run at T comes first (its check may spare the run at t): both counted.
-        const double seconds = adaptiveSeconds(features, t) + (t < first ? adaptiveSeconds(features, first) : 0.0);
+        // Below T, a run at T may come first (its check may spare the run at t): both counted. Only
+        // where it is the cheaper of the two: a try that costs more than the run at t saves nothing
+        // (obstructed pairs at 1e-4 cost more than at 1e-6, where the rules start one order higher).
+        const double tSeconds = adaptiveSeconds(features, t);
+        const bool tries = t < first && firstSeconds < tSeconds;
+        const double seconds = tSeconds + (tries ? firstSeconds : 0.0);
         const bool meets = e <= tolerance;
         const bool better = meets ? (!haveMeeting || seconds < bestSeconds)
                                   : (!haveMeeting && (e < bestError || (e == bestError && seconds < bestSeconds)));
@@ -528,13 +533,14 @@ AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance)
         haveMeeting |= meets;
         bestError = e;
         bestSeconds = seconds;
+        bestTries = tries;
         c.adaptiveTolerance = t;
     }
     c.predictedError = bestError;
     c.predictedSeconds = bestSeconds;
     c.meetsTolerance = haveMeeting;
     c.parameters = format("tolerance %.3g", c.adaptiveTolerance);
-    if (c.adaptiveTolerance < first) {
+    if (bestTries) {
         c.adaptiveFirstTolerance = first;
         c.parameters = format("tolerance %.3g", first) + " if every pair converges within it, else " + c.parameters;
     }

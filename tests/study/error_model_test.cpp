@@ -190,7 +190,7 @@ TEST(ErrorModel, OnlyGaussReceiversAreModelled) {
 // blocks. At 1e-4 no visibility table but adaptive's reaches T (the point methods' gauss:8 floor and
 // contour+visibility at K = 32 stop near 1e-3), so adaptive must be the choice, and at 1e-3 it must be
 // wherever it is the only candidate predicted to; either way the matrix meets T, and adaptive's
-// first run is at T itself.
+// first run is the plan's (at T when it tries T first).
 TEST(ErrorModel, AutoTakesAdaptiveWhereOnlyItMeetsTheTolerance) {
     const Scene s = makeBuiltinScene("builtin:blocker?h=0.25&z=1.5");
     const auto& p = s.patches;
@@ -217,7 +217,15 @@ TEST(ErrorModel, AutoTakesAdaptiveWhereOnlyItMeetsTheTolerance) {
         if (r.plan.occluded.method == "adaptive") {
             const auto& runs = r.report["ran"]["adaptive_runs"];
             ASSERT_FALSE(runs.empty()) << r.report.dump();
-            EXPECT_EQ(runs[0]["tolerance"].get<double>(), t);
+            // The first run is at T when the plan tries T first (it does where that try costs less
+            // than the finer run), else straight at the finer tolerance the plan names.
+            const AutoCandidate& a = r.plan.occluded;
+            const double first = a.adaptiveFirstTolerance > 0.0 ? a.adaptiveFirstTolerance : a.adaptiveTolerance;
+            if (a.adaptiveFirstTolerance > 0.0) {
+                EXPECT_EQ(a.adaptiveFirstTolerance, t);
+            }
+            EXPECT_LE(first, t);
+            EXPECT_EQ(runs[0]["tolerance"].get<double>(), first);
             EXPECT_TRUE(runs.back()["kept"].get<bool>());
         }
     }
