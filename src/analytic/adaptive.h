@@ -24,15 +24,21 @@
 // contour integral over the part of q outside every blocker's shadow cone from x. Each blocker, clipped
 // to the slab between q's plane and x, spans a convex cone of planes through x and its edges; q is cut
 // into convex pieces by those planes (View3D projects the blockers onto q's plane and clips there; the
-// planes through x never need a projection to infinity). o is refined four ways while two Gauss rules
-// (orders m and m+1; View3D: 7 and 13 points) differ by more than the element's share of the target, a
-// quarter of it where a shadow boundary crosses the element (kinks), down to maxDepth levels; elements
-// hidden at every rule point are accepted as 0 only when their corners are hidden too. The value is
-// clamped to [0, unobstructed], so no entry exceeds its unoccluded factor or 1. Stated error: the sum of
-// the accepted elements' differences (an estimate, not a proof: measured within T on the tests' room).
-// Targets per entry (View3D's eps · min area). Unobstructed rows then stay within 1e-5 at T = 1e-4; on
-// obstructed rooms the entries' errors share a sign and a row can exceed 1 + T (measured 1 + 2.2e-4 at
-// T = 1e-4 on a 4×4 room with a block): the CLI warns. Row-safe shares of T were measured 60-100x slower.
+// planes through x never need a projection to infinity). Faces of closed solids seen from behind are
+// skipped (core/closed_solids.h). o is first cut along the planes of blockers standing on it (under a
+// box nothing is seen: the jump then lies on element edges), then refined four ways, the element with
+// the largest indicator first, until the indicators add up to the pair's target: two Gauss rules' (orders
+// m and m+1; View3D: 7 and 13 points) difference, 4x that where a shadow boundary crosses (kinks), the
+// element's area times the range of its values where a corner sees what no rule point does. An element
+// hidden at every point is an exact 0 when one convex shell hides q at all its points (the hidden
+// viewpoints of a convex blocker form a convex set), else after two more levels. The value is clamped to
+// [0, unobstructed], so no entry exceeds its unoccluded factor or 1. Stated error: the sum of the
+// indicators (an estimate, not a proof: measured within it on the study's occluded scenes, up to 2.2x
+// over at T = 1e-2 on the Cornell box with blocks).
+// Targets per entry (View3D's eps · min area). Unobstructed rows then stay within 2e-5 at T = 1e-4; on
+// obstructed rooms the entries' errors share a sign, so rows above 1 + T/2 (and, in enclosures, below
+// 1 - T/2) get their obstructed pairs recomputed to 1/8 of the target, up to 3 rounds; the CLI warns
+// about rows still above 1 + T. (Row-safe shares of T from the start were measured 60-100x slower.)
 // Every unordered pair is computed once and stored in both directions (A_i F_ij == A_j F_ji to the
 // division), by rows over threads with no shared accumulation: results are identical for any count.
 #pragma once
