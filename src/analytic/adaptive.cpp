@@ -934,6 +934,10 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     forEachRowParallel(obstructed.size(), options.threads, nullptr, solve);
     // In an enclosure (core/closed_solids.h) a row below 1 - T/2 is as wrong as one above 1 + T/2.
     const bool enclosed = ctx.solids && ctx.solids->enclosed();
+    // A row whose excess a round did not cut by a tenth is left as it is: its error is not the
+    // refinement's (a feature the rules cannot see), and further rounds would only cost.
+    constexpr double kRepairProgress = 0.9;
+    std::vector<double> lastExcess(n, std::numeric_limits<double>::infinity());
     for (int round = 0; round < kRepairRounds && !obstructed.empty(); ++round) {
         std::vector<double> sum(n, 0.0);
         for (size_t i = 0; i < n; ++i)
@@ -941,14 +945,16 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
                 sum[i] += g(i, j) / p[i].area;
                 sum[j] += g(i, j) / p[j].area;
             }
+        std::vector<uint8_t> off(n, 0);
+        for (size_t r = 0; r < n; ++r) {
+            const double excess = std::max(sum[r] - 1.0, enclosed ? 1.0 - sum[r] : 0.0);
+            off[r] = excess > kRowSlack * tolerance && excess <= kRepairProgress * lastExcess[r];
+            lastExcess[r] = off[r] ? excess : -1.0;  // -1: never again
+        }
         std::vector<size_t> redo;
         for (size_t k = 0; k < obstructed.size(); ++k) {
             const auto [i, j] = obstructed[k];
-            auto off = [&](size_t r) {
-                return sum[r] > 1.0 + kRowSlack * tolerance ||
-                       (enclosed && sum[r] < 1.0 - kRowSlack * tolerance);
-            };
-            if (off(i) || off(j)) {
+            if (off[i] || off[j]) {
                 share[k] *= kRepairFactor;
                 redo.push_back(k);
             }
