@@ -37,7 +37,8 @@
 // over at T = 1e-2 on the Cornell box with blocks).
 // Targets per entry (View3D's eps · min area). Unobstructed rows then stay within 2e-5 at T = 1e-4; on
 // obstructed rooms the entries' errors share a sign, so rows above 1 + T/2 (and, in enclosures, below
-// 1 - T/2) get their obstructed pairs recomputed to 1/8 of the target, up to 3 rounds; the CLI warns
+// 1 - T/2) get their obstructed pairs recomputed to 1/8 of the target, up to 3 rounds while each cuts
+// the row's excess by a tenth; the CLI warns
 // about rows still above 1 + T. (Row-safe shares of T from the start were measured 60-100x slower.)
 // Every unordered pair is computed once and stored in both directions (A_i F_ij == A_j F_ji to the
 // division), by rows over threads with no shared accumulation: results are identical for any count.
