@@ -186,12 +186,10 @@ struct ShadowPair {
         double maxHeight;
         bool skipBackFacing = false;  // a face of a closed solid whose R+ holds the viewpoints
         int hider = -1;               // its convex solid (ClosedSolids::convexShell), else unique to it
-        Vec3 centre{0.0};             // bounding sphere of `vertices`
-        double radius = 0.0;
+        BoundingSphere sphere{Vec3{0.0}, 0.0};  // of `vertices`
     };
     std::vector<Prepared> prepared;
-    Vec3 targetCentre{0.0};  // bounding sphere of `target`
-    double targetRadius = 0.0;
+    BoundingSphere targetSphere{Vec3{0.0}, 0.0};  // of `target`
     double lengthTolerance;  // absolute, scene units
     // Back-face skipping (core/closed_solids.h): the scene's patches and solids, with the viewpoints'
     // patch; null without them.
@@ -234,6 +232,20 @@ void clipToSlab(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double
     if (out.size() < 3) out.clear();
 }
 
+// Heights of b's vertices above a's plane: lowest and highest.
+struct Heights {
+    double lo, hi;
+};
+Heights heightsOver(const Patch& a, const Patch& b) {
+    Heights h{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (const Vec3& v : b.vertices) {
+        const double t = dot(a.normal, v - a.centroid);
+        h.lo = std::min(h.lo, t);
+        h.hi = std::max(h.hi, t);
+    }
+    return h;
+}
+
 // F(dA_x -> visible part of q): q minus every blocker's shadow cone from x, by Lambert's contour sum
 // on each convex piece left.
 void prepareBlockers(ShadowPair& pair) {
@@ -241,12 +253,7 @@ void prepareBlockers(ShadowPair& pair) {
     std::vector<Vec3> tmp, clipped;
     pair.prepared.clear();
     for (const Patch* b : pair.blockers) {
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (const Vec3& v : b->vertices) {
-            const double h = dot(q.normal, v - q.centroid);
-            lo = std::min(lo, h);
-            hi = std::max(hi, h);
-        }
+        const auto [lo, hi] = heightsOver(q, *b);
         if (!(hi > pair.lengthTolerance)) continue;  // on or behind q's plane: hides nothing of q
         const bool skip = pair.solids && pair.solids->backFacesSkippable(size_t(pair.outer - pair.scenePatches),
                                                                          size_t(b - pair.scenePatches));
@@ -264,26 +271,19 @@ void prepareBlockers(ShadowPair& pair) {
             if (clipped.size() < 3) continue;
             pair.prepared.push_back({b, clipped, hi, skip, hider});
         }
-        ShadowPair::Prepared& prep = pair.prepared.back();
-        for (const Vec3& v : prep.vertices) prep.centre += v;
-        prep.centre /= double(prep.vertices.size());
-        for (const Vec3& v : prep.vertices) prep.radius = std::max(prep.radius, length(v - prep.centre));
+        pair.prepared.back().sphere = vertexBoundingSphere(pair.prepared.back().vertices);
     }
     // The target's bounding sphere, for the per-viewpoint cone test.
-    pair.targetCentre = Vec3{0.0};
-    for (const Vec3& v : pair.target) pair.targetCentre += v;
-    if (!pair.target.empty()) pair.targetCentre /= double(pair.target.size());
-    pair.targetRadius = 0.0;
-    for (const Vec3& v : pair.target) pair.targetRadius = std::max(pair.targetRadius, length(v - pair.targetCentre));
+    if (!pair.target.empty()) pair.targetSphere = vertexBoundingSphere(pair.target);
 }
 
 // Whether the cones from x around two spheres can share a direction: the angle between the centres
 // against the sum of the half-angles, in cosines (no trigonometry), with 1e-9 of slack.
-bool conesMayOverlap(const Vec3& x, const Vec3& c1, double r1, const Vec3& c2, double r2) {
-    const Vec3 u = c1 - x, w = c2 - x;
+bool conesMayOverlap(const Vec3& x, const BoundingSphere& a, const BoundingSphere& b) {
+    const Vec3 u = a.centre - x, w = b.centre - x;
     const double lu = length(u), lw = length(w);
-    if (!(lu > r1) || !(lw > r2)) return true;
-    const double s1 = r1 / lu, s2 = r2 / lw;
+    if (!(lu > a.radius) || !(lw > b.radius)) return true;
+    const double s1 = a.radius / lu, s2 = b.radius / lw;
     const double k1 = std::sqrt(1.0 - s1 * s1), k2 = std::sqrt(1.0 - s2 * s2);
     const double cosSum = k1 * k2 - s1 * s2;  // cos(β1 + β2), both half-angles below π/2
     if (cosSum <= -1.0 + 1e-9) return true;
@@ -316,7 +316,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
         if (std::abs(side) <= tol) continue;
         // Seen from behind, a closed solid's face is never the first it meets (core/closed_solids.h).
         if (prep.skipBackFacing && side < 0.0) continue;
-        if (!conesMayOverlap(x, prep.centre, prep.radius, pair.targetCentre, pair.targetRadius)) continue;
+        if (!conesMayOverlap(x, prep.sphere, pair.targetSphere)) continue;
         // Only the part between q's plane and x can block a ray from x to q.
         if (prep.maxHeight < height - tol) {
             s.clipped.assign(prep.vertices.begin(), prep.vertices.end());
@@ -635,19 +635,6 @@ size_t outerOf(const PairContext& ctx, size_t i, size_t j) {
     return ctx.shapes[i].mapRadius <= ctx.shapes[j].mapRadius ? i : j;
 }
 
-// Heights of b's vertices above a's plane: lowest and highest.
-struct Heights {
-    double lo, hi;
-};
-Heights heightsOver(const Patch& a, const Patch& b) {
-    Heights h{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-    for (const Vec3& v : b.vertices) {
-        const double t = dot(a.normal, v - a.centroid);
-        h.lo = std::min(h.lo, t);
-        h.hi = std::max(h.hi, t);
-    }
-    return h;
-}
 
 // Unoccluded A_i F_ij (i < j) to `target` (absolute, on A_i F_ij), tallying into `row`. front: no
 // vertex of either polygon behind the other's plane (then the kernel has no clipping kink).
@@ -771,12 +758,7 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
         cut.close();
         std::vector<Vec3> inside;
         for (const Patch* b : pair.blockers) {
-            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-            for (const Vec3& v : b->vertices) {
-                const double h = dot(po.normal, v - po.centroid);
-                lo = std::min(lo, h);
-                hi = std::max(hi, h);
-            }
+            const auto [lo, hi] = heightsOver(po, *b);
             if (lo > tol || hi < -tol || std::abs(dot(b->normal, po.normal)) > 1.0 - 1e-12) continue;
             next.clear();
             for (size_t k = 0; k < cut.size(); ++k) {
@@ -836,9 +818,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     double sceneSize = 0.0;
     for (size_t i = 0; i < n; ++i) {
         ctx.shapes[i] = shapeOf(p[i]);
-        for (const Vec3& v : p[i].vertices)
-            ctx.shapes[i].maxCoordinate =
-                std::max({ctx.shapes[i].maxCoordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+        ctx.shapes[i].maxCoordinate = largestCoordinate(p[i].vertices);
         sceneSize = std::max(sceneSize, length(p[i].centroid) + p[i].radius);
     }
     if (options.visibility && sceneMayOcclude(scene)) {
@@ -871,7 +851,6 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     // (T/2 relative for unobstructed pairs, T/2 of the unoccluded share for obstructed ones, so that a
     // row's bounds add up to T) were measured 3x slower on a 12×12 cube and 60-100x on a 3×3 room with a
     // block; unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests).
-    constexpr double kUnitRoundoff = 1.1102230246251565e-16;
     std::vector<std::vector<std::pair<uint32_t, uint32_t>>> rowObstructed(n);
     forEachRowParallel(n, options.threads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;
@@ -881,10 +860,9 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
             const Patch& pj = p[j];
             if (pj.obstruction) continue;
             // patchEntirelyBehind both ways and the clipping test from one pass over the vertices, with
-            // planeTolerance's value (its float floor from the precomputed coordinates).
-            const double tol = std::max(1e-13 * std::max(pi.radius, pj.radius),
-                                        64.0 * kUnitRoundoff *
-                                            std::max(ctx.shapes[i].maxCoordinate, ctx.shapes[j].maxCoordinate));
+            // planeTolerance's value (from the precomputed coordinates).
+            const double tol = planeTolerance(pi.radius, ctx.shapes[i].maxCoordinate, pj.radius,
+                                              ctx.shapes[j].maxCoordinate);
             const Heights hij = heightsOver(pi, pj);
             if (hij.hi <= tol) continue;
             const Heights hji = heightsOver(pj, pi);

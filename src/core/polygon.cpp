@@ -108,12 +108,19 @@ std::vector<std::array<int, 3>> triangulatePolygon(std::span<const Vec3> polygon
     return triangles;
 }
 
-double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const Vec3> b, double radiusB) {
+double largestCoordinate(std::span<const Vec3> polygon) {
     double coordinate = 0.0;
-    for (const Vec3& v : a) coordinate = std::max({coordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-    for (const Vec3& v : b) coordinate = std::max({coordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    for (const Vec3& v : polygon) coordinate = std::max({coordinate, std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    return coordinate;
+}
+
+double planeTolerance(double radiusA, double coordinateA, double radiusB, double coordinateB) {
     constexpr double kUnitRoundoff = 1.1102230246251565e-16;
-    return std::max(1e-13 * std::max(radiusA, radiusB), 64.0 * kUnitRoundoff * coordinate);
+    return std::max(1e-13 * std::max(radiusA, radiusB), 64.0 * kUnitRoundoff * std::max(coordinateA, coordinateB));
+}
+
+double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const Vec3> b, double radiusB) {
+    return planeTolerance(radiusA, largestCoordinate(a), radiusB, largestCoordinate(b));
 }
 
 double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {

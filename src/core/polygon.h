@@ -42,6 +42,9 @@ std::vector<std::array<int, 3>> triangulatePolygon(std::span<const Vec3> polygon
 // the larger polygon's radius, or 64 units of roundoff of the largest coordinate, whichever is larger
 // (coordinates far from the origin carry absolute rounding noise that no relative test can see).
 double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const Vec3> b, double radiusB);
+// The same from each polygon's largest |coordinate| (largestCoordinate), for callers that keep it.
+double planeTolerance(double radiusA, double coordinateA, double radiusB, double coordinateB);
+double largestCoordinate(std::span<const Vec3> polygon);
 
 // Distance from p to the closest point of the (filled) planar polygon with unit front normal `normal`.
 double pointPolygonDistance(const Vec3& p, std::span<const Vec3> polygon, const Vec3& normal);
