@@ -276,6 +276,28 @@ bool computesWholeMatrix(const std::string& method) {
     return method == "contour+visibility" || method == "adaptive";
 }
 
+// The best of a candidate's runs: the cheapest one predicted to meet the tolerance, else the most
+// accurate (the cheaper of equals). offer() says whether the run became the best.
+struct BestRun {
+    double tolerance;
+    bool meets = false;
+    double error = kInf, seconds = kInf;
+    bool offer(double e, double t) {
+        const bool m = e <= tolerance;
+        const bool better = m ? (!meets || t < seconds) : (!meets && (e < error || (e == error && t < seconds)));
+        if (!better) return false;
+        meets |= m;
+        error = e;
+        seconds = t;
+        return true;
+    }
+    void into(AutoCandidate& c) const {
+        c.predictedError = error;
+        c.predictedSeconds = seconds;
+        c.meetsTolerance = meets;
+    }
+};
+
 }  // namespace
 
 size_t SceneFeatures::flaggedReceivers(int gaussOrder) const {
@@ -427,19 +449,12 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
             best.basis = why.empty() ? "layer not available" : why;
         }
         if (orders.empty()) best.basis = ruleNote;
-        bool haveMeeting = false;
-        double bestError = kInf, bestSeconds = kInf;
+        BestRun run{tolerance};
         for (int k : orders) {
             for (int param : m.params) {
                 const double e = ruleError(k) + m.excess(param);
                 const double t = m.setup + double(features.flaggedReceivers(k)) * m.perReceiver(param);
-                const bool meets = e <= tolerance;
-                const bool better = meets ? (!haveMeeting || t < bestSeconds)
-                                          : (!haveMeeting && (e < bestError || (e == bestError && t < bestSeconds)));
-                if (!better) continue;
-                haveMeeting |= meets;
-                bestError = e;
-                bestSeconds = t;
+                if (!run.offer(e, t)) continue;
                 best.receiverOrder = k;
                 if (std::string(m.name) == "montecarlo") {
                     best.rays = param;
@@ -450,9 +465,7 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
                 }
             }
         }
-        best.predictedError = bestError;
-        best.predictedSeconds = bestSeconds;
-        best.meetsTolerance = haveMeeting;
+        run.into(best);
         if (best.receiverOrder > 0) {
             best.parameters =
                 best.rays > 0 ? "rays=" + std::to_string(best.rays) : "N=" + std::to_string(best.resolution);
@@ -471,25 +484,15 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
                               : (layers.raysNote.empty() ? "layer not available" : layers.raysNote);
         double exactSeconds = 0.0;
         for (const PairFeature& p : features.pairs) exactSeconds += exactPairSeconds(p);
-        bool haveMeeting = false;
-        double bestError = kInf, bestSeconds = kInf;
+        BestRun run{tolerance};
         for (size_t k = 0; k < std::size(fit::kVisibilitySamples); ++k) {
             const double kk = fit::kVisibilitySamples[k];
             const double e = fit::kContourVisibilityError[k];
             const double t = fit::kRaySetupSeconds + exactSeconds +
                              double(features.flaggedPairs) * kk * kk * kk * kk * fit::kVisibilityRaySeconds;
-            const bool meets = e <= tolerance;
-            const bool better = meets ? (!haveMeeting || t < bestSeconds)
-                                      : (!haveMeeting && (e < bestError || (e == bestError && t < bestSeconds)));
-            if (!better) continue;
-            haveMeeting |= meets;
-            bestError = e;
-            bestSeconds = t;
-            c.visibilitySamples = fit::kVisibilitySamples[k];
+            if (run.offer(e, t)) c.visibilitySamples = fit::kVisibilitySamples[k];
         }
-        c.predictedError = bestError;
-        c.predictedSeconds = bestSeconds;
-        c.meetsTolerance = haveMeeting;
+        run.into(c);
         c.parameters = "K=" + std::to_string(c.visibilitySamples);
         out.push_back(c);
     }
@@ -515,8 +518,8 @@ AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance)
     for (double t : fit::kAdaptiveTolerances)
         if (t < runs.front()) runs.push_back(t);
     const double first = runs.front();
-    bool haveMeeting = false, bestTries = false;
-    double bestError = kInf, bestSeconds = kInf;
+    BestRun run{tolerance};
+    bool bestTries = false;
     const double firstSeconds = adaptiveSeconds(features, first);
     for (double t : runs) {
         const double e = adaptiveError(t, features.flaggedPairs > 0);
@@ -526,19 +529,11 @@ AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance)
         const double tSeconds = adaptiveSeconds(features, t);
         const bool tries = t < first && firstSeconds < tSeconds;
         const double seconds = tSeconds + (tries ? firstSeconds : 0.0);
-        const bool meets = e <= tolerance;
-        const bool better = meets ? (!haveMeeting || seconds < bestSeconds)
-                                  : (!haveMeeting && (e < bestError || (e == bestError && seconds < bestSeconds)));
-        if (!better) continue;
-        haveMeeting |= meets;
-        bestError = e;
-        bestSeconds = seconds;
+        if (!run.offer(e, seconds)) continue;
         bestTries = tries;
         c.adaptiveTolerance = t;
     }
-    c.predictedError = bestError;
-    c.predictedSeconds = bestSeconds;
-    c.meetsTolerance = haveMeeting;
+    run.into(c);
     c.parameters = format("tolerance %.3g", c.adaptiveTolerance);
     if (bestTries) {
         c.adaptiveFirstTolerance = first;
