@@ -135,11 +135,17 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
         throw InputError("--tolerance", 0, "expected a positive number, the max error asked of each entry");
     if (!options.receivers.empty()) parseReceiverRule(options.receivers);  // names --receivers when bad
     const auto t0 = Clock::now();
-    const SceneFeatures features = sceneFeatures(scene);
-    const double featureSeconds = secondsSince(t0);
+    // Where nothing can occlude, first without the per-pair contour classes (adaptive's plan needs
+    // only the pair count); with them where that plan cannot meet T.
+    SceneFeatures features = sceneFeatures(scene, false);
     AutoLayers layers = builtLayers();
     AutoResult result;
     result.plan = planAuto(features, options.tolerance, layers, options.receivers);
+    if (result.plan.needsContourClasses) {
+        features = sceneFeatures(scene);
+        result.plan = planAuto(features, options.tolerance, layers, options.receivers);
+    }
+    const double featureSeconds = secondsSince(t0);
     const size_t n = scene.patches.size();
 
 #ifdef FF_WITH_GL
@@ -257,7 +263,7 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
                      {"chosen", chosen},
                      {"candidates_for_occluded_pairs", candidates},
                      {"pairs",
-                      {{"exchanging", features.pairs.size()},
+                      {{"exchanging", features.exchangingPairs},
                        {"near", features.nearPairs},
                        {"may_be_occluded", features.flaggedPairs},
                        {"rows_with_such_pairs", features.flaggedRows}}},

@@ -268,7 +268,7 @@ double adaptiveSeconds(const SceneFeatures& f, double t) {
         if (!(c[k] > 0.0) || !(c[k + 1] > 0.0)) return (1.0 - w) * c[k] + w * c[k + 1];
         return std::exp((1.0 - w) * std::log(c[k]) + w * std::log(c[k + 1]));
     };
-    return at(fit::kAdaptiveSetupSeconds) + double(f.pairs.size()) * at(fit::kAdaptivePairSeconds) +
+    return at(fit::kAdaptiveSetupSeconds) + double(f.exchangingPairs) * at(fit::kAdaptivePairSeconds) +
            double(f.flaggedPairs) * at(fit::kAdaptiveObstructedPairSeconds);
 }
 
@@ -304,7 +304,25 @@ size_t SceneFeatures::flaggedReceivers(int gaussOrder) const {
     return flaggedReceiverCells * size_t(gaussOrder) * size_t(gaussOrder);
 }
 
-SceneFeatures sceneFeatures(const Scene& scene) {
+namespace {
+
+// Pairs that exchange nothing (one wholly behind the other's plane) cost nothing.
+bool exchanges(const Patch& a, const Patch& b) {
+    const double tol = planeTolerance(a.vertices, a.radius, b.vertices, b.radius);
+    bool aSeesB = false, bSeesA = false;
+    for (const Vec3& v : b.vertices) aSeesB |= dot(a.normal, v - a.centroid) > tol;
+    for (const Vec3& v : a.vertices) bSeesA |= dot(b.normal, v - b.centroid) > tol;
+    return aSeesB && bSeesA;
+}
+
+bool isNear(const Patch& a, const Patch& b) {
+    const double small = std::min(a.radius, b.radius);
+    return length(a.centroid - b.centroid) - a.radius - b.radius < kFarGap * small;
+}
+
+}  // namespace
+
+SceneFeatures sceneFeatures(const Scene& scene, bool contourClasses) {
     SceneFeatures f;
     const auto& p = scene.patches;
     const size_t n = p.size();
@@ -312,6 +330,19 @@ SceneFeatures sceneFeatures(const Scene& scene) {
     for (const Patch& q : p) f.triangles += q.vertices.size() - 2;
     bool checked = false;
     f.mayOcclude = sceneMayOcclude(scene, &checked);
+    f.contourClasses = contourClasses || f.mayOcclude;
+    if (!f.contourClasses) {
+        // Only what adaptive's prediction and the report use: how many pairs exchange, how many near.
+        for (size_t i = 0; i < n; ++i) {
+            for (size_t j = i + 1; j < n; ++j) {
+                if (!exchanges(p[i], p[j])) continue;
+                ++f.exchangingPairs;
+                f.nearPairs += isNear(p[i], p[j]);
+            }
+        }
+        f.rowFlagged.assign(n, 0);
+        return f;
+    }
     const OcclusionCuller culler(scene);
     f.rowFlagged.assign(n, 0);
     std::vector<char> shapeOk(n);
@@ -322,19 +353,13 @@ SceneFeatures sceneFeatures(const Scene& scene) {
     }
     for (size_t i = 0; i < n; ++i) {
         for (size_t j = i + 1; j < n; ++j) {
-            // Pairs that exchange nothing (one wholly behind the other's plane) cost nothing.
-            const double tol = planeTolerance(p[i].vertices, p[i].radius, p[j].vertices, p[j].radius);
-            bool iSeesJ = false, jSeesI = false;
-            for (const Vec3& v : p[j].vertices) iSeesJ |= dot(p[i].normal, v - p[i].centroid) > tol;
-            for (const Vec3& v : p[i].vertices) jSeesI |= dot(p[j].normal, v - p[j].centroid) > tol;
-            if (!iSeesJ || !jSeesI) continue;
+            if (!exchanges(p[i], p[j])) continue;
             PairFeature pf;
             pf.i = uint32_t(i);
             pf.j = uint32_t(j);
             pf.flagged = f.mayOcclude && culler.mayBeOccluded(i, j);
-            const double small = std::min(p[i].radius, p[j].radius);
             const double centres = length(p[i].centroid - p[j].centroid);
-            pf.near = centres - p[i].radius - p[j].radius < kFarGap * small;
+            pf.near = isNear(p[i], p[j]);
             // Contour classes (only squares and rounder patches are modelled; see squarish), for the
             // pairs the culler cleared: the plan gives the flagged ones a visibility method.
             pf.contourError.fill(std::numeric_limits<float>::infinity());
@@ -375,6 +400,7 @@ SceneFeatures sceneFeatures(const Scene& scene) {
             f.pairs.push_back(pf);
         }
     }
+    f.exchangingPairs = f.pairs.size();
     for (size_t i = 0; i < n; ++i) {
         if (!f.rowFlagged[i]) continue;
         ++f.flaggedRows;
@@ -557,6 +583,28 @@ AutoPlan planAuto(const SceneFeatures& features, double tolerance, const AutoLay
     AutoPlan plan;
     plan.tolerance = tolerance;
     plan.pairOrder.assign(features.pairs.size(), 0);
+    if (!features.contourClasses) {
+        // Nothing can occlude and the per-pair classes were left out: adaptive on every pair, which
+        // picks each pair's rule (centroid, Gauss, closed form) by its own bound, where it is predicted
+        // to meet T; else the caller plans again with the classes.
+        const AutoCandidate whole = adaptiveCandidate(features, tolerance);
+        if (!whole.meetsTolerance) {
+            plan.needsContourClasses = true;
+            return plan;
+        }
+        plan.unoccluded = whole;
+        plan.unoccluded.parameters = whole.parameters + ", " + std::to_string(features.exchangingPairs) + " pairs";
+        plan.reason = "no patch can hide another (convex room): adaptive " + whole.parameters +
+                      " on every pair, each pair's rule chosen by its own bound" +
+                      format(" (predicted %.3g s", whole.predictedSeconds) +
+                      format(", error %.2g)", whole.predictedError) +
+                      "; exact and contour per pair not planned (their per-pair classes cost more than adaptive's "
+                      "rules)";
+        plan.predictedError = whole.predictedError;
+        plan.predictedSeconds = whole.predictedSeconds;
+        plan.meetsTolerance = true;
+        return plan;
+    }
 
     // The cleared pairs: per pair the cheapest of exact and contour(q) predicted to meet the tolerance.
     double analyticError = 0.0, analyticSeconds = 0.0, exactSecondsAll = 0.0;
@@ -670,7 +718,7 @@ AutoPlan planAuto(const SceneFeatures& features, double tolerance, const AutoLay
     plan.predictedError = chosen->predictedError;
     plan.predictedSeconds = chosen->predictedSeconds;
     plan.meetsTolerance = chosen->meetsTolerance;
-    plan.reason = std::to_string(features.flaggedPairs) + " of " + std::to_string(features.pairs.size()) +
+    plan.reason = std::to_string(features.flaggedPairs) + " of " + std::to_string(features.exchangingPairs) +
                   " pairs may be occluded (" + std::to_string(features.flaggedRows) + " rows): " + chosen->method +
                   " " + chosen->parameters;
     plan.reason += chosen->meetsTolerance ? ", the cheapest predicted to meet the tolerance"

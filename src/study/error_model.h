@@ -51,18 +51,24 @@ struct PairFeature {
 struct SceneFeatures {
     size_t patches = 0;
     size_t triangles = 0;  // after fan triangulation (what GL and Embree get)
-    std::vector<PairFeature> pairs;
+    std::vector<PairFeature> pairs;  // empty without contourClasses (only counted)
+    size_t exchangingPairs = 0;      // unordered pairs that exchange energy: pairs.size() when listed
     size_t nearPairs = 0, flaggedPairs = 0;
     std::vector<char> rowFlagged;  // per patch: has a flagged pair
     size_t flaggedRows = 0;
     bool mayOcclude = false;          // sceneMayOcclude: false means no pair is flagged
+    // Whether the pairs were listed with their contour classes: sceneFeatures(scene, false) only
+    // counts them where nothing can occlude, for planAuto's whole-matrix adaptive plan.
+    bool contourClasses = true;
     size_t flaggedReceiverCells = 0;  // convex quads and triangles of the flagged rows (gauss:K: K² each)
     // Receivers of the flagged rows for gauss:K (K² per triangle or convex quad, as makeReceivers).
     size_t flaggedReceivers(int gaussOrder) const;
 };
 
-// The culler over every pair, the near/far split and the contour classes. O(n²) pairs.
-SceneFeatures sceneFeatures(const Scene& scene);
+// The culler over every pair, the near/far split and the contour classes. O(n²) pairs. With
+// contourClasses false, a scene where nothing can occlude gets only the pairs and the near/far split
+// (the classes' distance queries cost ~1 µs a pair, more than adaptive's own rules at 1e-2..1e-3).
+SceneFeatures sceneFeatures(const Scene& scene, bool contourClasses = true);
 
 // Which layers auto may use: the build's, less what failed at run time (a GL context), with why.
 struct AutoLayers {
@@ -108,6 +114,9 @@ struct AutoPlan {
     double predictedError = 0.0, predictedSeconds = 0.0;
     bool meetsTolerance = false;
     std::string reason;  // one sentence: what was chosen and why
+    // Set by planAuto on features without contour classes where adaptive is not predicted to meet the
+    // tolerance: plan again on sceneFeatures(scene) (with them); nothing else of the plan is set.
+    bool needsContourClasses = false;
     // The method that computes the whole matrix, or "" (analytic per pair, and a point method on the
     // flagged pairs' rows): contour+visibility, or adaptive at `adaptiveTolerance()`.
     std::string wholeMatrix() const;

@@ -677,7 +677,7 @@ StudyResult runStudy(const StudyOptions& options) {
             featuresJson.push_back({{"scene", spec},
                                     {"patches", f.patches},
                                     {"triangles", f.triangles},
-                                    {"pairs", f.pairs.size()},
+                                    {"pairs", f.exchangingPairs},
                                     {"near_pairs", f.nearPairs},
                                     {"flagged_pairs", f.flaggedPairs},
                                     {"flagged_rows", f.flaggedRows}});

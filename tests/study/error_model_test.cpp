@@ -117,6 +117,39 @@ TEST(ErrorModel, FeaturesFlagWhatTheCullerFlags) {
     EXPECT_FALSE(convex.mayOcclude);
 }
 
+// Where nothing can occlude, the features without contour classes count the same pairs as the full
+// ones and plan adaptive from the count alone; a tolerance adaptive cannot be predicted to meet (below
+// its measured range) sends the plan back for the classes, and the full plan then has per-pair orders.
+TEST(ErrorModel, CountedFeaturesPlanAdaptiveOrAskForTheClasses) {
+    const Scene s = makeBuiltinScene("builtin:cube?n=3");
+    const SceneFeatures full = sceneFeatures(s);
+    const SceneFeatures counted = sceneFeatures(s, false);
+    EXPECT_TRUE(full.contourClasses);
+    EXPECT_FALSE(counted.contourClasses);
+    EXPECT_TRUE(counted.pairs.empty());
+    EXPECT_EQ(counted.exchangingPairs, full.pairs.size());
+    EXPECT_EQ(counted.exchangingPairs, full.exchangingPairs);
+    EXPECT_EQ(counted.nearPairs, full.nearPairs);
+    // 6 faces of 9 patches: only patches of different faces exchange (same-face pairs are coplanar).
+    EXPECT_EQ(counted.exchangingPairs, size_t(54 * 45 / 2));
+    const AutoLayers none;
+    const AutoPlan quick = planAuto(counted, 1e-3, none);
+    EXPECT_FALSE(quick.needsContourClasses);
+    EXPECT_EQ(quick.unoccluded.method, "adaptive");
+    EXPECT_TRUE(quick.meetsTolerance);
+    EXPECT_LE(quick.predictedError, 1e-3);
+    const AutoPlan tight = planAuto(counted, 1e-13, none);
+    EXPECT_TRUE(tight.needsContourClasses);
+    const AutoPlan planned = planAuto(full, 1e-13, none);
+    EXPECT_FALSE(planned.needsContourClasses);
+    EXPECT_EQ(planned.pairOrder.size(), full.pairs.size());
+    EXPECT_NE(planned.unoccluded.method, "adaptive");
+    // A scene where something can occlude always gets the classes.
+    const SceneFeatures blocks = sceneFeatures(makeBuiltinScene("builtin:cornell?n=2&blocks=1"), false);
+    EXPECT_TRUE(blocks.contourClasses);
+    EXPECT_EQ(blocks.exchangingPairs, blocks.pairs.size());
+}
+
 // The chosen candidate is the cheapest of those that are available and predicted to meet the
 // tolerance; the layers a build lacks leave their candidates unavailable, with the layer's note, and
 // adaptive (no layer) is always there, so the flagged pairs always get a visibility method.
