@@ -410,9 +410,29 @@ double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPai
     return sum;
 }
 
+// The visible point factor at an element's corner, with what the point saw and its hider. Corners
+// are pulled in by 1e-6 of the way to `towards` (a point inside the element): o is cut where blockers
+// stand on it, and on such a cut the integrand jumps, so an exact corner would see either side. A
+// corner is computed once and shared by the elements that meet there (a parent's corners and edge
+// midpoints are its children's corners).
+struct Corner {
+    double f = 0.0;
+    int hider = kNoHider;
+    unsigned seen = 0;
+};
+
+Corner cornerAt(const Vec3& v, const Vec3& towards, const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
+    Corner c;
+    c.f = visiblePointFactor(v + 1e-6 * (towards - v), pair, s, c.seen);
+    c.hider = s.lastHider;
+    ++tally.evaluations;
+    return c;
+}
+
 // One element of a pair's viewpoint polygon o (a triangle or a convex quad) with its two rules.
 struct Element {
     std::array<Vec3, 4> v;
+    std::array<Corner, 4> corner;
     uint8_t corners = 0;  // 3 or 4
     uint8_t depth = 0;
     double high = 0.0;       // the higher rule
@@ -421,16 +441,22 @@ struct Element {
     std::span<const Vec3> span() const { return {v.data(), corners}; }
 };
 
+constexpr double kCornerRuleWeight = 0.5;
+// Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
+// size, for the Gauss rules to be tried on them (else the closed form).
+constexpr double kRuleClearance = 0.25;
+
 // Rules and corners over one element; the indicator says how much of the target its error may take:
 // the difference where nothing was hidden (the integrand is smooth there, as far as the points tell),
 // 1/kKinkSafety of it where a shadow boundary crosses (kinks, on which two rules can agree by chance),
 // the element's area times the range of the values seen where a corner sees what no rule point sees
 // (a shadow or a window the rules cannot have integrated), and for elements hidden at every point 0
 // or infinity (below).
-Element evaluateElement(const std::array<Vec3, 4>& v, size_t corners, int depth, int order, const ShadowPair& pair,
-                        Scratch& s, ObstructedTally& tally) {
+Element evaluateElement(const std::array<Vec3, 4>& v, const std::array<Corner, 4>& corner, size_t corners, int depth,
+                        int order, const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
     Element e;
     e.v = v;
+    e.corner = corner;
     e.corners = uint8_t(corners);
     e.depth = uint8_t(depth);
     unsigned seen = 0;
@@ -439,16 +465,25 @@ Element evaluateElement(const std::array<Vec3, 4>& v, size_t corners, int depth,
     e.high = ruleOverElement(e.span(), order + 1, pair, s, tally, seen, range);
     e.difference = std::abs(e.high - low);
     unsigned cornerSeen = 0;
-    // Corners pulled in by 1e-6 of the way to the centre: o is cut where blockers stand on it, and on
-    // such a cut the integrand jumps, so an exact corner would see either side.
-    Vec3 centre{0.0};
-    for (size_t k = 0; k < corners; ++k) centre += v[k];
-    centre /= double(corners);
+    double cornerMean = 0.0;
     for (size_t k = 0; k < corners; ++k) {
-        const double f = visiblePointFactor(v[k] + 1e-6 * (centre - v[k]), pair, s, cornerSeen);
-        range.add(f, s.lastHider);
+        range.add(corner[k].f, corner[k].hider);
+        cornerSeen |= corner[k].seen;
+        cornerMean += corner[k].f;
     }
-    tally.evaluations += corners;
+    cornerMean /= double(corners);
+    // With the one-point rule as the lower (order 1), the corners' rule too (area times their mean: the
+    // trapezoid rule, degree 1 as the one-point rule, with about twice its error on smooth integrands)
+    // against the higher rule: half their difference is about the rules' own where the integrand is
+    // smooth, and much more where it falls steeply at an edge the rule points do not reach (a viewpoint
+    // patch under a shelf standing on its wall: F_vis drops from 2.4e-3 to 0 within 0.06 m of the
+    // shelf, 10% of the pair, the Gauss rules agreeing to 1e-6). From order 2 on the trapezoid rule is
+    // the far less accurate one and would drive the refinement (the blocker scene at 1e-6: 0.5 ms to
+    // 190 ms), so there the rules' difference stands alone.
+    if (order == 1) {
+        const double cornerRule = length(areaVector(e.span())) * cornerMean;
+        e.difference = std::max(e.difference, kCornerRuleWeight * std::abs(e.high - cornerRule));
+    }
     constexpr double kMust = std::numeric_limits<double>::infinity();
     if (cornerSeen & ~seen)
         e.indicator = std::max(e.difference / kKinkSafety, length(areaVector(e.span())) * (range.hi - range.lo));
@@ -467,73 +502,107 @@ Element evaluateElement(const std::array<Vec3, 4>& v, size_t corners, int depth,
     return e;
 }
 
-// ∫_o F_vis(x -> q) dA_x over `roots`, refining the element with the largest indicator four ways
-// until the indicators add up to at most `target` (a global budget: the error goes where it is
-// cheapest to leave, shadow boundaries mostly), or every element left over it is at maxDepth.
-double integrateViewpoints(const std::vector<std::vector<Vec3>>& roots, double target, int order, int maxDepth,
-                           const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
+// A pair's refinement of ∫_o F_vis(x -> q) dA_x: the elements still refinable (a max-heap by
+// indicator) and what the elements at maxDepth added.
+struct Refinement {
     std::vector<Element> heap;
-    auto less = [](const Element& a, const Element& b) { return a.indicator < b.indicator; };
-    double budget = 0.0;  // Σ indicators over the refinable elements
+    double budget = 0.0;            // Σ indicators over heap
     double sum = 0.0, bound = 0.0;  // over the elements at maxDepth
-    bool unconverged = false;
-    auto push = [&](const Element& e) {
-        if (e.depth >= maxDepth) {
-            sum += e.high;
-            bound += std::isinf(e.indicator) ? e.difference : e.indicator;
-            unconverged = unconverged || std::isinf(e.indicator);
-            return;
-        }
-        budget += e.indicator;
-        heap.push_back(e);
-        std::push_heap(heap.begin(), heap.end(), less);
-    };
-    for (const auto& r : roots) {
-        std::array<Vec3, 4> v{};
-        std::copy(r.begin(), r.end(), v.begin());
-        push(evaluateElement(v, r.size(), 0, order, pair, s, tally));
+    bool unconverged = false;       // one of those had an infinite indicator
+    void clear() {  // keeps the heap's capacity
+        heap.clear();
+        budget = sum = bound = 0.0;
+        unconverged = false;
     }
+};
+
+bool lessIndicator(const Element& a, const Element& b) {
+    return a.indicator < b.indicator;
+}
+
+void pushElement(Refinement& r, const Element& e, int maxDepth) {
+    if (e.depth >= maxDepth) {
+        r.sum += e.high;
+        r.bound += std::isinf(e.indicator) ? e.difference : e.indicator;
+        r.unconverged = r.unconverged || std::isinf(e.indicator);
+        return;
+    }
+    r.budget += e.indicator;
+    r.heap.push_back(e);
+    std::push_heap(r.heap.begin(), r.heap.end(), lessIndicator);
+}
+
+void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
+                     Scratch& s, ObstructedTally& tally, Refinement& r) {
+    r.clear();
+    for (const auto& root : roots) {
+        std::array<Vec3, 4> v{};
+        std::copy(root.begin(), root.end(), v.begin());
+        Vec3 centre{0.0};
+        for (const Vec3& x : root) centre += x;
+        centre /= double(root.size());
+        std::array<Corner, 4> c{};
+        for (size_t k = 0; k < root.size(); ++k) c[k] = cornerAt(v[k], centre, pair, s, tally);
+        pushElement(r, evaluateElement(v, c, root.size(), 0, order, pair, s, tally), maxDepth);
+    }
+}
+
+// Refines the element with the largest indicator four ways until the indicators add up to at most
+// `target` (a global budget: the error goes where it is cheapest to leave, shadow boundaries mostly),
+// or every element left over it is at maxDepth. Returns the integral; the stated error (the
+// indicators: a rule difference, 1/kKinkSafety of it across shadow boundaries, what an unproven
+// hidden element could lose) goes to tally.bound.
+double refine(Refinement& r, double target, int order, int maxDepth, const ShadowPair& pair, Scratch& s,
+              ObstructedTally& tally) {
+    auto& heap = r.heap;
     // Refine while the indicators exceed the target, unless the elements already at maxDepth alone do
     // (then nothing can meet it: the pair is reported unconverged).
-    while (!heap.empty() && budget + bound > target && bound < target) {
-        std::pop_heap(heap.begin(), heap.end(), less);
+    while (!heap.empty() && r.budget + r.bound > target && r.bound < target) {
+        if (!(heap.front().indicator > 0.0)) break;  // nothing left worth refining
+        std::pop_heap(heap.begin(), heap.end(), lessIndicator);
         const Element e = heap.back();
         heap.pop_back();
-        budget -= e.indicator;
-        if (!(e.indicator > 0.0)) {
-            // Nothing left worth refining: put it back and stop.
-            budget += e.indicator;
-            heap.push_back(e);
-            std::push_heap(heap.begin(), heap.end(), less);
-            break;
-        }
+        r.budget -= e.indicator;
+        // Four children; their corners are the parent's and the edge midpoints (and, for a quad, its
+        // centre), each evaluated once.
         std::array<std::array<Vec3, 4>, 4> child{};
+        std::array<std::array<Corner, 4>, 4> childCorner{};
+        const std::array<Corner, 4>& pc = e.corner;
         if (e.corners == 4) {
             const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2], &d = e.v[3];
             const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), cd = 0.5 * (c + d), da = 0.5 * (d + a);
             const Vec3 m = 0.25 * (a + b + c + d);
+            const Corner cab = cornerAt(ab, m, pair, s, tally), cbc = cornerAt(bc, m, pair, s, tally),
+                         ccd = cornerAt(cd, m, pair, s, tally), cda = cornerAt(da, m, pair, s, tally),
+                         cm = cornerAt(m, m, pair, s, tally);
             child = {{{a, ab, m, da}, {ab, b, bc, m}, {m, bc, c, cd}, {da, m, cd, d}}};
+            childCorner = {{{pc[0], cab, cm, cda}, {cab, pc[1], cbc, cm}, {cm, cbc, pc[2], ccd}, {cda, cm, ccd, pc[3]}}};
         } else {
             const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2];
             const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+            const Vec3 m = (a + b + c) / 3.0;
+            const Corner cab = cornerAt(ab, m, pair, s, tally), cbc = cornerAt(bc, m, pair, s, tally),
+                         cca = cornerAt(ca, m, pair, s, tally);
             child = {{{a, ab, ca, Vec3{0.0}}, {ab, b, bc, Vec3{0.0}}, {ca, bc, c, Vec3{0.0}}, {ab, bc, ca, Vec3{0.0}}}};
+            childCorner = {{{pc[0], cab, cca, Corner{}}, {cab, pc[1], cbc, Corner{}}, {cca, cbc, pc[2], Corner{}},
+                            {cab, cbc, cca, Corner{}}}};
         }
-        for (const auto& c : child) push(evaluateElement(c, e.corners, e.depth + 1, order, pair, s, tally));
+        for (size_t k = 0; k < 4; ++k)
+            pushElement(r, evaluateElement(child[k], childCorner[k], e.corners, e.depth + 1, order, pair, s, tally),
+                        maxDepth);
         // An infinite indicator subtracted from an infinite budget leaves NaN: recount then.
-        if (!std::isfinite(budget)) {
-            budget = 0.0;
-            for (const Element& x : heap) budget += x.indicator;
+        if (!std::isfinite(r.budget)) {
+            r.budget = 0.0;
+            for (const Element& x : heap) r.budget += x.indicator;
         }
     }
-    const bool over = budget + bound > target;
-    // The stated error: the indicators (a rule difference, 1/kKinkSafety of it across shadow
-    // boundaries, what an unproven hidden element could lose).
+    double sum = r.sum, bound = r.bound;
     for (const Element& e : heap) {
         sum += e.high;
         bound += std::isinf(e.indicator) ? e.difference : e.indicator;
     }
     tally.bound += bound;
-    if (over || unconverged) tally.unconverged = true;
+    if (r.budget + r.bound > target || r.unconverged) tally.unconverged = true;
     return sum;
 }
 
@@ -707,10 +776,15 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
         }
     }
     int order = 0;
-    // Rules are also tried on pairs whose bounding spheres overlap if they do not touch (no shared
-    // vertex) and their centres are apart by more than 3/4 of the outer map's size (ρ >= 3): closer,
-    // two low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests).
-    if (front && (gap > 0.0 || (!sharesVertex(po, pq) && 4.0 * centreDistance >= 3.0 * shapes[o].mapRadius)))
+    // Rules are also tried on pairs whose bounding spheres overlap if their centres are apart by more
+    // than 3/4 of the outer map's size (ρ >= 3) and the polygons are apart by a quarter of it: closer,
+    // two low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests),
+    // and where they touch without sharing a vertex (a shelf's side face on a wall, meeting a wall
+    // patch along part of its edge) the point factor has a log singularity on the contact: the rules
+    // agreed to 4e-6 there, 3.2e-4 off.
+    if (front && (gap > 0.0 || (!sharesVertex(po, pq) && 4.0 * centreDistance >= 3.0 * shapes[o].mapRadius &&
+                                polygonDistance(po.vertices, po.normal, pq.vertices, pq.normal) >=
+                                    kRuleClearance * shapes[o].mapRadius)))
         order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
     if (order > 0) {
         ++row.rulePairs;
@@ -725,8 +799,10 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
 
 // A_i F_ij (i < j) with the candidate blockers by shadow clipping, to `target` (absolute, on A_i F_ij),
 // capped by the unoccluded value `un`.
+// `refinement`: working storage (a thread's, reused).
 PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const PairOutcome& un, double target,
-                           const std::vector<uint32_t>& candidates, Scratch& scratch, AdaptiveStats& row) {
+                           const std::vector<uint32_t>& candidates, Scratch& scratch, AdaptiveStats& row,
+                           Refinement& refinement) {
     const auto& p = ctx.scene.patches;
     const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
     const Patch& po = p[o];
@@ -778,7 +854,8 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
                 for (const auto& t : triangulatePolygon(piece, po.normal))
                     roots.push_back({piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])]});
         }
-        g = integrateViewpoints(roots, target, obstructedOrder, ctx.maxDepth, pair, scratch, tally);
+        startRefinement(roots, obstructedOrder, ctx.maxDepth, pair, scratch, tally, refinement);
+        g = refine(refinement, target, obstructedOrder, ctx.maxDepth, pair, scratch, tally);
     }
     // Shadows only remove: the unobstructed value (and its bound) caps the result.
     out.g = std::clamp(g, 0.0, un.g);
@@ -882,10 +959,12 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     rowObstructed = {};
     // Obstructed pairs, then the row repair: an entry within its target can still leave a row above
     // 1 + T, since the obstructed entries' errors share a sign (a shadow missed adds, none is
-    // invented); the rows that exceed 1 + kRowSlack·T (the true sum of any row is at most 1) get their
-    // obstructed pairs recomputed to an eighth of their target, up to kRepairRounds times. The rows are
-    // judged from the matrix alone, so the result does not depend on the thread count.
-    constexpr double kRowSlack = 0.5;
+    // invented); the rows that exceed 1 + kRowSlack·T (the true sum of any row is at most 1) get the
+    // obstructed pairs that hold most of their stated bounds recomputed to an eighth of their target
+    // (below), up to kRepairRounds times. The rows are judged from the matrix alone, so the result does
+    // not depend on the thread count. (Slack T/2 and aim T/4: 12×12 cube + box rows within 4e-5 and
+    // 0.45 s of repair; 0.75 and 0.4: within 7.2e-5 and 0.29 s.)
+    constexpr double kRowSlack = 0.75;
     constexpr int kRepairRounds = 3;
     constexpr double kRepairFactor = 0.125;
     std::vector<PairOutcome> unobstructedOf(obstructed.size());
@@ -898,11 +977,14 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     auto solve = [&](size_t k) {
         const auto [i, j] = obstructed[k];
         AdaptiveStats row;
-        Scratch scratch;
-        std::vector<uint32_t> candidates;
+        // Reused from pair to pair on a thread: their buffers keep their capacity.
+        thread_local Scratch scratch;
+        thread_local std::vector<uint32_t> candidates;
         ctx.culler->candidateBlockers(i, j, candidates);
         const double target = share[k] * tolerance * std::min(p[i].area, p[j].area);
-        const PairOutcome out = obstructedPair(ctx, i, j, unobstructedOf[k], target, candidates, scratch, row);
+        thread_local Refinement refinement;
+        const PairOutcome out =
+            obstructedPair(ctx, i, j, unobstructedOf[k], target, candidates, scratch, row, refinement);
         g(i, j) = out.g;
         storeBound(i, j, out.bound);
         flags[k] = uint8_t((row.hiddenPairs ? 1 : 0) | (row.unconvergedPairs ? 2 : 0));
@@ -916,6 +998,12 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     // refinement's (a feature the rules cannot see), and further rounds would only cost.
     constexpr double kRepairProgress = 0.9;
     std::vector<double> lastExcess(n, std::numeric_limits<double>::infinity());
+    constexpr double kRowAim = 0.4;
+    std::vector<std::vector<uint32_t>> rowPairs(n);
+    for (size_t k = 0; k < obstructed.size(); ++k) {
+        rowPairs[obstructed[k].first].push_back(uint32_t(k));
+        rowPairs[obstructed[k].second].push_back(uint32_t(k));
+    }
     for (int round = 0; round < kRepairRounds && !obstructed.empty(); ++round) {
         std::vector<double> sum(n, 0.0);
         for (size_t i = 0; i < n; ++i)
@@ -929,10 +1017,38 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
             off[r] = excess > kRowSlack * tolerance && excess <= kRepairProgress * lastExcess[r];
             lastExcess[r] = off[r] ? excess : -1.0;  // -1: never again
         }
+        // Per row off: its obstructed pairs by stated bound, largest first, until they hold enough of
+        // the excess to bring it to kRowAim·T once cut by kRepairFactor (the excess is taken to be
+        // spread over the bounds as it is on the whole row); all of them where the excess is more than
+        // their bounds (errors beyond the bounds: no bound tells which pairs hold them).
+        std::vector<uint8_t> chosen(obstructed.size(), 0);
+        std::vector<std::pair<double, uint32_t>> byBound;
+        for (size_t r = 0; r < n; ++r) {
+            if (!off[r]) continue;
+            byBound.clear();
+            double stated = 0.0;
+            for (uint32_t k : rowPairs[r]) {
+                const auto [i, j] = obstructed[k];
+                const double b = double(bounds[packed(i, j)]) / p[r].area;
+                byBound.emplace_back(b, k);
+                stated += b;
+            }
+            const double excess = lastExcess[r];
+            const double ratio = stated > 0.0 ? excess / stated : std::numeric_limits<double>::infinity();
+            const double need = (excess - kRowAim * tolerance) / (std::min(ratio, 1.0) * (1.0 - kRepairFactor));
+            std::sort(byBound.begin(), byBound.end(), [](const auto& a, const auto& b) {
+                return a.first > b.first || (a.first == b.first && a.second < b.second);
+            });
+            double held = 0.0;
+            for (const auto& [b, k] : byBound) {
+                if (ratio < 1.0 && held >= need) break;
+                chosen[k] = 1;
+                held += b;
+            }
+        }
         std::vector<size_t> redo;
         for (size_t k = 0; k < obstructed.size(); ++k) {
-            const auto [i, j] = obstructed[k];
-            if (off[i] || off[j]) {
+            if (chosen[k]) {
                 share[k] *= kRepairFactor;
                 redo.push_back(k);
             }

@@ -342,5 +342,34 @@ TEST(Adaptive, BlocksStandingOnTheViewpointPatch) {
     }
 }
 
+// The shelf of builtin:furnished-room?n=8 hanging on wall_x1, with the wall patch below it (67) and a
+// ceiling patch (338): the shelf's side face y0 meets the wall patch along part of its edge (no shared
+// vertex: the point factor is log-singular on the contact, where Gauss rules agreed to 4e-6 and were
+// 3.2e-4 off), and seen from the wall patch the shelf hides the ceiling patch within 0.06 m of its
+// side (F_vis falls from 2.4e-3 to 0 there: the two rules agreed to 1e-6 and were 2.4e-4 off). Both
+// within T at 1e-3 and 1e-4: the touching pair against the closed form, the shadowed one against a
+// 256×256 midpoint oracle (at 128×128 it moves by 2e-8).
+TEST(Adaptive, ShelfOnAWall) {
+    const Scene room = makeBuiltinScene("builtin:furnished-room?n=8");
+    Scene s = room;
+    s.patches.clear();
+    for (size_t k : {67, 338, 401, 402, 403, 404, 405}) s.patches.push_back(room.patches[k]);
+    ASSERT_EQ(s.patches[3].normal.y, -1.0);  // the shelf's side face y0, on the wall patch's edge
+    const double touching = exactAreaFormFactor(s.patches[0].vertices, s.patches[0].normal, s.patches[3].vertices,
+                                                s.patches[3].normal) / s.patches[0].area;
+    std::vector<const Patch*> shelf;
+    for (size_t k = 2; k < s.patches.size(); ++k) shelf.push_back(&s.patches[k]);
+    std::vector<AreaSample> pts;
+    polygonMidpointSamples(s.patches[0].vertices, s.patches[0].normal, 256, pts);
+    double g = 0.0;
+    for (const AreaSample& a : pts) g += a.weight * visiblePointFactor(a.point, s.patches[0].normal, s.patches[1], shelf, 1e-12);
+    const double shadowed = g / s.patches[0].area;
+    for (double t : {1e-3, 1e-4}) {
+        const AdaptiveResult r = adaptive(s, t);
+        EXPECT_NEAR(r.f(0, 3), touching, t) << "T=" << t;
+        EXPECT_NEAR(r.f(0, 1), shadowed, t) << "T=" << t;
+    }
+}
+
 }  // namespace
 }  // namespace ff
