@@ -994,10 +994,14 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     forEachRowParallel(obstructed.size(), options.threads, nullptr, solve);
     // In an enclosure (core/closed_solids.h) a row below 1 - T/2 is as wrong as one above 1 + T/2.
     const bool enclosed = ctx.solids && ctx.solids->enclosed();
-    // A row whose excess a round did not cut by a tenth is left as it is: its error is not the
-    // refinement's (a feature the rules cannot see), and further rounds would only cost.
+    // A row whose excess a round of its chosen pairs did not cut by a tenth gets a round of all its
+    // pairs (the bounds did not tell where the error is: a furnished room's wall patch by a shelf had
+    // its largest error, 5.9e-5, on a pair with a bound below half of the others'); after a round of
+    // all it is left as it is: its error is not the refinement's (a feature the rules cannot see), and
+    // further rounds would only cost.
     constexpr double kRepairProgress = 0.9;
     std::vector<double> lastExcess(n, std::numeric_limits<double>::infinity());
+    std::vector<uint8_t> wholeRow(n, 0);
     constexpr double kRowAim = 0.4;
     std::vector<std::vector<uint32_t>> rowPairs(n);
     for (size_t k = 0; k < obstructed.size(); ++k) {
@@ -1014,8 +1018,12 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         std::vector<uint8_t> off(n, 0);
         for (size_t r = 0; r < n; ++r) {
             const double excess = std::max(sum[r] - 1.0, enclosed ? 1.0 - sum[r] : 0.0);
-            off[r] = excess > kRowSlack * tolerance && excess <= kRepairProgress * lastExcess[r];
-            lastExcess[r] = off[r] ? excess : -1.0;  // -1: never again
+            const bool over = excess > kRowSlack * tolerance;
+            const bool progressed = excess <= kRepairProgress * lastExcess[r];
+            if (over && !progressed && lastExcess[r] > 0.0 && !wholeRow[r]) wholeRow[r] = 1;
+            else if (!progressed) lastExcess[r] = -1.0;  // never again
+            off[r] = over && lastExcess[r] > 0.0;
+            if (off[r]) lastExcess[r] = excess;
         }
         // Per row off: its obstructed pairs by stated bound, largest first, until they hold enough of
         // the excess to bring it to kRowAim·T once cut by kRepairFactor (the excess is taken to be
@@ -1041,7 +1049,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
             });
             double held = 0.0;
             for (const auto& [b, k] : byBound) {
-                if (ratio < 1.0 && held >= need) break;
+                if (!wholeRow[r] && ratio < 1.0 && held >= need) break;
                 chosen[k] = 1;
                 held += b;
             }
