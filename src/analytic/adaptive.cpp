@@ -991,7 +991,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         std::lock_guard<std::mutex> lock(tallyMutex);
         total.shadowEvaluations += row.shadowEvaluations;
     };
-    forEachRowParallel(obstructed.size(), options.threads, nullptr, solve);
+    forEachRowParallel(obstructed.size(), options.threads, options.progress, solve);
     // In an enclosure (core/closed_solids.h) a row below 1 - T/2 is as wrong as one above 1 + T/2.
     const bool enclosed = ctx.solids && ctx.solids->enclosed();
     // A row whose excess a round of its chosen pairs did not cut by a tenth gets a round of all its
@@ -1063,7 +1063,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         }
         if (redo.empty()) break;
         total.repairedPairs += redo.size();
-        forEachRowParallel(redo.size(), options.threads, nullptr, [&](size_t r) { solve(redo[r]); });
+        forEachRowParallel(redo.size(), options.threads, options.progress, [&](size_t r) { solve(redo[r]); });
     }
     total.obstructedPairs = obstructed.size();
     for (uint8_t f : flags) {

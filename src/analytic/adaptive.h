@@ -62,7 +62,8 @@ struct AdaptiveOptions {
     int maxDepth = 8;         // refinement levels of an obstructed pair's viewpoint polygon (View3D's maxO)
     bool keepBounds = false;  // fill AdaptiveResult::bound
     int obstructedOrder = 0;  // lower Gauss order of the obstructed pairs' rule pair; 0: by the tolerance
-    // From worker threads, serialised: (rows done, total rows).
+    // From worker threads, serialised: (done, total) of each pass in turn: the rows, then the
+    // obstructed pairs, then each round of the row repair (its pairs); a pass starts again from 0.
     std::function<void(size_t, size_t)> progress;
 };
 

@@ -78,14 +78,23 @@ Vec3 parseVector(const std::string& text, const std::string& option) {
 class Progress {
 public:
     Progress(bool enabled, const char* what) : enabled_(enabled && isatty(STDERR_FILENO)), what_(what) {}
+    // A new total, or a count below half the last one (threads report a little out of order), starts
+    // a new pass: its own clock and rate.
     void operator()(size_t done, size_t total) {
         if (!enabled_) return;
+        if (2 * done < lastDone_ || total != lastTotal_) {
+            start_ = Clock::now();
+            last_ = -1.0;
+            lastDone_ = done;
+        }
+        lastDone_ = std::max(lastDone_, done);
+        lastTotal_ = total;
         const double t = secondsSince(start_);
         if (done < total && t - last_ < 0.5) return;
         last_ = t;
         const double rate = double(done) / std::max(t, 1e-9);
         const double left = rate > 0 ? double(total - done) / rate : 0.0;
-        std::fprintf(stderr, "\r%s: %zu/%zu rows, %.1f rows/s, %.0f s left   ", what_, done, total, rate, left);
+        std::fprintf(stderr, "\r%s: %zu/%zu, %.1f/s, %.0f s left   ", what_, done, total, rate, left);
         if (done == total) std::fprintf(stderr, "\n");
         std::fflush(stderr);
     }
@@ -95,6 +104,7 @@ private:
     const char* what_;
     Clock::time_point start_ = Clock::now();
     double last_ = -1.0;
+    size_t lastDone_ = 0, lastTotal_ = 0;
 };
 
 nlohmann::json sceneJson(const Scene& scene) {
@@ -308,7 +318,9 @@ int runCompute(const ComputeArgs& a) {
                                              : PairMethod::Quadrature;
     options.order = a.order;
     options.threads = a.threads;
-    Progress progress(!a.quiet, projection || a.method == "montecarlo" ? "receivers" : "rows");
+    Progress progress(!a.quiet, projection || a.method == "montecarlo" ? "receivers"
+                                : a.method == "adaptive"                 ? "adaptive (rows, obstructed pairs, repairs)"
+                                                                         : "rows");
     options.progress = [&](size_t done, size_t total) { progress(done, total); };
 
     bool occlusionChecked = false;
