@@ -868,6 +868,122 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     return out;
 }
 
+// g = A_i F_ij (i < j) and its bound for every pair while they are computed. Dense: the output
+// matrix's upper triangle and packed float bounds (an estimate needs no more; rounded up). Sparse:
+// each row's pairs in column order, only those that exchange. A pair is named by (i, j, slot), the
+// slot its place in row i (sparse only). Rows write only their own row.
+class PairStore {
+public:
+    PairStore(size_t n, bool sparse) : n_(n), sparse_(sparse) {
+        if (sparse)
+            rows_.resize(n);
+        else {
+            dense_ = Matrix(n);
+            bounds_.assign(n > 1 ? n * (n - 1) / 2 : 0, 0.0f);
+        }
+    }
+    bool sparse() const { return sparse_; }
+    // Row i's pair with j, j above every j row i had before; returns its slot.
+    uint32_t add(size_t i, size_t j, double g, double bound) {
+        if (!sparse_) {
+            set(i, j, 0, g, bound);
+            return 0;
+        }
+        rows_[i].push_back({uint32_t(j), roundedUp(bound), g});
+        return uint32_t(rows_[i].size() - 1);
+    }
+    void set(size_t i, size_t j, uint32_t slot, double g, double bound) {
+        if (sparse_) {
+            rows_[i][slot].g = g;
+            rows_[i][slot].bound = roundedUp(bound);
+        } else {
+            dense_(i, j) = g;
+            bounds_[packed(i, j)] = roundedUp(bound);
+        }
+    }
+    double g(size_t i, size_t j, uint32_t slot) const { return sparse_ ? rows_[i][slot].g : dense_(i, j); }
+    double bound(size_t i, size_t j, uint32_t slot) const {
+        return sparse_ ? double(rows_[i][slot].bound) : double(bounds_[packed(i, j)]);
+    }
+    // visit(i, j, g, bound) over the pairs stored (dense: every i < j).
+    template <class Visit>
+    void forEach(Visit&& visit) const {
+        for (size_t i = 0; i < n_; ++i) {
+            if (sparse_) {
+                for (const Entry& e : rows_[i]) visit(i, size_t(e.j), e.g, double(e.bound));
+            } else {
+                for (size_t j = i + 1; j < n_; ++j) visit(i, j, dense_(i, j), double(bounds_[packed(i, j)]));
+            }
+        }
+    }
+    // Both directions into F (g / A): the dense matrix by tiles (the lower triangle is written
+    // column-wise), or compressed rows (each row: its lower entries from the rows above, then its own).
+    // visitBound(i, j, bound) for every pair with a bound.
+    template <class VisitBound>
+    void finish(std::span<const Patch> p, AdaptiveResult& out, VisitBound&& visitBound) {
+        if (!sparse_) {
+            constexpr size_t kTile = 64;
+            for (size_t i0 = 0; i0 < n_; i0 += kTile)
+                for (size_t j0 = i0; j0 < n_; j0 += kTile)
+                    for (size_t i = i0; i < std::min(n_, i0 + kTile); ++i)
+                        for (size_t j = std::max(j0, i + 1); j < std::min(n_, j0 + kTile); ++j) {
+                            const double v = dense_(i, j);
+                            dense_(i, j) = v / p[i].area;
+                            dense_(j, i) = v / p[j].area;
+                            const double b = bounds_[packed(i, j)];
+                            if (b != 0.0) visitBound(i, j, b);
+                        }
+            bounds_ = {};
+            out.f = std::move(dense_);
+            return;
+        }
+        SparseMatrix& s = out.sparse;
+        s.n = n_;
+        std::vector<size_t> lower(n_, 0), upper(n_, 0);
+        for (size_t i = 0; i < n_; ++i)
+            for (const Entry& e : rows_[i]) {
+                if (e.bound != 0.0f) visitBound(i, size_t(e.j), double(e.bound));
+                if (e.g == 0.0) continue;
+                ++upper[i];
+                ++lower[e.j];
+            }
+        s.rowStart.assign(n_ + 1, 0);
+        for (size_t i = 0; i < n_; ++i) s.rowStart[i + 1] = s.rowStart[i] + lower[i] + upper[i];
+        s.column.resize(s.rowStart[n_]);
+        s.value.resize(s.rowStart[n_]);
+        std::vector<size_t> next(s.rowStart.begin(), s.rowStart.end() - 1);  // row j's next lower slot
+        for (size_t i = 0; i < n_; ++i) {
+            size_t own = s.rowStart[i] + lower[i];
+            for (const Entry& e : rows_[i]) {
+                if (e.g == 0.0) continue;
+                s.column[own] = e.j;
+                s.value[own++] = e.g / p[i].area;
+                s.column[next[e.j]] = uint32_t(i);
+                s.value[next[e.j]++] = e.g / p[e.j].area;
+            }
+            rows_[i] = {};
+        }
+    }
+
+private:
+    struct Entry {
+        uint32_t j;
+        float bound;
+        double g;
+    };
+    static float roundedUp(double b) {
+        float f = static_cast<float>(b);
+        if (double(f) < b) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+        return f;
+    }
+    size_t packed(size_t i, size_t j) const { return i * (2 * n_ - i - 1) / 2 + (j - i - 1); }
+    size_t n_;
+    bool sparse_;
+    Matrix dense_;
+    std::vector<float> bounds_;
+    std::vector<std::vector<Entry>> rows_;
+};
+
 }  // namespace
 
 AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& options) {
@@ -878,18 +994,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     const size_t n = scene.patches.size();
     const auto& p = scene.patches;
     AdaptiveResult result;
-    // While the pairs are computed, f(i, j) for i < j holds g = A_i F_ij and the upper triangle of
-    // `bounds` (packed, float: an estimate needs no more) its bound; both directions are filled at the
-    // end. Rows write only their own row: no strided stores, no shared cache lines but at row ends.
-    result.f = Matrix(n);
-    Matrix& g = result.f;
-    std::vector<float> bounds(n > 1 ? n * (n - 1) / 2 : 0, 0.0f);
-    auto packed = [n](size_t i, size_t j) { return i * (2 * n - i - 1) / 2 + (j - i - 1); };
-    auto storeBound = [&](size_t i, size_t j, double b) {
-        float f = static_cast<float>(b);
-        if (double(f) < b) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-        bounds[packed(i, j)] = f;
-    };
+    PairStore store(n, options.sparse);
 
     PairContext ctx{scene, std::vector<PatchShape>(n), nullptr, nullptr};
     double sceneSize = 0.0;
@@ -928,7 +1033,10 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     // (T/2 relative for unobstructed pairs, T/2 of the unoccluded share for obstructed ones, so that a
     // row's bounds add up to T) were measured 3x slower on a 12×12 cube and 60-100x on a 3×3 room with a
     // block; unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests).
-    std::vector<std::vector<std::pair<uint32_t, uint32_t>>> rowObstructed(n);
+    struct ObstructedPair {
+        uint32_t i, j, slot;
+    };
+    std::vector<std::vector<ObstructedPair>> rowObstructed(n);
     forEachRowParallel(n, options.threads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;
         AdaptiveStats row;
@@ -947,14 +1055,13 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
             ++row.pairs;
             const bool front = hij.lo >= -tol && hji.lo >= -tol;
             const PairOutcome un = unobstructedPair(ctx, i, j, front, tolerance * std::min(pi.area, pj.area), row);
-            g(i, j) = un.g;
-            storeBound(i, j, un.bound);
+            const uint32_t slot = store.add(i, j, un.g, un.bound);
             if (ctx.culler && un.g > 0.0 && ctx.culler->mayBeOccluded(i, j))
-                rowObstructed[i].emplace_back(uint32_t(i), uint32_t(j));
+                rowObstructed[i].push_back({uint32_t(i), uint32_t(j), slot});
         }
         merge(row);
     });
-    std::vector<std::pair<uint32_t, uint32_t>> obstructed;
+    std::vector<ObstructedPair> obstructed;
     for (const auto& r : rowObstructed) obstructed.insert(obstructed.end(), r.begin(), r.end());
     rowObstructed = {};
     // Obstructed pairs, then the row repair: an entry within its target can still leave a row above
@@ -969,13 +1076,13 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     constexpr double kRepairFactor = 0.125;
     std::vector<PairOutcome> unobstructedOf(obstructed.size());
     for (size_t k = 0; k < obstructed.size(); ++k) {
-        const auto [i, j] = obstructed[k];
-        unobstructedOf[k] = {g(i, j), double(bounds[packed(i, j)])};
+        const auto [i, j, slot] = obstructed[k];
+        unobstructedOf[k] = {store.g(i, j, slot), store.bound(i, j, slot)};
     }
     std::vector<double> share(obstructed.size(), kObstructedShare);
     std::vector<uint8_t> flags(obstructed.size(), 0);  // 1 hidden, 2 unconverged
     auto solve = [&](size_t k) {
-        const auto [i, j] = obstructed[k];
+        const auto [i, j, slot] = obstructed[k];
         AdaptiveStats row;
         // Reused from pair to pair on a thread: their buffers keep their capacity.
         thread_local Scratch scratch;
@@ -985,8 +1092,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         thread_local Refinement refinement;
         const PairOutcome out =
             obstructedPair(ctx, i, j, unobstructedOf[k], target, candidates, scratch, row, refinement);
-        g(i, j) = out.g;
-        storeBound(i, j, out.bound);
+        store.set(i, j, slot, out.g, out.bound);
         flags[k] = uint8_t((row.hiddenPairs ? 1 : 0) | (row.unconvergedPairs ? 2 : 0));
         std::lock_guard<std::mutex> lock(tallyMutex);
         total.shadowEvaluations += row.shadowEvaluations;
@@ -1005,16 +1111,15 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     constexpr double kRowAim = 0.4;
     std::vector<std::vector<uint32_t>> rowPairs(n);
     for (size_t k = 0; k < obstructed.size(); ++k) {
-        rowPairs[obstructed[k].first].push_back(uint32_t(k));
-        rowPairs[obstructed[k].second].push_back(uint32_t(k));
+        rowPairs[obstructed[k].i].push_back(uint32_t(k));
+        rowPairs[obstructed[k].j].push_back(uint32_t(k));
     }
     for (int round = 0; round < kRepairRounds && !obstructed.empty(); ++round) {
         std::vector<double> sum(n, 0.0);
-        for (size_t i = 0; i < n; ++i)
-            for (size_t j = i + 1; j < n; ++j) {
-                sum[i] += g(i, j) / p[i].area;
-                sum[j] += g(i, j) / p[j].area;
-            }
+        store.forEach([&](size_t i, size_t j, double v, double) {
+            sum[i] += v / p[i].area;
+            sum[j] += v / p[j].area;
+        });
         std::vector<uint8_t> off(n, 0);
         for (size_t r = 0; r < n; ++r) {
             const double excess = std::max(sum[r] - 1.0, enclosed ? 1.0 - sum[r] : 0.0);
@@ -1036,8 +1141,8 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
             byBound.clear();
             double stated = 0.0;
             for (uint32_t k : rowPairs[r]) {
-                const auto [i, j] = obstructed[k];
-                const double b = double(bounds[packed(i, j)]) / p[r].area;
+                const auto [i, j, slot] = obstructed[k];
+                const double b = store.bound(i, j, slot) / p[r].area;
                 byBound.emplace_back(b, k);
                 stated += b;
             }
@@ -1071,28 +1176,20 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         total.unconvergedPairs += (f >> 1) & 1;
     }
 
-    // Both directions, by tiles (the lower triangle is written column-wise), and the rows' bounds.
+    // Both directions, and the rows' bounds.
     std::vector<double> rowBound(n, 0.0);
-    if (options.keepBounds) result.bound = Matrix(n);
-    constexpr size_t kTile = 64;
-    for (size_t i0 = 0; i0 < n; i0 += kTile)
-        for (size_t j0 = i0; j0 < n; j0 += kTile)
-            for (size_t i = i0; i < std::min(n, i0 + kTile); ++i)
-                for (size_t j = std::max(j0, i + 1); j < std::min(n, j0 + kTile); ++j) {
-                    const double v = g(i, j);
-                    const double b = bounds[packed(i, j)];
-                    g(i, j) = v / p[i].area;
-                    g(j, i) = v / p[j].area;
-                    if (b == 0.0) continue;
-                    const double bi = b / p[i].area, bj = b / p[j].area;
-                    rowBound[i] += bi;
-                    rowBound[j] += bj;
-                    total.maxBound = std::max({total.maxBound, bi, bj});
-                    if (options.keepBounds) {
-                        result.bound(i, j) = bi;
-                        result.bound(j, i) = bj;
-                    }
-                }
+    const bool keepBounds = options.keepBounds && !options.sparse;
+    if (keepBounds) result.bound = Matrix(n);
+    store.finish(p, result, [&](size_t i, size_t j, double b) {
+        const double bi = b / p[i].area, bj = b / p[j].area;
+        rowBound[i] += bi;
+        rowBound[j] += bj;
+        total.maxBound = std::max({total.maxBound, bi, bj});
+        if (keepBounds) {
+            result.bound(i, j) = bi;
+            result.bound(j, i) = bj;
+        }
+    });
     for (double b : rowBound) total.maxRowBound = std::max(total.maxRowBound, b);
     total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;

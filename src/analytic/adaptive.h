@@ -60,7 +60,9 @@ struct AdaptiveOptions {
     int threads = 0;          // 0: all hardware threads; the result does not depend on it
     bool visibility = true;   // false: every pair as if nothing could occlude it
     int maxDepth = 8;         // refinement levels of an obstructed pair's viewpoint polygon (View3D's maxO)
-    bool keepBounds = false;  // fill AdaptiveResult::bound
+    bool keepBounds = false;  // fill AdaptiveResult::bound (dense output only)
+    // Fill AdaptiveResult::sparse instead of f: memory grows with the exchanging pairs, not N².
+    bool sparse = false;
     int obstructedOrder = 0;  // lower Gauss order of the obstructed pairs' rule pair; 0: by the tolerance
     // From worker threads, serialised: (done, total) of each pass in turn: the rows, then the
     // obstructed pairs, then each round of the row repair (its pairs); a pass starts again from 0.
@@ -86,7 +88,8 @@ struct AdaptiveStats {
 };
 
 struct AdaptiveResult {
-    Matrix f;
+    Matrix f;             // 0×0 with sparse
+    SparseMatrix sparse;  // only with sparse: the nonzeros
     Matrix bound;  // per entry, F units; only with keepBounds (else 0×0)
     AdaptiveStats stats;
 };

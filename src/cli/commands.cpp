@@ -258,6 +258,7 @@ struct ComputeArgs {
     std::string outputFormat;  // --output-format; empty: from the extension
     std::string report;
     bool bySurface = false;
+    bool sparse = false;  // --sparse: adaptive keeps only the nonzeros
     int threads = 0;
     bool quiet = false;
     std::string dumpDir;        // --dump-item-buffers
@@ -286,6 +287,14 @@ int runCompute(const ComputeArgs& a) {
     if (a.toleranceGiven && !automatic && a.method != "adaptive")
         throw InputError("--tolerance", 0, "applies to --method auto and adaptive only (--method " + a.method +
                                                " has its own resolution options)");
+    if (a.sparse) {
+        if (a.method != "adaptive")
+            throw InputError("--sparse", 0, "applies to --method adaptive only (the other methods fill the dense matrix)");
+        if (!a.output.empty() && outputFormat == MatrixFormat::View3D)
+            throw InputError("--sparse", 0, "the View3D output format needs the dense matrix: write .mtx, .csv or .npy");
+        if (!a.rays.errorOutput.empty())
+            throw InputError("--sparse", 0, "--error-output needs the dense bounds: leave out one of the two");
+    }
     std::vector<size_t> dumpList;
     if (!a.dumpReceivers.empty() && a.dumpDir.empty())
         throw InputError("--dump-receivers", 0, "needs --dump-item-buffers DIR");
@@ -335,6 +344,7 @@ int runCompute(const ComputeArgs& a) {
     }
     const auto t1 = Clock::now();
     Matrix f, sigma;
+    std::optional<SparseMatrix> sparse;  // --sparse (adaptive): f stays 0×0
     nlohmann::json rasterReport, rayReport, adaptiveReport, autoReport;
     size_t receiverCount = 0;
     ReceiverRule rule;
@@ -433,15 +443,20 @@ int runCompute(const ComputeArgs& a) {
         ao.threads = a.threads;
         ao.progress = options.progress;
         ao.keepBounds = !a.rays.errorOutput.empty();
+        ao.sparse = a.sparse;
         AdaptiveResult r = computeAdaptiveMatrix(scene, ao);
         f = std::move(r.f);
+        if (a.sparse) sparse = std::move(r.sparse);
         sigma = std::move(r.bound);
         adaptiveReport = adaptiveJson(r.stats, ao);
         size_t overfull = 0;
         double worst = 0.0;
-        for (size_t i = 0; i < f.n; ++i) {
+        for (size_t i = 0; i < scene.patches.size(); ++i) {
             double sum = 0.0;
-            for (size_t j = 0; j < f.n; ++j) sum += f(i, j);
+            if (sparse)
+                for (size_t k = sparse->rowStart[i]; k < sparse->rowStart[i + 1]; ++k) sum += sparse->value[k];
+            else
+                for (size_t j = 0; j < f.n; ++j) sum += f(i, j);
             if (sum > 1.0 + ao.tolerance) ++overfull;
             worst = std::max(worst, sum - 1.0);
         }
@@ -459,19 +474,24 @@ int runCompute(const ComputeArgs& a) {
     const double tCompute = secondsSince(t1);
 
     const std::vector<double> areas = patchAreas(scene);
-    const MatrixStats stats = matrixStats(f, areas);
+    const MatrixStats stats = sparse ? matrixStats(*sparse, areas) : matrixStats(f, areas);
     const auto t2 = Clock::now();
-    Matrix written = f;
     std::vector<double> writtenAreas = areas;
     if (a.bySurface) {
         std::vector<int> group;
         for (const Patch& p : scene.patches) group.push_back(p.surface);
-        written = groupMatrix(f, areas, group, scene.surfaces.size());
+        const Matrix written = sparse ? groupMatrix(*sparse, areas, group, scene.surfaces.size())
+                                      : groupMatrix(f, areas, group, scene.surfaces.size());
         writtenAreas.assign(scene.surfaces.size(), 0.0);
         for (const Patch& p : scene.patches) writtenAreas[size_t(p.surface)] += p.area;
         emissivities.clear();  // per surface label there is no one emissivity: the View3D file gets the default
+        if (!a.output.empty()) writeMatrix(a.output, written, outputFormat, writtenAreas, emissivities);
+    } else if (!a.output.empty()) {
+        if (sparse)
+            writeMatrix(a.output, *sparse, outputFormat);
+        else
+            writeMatrix(a.output, f, outputFormat, writtenAreas, emissivities);
     }
-    if (!a.output.empty()) writeMatrix(a.output, written, outputFormat, writtenAreas, emissivities);
     if (!a.rays.errorOutput.empty()) {
         // Per surface, Σ of the σ with the same area weights: an upper bound by the triangle inequality
         // (it ignores that the errors of one receiver's entries partly cancel).
@@ -574,8 +594,8 @@ int runCompute(const ComputeArgs& a) {
         std::printf("row sums   min %.17g  max %.17g\n", stats.minRowSum, stats.maxRowSum);
         std::printf("reciprocity max |A_i F_ij - A_j F_ji| / max A_i F_ij = %.3g\n", stats.reciprocityError);
         if (!a.output.empty())
-            std::printf("matrix     %s (%zux%zu%s)\n", a.output.c_str(), written.n, written.n,
-                        a.bySurface ? ", per surface" : "");
+            std::printf("matrix     %s (%zux%zu%s)\n", a.output.c_str(), writtenAreas.size(), writtenAreas.size(),
+                        a.bySurface ? ", per surface" : sparse ? ", sparse" : "");
         if (!a.rays.errorOutput.empty())
             std::printf("errors     %s (standard errors%s)\n", a.rays.errorOutput.c_str(),
                         a.bySurface ? ", per surface: bound by the triangle inequality" : "");
@@ -899,6 +919,9 @@ int run(int argc, char** argv) {
     c->add_option("--report", compute.report, "Write a JSON report (method, timings, row sums, reciprocity)");
     c->add_flag("--by-surface", compute.bySurface,
                 "Sum the matrix per surface label (OBJ o/g names): area-weighted rows, K×K output");
+    c->add_flag("--sparse", compute.sparse,
+                "--method adaptive: keep only the nonzeros (memory grows with the pairs that see each other, "
+                "not N²); best written as .mtx (the nonzeros), .csv and .npy are written row by row");
     c->add_option("--threads", compute.threads, "Worker threads (0: all cores); results do not depend on it")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();

@@ -2,6 +2,7 @@
 // reaches patch j (heat-transfer convention).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -17,6 +18,19 @@ struct Matrix {
     std::span<const double> row(size_t i) const { return {values.data() + i * n, n}; }
 };
 
+// The same matrix with only its nonzeros, in compressed rows: row i's entries are column[k], value[k]
+// for k in [rowStart[i], rowStart[i + 1]), columns increasing. Memory grows with the nonzeros.
+struct SparseMatrix {
+    size_t n = 0;
+    std::vector<size_t> rowStart{0};  // n + 1
+    std::vector<uint32_t> column;
+    std::vector<double> value;
+    size_t nonzeros() const { return value.size(); }
+    double at(size_t i, size_t j) const;  // 0 where absent (binary search in row i)
+};
+
+Matrix toDense(const SparseMatrix& f);
+
 struct MatrixStats {
     double minRowSum = 0.0;
     double maxRowSum = 0.0;
@@ -27,9 +41,12 @@ struct MatrixStats {
 };
 
 MatrixStats matrixStats(const Matrix& f, std::span<const double> areas);
+// The same from the nonzeros (minEntry counts the absent zeros where a row has any).
+MatrixStats matrixStats(const SparseMatrix& f, std::span<const double> areas);
 
 // Sums a patch matrix per group: G[a][b] = Σ_{i∈a} A_i Σ_{j∈b} F_ij / Σ_{i∈a} A_i.
 // group[i] in [0, groups). Groups without area get zero rows.
 Matrix groupMatrix(const Matrix& f, std::span<const double> areas, std::span<const int> group, size_t groups);
+Matrix groupMatrix(const SparseMatrix& f, std::span<const double> areas, std::span<const int> group, size_t groups);
 
 }  // namespace ff

@@ -121,6 +121,44 @@ void writeMatrix(const std::string& path, const Matrix& m, MatrixFormat format, 
     });
 }
 
+void writeMatrix(const std::string& path, const SparseMatrix& m, MatrixFormat format) {
+    if (format == MatrixFormat::View3D)
+        throw InputError(path, 0, "the View3D output format needs the dense matrix (leave out --sparse)");
+    writeFileAtomically(path, [&](std::ostream& out) {
+        if (format == MatrixFormat::MatrixMarket) {
+            out << "%%MatrixMarket matrix coordinate real general\n";
+            out << "% form factors F[i][j], heat-transfer convention, written by formfactor\n";
+            out << m.n << ' ' << m.n << ' ' << m.nonzeros() << '\n';
+            std::string line;
+            for (size_t i = 0; i < m.n; ++i) {
+                for (size_t k = m.rowStart[i]; k < m.rowStart[i + 1]; ++k) {
+                    line = std::to_string(i + 1) + ' ' + std::to_string(m.column[k] + 1) + ' ';
+                    appendNumber(line, m.value[k]);
+                    line.push_back('\n');
+                    out.write(line.data(), std::streamsize(line.size()));
+                }
+            }
+            return;
+        }
+        if (format == MatrixFormat::Npy) {
+            const std::string header = npyHeader(m.n);
+            out.write(header.data(), std::streamsize(header.size()));
+        }
+        std::vector<double> row(m.n, 0.0);
+        for (size_t i = 0; i < m.n; ++i) {
+            std::fill(row.begin(), row.end(), 0.0);
+            for (size_t k = m.rowStart[i]; k < m.rowStart[i + 1]; ++k) row[m.column[k]] = m.value[k];
+            if (format == MatrixFormat::Csv) {
+                std::string line = csvLine(row.data(), m.n);
+                line.push_back('\n');
+                out.write(line.data(), std::streamsize(line.size()));
+            } else {
+                out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(m.n * sizeof(double)));
+            }
+        }
+    });
+}
+
 Matrix readMatrix(const std::string& path) { return readMatrix(path, matrixFormatForPath(path)); }
 
 Matrix readMatrix(const std::string& path, MatrixFormat format) {

@@ -29,6 +29,11 @@ void writeMatrix(const std::string& path, const Matrix& m);
 void writeMatrix(const std::string& path, const Matrix& m, MatrixFormat format, std::span<const double> areas = {},
                  std::span<const double> emissivities = {});
 
+// From the nonzeros alone (memory: one row at a time beyond them): .mtx lists them, .csv and .npy write
+// each row in full. The View3D format is refused (InputError naming the path): its post-processing
+// needs the dense matrix.
+void writeMatrix(const std::string& path, const SparseMatrix& m, MatrixFormat format);
+
 // Reads back what writeMatrix wrote (used by tests and by tools that chain runs).
 Matrix readMatrix(const std::string& path);
 Matrix readMatrix(const std::string& path, MatrixFormat format);

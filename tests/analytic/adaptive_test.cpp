@@ -342,6 +342,46 @@ TEST(Adaptive, BlocksStandingOnTheViewpointPatch) {
     }
 }
 
+// Sparse output: three separate rooms (one with a block) see only themselves, so the nonzeros are the
+// rooms' own pairs: at most 3·(6k² + 6)² of the (18k² + 6)² entries. The compressed rows hold exactly
+// the dense result's nonzeros, bit for bit, columns increasing; the stats agree.
+TEST(Adaptive, SparseOutputIsTheDenseResultsNonzeros) {
+    SceneBuilder b("test:three-rooms");
+    const int k = 3;
+    for (int room = 0; room < 3; ++room) {
+        const Vec3 at(3.0 * room, 0.0, 0.0);
+        addBox(b, at, at + Vec3(1.0), k, true, "room");
+        if (room == 1) addBox(b, at + Vec3(0.35), at + Vec3(0.65), 1, false, "block");
+    }
+    const Scene s = b.build();
+    AdaptiveOptions o;
+    o.tolerance = 1e-3;
+    const AdaptiveResult dense = computeAdaptiveMatrix(s, o);
+    o.sparse = true;
+    const AdaptiveResult sparse = computeAdaptiveMatrix(s, o);
+    EXPECT_EQ(sparse.f.n, 0u);
+    ASSERT_EQ(sparse.sparse.n, s.patches.size());
+    const size_t roomPatches = 6 * k * k;
+    EXPECT_LE(sparse.sparse.nonzeros(), 2 * roomPatches * roomPatches + (roomPatches + 6) * (roomPatches + 6));
+    size_t nonzeros = 0;
+    for (double v : dense.f.values) nonzeros += v != 0.0;
+    EXPECT_EQ(sparse.sparse.nonzeros(), nonzeros);
+    for (size_t i = 0; i < s.patches.size(); ++i)
+        for (size_t q = sparse.sparse.rowStart[i] + 1; q < sparse.sparse.rowStart[i + 1]; ++q)
+            EXPECT_LT(sparse.sparse.column[q - 1], sparse.sparse.column[q]);
+    const Matrix back = toDense(sparse.sparse);
+    EXPECT_EQ(back.values, dense.f.values);
+    std::vector<double> areas;
+    for (const Patch& q : s.patches) areas.push_back(q.area);
+    const MatrixStats a = matrixStats(dense.f, areas), c = matrixStats(sparse.sparse, areas);
+    EXPECT_EQ(a.minRowSum, c.minRowSum);
+    EXPECT_EQ(a.maxRowSum, c.maxRowSum);
+    EXPECT_EQ(a.nonzeros, c.nonzeros);
+    EXPECT_EQ(a.minEntry, c.minEntry);
+    EXPECT_EQ(a.reciprocityError, c.reciprocityError);
+    EXPECT_EQ(sparse.stats.maxBound, dense.stats.maxBound);
+}
+
 // The shelf of builtin:furnished-room?n=8 hanging on wall_x1, with the wall patch below it (67) and a
 // ceiling patch (338): the shelf's side face y0 meets the wall patch along part of its edge (no shared
 // vertex: the point factor is log-singular on the contact, where Gauss rules agreed to 4e-6 and were

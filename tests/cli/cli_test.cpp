@@ -76,6 +76,30 @@ TEST_F(Cli, MatrixFormatsAgree) {
     EXPECT_EQ(text.rfind("%%MatrixMarket matrix coordinate real general", 0), 0u);
 }
 
+// --sparse (adaptive): the same matrix in every format, bit for bit, with the report's stats; refused
+// with other methods, the View3D format and --error-output.
+TEST_F(Cli, SparseAdaptiveWritesTheSameMatrix) {
+    const std::string scene = "'builtin:cornell?n=2&blocks=1' --method adaptive --tolerance 1e-3 --quiet";
+    ASSERT_EQ(ff("compute " + scene + " --output " + path("D.mtx") + " --report " + path("d.json")).exitCode, 0);
+    for (const char* ext : {"mtx", "csv", "npy"}) {
+        const std::string out = path(std::string("S.") + ext);
+        const auto r = ff("compute " + scene + " --sparse --output " + out + " --report " + path("s.json"));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_EQ(readMatrix(out).values, readMatrix(path("D.mtx")).values) << ext;
+    }
+    EXPECT_EQ(slurp(path("S.mtx")), slurp(path("D.mtx")));
+    const auto d = nlohmann::json::parse(slurp(path("d.json"))), s = nlohmann::json::parse(slurp(path("s.json")));
+    for (const char* key : {"row_sum", "reciprocity_error", "min_entry", "nonzeros"}) EXPECT_EQ(d[key], s[key]) << key;
+    for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+             {"--method exact --sparse --output " + path("x.mtx"), "--method adaptive only"},
+             {"--method adaptive --sparse --output " + path("x.out") + " --output-format view3d", "dense matrix"},
+             {"--method adaptive --sparse --error-output " + path("e.csv"), "--error-output"}}) {
+        const auto r = ff("compute 'builtin:cube?n=2' " + args);
+        EXPECT_EQ(r.exitCode, 2) << args;
+        EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    }
+}
+
 TEST_F(Cli, ThreadCountDoesNotChangeResults) {
     ASSERT_EQ(ff("compute 'builtin:cube?n=3' --quiet --threads 1 --output " + path("a.csv")).exitCode, 0);
     ASSERT_EQ(ff("compute 'builtin:cube?n=3' --quiet --threads 2 --output " + path("b.csv")).exitCode, 0);
