@@ -442,6 +442,8 @@ struct Element {
 };
 
 constexpr double kCornerRuleWeight = 0.5;
+// Tolerances from which obstructed pairs' viewpoint patches are cut along the shadows' critical planes.
+constexpr double kEventCutTolerance = 1e-6;
 // Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
 // size, for the Gauss rules to be tried on them (else the closed form).
 constexpr double kRuleClearance = 0.25;
@@ -696,7 +698,25 @@ struct PairContext {
     int obstructedOrder = 1;
     int maxDepth = 8;
     double lengthTolerance = 0.0;
+    bool eventCuts = false;  // cut o along the shadows' critical planes (see obstructedPair)
 };
+
+// Whether the segment a-b passes within `radius` of `centre` (a conservative test for meeting o).
+bool segmentNearBall(const Vec3& a, const Vec3& b, const Vec3& centre, double radius) {
+    return pointSegmentDistance(centre, a, b) <= radius;
+}
+
+// Where the rays from `apex` through a and b meet o's plane (point c, normal n): the segment of o's
+// plane on which a critical plane through apex, a and b is a real event. False where a ray runs
+// parallel to the plane or away from it: then the event reaches infinitely far, and the caller cuts.
+bool eventSegment(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, Vec3& pa, Vec3& pb) {
+    const double h = dot(n, c - apex);
+    const double da = dot(n, a - apex), db = dot(n, b - apex);
+    if (!(h * da > 0.0) || !(h * db > 0.0)) return false;
+    pa = apex + (h / da) * (a - apex);
+    pb = apex + (h / db) * (b - apex);
+    return true;
+}
 
 // A_i F_ij for i < j and its bound, to `target` (absolute, on A_i F_ij), tallying into `row`.
 // The pair's points: the smaller parameter map carries them.
@@ -833,17 +853,48 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
         cut.v = viewpoints;
         cut.close();
         std::vector<Vec3> inside;
-        for (const Patch* b : pair.blockers) {
-            const auto [lo, hi] = heightsOver(po, *b);
-            if (lo > tol || hi < -tol || std::abs(dot(b->normal, po.normal)) > 1.0 - 1e-12) continue;
+        auto cutAlong = [&](const Vec3& point, const Vec3& normal) {
             next.clear();
             for (size_t k = 0; k < cut.size(); ++k) {
-                if (splitByPlane(cut.piece(k), b->centroid, b->normal, lengthTolerance, next, inside)) {
+                if (splitByPlane(cut.piece(k), point, normal, lengthTolerance, next, inside)) {
                     next.v.insert(next.v.end(), inside.begin(), inside.end());
                     next.close();
                 }
             }
             std::swap(cut, next);
+        };
+        for (const Patch* b : pair.blockers) {
+            const auto [lo, hi] = heightsOver(po, *b);
+            if (lo > tol || hi < -tol || std::abs(dot(b->normal, po.normal)) > 1.0 - 1e-12) continue;
+            cutAlong(b->centroid, b->normal);
+        }
+        if (ctx.eventCuts) {
+            // At tight tolerances, also along the planes where a shadow's combinatorics change as the
+            // viewpoint moves: through a blocker edge and a target vertex (a shadow edge passes the
+            // vertex), through a blocker vertex and a target edge (a shadow vertex crosses the edge),
+            // and a blocker's own plane (it turns edge-on): there F_vis has kinks, which refinement
+            // meets only at O(h³) per element; between them it is smooth. Only planes whose event
+            // segment on o's plane comes near o. (Events between two blockers' shadows are left to
+            // the refinement.)
+            const Vec3 c = po.centroid, nrm = po.normal;
+            const std::vector<Vec3>& t = pair.target;
+            auto consider = [&](const Vec3& apex, const Vec3& a, const Vec3& b) {
+                Vec3 normal = cross(a - apex, b - apex);
+                const double len = length(normal);
+                if (!(len > 0.0)) return;
+                Vec3 pa, pb;
+                if (eventSegment(apex, a, b, c, nrm, pa, pb) && !segmentNearBall(pa, pb, c, po.radius)) return;
+                cutAlong(apex, normal / len);
+            };
+            for (const ShadowPair::Prepared& prep : pair.prepared) {
+                const std::vector<Vec3>& bv = prep.vertices;
+                const size_t m = bv.size();
+                cutAlong(prep.patch->centroid, prep.patch->normal);  // splits only the pieces it crosses
+                for (size_t e = 0; e < m; ++e)
+                    for (const Vec3& v : t) consider(v, bv[e], bv[(e + 1) % m]);
+                for (const Vec3& w : bv)
+                    for (size_t e = 0; e < t.size(); ++e) consider(w, t[e], t[(e + 1) % t.size()]);
+            }
         }
         std::vector<std::vector<Vec3>> roots;
         for (size_t k = 0; k < cut.size(); ++k) {
@@ -1010,6 +1061,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
     ctx.obstructedOrder = options.obstructedOrder > 0 ? options.obstructedOrder : (tolerance >= 1e-5 ? 1 : 2);
     ctx.maxDepth = options.maxDepth;
+    ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance <= kEventCutTolerance);
     ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);
 
     std::mutex tallyMutex;
