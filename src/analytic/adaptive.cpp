@@ -442,8 +442,11 @@ struct Element {
 };
 
 constexpr double kCornerRuleWeight = 0.5;
-// Tolerances from which obstructed pairs' viewpoint patches are cut along the shadows' critical planes.
-constexpr double kEventCutTolerance = 1e-6;
+// Tolerances below which obstructed pairs' viewpoint patches are cut along the shadows' critical
+// planes (those of the order-2 rules): the 4×4 cube with a box at 5e-6 0.14 s against 2.7 s uncut (156
+// pairs unconverged there), the Cornell box with blocks 0.84 s against 0.36 s; at 1e-4 (order 1) the
+// cells cost more than they save (12×12 + box: 1.2 s against 0.75 s).
+constexpr double kEventCutTolerance = 1e-5;
 // Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
 // size, for the Gauss rules to be tried on them (else the closed form).
 constexpr double kRuleClearance = 0.25;
@@ -1061,7 +1064,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
     ctx.obstructedOrder = options.obstructedOrder > 0 ? options.obstructedOrder : (tolerance >= 1e-5 ? 1 : 2);
     ctx.maxDepth = options.maxDepth;
-    ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance <= kEventCutTolerance);
+    ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);
     ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);
 
     std::mutex tallyMutex;
