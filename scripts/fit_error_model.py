@@ -172,11 +172,13 @@ def main():
         return max(vals) if vals else float("inf")
     ad_error = [ad_max(t, True) for t in ad_tolerances]
     ad_open_error = [ad_max(t, False) for t in ad_tolerances]
+    # Only the error beyond the reference's own stated error is certainly adaptive's: below it the
+    # ratio is not resolved (the Cornell box's reference states 6e-6; adaptive at 1e-6 states 1e-6).
     over_bound = 0.0
     for r in ad:
         bound = float(r["note"].split("stated bound ")[1].split(";")[0])
         if bound > 0.0:
-            over_bound = max(over_bound, r["max_abs_error"] / bound)
+            over_bound = max(over_bound, max(0.0, r["max_abs_error"] - r["reference_error"]) / bound)
     ad_setup, ad_pair, ad_flagged = [], [], []
     for t in ad_tolerances:
         open_runs = [r for r in ad if r["parameter"] == t and r["scene"] not in occluded]

@@ -31,9 +31,9 @@ inline constexpr double kContourVisibilityError[] = {0.0279, 0.0152, 0.00762, 0.
 // of its measured error plus the reference's stated error, and the largest ratio of a run's max error
 // to the max bound it stated.
 inline constexpr double kAdaptiveTolerances[] = {0.01, 0.001, 0.0001, 1e-05, 1e-06};
-inline constexpr double kAdaptiveError[] = {0.00223, 0.00012, 4.82e-05, 1.21e-05, 1.12e-05};
+inline constexpr double kAdaptiveError[] = {0.00223, 0.00012, 4.82e-05, 1.21e-05, 1.23e-05};
 inline constexpr double kAdaptiveOpenError[] = {0.000151, 4.23e-05, 2.07e-06, 3.83e-07, 3.1e-08};
-inline constexpr double kAdaptiveErrorOverBound = 0.306;
+inline constexpr double kAdaptiveErrorOverBound = 0.253;
 
 // contour, order 1, 2, 4, 8, 16: two unit squares sharing an edge at an included angle (hinge),
 // at exactly 90 degrees (perpendicular-squares: much smaller, a cancellation of that angle alone),
@@ -75,19 +75,19 @@ inline constexpr double kPerpendicularSeparatedError[][5] = {
 // contour: per point evaluation (median over the runs of order >= 4); the point methods per
 // receiver a + b N^2 (a + b rays), fitted; contour+visibility per ray beyond exact (median, K >= 8);
 // set-up: a GL context with the scene uploaded, an Embree scene (median over the scenes).
-inline constexpr double kExactNearPairSeconds = 1.76e-06;
-inline constexpr double kExactFarPairSeconds = 6.85e-06;
-inline constexpr double kContourPointSeconds = 1.79e-07;
-inline constexpr double kHemicubeReceiver[] = {2.95e-05, 6.14e-09};
-inline constexpr double kPlaneReceiver[] = {1.57e-05, 2.19e-09};
-inline constexpr double kMonteCarloReceiver[] = {4.74e-06, 2.47e-08};
-inline constexpr double kVisibilityRaySeconds = 1.08e-07;
+inline constexpr double kExactNearPairSeconds = 1.62e-06;
+inline constexpr double kExactFarPairSeconds = 8.01e-06;
+inline constexpr double kContourPointSeconds = 1.95e-07;
+inline constexpr double kHemicubeReceiver[] = {2.77e-05, 6.06e-09};
+inline constexpr double kPlaneReceiver[] = {1.65e-05, 1.93e-09};
+inline constexpr double kMonteCarloReceiver[] = {4.31e-06, 2.44e-08};
+inline constexpr double kVisibilityRaySeconds = 1.05e-07;
 // adaptive: a + b pairs per tolerance over the scenes nothing can occlude, plus per pair the culler
 // flags (median over the occluded scenes of what is left per flagged pair).
-inline constexpr double kAdaptiveSetupSeconds[] = {8.91e-05, 6.5e-05, 5.86e-05, 5.73e-05, 5.64e-05};
-inline constexpr double kAdaptivePairSeconds[] = {2.03e-07, 4.24e-07, 1.02e-06, 1.25e-06, 1.66e-06};
-inline constexpr double kAdaptiveObstructedPairSeconds[] = {7.09e-05, 0.000371, 0.0101, 0.11, 0.00425};
-inline constexpr double kGlSetupSeconds = 0.0202;
-inline constexpr double kRaySetupSeconds = 0.000598;
+inline constexpr double kAdaptiveSetupSeconds[] = {0.000102, 9.68e-05, 9.22e-05, 9.42e-05, 8.54e-05};
+inline constexpr double kAdaptivePairSeconds[] = {2.6e-07, 4.9e-07, 1.04e-06, 1.29e-06, 1.78e-06};
+inline constexpr double kAdaptiveObstructedPairSeconds[] = {7.38e-05, 0.000394, 0.0107, 0.122, 0.00659};
+inline constexpr double kGlSetupSeconds = 0.0251;
+inline constexpr double kRaySetupSeconds = 0.000505;
 
 }  // namespace ff::fit
