@@ -2,30 +2,39 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/error.h"
 
 namespace ff {
 
-MatrixStats matrixStats(const Matrix& f, std::span<const double> areas) {
-    FF_CHECK(areas.size(), ==, f.n);
+namespace {
+
+// One implementation for both storages: rowEntries(i, visit) calls visit(j, F_ij) for row i's stored
+// entries (dense: all n; sparse: the nonzeros), stored(i) says how many, at(i, j) looks one up.
+template <class RowEntries, class At>
+MatrixStats statsOf(size_t n, std::span<const double> areas, RowEntries&& rowEntries, At&& at,
+                    const std::function<size_t(size_t)>& stored) {
+    FF_CHECK(areas.size(), ==, n);
     MatrixStats s;
-    if (f.n == 0) return s;
+    if (n == 0) return s;
     s.minRowSum = std::numeric_limits<double>::infinity();
     s.maxRowSum = -std::numeric_limits<double>::infinity();
     s.minEntry = std::numeric_limits<double>::infinity();
     double maxFlux = 0.0, maxAsym = 0.0;
-    for (size_t i = 0; i < f.n; ++i) {
+    for (size_t i = 0; i < n; ++i) {
         double sum = 0.0;
-        for (size_t j = 0; j < f.n; ++j) {
-            const double v = f(i, j);
+        if (stored(i) < n) s.minEntry = std::min(s.minEntry, 0.0);  // the absent zeros
+        rowEntries(i, [&](size_t j, double v) {
             sum += v;
             s.minEntry = std::min(s.minEntry, v);
             s.nonzeros += v != 0.0;
             maxFlux = std::max(maxFlux, std::abs(areas[i] * v));
-            if (j > i) maxAsym = std::max(maxAsym, std::abs(areas[i] * v - areas[j] * f(j, i)));
-        }
+            // Each pair once: from the upper entry, or from the lower one where the upper is a zero.
+            const double back = at(j, i);
+            if (j > i || back == 0.0) maxAsym = std::max(maxAsym, std::abs(areas[i] * v - areas[j] * back));
+        });
         s.minRowSum = std::min(s.minRowSum, sum);
         s.maxRowSum = std::max(s.maxRowSum, sum);
     }
@@ -33,21 +42,56 @@ MatrixStats matrixStats(const Matrix& f, std::span<const double> areas) {
     return s;
 }
 
-Matrix groupMatrix(const Matrix& f, std::span<const double> areas, std::span<const int> group, size_t groups) {
-    FF_CHECK(areas.size(), ==, f.n);
-    FF_CHECK(group.size(), ==, f.n);
+template <class RowEntries>
+Matrix groupOf(size_t n, std::span<const double> areas, std::span<const int> group, size_t groups,
+               RowEntries&& rowEntries) {
+    FF_CHECK(areas.size(), ==, n);
+    FF_CHECK(group.size(), ==, n);
     Matrix g(groups);
     std::vector<double> groupArea(groups, 0.0);
-    for (size_t i = 0; i < f.n; ++i) {
+    for (size_t i = 0; i < n; ++i) {
         const size_t a = size_t(group[i]);
         FF_CHECK(a, <, groups);
         groupArea[a] += areas[i];
-        for (size_t j = 0; j < f.n; ++j) g(a, size_t(group[j])) += areas[i] * f(i, j);
+        rowEntries(i, [&](size_t j, double v) { g(a, size_t(group[j])) += areas[i] * v; });
     }
     for (size_t a = 0; a < groups; ++a) {
         for (size_t b = 0; b < groups; ++b) g(a, b) = groupArea[a] > 0.0 ? g(a, b) / groupArea[a] : 0.0;
     }
     return g;
+}
+
+auto denseRows(const Matrix& f) {
+    return [&f](size_t i, auto&& visit) {
+        for (size_t j = 0; j < f.n; ++j) visit(j, f(i, j));
+    };
+}
+
+auto sparseRows(const SparseMatrix& f) {
+    return [&f](size_t i, auto&& visit) {
+        for (size_t k = f.rowStart[i]; k < f.rowStart[i + 1]; ++k) visit(size_t(f.column[k]), f.value[k]);
+    };
+}
+
+}  // namespace
+
+MatrixStats matrixStats(const Matrix& f, std::span<const double> areas) {
+    return statsOf(
+        f.n, areas, denseRows(f), [&f](size_t i, size_t j) { return f(i, j); }, [&f](size_t) { return f.n; });
+}
+
+MatrixStats matrixStats(const SparseMatrix& f, std::span<const double> areas) {
+    return statsOf(
+        f.n, areas, sparseRows(f), [&f](size_t i, size_t j) { return f.at(i, j); },
+        [&f](size_t i) { return f.rowStart[i + 1] - f.rowStart[i]; });
+}
+
+Matrix groupMatrix(const Matrix& f, std::span<const double> areas, std::span<const int> group, size_t groups) {
+    return groupOf(f.n, areas, group, groups, denseRows(f));
+}
+
+Matrix groupMatrix(const SparseMatrix& f, std::span<const double> areas, std::span<const int> group, size_t groups) {
+    return groupOf(f.n, areas, group, groups, sparseRows(f));
 }
 
 double SparseMatrix::at(size_t i, size_t j) const {
@@ -62,53 +106,6 @@ Matrix toDense(const SparseMatrix& f) {
     for (size_t i = 0; i < f.n; ++i)
         for (size_t k = f.rowStart[i]; k < f.rowStart[i + 1]; ++k) m(i, f.column[k]) = f.value[k];
     return m;
-}
-
-MatrixStats matrixStats(const SparseMatrix& f, std::span<const double> areas) {
-    FF_CHECK(areas.size(), ==, f.n);
-    MatrixStats s;
-    if (f.n == 0) return s;
-    s.minRowSum = std::numeric_limits<double>::infinity();
-    s.maxRowSum = -std::numeric_limits<double>::infinity();
-    s.minEntry = std::numeric_limits<double>::infinity();
-    double maxFlux = 0.0, maxAsym = 0.0;
-    for (size_t i = 0; i < f.n; ++i) {
-        double sum = 0.0;
-        const size_t first = f.rowStart[i], last = f.rowStart[i + 1];
-        if (last - first < f.n) s.minEntry = std::min(s.minEntry, 0.0);
-        for (size_t k = first; k < last; ++k) {
-            const size_t j = f.column[k];
-            const double v = f.value[k];
-            sum += v;
-            s.minEntry = std::min(s.minEntry, v);
-            s.nonzeros += v != 0.0;
-            maxFlux = std::max(maxFlux, std::abs(areas[i] * v));
-            // Each pair once: from the upper entry, or from the lower where the upper is absent.
-            if (j > i || f.at(j, i) == 0.0) maxAsym = std::max(maxAsym, std::abs(areas[i] * v - areas[j] * f.at(j, i)));
-        }
-        s.minRowSum = std::min(s.minRowSum, sum);
-        s.maxRowSum = std::max(s.maxRowSum, sum);
-    }
-    s.reciprocityError = maxFlux > 0.0 ? maxAsym / maxFlux : 0.0;
-    return s;
-}
-
-Matrix groupMatrix(const SparseMatrix& f, std::span<const double> areas, std::span<const int> group, size_t groups) {
-    FF_CHECK(areas.size(), ==, f.n);
-    FF_CHECK(group.size(), ==, f.n);
-    Matrix g(groups);
-    std::vector<double> groupArea(groups, 0.0);
-    for (size_t i = 0; i < f.n; ++i) {
-        const size_t a = size_t(group[i]);
-        FF_CHECK(a, <, groups);
-        groupArea[a] += areas[i];
-        for (size_t k = f.rowStart[i]; k < f.rowStart[i + 1]; ++k)
-            g(a, size_t(group[f.column[k]])) += areas[i] * f.value[k];
-    }
-    for (size_t a = 0; a < groups; ++a) {
-        for (size_t b = 0; b < groups; ++b) g(a, b) = groupArea[a] > 0.0 ? g(a, b) / groupArea[a] : 0.0;
-    }
-    return g;
 }
 
 }  // namespace ff
