@@ -42,6 +42,17 @@ constexpr double kKinkSafety = 0.25;
 constexpr int kUnprovenHiddenDepth = 2;
 // Obstructed pairs' share of T · min area: 1 (a quarter was tried: no better rows, 3x the time).
 constexpr double kObstructedShare = 1.0;
+// Weight of the corners' trapezoid rule against the higher Gauss rule (evaluateElement): on smooth
+// integrands it errs about twice as much as the one-point rule, so half the difference matches.
+constexpr double kCornerRuleWeight = 0.5;
+// Tolerances below which obstructed pairs' viewpoint patches are cut along the shadows' critical
+// planes (those of the order-2 rules): the 4×4 cube with a box at 5e-6 0.14 s against 2.7 s uncut (156
+// pairs unconverged there), the Cornell box with blocks 0.84 s against 0.36 s; at 1e-4 (order 1) the
+// cells cost more than they save (12×12 + box: 1.2 s against 0.75 s).
+constexpr double kEventCutTolerance = 1e-5;
+// Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
+// size, for the Gauss rules to be tried on them (else the closed form).
+constexpr double kRuleClearance = 0.25;
 
 struct PatchShape {
     double mapRadius;  // largest displacement per unit of the reference square (see gaussRuleBound)
@@ -441,15 +452,6 @@ struct Element {
     std::span<const Vec3> span() const { return {v.data(), corners}; }
 };
 
-constexpr double kCornerRuleWeight = 0.5;
-// Tolerances below which obstructed pairs' viewpoint patches are cut along the shadows' critical
-// planes (those of the order-2 rules): the 4×4 cube with a box at 5e-6 0.14 s against 2.7 s uncut (156
-// pairs unconverged there), the Cornell box with blocks 0.84 s against 0.36 s; at 1e-4 (order 1) the
-// cells cost more than they save (12×12 + box: 1.2 s against 0.75 s).
-constexpr double kEventCutTolerance = 1e-5;
-// Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
-// size, for the Gauss rules to be tried on them (else the closed form).
-constexpr double kRuleClearance = 0.25;
 
 // Rules and corners over one element; the indicator says how much of the target its error may take:
 // the difference where nothing was hidden (the integrand is smooth there, as far as the points tell),

@@ -18,28 +18,35 @@
 //     rigorous Bernstein-ellipse bound (Trefethen 2008); it is 1e3..1e5 times the actual error on
 //     rooms, so it is a test oracle, not the driver. View3D chooses between its rules from relSep
 //     thresholds instead.
-//   - touching, straddling or near pairs, and those no order <= 5 meets, get exactAreaFormFactor (the
-//     double contour integral, stated 1e-12 relative).
+//   - touching, straddling or near pairs (polygons closer than a quarter of the outer map's size,
+//     or touching without a shared vertex: a log singularity on the contact), and those no order <= 5
+//     meets, get exactAreaFormFactor (the double contour integral, stated 1e-12 relative).
 // Obstructed pairs: the visible point factor at a viewpoint x of the smaller polygon o is the exact
 // contour integral over the part of q outside every blocker's shadow cone from x. Each blocker, clipped
 // to the slab between q's plane and x, spans a convex cone of planes through x and its edges; q is cut
 // into convex pieces by those planes (View3D projects the blockers onto q's plane and clips there; the
 // planes through x never need a projection to infinity). Faces of closed solids seen from behind are
 // skipped (core/closed_solids.h). o is first cut along the planes of blockers standing on it (under a
-// box nothing is seen: the jump then lies on element edges), then refined four ways, the element with
-// the largest indicator first, until the indicators add up to the pair's target: two Gauss rules' (orders
-// m and m+1; View3D: 7 and 13 points) difference, 4x that where a shadow boundary crosses (kinks), the
-// element's area times the range of its values where a corner sees what no rule point does. An element
+// box nothing is seen: the jump then lies on element edges) and, below T = 1e-5, along the shadows'
+// critical planes (a blocker edge and a target vertex, a blocker vertex and a target edge, the
+// blockers' planes: where F_vis has kinks; between them it is smooth, and the Gauss rules converge),
+// then refined four ways, the element with the largest indicator first, until the indicators add up to
+// the pair's target: two Gauss rules' (orders m and m+1; View3D: 7 and 13 points) difference (with
+// the one-point rule, at least half the corners' trapezoid rule's difference from the higher rule: a
+// steep fall at an edge), 4x that where a shadow boundary crosses (kinks), the element's area times the
+// range of its values where a corner sees what no rule point does. Corners are shared between an
+// element and its children. An element
 // hidden at every point is an exact 0 when one convex shell hides q at all its points (the hidden
 // viewpoints of a convex blocker form a convex set), else after two more levels. The value is clamped to
 // [0, unobstructed], so no entry exceeds its unoccluded factor or 1. Stated error: the sum of the
-// indicators (an estimate, not a proof: measured within it on the study's occluded scenes, up to 2.2x
-// over at T = 1e-2 on the Cornell box with blocks).
+// indicators (an estimate, not a proof: on the study's occluded scenes the error beyond the
+// reference's own was at most 0.25 of it).
 // Targets per entry (View3D's eps · min area). Unobstructed rows then stay within 2e-5 at T = 1e-4; on
-// obstructed rooms the entries' errors share a sign, so rows above 1 + T/2 (and, in enclosures, below
-// 1 - T/2) get their obstructed pairs recomputed to 1/8 of the target, up to 3 rounds while each cuts
-// the row's excess by a tenth; the CLI warns
-// about rows still above 1 + T. (Row-safe shares of T from the start were measured 60-100x slower.)
+// obstructed rooms the entries' errors share a sign, so rows above 1 + 0.75 T (and, in enclosures,
+// below 1 - 0.75 T) get the obstructed pairs holding most of their stated bounds recomputed to 1/8 of
+// the target (all of a row's where that did not cut its excess by a tenth), up to 3 rounds; the CLI
+// warns about rows still above 1 + T. (Row-safe shares of T from the start were measured 60-100x
+// slower.) With `sparse` the pairs are kept per row and the result is compressed rows of the nonzeros.
 // Every unordered pair is computed once and stored in both directions (A_i F_ij == A_j F_ji to the
 // division), by rows over threads with no shared accumulation: results are identical for any count.
 #pragma once
