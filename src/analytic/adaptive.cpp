@@ -827,13 +827,12 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
 // `refinement`: working storage (a thread's, reused).
 PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const PairOutcome& un, double target,
                            const std::vector<uint32_t>& candidates, Scratch& scratch, AdaptiveStats& row,
-                           Refinement& refinement) {
+                           Refinement& refinement, bool eventCuts, int obstructedOrder) {
     const auto& p = ctx.scene.patches;
     const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
     const Patch& po = p[o];
     const Patch& pq = p[q];
     const double lengthTolerance = ctx.lengthTolerance;
-    const int obstructedOrder = ctx.obstructedOrder;
     PairOutcome out = un;
     ShadowPair pair;
     pair.outer = &po;
@@ -873,7 +872,7 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
             if (lo > tol || hi < -tol || std::abs(dot(b->normal, po.normal)) > 1.0 - 1e-12) continue;
             cutAlong(b->centroid, b->normal);
         }
-        if (ctx.eventCuts) {
+        if (eventCuts) {
             // At tight tolerances, also along the planes where a shadow's combinatorics change as the
             // viewpoint moves: through a blocker edge and a target vertex (a shadow edge passes the
             // vertex), through a blocker vertex and a target edge (a shadow vertex crosses the edge),
@@ -1147,8 +1146,13 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         ctx.culler->candidateBlockers(i, j, candidates);
         const double target = share[k] * tolerance * std::min(p[i].area, p[j].area);
         thread_local Refinement refinement;
+        // A repaired pair (its share cut) is the hard kind: it gets the event cuts and rules from order
+        // 2, whose convergence between the cuts pays for the cells (12×12 cube + box at 1e-4: 0.74 s
+        // -> 0.70 s; furnished room 1.9 s -> 1.4 s, no pair left unconverged).
+        const bool repair = share[k] < kObstructedShare;
         const PairOutcome out =
-            obstructedPair(ctx, i, j, unobstructedOf[k], target, candidates, scratch, row, refinement);
+            obstructedPair(ctx, i, j, unobstructedOf[k], target, candidates, scratch, row, refinement,
+                           ctx.eventCuts || repair, repair ? std::max(2, ctx.obstructedOrder) : ctx.obstructedOrder);
         store.set(i, j, slot, out.g, out.bound);
         flags[k] = uint8_t((row.hiddenPairs ? 1 : 0) | (row.unconvergedPairs ? 2 : 0));
         std::lock_guard<std::mutex> lock(tallyMutex);
