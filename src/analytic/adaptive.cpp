@@ -1063,7 +1063,14 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         ctx.solids = std::make_unique<ClosedSolids>(scene);
     }
     // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
-    ctx.obstructedOrder = options.obstructedOrder > 0 ? options.obstructedOrder : (tolerance >= 1e-5 ? 1 : 2);
+    // Between the event cuts the integrand is smooth, and tighter targets want higher rules: at 1e-8
+    // orders 3 and 4 took the 4×4 cube + box 0.25 s against 1.6 s with 2 and 3 (8×8 + box: 0.88 s
+    // against 1.8 s); at 1e-7 0.23 s against 0.46 s (the Cornell box 1.7 s against 3.9 s); at 1e-6 the
+    // same time either way.
+    ctx.obstructedOrder = options.obstructedOrder > 0 ? options.obstructedOrder
+                          : tolerance >= 1e-5         ? 1
+                          : tolerance >= 1e-6         ? 2
+                                                      : 3;
     ctx.maxDepth = options.maxDepth;
     ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);
     ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);

@@ -70,7 +70,7 @@ struct AdaptiveOptions {
     bool keepBounds = false;  // fill AdaptiveResult::bound (dense output only)
     // Fill AdaptiveResult::sparse instead of f: memory grows with the exchanging pairs, not N².
     bool sparse = false;
-    int obstructedOrder = 0;  // lower Gauss order of the obstructed pairs' rule pair; 0: by the tolerance
+    int obstructedOrder = 0;  // lower Gauss order of the obstructed pairs' rule pair; 0: by T (1, 2 below 1e-5, 3 below 1e-6)
     int eventCuts = -1;       // cut along the shadows' critical planes: 1 yes, 0 no, -1 below T = 1e-5
     // From worker threads, serialised: (done, total) of each pass in turn: the rows, then the
     // obstructed pairs, then each round of the row repair (its pairs); a pass starts again from 0.
