@@ -706,11 +706,6 @@ struct PairContext {
     bool eventCuts = false;  // cut o along the shadows' critical planes (see obstructedPair)
 };
 
-// Whether the segment a-b passes within `radius` of `centre` (a conservative test for meeting o).
-bool segmentNearBall(const Vec3& a, const Vec3& b, const Vec3& centre, double radius) {
-    return pointSegmentDistance(centre, a, b) <= radius;
-}
-
 // Where the rays from `apex` through a and b meet o's plane (point c, normal n): the segment of o's
 // plane on which a critical plane through apex, a and b is a real event. False where a ray runs
 // parallel to the plane or away from it: then the event reaches infinitely far, and the caller cuts.
@@ -887,7 +882,8 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
                 const double len = length(normal);
                 if (!(len > 0.0)) return;
                 Vec3 pa, pb;
-                if (eventSegment(apex, a, b, c, nrm, pa, pb) && !segmentNearBall(pa, pb, c, po.radius)) return;
+                // A segment that stays outside o's bounding ball cannot meet o.
+                if (eventSegment(apex, a, b, c, nrm, pa, pb) && pointSegmentDistance(c, pa, pb) > po.radius) return;
                 cutAlong(apex, normal / len);
             };
             for (const ShadowPair::Prepared& prep : pair.prepared) {
