@@ -1162,7 +1162,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         total.shadowEvaluations += row.shadowEvaluations;
     };
     forEachRowParallel(obstructed.size(), options.threads, options.progress, solve);
-    // In an enclosure (core/closed_solids.h) a row below 1 - T/2 is as wrong as one above 1 + T/2.
+    // In an enclosure (core/closed_solids.h) a row below 1 - kRowSlack·T is as wrong as one above 1 + kRowSlack·T.
     const bool enclosed = ctx.solids && ctx.solids->enclosed();
     // A row whose excess a round of its chosen pairs did not cut by a tenth gets a round of all its
     // pairs (the bounds did not tell where the error is: a furnished room's wall patch by a shelf had
