@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <unordered_map>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
@@ -953,6 +954,17 @@ public:
         }
     }
     double g(size_t i, size_t j, uint32_t slot) const { return sparse_ ? rows_[i][slot].g : dense_(i, j); }
+    // The slot of pair (i, j), i < j; false where the pair was never stored (sparse: it exchanges nothing).
+    bool find(size_t i, size_t j, uint32_t& slot) const {
+        slot = 0;
+        if (!sparse_) return true;
+        const auto& row = rows_[i];
+        const auto it = std::lower_bound(row.begin(), row.end(), uint32_t(j),
+                                         [](const Entry& e, uint32_t column) { return e.j < column; });
+        if (it == row.end() || it->j != j) return false;
+        slot = uint32_t(it - row.begin());
+        return true;
+    }
     double bound(size_t i, size_t j, uint32_t slot) const {
         return sparse_ ? double(rows_[i][slot].bound) : double(bounds_[packed(i, j)]);
     }
@@ -1173,11 +1185,16 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     std::vector<double> lastExcess(n, std::numeric_limits<double>::infinity());
     std::vector<uint8_t> wholeRow(n, 0);
     constexpr double kRowAim = 0.4;
-    std::vector<std::vector<uint32_t>> rowPairs(n);
+    std::vector<std::vector<uint32_t>> rowPairs(n), rowPartners(n);  // obstructed pairs, their other patch
     for (size_t k = 0; k < obstructed.size(); ++k) {
         rowPairs[obstructed[k].i].push_back(uint32_t(k));
         rowPairs[obstructed[k].j].push_back(uint32_t(k));
+        rowPartners[obstructed[k].i].push_back(obstructed[k].j);
+        rowPartners[obstructed[k].j].push_back(obstructed[k].i);
     }
+    for (auto& partners : rowPartners) std::sort(partners.begin(), partners.end());
+    constexpr uint64_t kOpen = uint64_t(1) << 63;
+    std::unordered_map<uint64_t, double> openShare;  // unobstructed pairs' share of T, once repaired
     for (int round = 0; round < kRepairRounds && !obstructed.empty(); ++round) {
         std::vector<double> sum(n, 0.0);
         store.forEach([&](size_t i, size_t j, double v, double) {
@@ -1194,12 +1211,17 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
             off[r] = over && lastExcess[r] > 0.0;
             if (off[r]) lastExcess[r] = excess;
         }
-        // Per row off: its obstructed pairs by stated bound, largest first, until they hold enough of
-        // the excess to bring it to kRowAim·T once cut by kRepairFactor (the excess is taken to be
-        // spread over the bounds as it is on the whole row); all of them where the excess is more than
-        // their bounds (errors beyond the bounds: no bound tells which pairs hold them).
+        // Per row off: its pairs by stated bound, largest first, until they hold enough of the excess
+        // to bring it to kRowAim·T once cut by kRepairFactor (the excess is taken to be spread over the
+        // bounds as it is on the whole row); all of them where the excess is more than their bounds
+        // (errors beyond the bounds: no bound tells which pairs hold them). In a round of all of a row's
+        // pairs its unobstructed pairs are taken too: their errors can share a sign as well (an 18×18
+        // cube with a box at T = 1e-8: corner patches' rows 8.8e-8 high, all of it in unobstructed
+        // entries within their bounds, ~7e-10 each; after: 1e-10). Before that only the obstructed ones
+        // (counting the unobstructed from the start cost the 12×12 cube + box 23% more at 1e-4).
         std::vector<uint8_t> chosen(obstructed.size(), 0);
-        std::vector<std::pair<double, uint32_t>> byBound;
+        std::vector<uint64_t> chosenOpen;  // unobstructed pairs, as i·n + j
+        std::vector<std::pair<double, uint64_t>> byBound;  // key: k, or kOpen | (i·n + j)
         for (size_t r = 0; r < n; ++r) {
             if (!off[r]) continue;
             byBound.clear();
@@ -1210,6 +1232,17 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
                 byBound.emplace_back(b, k);
                 stated += b;
             }
+            const std::vector<uint32_t>& blocked = rowPartners[r];
+            for (size_t other = 0; other < n && wholeRow[r]; ++other) {
+                if (other == r || std::binary_search(blocked.begin(), blocked.end(), uint32_t(other))) continue;
+                const size_t i = std::min(r, other), j = std::max(r, other);
+                uint32_t slot = 0;
+                if (!store.find(i, j, slot)) continue;
+                const double b = store.bound(i, j, slot) / p[r].area;
+                if (!(b > 0.0)) continue;
+                byBound.emplace_back(b, kOpen | (uint64_t(i) * n + j));
+                stated += b;
+            }
             const double excess = lastExcess[r];
             const double ratio = stated > 0.0 ? excess / stated : std::numeric_limits<double>::infinity();
             const double need = (excess - kRowAim * tolerance) / (std::min(ratio, 1.0) * (1.0 - kRepairFactor));
@@ -1217,9 +1250,12 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
                 return a.first > b.first || (a.first == b.first && a.second < b.second);
             });
             double held = 0.0;
-            for (const auto& [b, k] : byBound) {
+            for (const auto& [b, key] : byBound) {
                 if (!wholeRow[r] && ratio < 1.0 && held >= need) break;
-                chosen[k] = 1;
+                if (key & kOpen)
+                    chosenOpen.push_back(key & ~kOpen);
+                else
+                    chosen[key] = 1;
                 held += b;
             }
         }
@@ -1230,9 +1266,27 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
                 redo.push_back(k);
             }
         }
-        if (redo.empty()) break;
-        total.repairedPairs += redo.size();
+        std::sort(chosenOpen.begin(), chosenOpen.end());
+        chosenOpen.erase(std::unique(chosenOpen.begin(), chosenOpen.end()), chosenOpen.end());
+        if (redo.empty() && chosenOpen.empty()) break;
+        total.repairedPairs += redo.size() + chosenOpen.size();
         forEachRowParallel(redo.size(), options.threads, options.progress, [&](size_t r) { solve(redo[r]); });
+        for (uint64_t key : chosenOpen)  // before the threads: no insertion there
+            openShare.try_emplace(key, kObstructedShare).first->second *= kRepairFactor;
+        forEachRowParallel(chosenOpen.size(), options.threads, nullptr, [&](size_t q) {
+            const uint64_t key = chosenOpen[q];
+            const size_t i = size_t(key / n), j = size_t(key % n);
+            const double tol = planeTolerance(p[i].radius, ctx.shapes[i].maxCoordinate, p[j].radius,
+                                              ctx.shapes[j].maxCoordinate);
+            const Heights hij = heightsOver(p[i], p[j]), hji = heightsOver(p[j], p[i]);
+            const bool front = hij.lo >= -tol && hji.lo >= -tol;
+            AdaptiveStats row;
+            const PairOutcome un =
+                unobstructedPair(ctx, i, j, front, openShare.at(key) * tolerance * std::min(p[i].area, p[j].area), row);
+            uint32_t slot = 0;
+            store.find(i, j, slot);
+            store.set(i, j, slot, un.g, un.bound);
+        });
     }
     total.obstructedPairs = obstructed.size();
     for (uint8_t f : flags) {
