@@ -44,8 +44,8 @@
 // Targets per entry (View3D's eps · min area). Unobstructed rows then stay within 2e-5 at T = 1e-4; on
 // obstructed rooms the entries' errors share a sign, so rows above 1 + 0.75 T (and, in enclosures,
 // below 1 - 0.75 T) get the obstructed pairs holding most of their stated bounds recomputed to 1/8 of
-// the target, with the event cuts and rules from order 2 (all of a row's where that did not cut its
-// excess by a tenth), up to 3 rounds; the CLI
+// the target, with the event cuts and rules from order 2 (all of a row's pairs, the unobstructed ones
+// too, where that did not cut its excess by a tenth), up to 3 rounds; the CLI
 // warns about rows still above 1 + T. (Row-safe shares of T from the start were measured 60-100x
 // slower.) With `sparse` the pairs are kept per row and the result is compressed rows of the nonzeros.
 // Every unordered pair is computed once and stored in both directions (A_i F_ij == A_j F_ji to the
