@@ -818,6 +818,23 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     return un;
 }
 
+// How patches i and j face each other: not at all (one wholly behind the other's plane: they exchange
+// nothing), in part, or in front (neither polygon reaches behind the other's plane). patchEntirelyBehind
+// both ways and the clipping test from one pass over the vertices, with planeTolerance's value (from the
+// precomputed coordinates).
+enum class Facing { None, Partly, Front };
+
+Facing facingOf(const PairContext& ctx, size_t i, size_t j) {
+    const Patch& a = ctx.scene.patches[i];
+    const Patch& b = ctx.scene.patches[j];
+    const double tol = planeTolerance(a.radius, ctx.shapes[i].maxCoordinate, b.radius, ctx.shapes[j].maxCoordinate);
+    const Heights hab = heightsOver(a, b);
+    if (hab.hi <= tol) return Facing::None;
+    const Heights hba = heightsOver(b, a);
+    if (hba.hi <= tol) return Facing::None;
+    return hab.lo >= -tol && hba.lo >= -tol ? Facing::Front : Facing::Partly;
+}
+
 // A_i F_ij (i < j) with the candidate blockers by shadow clipping, to `target` (absolute, on A_i F_ij),
 // capped by the unoccluded value `un`.
 // `refinement`: working storage (a thread's, reused).
@@ -1115,16 +1132,10 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         for (size_t j = i + 1; j < n; ++j) {
             const Patch& pj = p[j];
             if (pj.obstruction) continue;
-            // patchEntirelyBehind both ways and the clipping test from one pass over the vertices, with
-            // planeTolerance's value (from the precomputed coordinates).
-            const double tol = planeTolerance(pi.radius, ctx.shapes[i].maxCoordinate, pj.radius,
-                                              ctx.shapes[j].maxCoordinate);
-            const Heights hij = heightsOver(pi, pj);
-            if (hij.hi <= tol) continue;
-            const Heights hji = heightsOver(pj, pi);
-            if (hji.hi <= tol) continue;
+            const Facing facing = facingOf(ctx, i, j);
+            if (facing == Facing::None) continue;
             ++row.pairs;
-            const bool front = hij.lo >= -tol && hji.lo >= -tol;
+            const bool front = facing == Facing::Front;
             const PairOutcome un = unobstructedPair(ctx, i, j, front, tolerance * std::min(pi.area, pj.area), row);
             const uint32_t slot = store.add(i, j, un.g, un.bound);
             if (ctx.culler && un.g > 0.0 && ctx.culler->mayBeOccluded(i, j))
@@ -1276,10 +1287,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         forEachRowParallel(chosenOpen.size(), options.threads, nullptr, [&](size_t q) {
             const uint64_t key = chosenOpen[q];
             const size_t i = size_t(key / n), j = size_t(key % n);
-            const double tol = planeTolerance(p[i].radius, ctx.shapes[i].maxCoordinate, p[j].radius,
-                                              ctx.shapes[j].maxCoordinate);
-            const Heights hij = heightsOver(p[i], p[j]), hji = heightsOver(p[j], p[i]);
-            const bool front = hij.lo >= -tol && hji.lo >= -tol;
+            const bool front = facingOf(ctx, i, j) == Facing::Front;
             AdaptiveStats row;
             const PairOutcome un =
                 unobstructedPair(ctx, i, j, front, openShare.at(key) * tolerance * std::min(p[i].area, p[j].area), row);
