@@ -51,6 +51,9 @@ constexpr double kCornerRuleWeight = 0.5;
 // pairs unconverged there), the Cornell box with blocks 0.84 s against 0.36 s; at 1e-4 (order 1) the
 // cells cost more than they save (12×12 + box: 1.2 s against 0.75 s).
 constexpr double kEventCutTolerance = 1e-5;
+// Visible point factors an obstructed pair may take at order 1 without the event cuts before it starts
+// again with them at order 2 (see obstructedPair).
+constexpr uint64_t kOrderOneEvaluations = 4096;
 // Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
 // size, for the Gauss rules to be tried on them (else the closed form).
 constexpr double kRuleClearance = 0.25;
@@ -561,12 +564,17 @@ void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int
 // indicators: a rule difference, 1/kKinkSafety of it across shadow boundaries, what an unproven
 // hidden element could lose) goes to tally.bound.
 double refine(Refinement& r, double target, int order, int maxDepth, const ShadowPair& pair, Scratch& s,
-              ObstructedTally& tally) {
+              ObstructedTally& tally, uint64_t evaluationLimit = 0) {
     auto& heap = r.heap;
     // Refine while the indicators exceed the target, unless the elements already at maxDepth alone do
-    // (then nothing can meet it: the pair is reported unconverged).
+    // (then nothing can meet it: the pair is reported unconverged), or the evaluations pass
+    // evaluationLimit (when not 0: the caller gives up on this rule; the pair is then unconverged).
     while (!heap.empty() && r.budget + r.bound > target && r.bound < target) {
         if (!(heap.front().indicator > 0.0)) break;  // nothing left worth refining
+        if (evaluationLimit != 0 && tally.evaluations > evaluationLimit) {
+            tally.unconverged = true;
+            return 0.0;
+        }
         std::pop_heap(heap.begin(), heap.end(), lessIndicator);
         const Element e = heap.back();
         heap.pop_back();
@@ -835,6 +843,79 @@ Facing facingOf(const PairContext& ctx, size_t i, size_t j) {
     return hab.lo >= -tol && hba.lo >= -tol ? Facing::Front : Facing::Partly;
 }
 
+// The visible part of A_o F_oq over o's part `viewpoints` in front of q: o cut along the blockers
+// standing on it (and, with eventCuts, along the shadows' critical planes), then refined to `target`
+// with rules of `order` (see refine for evaluationLimit).
+double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, const ShadowPair& pair, double target,
+                          bool eventCuts, int order, uint64_t evaluationLimit, const PairContext& ctx, Scratch& scratch,
+                          Refinement& refinement, ObstructedTally& tally) {
+    const double lengthTolerance = ctx.lengthTolerance;
+    const double tol = planeTolerance(po.vertices, po.radius, pair.inner->vertices, pair.inner->radius);
+    // Blockers that touch or cross o's plane (a box standing on the floor o) make the integrand
+    // jump where they meet o: under the box nothing is seen. No rule point need fall in a small
+    // footprint, so o is first cut along the planes of those blockers, and every jump lies on the
+    // elements' edges.
+    PolygonPool cut, next;
+    cut.v = viewpoints;
+    cut.close();
+    std::vector<Vec3> inside;
+    auto cutAlong = [&](const Vec3& point, const Vec3& normal) {
+        next.clear();
+        for (size_t k = 0; k < cut.size(); ++k) {
+            if (splitByPlane(cut.piece(k), point, normal, lengthTolerance, next, inside)) {
+                next.v.insert(next.v.end(), inside.begin(), inside.end());
+                next.close();
+            }
+        }
+        std::swap(cut, next);
+    };
+    for (const Patch* b : pair.blockers) {
+        const auto [lo, hi] = heightsOver(po, *b);
+        if (lo > tol || hi < -tol || std::abs(dot(b->normal, po.normal)) > 1.0 - 1e-12) continue;
+        cutAlong(b->centroid, b->normal);
+    }
+    if (eventCuts) {
+        // At tight tolerances, also along the planes where a shadow's combinatorics change as the
+        // viewpoint moves: through a blocker edge and a target vertex (a shadow edge passes the
+        // vertex), through a blocker vertex and a target edge (a shadow vertex crosses the edge),
+        // and a blocker's own plane (it turns edge-on): there F_vis has kinks, which refinement
+        // meets only at O(h³) per element; between them it is smooth. Only planes whose event
+        // segment on o's plane comes near o. (Events between two blockers' shadows are left to
+        // the refinement.)
+        const Vec3 c = po.centroid, nrm = po.normal;
+        const std::vector<Vec3>& t = pair.target;
+        auto consider = [&](const Vec3& apex, const Vec3& a, const Vec3& b) {
+            Vec3 normal = cross(a - apex, b - apex);
+            const double len = length(normal);
+            if (!(len > 0.0)) return;
+            Vec3 pa, pb;
+            // A segment that stays outside o's bounding ball cannot meet o.
+            if (eventSegment(apex, a, b, c, nrm, pa, pb) && pointSegmentDistance(c, pa, pb) > po.radius) return;
+            cutAlong(apex, normal / len);
+        };
+        for (const ShadowPair::Prepared& prep : pair.prepared) {
+            const std::vector<Vec3>& bv = prep.vertices;
+            const size_t m = bv.size();
+            cutAlong(prep.patch->centroid, prep.patch->normal);  // splits only the pieces it crosses
+            for (size_t e = 0; e < m; ++e)
+                for (const Vec3& v : t) consider(v, bv[e], bv[(e + 1) % m]);
+            for (const Vec3& w : bv)
+                for (size_t e = 0; e < t.size(); ++e) consider(w, t[e], t[(e + 1) % t.size()]);
+        }
+    }
+    std::vector<std::vector<Vec3>> roots;
+    for (size_t k = 0; k < cut.size(); ++k) {
+        const std::span<const Vec3> piece = cut.piece(k);
+        if (piece.size() <= 4 && (piece.size() == 3 || isConvexQuad(piece, po.normal)))
+            roots.emplace_back(piece.begin(), piece.end());
+        else
+            for (const auto& t : triangulatePolygon(piece, po.normal))
+                roots.push_back({piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])]});
+    }
+    startRefinement(roots, order, ctx.maxDepth, pair, scratch, tally, refinement);
+    return refine(refinement, target, order, ctx.maxDepth, pair, scratch, tally, evaluationLimit);
+}
+
 // A_i F_ij (i < j) with the candidate blockers by shadow clipping, to `target` (absolute, on A_i F_ij),
 // capped by the unoccluded value `un`.
 // `refinement`: working storage (a thread's, reused).
@@ -861,70 +942,22 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     prepareBlockers(pair);
     ObstructedTally tally;
     double g = 0.0;
+    uint64_t evaluations = 0;
     if (pair.target.size() >= 3 && viewpoints.size() >= 3) {
-        // Blockers that touch or cross o's plane (a box standing on the floor o) make the integrand
-        // jump where they meet o: under the box nothing is seen. No rule point need fall in a small
-        // footprint, so o is first cut along the planes of those blockers, and every jump lies on the
-        // elements' edges.
-        PolygonPool cut, next;
-        cut.v = viewpoints;
-        cut.close();
-        std::vector<Vec3> inside;
-        auto cutAlong = [&](const Vec3& point, const Vec3& normal) {
-            next.clear();
-            for (size_t k = 0; k < cut.size(); ++k) {
-                if (splitByPlane(cut.piece(k), point, normal, lengthTolerance, next, inside)) {
-                    next.v.insert(next.v.end(), inside.begin(), inside.end());
-                    next.close();
-                }
-            }
-            std::swap(cut, next);
-        };
-        for (const Patch* b : pair.blockers) {
-            const auto [lo, hi] = heightsOver(po, *b);
-            if (lo > tol || hi < -tol || std::abs(dot(b->normal, po.normal)) > 1.0 - 1e-12) continue;
-            cutAlong(b->centroid, b->normal);
+        // Order 1 without the event cuts is the cheap way for most pairs (a shadow edge or two across
+        // o), but where several shadows' edges cross o the kinks between them keep it refining to
+        // maxDepth (the Cornell box's blocks at 1e-4: 2 pairs unconverged, 6 s, against 1.9 s with the
+        // cuts and order 2). Past kOrderOneEvaluations it gives up and the pair starts again so.
+        const bool cheapFirst = !eventCuts && obstructedOrder == 1;
+        g = obstructedIntegral(po, viewpoints, pair, target, eventCuts, obstructedOrder,
+                               cheapFirst ? kOrderOneEvaluations : 0, ctx, scratch, refinement, tally);
+        evaluations = tally.evaluations;
+        if (cheapFirst && tally.unconverged) {
+            tally = ObstructedTally{};
+            g = obstructedIntegral(po, viewpoints, pair, target, true, 2, 0, ctx, scratch, refinement, tally);
+            evaluations += tally.evaluations;
+            ++row.escalatedPairs;
         }
-        if (eventCuts) {
-            // At tight tolerances, also along the planes where a shadow's combinatorics change as the
-            // viewpoint moves: through a blocker edge and a target vertex (a shadow edge passes the
-            // vertex), through a blocker vertex and a target edge (a shadow vertex crosses the edge),
-            // and a blocker's own plane (it turns edge-on): there F_vis has kinks, which refinement
-            // meets only at O(h³) per element; between them it is smooth. Only planes whose event
-            // segment on o's plane comes near o. (Events between two blockers' shadows are left to
-            // the refinement.)
-            const Vec3 c = po.centroid, nrm = po.normal;
-            const std::vector<Vec3>& t = pair.target;
-            auto consider = [&](const Vec3& apex, const Vec3& a, const Vec3& b) {
-                Vec3 normal = cross(a - apex, b - apex);
-                const double len = length(normal);
-                if (!(len > 0.0)) return;
-                Vec3 pa, pb;
-                // A segment that stays outside o's bounding ball cannot meet o.
-                if (eventSegment(apex, a, b, c, nrm, pa, pb) && pointSegmentDistance(c, pa, pb) > po.radius) return;
-                cutAlong(apex, normal / len);
-            };
-            for (const ShadowPair::Prepared& prep : pair.prepared) {
-                const std::vector<Vec3>& bv = prep.vertices;
-                const size_t m = bv.size();
-                cutAlong(prep.patch->centroid, prep.patch->normal);  // splits only the pieces it crosses
-                for (size_t e = 0; e < m; ++e)
-                    for (const Vec3& v : t) consider(v, bv[e], bv[(e + 1) % m]);
-                for (const Vec3& w : bv)
-                    for (size_t e = 0; e < t.size(); ++e) consider(w, t[e], t[(e + 1) % t.size()]);
-            }
-        }
-        std::vector<std::vector<Vec3>> roots;
-        for (size_t k = 0; k < cut.size(); ++k) {
-            const std::span<const Vec3> piece = cut.piece(k);
-            if (piece.size() <= 4 && (piece.size() == 3 || isConvexQuad(piece, po.normal)))
-                roots.emplace_back(piece.begin(), piece.end());
-            else
-                for (const auto& t : triangulatePolygon(piece, po.normal))
-                    roots.push_back({piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])]});
-        }
-        startRefinement(roots, obstructedOrder, ctx.maxDepth, pair, scratch, tally, refinement);
-        g = refine(refinement, target, obstructedOrder, ctx.maxDepth, pair, scratch, tally);
     }
     // Shadows only remove: the unobstructed value (and its bound) caps the result.
     out.g = std::clamp(g, 0.0, un.g);
@@ -933,7 +966,7 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     ++row.obstructedPairs;
     if (out.g == 0.0) ++row.hiddenPairs;
     if (tally.unconverged) ++row.unconvergedPairs;
-    row.shadowEvaluations += tally.evaluations;
+    row.shadowEvaluations += evaluations;
     return out;
 }
 
@@ -1180,7 +1213,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
             obstructedPair(ctx, i, j, unobstructedOf[k], target, candidates, scratch, row, refinement,
                            ctx.eventCuts || repair, repair ? std::max(2, ctx.obstructedOrder) : ctx.obstructedOrder);
         store.set(i, j, slot, out.g, out.bound);
-        flags[k] = uint8_t((row.hiddenPairs ? 1 : 0) | (row.unconvergedPairs ? 2 : 0));
+        flags[k] = uint8_t((row.hiddenPairs ? 1 : 0) | (row.unconvergedPairs ? 2 : 0) | (row.escalatedPairs ? 4 : 0));
         std::lock_guard<std::mutex> lock(tallyMutex);
         total.shadowEvaluations += row.shadowEvaluations;
     };
@@ -1300,6 +1333,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     for (uint8_t f : flags) {
         total.hiddenPairs += f & 1;
         total.unconvergedPairs += (f >> 1) & 1;
+        total.escalatedPairs += (f >> 2) & 1;
     }
 
     // Both directions, and the rows' bounds.

@@ -88,6 +88,7 @@ struct AdaptiveStats {
     size_t hiddenPairs = 0;       // of those, found wholly hidden (0)
     size_t unconvergedPairs = 0;  // obstructed pairs that reached maxDepth above their share of the target
     size_t repairedPairs = 0;     // obstructed pair recomputations by the row repair (all rounds)
+    size_t escalatedPairs = 0;    // obstructed pairs that gave up on order 1 and started again with the event cuts
     uint64_t pointEvaluations = 0;     // point-to-polygon factors (unobstructed rules)
     uint64_t shadowEvaluations = 0;    // visible point factors (obstructed viewpoints)
     size_t orderCounts[9] = {};        // rule pairs by order 1..8 (index = order)

@@ -238,6 +238,7 @@ nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
             {"hidden_pairs", s.hiddenPairs},
             {"unconverged_pairs", s.unconvergedPairs},
             {"repaired_pairs", s.repairedPairs},
+            {"escalated_pairs", s.escalatedPairs},
             {"point_evaluations", s.pointEvaluations},
             {"shadow_evaluations", s.shadowEvaluations},
             {"max_depth", o.maxDepth},
