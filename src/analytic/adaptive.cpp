@@ -54,6 +54,8 @@ constexpr double kEventCutTolerance = 1e-5;
 // Visible point factors an obstructed pair may take at order 1 without the event cuts before it starts
 // again with them at order 2 (see obstructedPair).
 constexpr uint64_t kOrderOneEvaluations = 4096;
+// Fewer pairs than this are computed on one thread (see computeAdaptiveMatrix).
+constexpr size_t kPairsForThreads = 64;
 // Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
 // size, for the Gauss rules to be tried on them (else the closed form).
 constexpr double kRuleClearance = 0.25;
@@ -1158,7 +1160,10 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         uint32_t i, j, slot;
     };
     std::vector<std::vector<ObstructedPair>> rowObstructed(n);
-    forEachRowParallel(n, options.threads, options.progress, [&](size_t i) {
+    // A second thread costs its start and join (~50 µs here), more than a few pairs' rules: one pair
+    // took 0.08 ms on two threads and 0.03 ms on one; 276 pairs (cube?n=2) 0.49 ms on two, 0.75 on one.
+    const int rowThreads = n * (n - 1) / 2 < kPairsForThreads ? 1 : options.threads;
+    forEachRowParallel(n, rowThreads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;
         AdaptiveStats row;
         const Patch& pi = p[i];

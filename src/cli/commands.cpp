@@ -408,7 +408,7 @@ int runCompute(const ComputeArgs& a) {
         ao.progress = options.progress;
         AutoResult r = computeAuto(scene, ao);
         f = std::move(r.f);
-        autoReport = std::move(r.report);
+        autoReport = ff::autoReport(r);
         if (!r.plan.meetsTolerance) warnings.push_back("auto: " + r.plan.reason);
         for (const std::string& w : r.warnings) warnings.push_back("auto: " + w);
         if (!autoReport["layers"].value("note", std::string()).empty())

@@ -14,7 +14,8 @@ namespace ff {
 // threads: 0 = all hardware threads. progress(rows done, n) is called serialised after each row.
 template <class RowFn>
 void forEachRowParallel(size_t n, int threads, const std::function<void(size_t, size_t)>& progress, RowFn&& rowFn) {
-    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    // Asked once: glibc reads sysfs for it on every call (a few µs, as much as a small row's work).
+    static const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const size_t workers = std::min<size_t>(threads > 0 ? size_t(threads) : hw, std::max<size_t>(n, 1));
     std::atomic<size_t> next{0};
     std::atomic<size_t> done{0};

@@ -29,8 +29,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr double kOneThreadBelowSeconds = 1e-3;  // predicted work under which auto runs on one thread
-
 double secondsSince(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
@@ -173,11 +171,10 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
 
     const auto t1 = Clock::now();
     const AutoPlan& plan = result.plan;
-    // Threads pay for themselves only on work longer than their start and join, which on the loaded
-    // 2-core build machine took 1-4 ms (measured: contour order 1 on cube?n=2, 0.15 ms on one thread,
-    // 4 ms on two); the predictions are seconds with all threads, so from 1 ms predicted, threads.
-    // Results do not depend on the thread count.
-    const int threads = options.threads == 0 && plan.predictedSeconds < kOneThreadBelowSeconds ? 1 : options.threads;
+    // Threads as the methods' own runs take them (each splits its work by its size): one thread forced
+    // on small plans cost more than it saved where the second core is free (adaptive on cube?n=2 at
+    // 1e-2: 0.75 ms on one thread, 0.49 ms on two, this machine at load 1.3). Results do not depend on it.
+    const int threads = options.threads;
     const std::string& method = plan.occluded.method;
     Matrix f(n);
     nlohmann::json ran = nlohmann::json::object();
@@ -205,13 +202,20 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
         }
         f = std::move(r.f);
         ran = {{"adaptive_runs", runs}};
-        // Where the kept run's own bound exceeds T (its measured error asked for this tolerance), say so.
+        // The kept run's own bound is stated for its tolerance; where that is above T (the measured
+        // error asked for no more), the report says so. A run with unconverged pairs is a warning.
+        ran["stated_bound"] = r.stats.maxBound;
         if (r.stats.maxBound > options.tolerance) {
             char text[200];
-            std::snprintf(text, sizeof text, "adaptive at tolerance %.3g stated a bound of %.3g, above %.3g",
-                          ao.tolerance, r.stats.maxBound, options.tolerance);
-            result.warnings.push_back(text);
+            std::snprintf(text, sizeof text,
+                          "adaptive ran at tolerance %.3g (predicted error %.3g from the study); its own bound %.3g "
+                          "is above T",
+                          ao.tolerance, a->predictedError, r.stats.maxBound);
+            ran["note"] = text;
         }
+        if (r.stats.unconvergedPairs > 0)
+            result.warnings.push_back(std::to_string(r.stats.unconvergedPairs) +
+                                      " pairs did not converge within adaptive's bound: their errors may exceed it");
     } else if (method == "contour+visibility") {
 #ifdef FF_WITH_EMBREE
         VisibilityOptions vo;
@@ -248,33 +252,46 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
         }
     }
     result.f = std::move(f);
+    result.layers = layers;
+    result.exchangingPairs = features.exchangingPairs;
+    result.nearPairs = features.nearPairs;
+    result.flaggedPairs = features.flaggedPairs;
+    result.flaggedRows = features.flaggedRows;
+    result.ran = std::move(ran);
+    result.planSeconds = featureSeconds;
+    result.computeSeconds = secondsSince(t1);
+    return result;
+}
 
+nlohmann::json autoReport(const AutoResult& result) {
+    const AutoPlan& plan = result.plan;
+    const std::string& method = plan.occluded.method;
     nlohmann::json candidates = nlohmann::json::array();
     for (const AutoCandidate& c : plan.candidates) candidates.push_back(candidateJson(c));
     nlohmann::json chosen = {{"unoccluded_pairs", candidateJson(plan.unoccluded)}};
     chosen["occluded_pairs"] = method.empty() ? nlohmann::json(nullptr) : candidateJson(plan.occluded);
     chosen["whole_matrix"] = plan.wholeMatrix().empty() ? nlohmann::json(nullptr) : nlohmann::json(plan.wholeMatrix());
-    result.report = {{"tolerance", plan.tolerance},
-                     {"why", plan.reason},
-                     {"meets_tolerance", plan.meetsTolerance},
-                     {"predicted_error", std::isfinite(plan.predictedError) ? nlohmann::json(plan.predictedError)
-                                                                            : nlohmann::json(nullptr)},
-                     {"predicted_seconds", plan.predictedSeconds},
-                     {"chosen", chosen},
-                     {"candidates_for_occluded_pairs", candidates},
-                     {"pairs",
-                      {{"exchanging", features.exchangingPairs},
-                       {"near", features.nearPairs},
-                       {"may_be_occluded", features.flaggedPairs},
-                       {"rows_with_such_pairs", features.flaggedRows}}},
-                     {"layers", {{"gl", layers.gl}, {"rays", layers.rays}, {"note", layers.note}}},
-                     {"ran", ran},
-                     {"warnings", result.warnings},
-                     {"seconds", {{"plan", featureSeconds}, {"compute", secondsSince(t1)}}},
-                     {"model",
-                      "study/error_model.h; tables in study/error_model_fit.h, fitted from `formfactor study --suite "
-                      "default` by scripts/fit_error_model.py"}};
-    return result;
+    const AutoLayers& layers = result.layers;
+    return {{"tolerance", plan.tolerance},
+            {"why", plan.reason},
+            {"meets_tolerance", plan.meetsTolerance},
+            {"predicted_error",
+             std::isfinite(plan.predictedError) ? nlohmann::json(plan.predictedError) : nlohmann::json(nullptr)},
+            {"predicted_seconds", plan.predictedSeconds},
+            {"chosen", chosen},
+            {"candidates_for_occluded_pairs", candidates},
+            {"pairs",
+             {{"exchanging", result.exchangingPairs},
+              {"near", result.nearPairs},
+              {"may_be_occluded", result.flaggedPairs},
+              {"rows_with_such_pairs", result.flaggedRows}}},
+            {"layers", {{"gl", layers.gl}, {"rays", layers.rays}, {"note", layers.note}}},
+            {"ran", result.ran},
+            {"warnings", result.warnings},
+            {"seconds", {{"plan", result.planSeconds}, {"compute", result.computeSeconds}}},
+            {"model",
+             "study/error_model.h; tables in study/error_model_fit.h, fitted from `formfactor study --suite "
+             "default` by scripts/fit_error_model.py"}};
 }
 
 }  // namespace ff

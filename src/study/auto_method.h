@@ -32,11 +32,17 @@ struct AutoOptions {
 struct AutoResult {
     Matrix f;
     AutoPlan plan;
-    // The report's "auto" object: the choice with its parameters, every candidate's predicted error
-    // and cost, why, which layers were usable.
-    nlohmann::json report;
-    std::vector<std::string> warnings;  // what the run found against its plan (also in report["warnings"])
+    std::vector<std::string> warnings;  // what the run found against its plan (also in the report's "warnings")
+    // What the report says besides the plan (autoReport builds it: the matrix's time leaves it out).
+    AutoLayers layers;
+    size_t exchangingPairs = 0, nearPairs = 0, flaggedPairs = 0, flaggedRows = 0;
+    nlohmann::json ran;  // what the chosen method did (adaptive's runs, rays cast, receivers)
+    double planSeconds = 0.0, computeSeconds = 0.0;
 };
+
+// The report's "auto" object: the choice with its parameters, every candidate's predicted error and
+// cost, why, which layers were usable, what ran.
+nlohmann::json autoReport(const AutoResult& result);
 
 // Throws InputError for a tolerance that is not a positive finite number (naming --tolerance).
 AutoResult computeAuto(const Scene& scene, const AutoOptions& options);

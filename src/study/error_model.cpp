@@ -231,22 +231,27 @@ std::string format(const char* f, double a) {
 // --- adaptive (fit::kAdaptive*, by run tolerance, coarsest first) --------------------------------
 
 constexpr size_t kAdaptiveRows = std::size(fit::kAdaptiveTolerances);
+// A run tolerance is predicted to meet T where its measured error times kAdaptiveSafety is within T:
+// the suite's scenes are few, and a new scene's worst pair may sit closer to its bound than theirs.
+constexpr double kAdaptiveSafety = 2.0;
+// Run tolerances looked at: up to this many times T (the error measured there must still meet T).
+constexpr double kAdaptiveMaxLoosening = 10.0;
 
-// Its predicted max error run at t: never below t (the per-entry target its bounds are meant to meet),
-// else what the study measured at t. Between two measured tolerances the larger of their errors,
-// since the error need not fall with t (the occluded Cornell box: 1.2e-3 at both 1e-3 and 1e-4, 3e-5
-// at 1e-5); coarser than the table, t times the coarsest row's ratio; finer, not modelled.
-// `occluded`: the scene has flagged pairs, which the shadow clipping computes; else adaptive runs its
-// unobstructed rules alone, measured apart (kAdaptiveOpenError).
+// Its predicted max error run at t: what the study measured at t (max over the suite's scenes of the
+// error plus the reference's stated error), not its stated bound t, which the suite's errors stay far
+// under (kAdaptiveErrorOverBound). Between two measured tolerances the larger of their errors, since
+// the error need not fall with t; coarser than the table, t times the coarsest row's ratio; finer, not
+// modelled. `occluded`: the scene has flagged pairs, which the shadow clipping computes; else adaptive
+// runs its unobstructed rules alone, measured apart (kAdaptiveOpenError).
 double adaptiveError(double t, bool occluded) {
     const auto& ts = fit::kAdaptiveTolerances;
     double e[kAdaptiveRows];
     for (size_t k = 0; k < kAdaptiveRows; ++k)
         e[k] = occluded ? std::max(fit::kAdaptiveError[k], fit::kAdaptiveOpenError[k]) : fit::kAdaptiveOpenError[k];
-    if (t > ts[0]) return t * std::max(1.0, e[0] / ts[0]);
+    if (t > ts[0]) return t * e[0] / ts[0];
     for (size_t k = 0; k < kAdaptiveRows; ++k) {
-        if (t == ts[k]) return std::max(t, e[k]);
-        if (k + 1 < kAdaptiveRows && t > ts[k + 1]) return std::max({t, e[k], e[k + 1]});
+        if (t == ts[k]) return e[k];
+        if (k + 1 < kAdaptiveRows && t > ts[k + 1]) return std::max(e[k], e[k + 1]);
     }
     return kInf;
 }
@@ -535,16 +540,19 @@ std::vector<AutoCandidate> occludedCandidates(const SceneFeatures& features, dou
 AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance) {
     AutoCandidate c;
     c.method = "adaptive";
-    c.basis = std::string("max of the run tolerance and the error measured there (study: scenes ") +
+    c.basis = std::string("the max error measured at the run tolerance (study: scenes ") +
               (features.flaggedPairs > 0 ? "where patches may hide others" : "nothing can occlude") +
-              "); its stated bound is an estimate: the suite's max error reached " +
-              format("%.3g", fit::kAdaptiveErrorOverBound) + "x its max bound";
-    // Run tolerances: T itself (within adaptive's range) and every measured one below it.
+              "), " + format("%g", kAdaptiveSafety) + "x of it within T; the run's own bound is stated for its " +
+              "tolerance, which may be up to " + format("%g", kAdaptiveMaxLoosening) +
+              "x T (the suite's max error reached " + format("%.3g", fit::kAdaptiveErrorOverBound) +
+              "x its max bound)";
+    // Run tolerances: T itself (within adaptive's range) and every measured one up to a decade above it
+    // (its measured error, kAdaptiveSafety times, must still be within T).
     std::vector<double> runs{std::clamp(tolerance, 1e-13, 0.1)};
     for (double t : fit::kAdaptiveTolerances)
-        if (t < runs.front()) runs.push_back(t);
+        if (t != runs.front() && t <= kAdaptiveMaxLoosening * tolerance) runs.push_back(t);
     const double first = runs.front();
-    BestRun run{tolerance};
+    BestRun run{tolerance / kAdaptiveSafety};
     bool bestTries = false;
     const double firstSeconds = adaptiveSeconds(features, first);
     for (double t : runs) {

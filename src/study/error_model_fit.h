@@ -1,7 +1,7 @@
 // auto's measured error and cost tables (study/error_model.h). Generated, do not edit: refit with
 //   ./build/src/formfactor study --suite default --output study-results
 //   python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/study/error_model_fit.h
-// Fitted 2026-12-13 from the default suite (512 runs, formfactor 0.1.0) on the 2-core build machine (Release,
+// Fitted 2026-12-20 from the default suite (520 runs, formfactor 0.1.0) on the 2-core build machine (Release,
 // llvmpipe); costs are seconds there with all threads. Errors are max |F - F_reference| per entry.
 #pragma once
 #include <limits>
@@ -30,10 +30,10 @@ inline constexpr double kContourVisibilityError[] = {0.0279, 0.0152, 0.00762, 0.
 // scenes where patches may hide one another (kAdaptiveError) and over the others (kAdaptiveOpenError)
 // of its measured error plus the reference's stated error, and the largest ratio of a run's max error
 // to the max bound it stated.
-inline constexpr double kAdaptiveTolerances[] = {0.01, 0.001, 0.0001, 1e-05, 1e-06};
-inline constexpr double kAdaptiveError[] = {0.00223, 0.00012, 4.82e-05, 1.21e-05, 1.23e-05};
-inline constexpr double kAdaptiveOpenError[] = {0.000151, 4.23e-05, 2.07e-06, 3.83e-07, 3.1e-08};
-inline constexpr double kAdaptiveErrorOverBound = 0.253;
+inline constexpr double kAdaptiveTolerances[] = {0.1, 0.01, 0.001, 0.0001, 1e-05, 1e-06};
+inline constexpr double kAdaptiveError[] = {0.0137, 0.00223, 0.00012, 4.82e-05, 2.19e-05, 1.23e-05};
+inline constexpr double kAdaptiveOpenError[] = {0.000939, 0.000151, 4.23e-05, 2.07e-06, 3.83e-07, 3.1e-08};
+inline constexpr double kAdaptiveErrorOverBound = 0.984;
 
 // contour, order 1, 2, 4, 8, 16: two unit squares sharing an edge at an included angle (hinge),
 // at exactly 90 degrees (perpendicular-squares: much smaller, a cancellation of that angle alone),
@@ -75,19 +75,19 @@ inline constexpr double kPerpendicularSeparatedError[][5] = {
 // contour: per point evaluation (median over the runs of order >= 4); the point methods per
 // receiver a + b N^2 (a + b rays), fitted; contour+visibility per ray beyond exact (median, K >= 8);
 // set-up: a GL context with the scene uploaded, an Embree scene (median over the scenes).
-inline constexpr double kExactNearPairSeconds = 1.62e-06;
-inline constexpr double kExactFarPairSeconds = 8.01e-06;
-inline constexpr double kContourPointSeconds = 1.95e-07;
-inline constexpr double kHemicubeReceiver[] = {2.77e-05, 6.06e-09};
-inline constexpr double kPlaneReceiver[] = {1.65e-05, 1.93e-09};
-inline constexpr double kMonteCarloReceiver[] = {4.31e-06, 2.44e-08};
-inline constexpr double kVisibilityRaySeconds = 1.05e-07;
+inline constexpr double kExactNearPairSeconds = 3.81e-06;
+inline constexpr double kExactFarPairSeconds = 2.65e-05;
+inline constexpr double kContourPointSeconds = 2.61e-07;
+inline constexpr double kHemicubeReceiver[] = {4.17e-05, 1.49e-08};
+inline constexpr double kPlaneReceiver[] = {2.35e-05, 4.04e-09};
+inline constexpr double kMonteCarloReceiver[] = {8.12e-06, 9.4e-08};
+inline constexpr double kVisibilityRaySeconds = 2.17e-07;
 // adaptive: a + b pairs per tolerance over the scenes nothing can occlude, plus per pair the culler
 // flags (median over the occluded scenes of what is left per flagged pair).
-inline constexpr double kAdaptiveSetupSeconds[] = {0.000102, 9.68e-05, 9.22e-05, 9.42e-05, 8.54e-05};
-inline constexpr double kAdaptivePairSeconds[] = {2.6e-07, 4.9e-07, 1.04e-06, 1.29e-06, 1.78e-06};
-inline constexpr double kAdaptiveObstructedPairSeconds[] = {7.38e-05, 0.000394, 0.0107, 0.122, 0.00659};
-inline constexpr double kGlSetupSeconds = 0.0251;
-inline constexpr double kRaySetupSeconds = 0.000505;
+inline constexpr double kAdaptiveSetupSeconds[] = {6.57e-05, 6.27e-05, 6.18e-05, 6.37e-05, 5.76e-05, 5.8e-05};
+inline constexpr double kAdaptivePairSeconds[] = {5.25e-07, 8.87e-07, 1.69e-06, 3.63e-06, 4.2e-06, 5.87e-06};
+inline constexpr double kAdaptiveObstructedPairSeconds[] = {0.000157, 0.000255, 0.00136, 0.00718, 0.0196, 0.0204};
+inline constexpr double kGlSetupSeconds = 0.0269;
+inline constexpr double kRaySetupSeconds = 0.000674;
 
 }  // namespace ff::fit

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <span>
 #include <sstream>
+#include <tuple>
 
 #include "analytic/adaptive.h"
 #include "analytic/pair_matrix.h"
@@ -51,7 +52,7 @@ struct Sweep {
     std::vector<std::pair<std::string, int>> rayReceivers{{"gauss:2", 1 << 30}};
     std::vector<int> visibilitySamples;  // contour+visibility's K (scenes that may occlude only)
     // adaptive's tolerances (its per-entry target; exact shadow clipping where patches may hide others)
-    std::vector<double> adaptiveTolerances{1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
+    std::vector<double> adaptiveTolerances{1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
 };
 
 // The reference's own error where nothing can occlude: the exact method's, ≤ 2e-14 relative on the
@@ -473,6 +474,55 @@ CostTable costTable(const std::vector<std::string>& scenes, const std::vector<St
     return t;
 }
 
+// One setting for the whole suite: per tolerance, the cheapest single method at one parameter and
+// receiver rule (what a user who does not know the answers would run) whose run met the tolerance on
+// every scene of the suite, by its time summed over them; and auto's sum at that tolerance (all runs
+// met it, or not).
+struct OneSetting {
+    double tolerance = 0.0;
+    const StudyRun* example = nullptr;  // the setting's run on the first scene (method, parameter, receivers)
+    double seconds = INFINITY;          // summed over the scenes
+    double autoSeconds = 0.0;
+    bool autoMet = true;
+    size_t autoRuns = 0;
+};
+
+std::vector<OneSetting> oneSetting(const std::vector<std::string>& scenes, const std::vector<StudyRun>& runs) {
+    std::vector<OneSetting> out;
+    for (double tolerance : kAutoTolerances) {
+        OneSetting o;
+        o.tolerance = tolerance;
+        std::map<std::tuple<std::string, double, std::string>, std::vector<const StudyRun*>> settings;
+        for (const StudyRun& r : runs) {
+            if (r.method == "receivers") continue;
+            if (r.method == "auto") {
+                if (r.parameter != tolerance) continue;
+                o.autoSeconds += r.seconds;
+                o.autoMet = o.autoMet && metTolerance(r, tolerance);
+                ++o.autoRuns;
+                continue;
+            }
+            settings[{r.method, r.parameter, r.receivers}].push_back(&r);
+        }
+        o.autoMet = o.autoMet && o.autoRuns == scenes.size();
+        for (const auto& [key, list] : settings) {
+            if (list.size() != scenes.size()) continue;  // not run on every scene (one run per scene each)
+            double sum = 0.0;
+            bool met = true;
+            for (const StudyRun* r : list) {
+                met = met && metTolerance(*r, tolerance);
+                sum += r->seconds;
+            }
+            if (met && sum < o.seconds) {
+                o.seconds = sum;
+                o.example = list.front();
+            }
+        }
+        out.push_back(o);
+    }
+    return out;
+}
+
 std::string runLabel(const StudyRun& r) {
     char p[48];
     std::snprintf(p, sizeof p, "%g", r.parameter);
@@ -481,7 +531,8 @@ std::string runLabel(const StudyRun& r) {
     return s;
 }
 
-std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>& scenes, const std::string& suite) {
+std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>& scenes, const std::vector<StudyRun>& runs,
+                              const std::string& suite) {
     std::ostringstream o;
     char text[160];
     o << "# Cost to reach a max abs error of 1e-2, 1e-3, 1e-4 (" << suite << " suite)\n\n";
@@ -510,6 +561,25 @@ std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>
             }
         }
         o << " |\n";
+    }
+    o << "\n## One setting for the whole suite\n\nThe cheapest single method at one parameter (and receiver rule) "
+         "whose run met the tolerance on every one of the "
+      << scenes.size()
+      << " scenes, by its time summed over them, against auto's runs at that tolerance summed the same way.\n\n"
+         "| tolerance | cheapest single setting that met it on every scene | its time | auto's time | auto met it "
+         "everywhere |\n|---|---|---|---|---|\n";
+    for (const OneSetting& one : oneSetting(scenes, runs)) {
+        std::snprintf(text, sizeof text, "| %g | ", one.tolerance);
+        o << text;
+        if (one.example) {
+            o << one.example->method;
+            if (one.example->method != "exact") o << " " << runLabel(*one.example);
+            std::snprintf(text, sizeof text, " | %.3g s | %.3g s (%.2fx) |", one.seconds, one.autoSeconds,
+                          one.autoSeconds / one.seconds);
+        } else {
+            std::snprintf(text, sizeof text, "none | — | %.3g s |", one.autoSeconds);
+        }
+        o << text << (one.autoMet ? " yes |\n" : " no |\n");
     }
     o << "\n## Per scene\n\nEach cell: seconds (the run) for 1e-2 / 1e-3 / 1e-4.\n\n| method |";
     for (const std::string& s : scenes) o << " `" << s << "` |";
@@ -963,7 +1033,7 @@ StudyResult runStudy(const StudyOptions& options) {
                 },
                 f);
             run.note = autoChoice(last.plan);
-            record(run, f);
+            record(run, f, last.warnings);
             StudyRun& recorded = result.runs.back();
             recorded.warnings = joinWarnings(recorded.warnings, autoCheck(result.runs, recorded));
             if (!recorded.warnings.empty()) say("  check: " + recorded.warnings);
@@ -997,7 +1067,7 @@ StudyResult runStudy(const StudyOptions& options) {
         summaryScript("summary", "formfactor study (" + options.suite + " suite)", scenes, result.runs));
     scripts.push_back("summary");
     const CostTable costs = costTable(scenes, result.runs);
-    writeFileAtomically((dir / "cost_table.md").string(), costTableMarkdown(costs, scenes, options.suite));
+    writeFileAtomically((dir / "cost_table.md").string(), costTableMarkdown(costs, scenes, result.runs, options.suite));
     writeFileAtomically((dir / "cost_table.csv").string(), costTableCsv(costs));
 
     if (!gnuplotOnPath()) {
@@ -1044,6 +1114,19 @@ StudyResult runStudy(const StudyOptions& options) {
         return v.empty() ? 0.0 : v[v.size() / 2];
     };
     j["setup_seconds"] = {{"gl", medianOf(glSetup)}, {"rays", medianOf(raySetup)}};
+    nlohmann::json one = nlohmann::json::array();
+    for (const OneSetting& o : oneSetting(scenes, result.runs)) {
+        nlohmann::json x = {{"tolerance", o.tolerance},
+                            {"auto_seconds", o.autoSeconds},
+                            {"auto_met_everywhere", o.autoMet}};
+        if (o.example)
+            x["cheapest_single_setting"] = {{"method", o.example->method},
+                                            {"parameter", o.example->parameter},
+                                            {"receivers", o.example->receivers},
+                                            {"seconds", o.seconds}};
+        one.push_back(x);
+    }
+    j["one_setting"] = one;
     j["skipped"] = result.skipped;
     j["plots"] = {{"drawn", result.plotted}, {"note", result.plotNote}, {"scripts", scripts}};
     j["seconds"] = result.seconds;

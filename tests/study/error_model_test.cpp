@@ -248,8 +248,8 @@ TEST(ErrorModel, AutoTakesAdaptiveWhereOnlyItMeetsTheTolerance) {
         EXPECT_TRUE(r.plan.meetsTolerance) << r.plan.reason;
         EXPECT_LE(maxDifference(r.f, oracle), t) << "T=" << t << ": " << r.plan.reason;
         if (r.plan.occluded.method == "adaptive") {
-            const auto& runs = r.report["ran"]["adaptive_runs"];
-            ASSERT_FALSE(runs.empty()) << r.report.dump();
+            const auto& runs = r.ran["adaptive_runs"];
+            ASSERT_FALSE(runs.empty()) << r.ran.dump();
             // The first run is at T when the plan tries T first (it does where that try costs less
             // than the finer run), else straight at the finer tolerance the plan names.
             const AutoCandidate& a = r.plan.occluded;
@@ -257,7 +257,9 @@ TEST(ErrorModel, AutoTakesAdaptiveWhereOnlyItMeetsTheTolerance) {
             if (a.adaptiveFirstTolerance > 0.0) {
                 EXPECT_EQ(a.adaptiveFirstTolerance, t);
             }
-            EXPECT_LE(first, t);
+            // At most a decade above T (where the study's measured error at that tolerance, twice over,
+            // is within T: error_model.cpp's kAdaptiveMaxLoosening, kAdaptiveSafety).
+            EXPECT_LE(first, 10.0 * t);
             EXPECT_EQ(runs[0]["tolerance"].get<double>(), first);
             EXPECT_TRUE(runs.back()["kept"].get<bool>());
         }
