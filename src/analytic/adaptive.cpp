@@ -821,8 +821,12 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
         ++row.rulePairs;
         ++row.orderCounts[order];
     } else {
-        un.g = exactAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal);
-        un.bound = kExactRelativeBound * un.g;
+        // Extended precision only where the entry's target asks for it: a grazing crease's contour
+        // sum cancels to ~1e-10 in double, within any target here, and binary128 took 12 ms a pair.
+        double rounding = 0.0;
+        un.g = exactAreaFormFactorWithin(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal, 0.5 * target,
+                                         rounding);
+        un.bound = kExactRelativeBound * un.g + rounding;
         ++row.exactPairs;
     }
     return un;

@@ -330,7 +330,7 @@ double areaRule(std::span<const Vec3> outer, const Vec3& outerNormal, std::span<
 }
 
 double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,
-                      const Vec3& normalJ) {
+                      const Vec3& normalJ, double absoluteTolerance = 0.0, double* roundingBound = nullptr) {
     const BoundingSphere si = vertexBoundingSphere(polygonI), sj = vertexBoundingSphere(polygonJ);
     const double scale = std::max(si.radius, sj.radius);
     if (!(scale > 0.0)) return 0.0;
@@ -357,7 +357,9 @@ double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::
         const int order = gaussOrderForSeparation(gap / outerRadius);
         value = iOuter ? areaRule(ni, normalI, nj, normalJ, order) : areaRule(nj, normalJ, ni, normalI, order);
     } else {
-        value = doubleContourIntegral(ni, nj);
+        double rounding = 0.0;
+        value = doubleContourIntegral(ni, nj, absoluteTolerance / (scale * scale), rounding);
+        if (roundingBound) *roundingBound = rounding * scale * scale;
     }
     return std::max(0.0, value) * scale * scale;
 }
@@ -374,17 +376,35 @@ double edgePairLogIntegral(const Vec3& p, const Vec3& dirE, double lengthE, cons
 }
 
 double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec3> polygonJ) {
+    double unused = 0.0;
+    return doubleContourIntegral(polygonI, polygonJ, 0.0, unused);
+}
+
+double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec3> polygonJ, double absoluteTolerance,
+                             double& roundingBound) {
     // Relative accuracy asked of each precision before the next is tried.
     constexpr double kTarget = 1e-13;
+    roundingBound = 0.0;
     const std::vector<Edge> ei = edgesOf(polygonI), ej = edgesOf(polygonJ);
     std::vector<EdgePairKind> kinds;
     kinds.reserve(ei.size() * ej.size());
     for (const Edge& e : ei)
         for (const Edge& f : ej) kinds.push_back(classifyEdgePair(e.start, e.dir, e.length, f.start, f.dir, f.length));
+    // The rounding estimate of xp::Conditioned, 4 ε Σ|terms| (absSum is scaled as the value is).
+    const auto within = [&](const xp::Conditioned& c, double eps) {
+        const double estimate = 4.0 * eps * c.absSum;
+        if (absoluteTolerance > 0.0 && estimate <= absoluteTolerance) {
+            roundingBound = estimate;
+            return true;
+        }
+        return false;
+    };
     const xp::Conditioned d = contourSumIn<double>(ei, ej, kinds);
     if (d.accurateTo<double>(kTarget)) return d.value;
+    if (within(d, xp::epsilon<double>())) return d.value;
     const xp::Conditioned l = contourSumIn<long double>(ei, ej, kinds);
     if (l.accurateTo<long double>(kTarget)) return l.value;
+    if (within(l, xp::epsilon<long double>())) return l.value;
     return contourSumIn<xp::quad>(ei, ej, kinds).value;
 }
 
@@ -393,6 +413,15 @@ double exactAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI, 
     if (polygonI.size() < 3 || polygonJ.size() < 3) return 0.0;
     return canonicalFirst(polygonI, polygonJ) ? exactCanonical(polygonI, normalI, polygonJ, normalJ)
                                               : exactCanonical(polygonJ, normalJ, polygonI, normalI);
+}
+
+double exactAreaFormFactorWithin(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,
+                                 const Vec3& normalJ, double absoluteTolerance, double& roundingBound) {
+    roundingBound = 0.0;
+    if (polygonI.size() < 3 || polygonJ.size() < 3) return 0.0;
+    return canonicalFirst(polygonI, polygonJ)
+               ? exactCanonical(polygonI, normalI, polygonJ, normalJ, absoluteTolerance, &roundingBound)
+               : exactCanonical(polygonJ, normalJ, polygonI, normalI, absoluteTolerance, &roundingBound);
 }
 
 double contourAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,

@@ -31,6 +31,14 @@ namespace ff {
 double exactAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI,
                            std::span<const Vec3> polygonJ, const Vec3& normalJ);
 
+// As exactAreaFormFactor, but content with a rounding error up to `absoluteTolerance` (A_i F_ij units)
+// where 1e-13 relative would need extended precision (grazing creases: binary128 costs milliseconds a
+// pair); `roundingBound` gets the estimate of the rounding error of the value returned when that
+// allowance was used, else 0. Symmetric to the bit as exactAreaFormFactor.
+double exactAreaFormFactorWithin(std::span<const Vec3> polygonI, const Vec3& normalI,
+                                 std::span<const Vec3> polygonJ, const Vec3& normalJ, double absoluteTolerance,
+                                 double& roundingBound);
+
 // A_i F_ij by a Gauss rule of `order` points per direction over i of the exact point-to-polygon factor
 // to j (the "contour" method: one area integral, the inner one analytic).
 double contourAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI,
@@ -48,6 +56,10 @@ double edgePairLogIntegral(const Vec3& p, const Vec3& dirE, double lengthE, cons
 // (1/2π) Σ_e Σ_f (d_e·d_f) ∫∫ ln r over the boundaries: equals A_i F_ij when every point of i sees all
 // of j (the caller clips).
 double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec3> polygonJ);
+// The same, accepting the first precision whose rounding estimate is within 1e-13 relative or within
+// `absoluteTolerance`; `roundingBound` gets that estimate when the absolute one decided, else 0.
+double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec3> polygonJ,
+                             double absoluteTolerance, double& roundingBound);
 
 // Separation (in radii of the smaller polygon) from which exactAreaFormFactor uses the area rule.
 inline constexpr double kFarGap = 4.0;

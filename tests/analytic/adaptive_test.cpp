@@ -242,6 +242,34 @@ TEST(Adaptive, StiffPairsMeetTheTolerance) {
     }
 }
 
+// Grazing creases: the contour sum cancels in double, and the exact method goes on to binary128; the
+// tolerant variant adaptive uses keeps the double value where its rounding estimate is within the
+// allowance, and that estimate must cover its actual difference from the binary128 value.
+TEST(ExactWithin, GrazingCreaseKeepsDoubleWithinItsRoundingEstimate) {
+    for (const char* spec : {"builtin:hinge?angle=179.9", "builtin:hinge?angle=179.9999",
+                             "builtin:hinge?angle=179.9999999", "builtin:hinge?angle=120"}) {
+        const Scene s = makeBuiltinScene(spec);
+        const Patch& a = s.patches[0];
+        const Patch& b = s.patches[1];
+        const double exact = exactAreaFormFactor(a.vertices, a.normal, b.vertices, b.normal);
+        for (double allowance : {1e-6, 1e-12}) {
+            double rounding = -1.0;
+            const double g = exactAreaFormFactorWithin(a.vertices, a.normal, b.vertices, b.normal, allowance, rounding);
+            EXPECT_GE(rounding, 0.0) << spec;
+            EXPECT_LE(rounding, allowance) << spec;
+            // The exact value is good to 1e-13 relative; the tolerant one to its stated rounding.
+            EXPECT_LE(std::abs(g - exact), rounding + 1e-13 * exact) << spec << " allowance " << allowance;
+            if (rounding == 0.0) {
+                EXPECT_EQ(g, exact) << spec;  // no allowance used: the same evaluation
+            }
+            // Within 1e-4 degrees of flat, double cannot reach 1e-13 relative: the allowance decides.
+            if (std::string(spec).find("179.9999") != std::string::npos && allowance == 1e-6) {
+                EXPECT_GT(rounding, 0.0) << spec;
+            }
+        }
+    }
+}
+
 // The rigorous Bernstein-ellipse bound (a test oracle, not the driver): above the actual error of the
 // order-m rule of the point factor on separated parallel squares, for every ellipse tried.
 TEST(GaussRuleBound, BoundsTheRuleError) {
