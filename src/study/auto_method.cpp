@@ -183,6 +183,9 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
         // converged and the stated bound is within T.
         AdaptiveOptions ao;
         ao.threads = threads;
+        // The features asked sceneMayOcclude already (O(patches × vertices)); where it said no, adaptive
+        // need not ask again: the same matrix.
+        ao.visibility = features.mayOcclude;
         ao.progress = options.progress;
         nlohmann::json runs = nlohmann::json::array();
         AdaptiveResult r;

@@ -312,12 +312,15 @@ size_t SceneFeatures::flaggedReceivers(int gaussOrder) const {
 namespace {
 
 // Pairs that exchange nothing (one wholly behind the other's plane) cost nothing.
-bool exchanges(const Patch& a, const Patch& b) {
-    const double tol = planeTolerance(a.vertices, a.radius, b.vertices, b.radius);
-    bool aSeesB = false, bSeesA = false;
-    for (const Vec3& v : b.vertices) aSeesB |= dot(a.normal, v - a.centroid) > tol;
-    for (const Vec3& v : a.vertices) bSeesA |= dot(b.normal, v - b.centroid) > tol;
-    return aSeesB && bSeesA;
+// `coordinateA`, `coordinateB`: the patches' largestCoordinate (planeTolerance's input, kept per patch).
+bool exchanges(const Patch& a, double coordinateA, const Patch& b, double coordinateB) {
+    const double tol = planeTolerance(a.radius, coordinateA, b.radius, coordinateB);
+    const auto sees = [tol](const Patch& from, const Patch& to) {
+        for (const Vec3& v : to.vertices)
+            if (dot(from.normal, v - from.centroid) > tol) return true;
+        return false;
+    };
+    return sees(a, b) && sees(b, a);
 }
 
 bool isNear(const Patch& a, const Patch& b) {
@@ -335,12 +338,15 @@ SceneFeatures sceneFeatures(const Scene& scene, bool contourClasses) {
     for (const Patch& q : p) f.triangles += q.vertices.size() - 2;
     bool checked = false;
     f.mayOcclude = sceneMayOcclude(scene, &checked);
+    // Once per patch, not per pair (the pair loops are O(n²): 32×32 tiles over a receiver, 39 -> ms).
+    std::vector<double> largest(n);
+    for (size_t i = 0; i < n; ++i) largest[i] = largestCoordinate(p[i].vertices);
     f.contourClasses = contourClasses || f.mayOcclude;
     if (!f.contourClasses) {
         // Only what adaptive's prediction and the report use: how many pairs exchange, how many near.
         for (size_t i = 0; i < n; ++i) {
             for (size_t j = i + 1; j < n; ++j) {
-                if (!exchanges(p[i], p[j])) continue;
+                if (!exchanges(p[i], largest[i], p[j], largest[j])) continue;
                 ++f.exchangingPairs;
                 f.nearPairs += isNear(p[i], p[j]);
             }
@@ -358,7 +364,7 @@ SceneFeatures sceneFeatures(const Scene& scene, bool contourClasses) {
     }
     for (size_t i = 0; i < n; ++i) {
         for (size_t j = i + 1; j < n; ++j) {
-            if (!exchanges(p[i], p[j])) continue;
+            if (!exchanges(p[i], largest[i], p[j], largest[j])) continue;
             PairFeature pf;
             pf.i = uint32_t(i);
             pf.j = uint32_t(j);
