@@ -170,7 +170,9 @@ TEST_F(QuickStudy, OccludedReferenceAndAuto) {
         ++checked;
         if (r.note.find("none predicted to meet") != std::string::npos) continue;
         EXPECT_LE(r.maxAbsError + r.referenceError, r.parameter) << r.scene << " T=" << r.parameter;
-        EXPECT_EQ(r.warnings.find("the cheapest single run"), std::string::npos) << r.scene << ": " << r.warnings;
+        // auto's cost against the cheapest single run is the study's check (its warnings, the cost
+        // table), not asserted here: it is a timing, and under CTest's two jobs the blocker's 2 ms
+        // runs took 6 ms (tests assert no timings; the benchmarks and the study report them).
     }
     EXPECT_EQ(checked, 3u * 4u);
     // Where nothing can occlude every tolerance is promised; on the blocker 1e-2 is (the finer ones
