@@ -153,9 +153,12 @@ Sweep occludedSweep(Sweep s, bool quick) {
     return s;
 }
 
-// Runs under 0.2 s are repeated 3 times and the median is the time; sub-millisecond runs on until 9
+// Runs under 2 s are repeated 3 times and the median is the time (one run of 1.3-1.6 s swung by 20-30 %
+// between studies, enough to flip auto against the single runs); sub-millisecond runs on until 9
 // repeats or 5 ms of runs, since on the loaded 2-core machine they swing by milliseconds (thread
 // start-up), which 3 repeats did not tame. The last run's matrix is returned through `out`.
+constexpr double kRepeatBelowSeconds = 2.0;
+
 template <class F>
 double timeRuns(F&& compute, Matrix& out) {
     std::vector<double> t;
@@ -165,7 +168,7 @@ double timeRuns(F&& compute, Matrix& out) {
         out = compute();
         t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
         total += t.back();
-        if (t.front() >= 0.2 || (k >= 2 && (t.front() >= 1e-3 || total >= 5e-3))) break;
+        if (t.front() >= kRepeatBelowSeconds || (k >= 2 && (t.front() >= 1e-3 || total >= 5e-3))) break;
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
@@ -1130,7 +1133,7 @@ StudyResult runStudy(const StudyOptions& options) {
     j["skipped"] = result.skipped;
     j["plots"] = {{"drawn", result.plotted}, {"note", result.plotNote}, {"scripts", scripts}};
     j["seconds"] = result.seconds;
-    j["timing"] = "runs under 0.2 s: the median of 3 repeats (under 1 ms: up to 9, until 5 ms of runs), else one run";
+    j["timing"] = "runs under 2 s: the median of 3 repeats (under 1 ms: up to 9, until 5 ms of runs), else one run";
     nlohmann::json runs = nlohmann::json::array();
     for (const StudyRun& r : result.runs) {
         runs.push_back({{"scene", r.scene},
