@@ -852,11 +852,11 @@ Facing facingOf(const PairContext& ctx, size_t i, size_t j) {
 // The visible part of A_o F_oq over o's part `viewpoints` in front of q: o cut along the blockers
 // standing on it (and, with eventCuts, along the shadows' critical planes), then refined to `target`
 // with rules of `order` (see refine for evaluationLimit).
-double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, const ShadowPair& pair, double target,
-                          bool eventCuts, int order, uint64_t evaluationLimit, const PairContext& ctx, Scratch& scratch,
-                          Refinement& refinement, ObstructedTally& tally) {
+// `tol`: the pair's planeTolerance.
+double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, const ShadowPair& pair, double tol,
+                          double target, bool eventCuts, int order, uint64_t evaluationLimit, const PairContext& ctx,
+                          Scratch& scratch, Refinement& refinement, ObstructedTally& tally) {
     const double lengthTolerance = ctx.lengthTolerance;
-    const double tol = planeTolerance(po.vertices, po.radius, pair.inner->vertices, pair.inner->radius);
     // Blockers that touch or cross o's plane (a box standing on the floor o) make the integrand
     // jump where they meet o: under the box nothing is seen. No rule point need fall in a small
     // footprint, so o is first cut along the planes of those blockers, and every jump lies on the
@@ -955,12 +955,12 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
         // maxDepth (the Cornell box's blocks at 1e-4: 2 pairs unconverged, 6 s, against 1.9 s with the
         // cuts and order 2). Past kOrderOneEvaluations it gives up and the pair starts again so.
         const bool cheapFirst = !eventCuts && obstructedOrder == 1;
-        g = obstructedIntegral(po, viewpoints, pair, target, eventCuts, obstructedOrder,
+        g = obstructedIntegral(po, viewpoints, pair, tol, target, eventCuts, obstructedOrder,
                                cheapFirst ? kOrderOneEvaluations : 0, ctx, scratch, refinement, tally);
         evaluations = tally.evaluations;
         if (cheapFirst && tally.unconverged) {
             tally = ObstructedTally{};
-            g = obstructedIntegral(po, viewpoints, pair, target, true, 2, 0, ctx, scratch, refinement, tally);
+            g = obstructedIntegral(po, viewpoints, pair, tol, target, true, 2, 0, ctx, scratch, refinement, tally);
             evaluations += tally.evaluations;
             ++row.escalatedPairs;
         }

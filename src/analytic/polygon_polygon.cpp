@@ -330,7 +330,7 @@ double areaRule(std::span<const Vec3> outer, const Vec3& outerNormal, std::span<
 }
 
 double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,
-                      const Vec3& normalJ, double absoluteTolerance = 0.0, double* roundingBound = nullptr) {
+                      const Vec3& normalJ, double absoluteTolerance, double& roundingBound) {
     const BoundingSphere si = vertexBoundingSphere(polygonI), sj = vertexBoundingSphere(polygonJ);
     const double scale = std::max(si.radius, sj.radius);
     if (!(scale > 0.0)) return 0.0;
@@ -359,7 +359,7 @@ double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::
     } else {
         double rounding = 0.0;
         value = doubleContourIntegral(ni, nj, absoluteTolerance / (scale * scale), rounding);
-        if (roundingBound) *roundingBound = rounding * scale * scale;
+        roundingBound = rounding * scale * scale;
     }
     return std::max(0.0, value) * scale * scale;
 }
@@ -410,9 +410,8 @@ double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec
 
 double exactAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,
                            const Vec3& normalJ) {
-    if (polygonI.size() < 3 || polygonJ.size() < 3) return 0.0;
-    return canonicalFirst(polygonI, polygonJ) ? exactCanonical(polygonI, normalI, polygonJ, normalJ)
-                                              : exactCanonical(polygonJ, normalJ, polygonI, normalI);
+    double unused = 0.0;
+    return exactAreaFormFactorWithin(polygonI, normalI, polygonJ, normalJ, 0.0, unused);
 }
 
 double exactAreaFormFactorWithin(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,
@@ -420,8 +419,8 @@ double exactAreaFormFactorWithin(std::span<const Vec3> polygonI, const Vec3& nor
     roundingBound = 0.0;
     if (polygonI.size() < 3 || polygonJ.size() < 3) return 0.0;
     return canonicalFirst(polygonI, polygonJ)
-               ? exactCanonical(polygonI, normalI, polygonJ, normalJ, absoluteTolerance, &roundingBound)
-               : exactCanonical(polygonJ, normalJ, polygonI, normalI, absoluteTolerance, &roundingBound);
+               ? exactCanonical(polygonI, normalI, polygonJ, normalJ, absoluteTolerance, roundingBound)
+               : exactCanonical(polygonJ, normalJ, polygonI, normalI, absoluteTolerance, roundingBound);
 }
 
 double contourAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI, std::span<const Vec3> polygonJ,
