@@ -179,45 +179,35 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
     Matrix f(n);
     nlohmann::json ran = nlohmann::json::object();
     if (const AutoCandidate* a = plan.adaptive()) {
-        // At T first where the measured error asks for less (see error_model.h): kept if every pair
-        // converged and the stated bound is within T.
         AdaptiveOptions ao;
         ao.threads = threads;
         // The features asked sceneMayOcclude already (O(patches × vertices)); where it said no, adaptive
         // need not ask again: the same matrix.
         ao.visibility = features.mayOcclude;
         ao.progress = options.progress;
-        nlohmann::json runs = nlohmann::json::array();
-        AdaptiveResult r;
-        for (double t : {a->adaptiveFirstTolerance, a->adaptiveTolerance}) {
-            if (!(t > 0.0)) continue;
-            ao.tolerance = t;
-            r = computeAdaptiveMatrix(scene, ao);
-            const AdaptiveStats& s = r.stats;
-            const bool kept = t == a->adaptiveTolerance || (s.unconvergedPairs == 0 && s.maxBound <= options.tolerance);
-            runs.push_back({{"tolerance", t},
-                            {"stated_bound", s.maxBound},
-                            {"obstructed_pairs", s.obstructedPairs},
-                            {"unconverged_pairs", s.unconvergedPairs},
-                            {"seconds", s.seconds},
-                            {"kept", kept}});
-            if (kept) break;
-        }
+        ao.tolerance = a->adaptiveTolerance;
+        AdaptiveResult r = computeAdaptiveMatrix(scene, ao);
+        const AdaptiveStats& s = r.stats;
         f = std::move(r.f);
-        ran = {{"adaptive_runs", runs}};
-        // The kept run's own bound is stated for its tolerance; where that is above T (the measured
-        // error asked for no more), the report says so. A run with unconverged pairs is a warning.
-        ran["stated_bound"] = r.stats.maxBound;
-        if (r.stats.maxBound > options.tolerance) {
+        ran = {{"adaptive_runs", nlohmann::json::array({{{"tolerance", ao.tolerance},
+                                                         {"stated_bound", s.maxBound},
+                                                         {"obstructed_pairs", s.obstructedPairs},
+                                                         {"unconverged_pairs", s.unconvergedPairs},
+                                                         {"escalated_pairs", s.escalatedPairs},
+                                                         {"seconds", s.seconds}}})}};
+        // The run's own bound is stated for its tolerance; where that is above T (the measured error
+        // asked for no more), the report says so. A run with unconverged pairs is a warning.
+        ran["stated_bound"] = s.maxBound;
+        if (s.maxBound > options.tolerance) {
             char text[200];
             std::snprintf(text, sizeof text,
                           "adaptive ran at tolerance %.3g (predicted error %.3g from the study); its own bound %.3g "
                           "is above T",
-                          ao.tolerance, a->predictedError, r.stats.maxBound);
+                          ao.tolerance, a->predictedError, s.maxBound);
             ran["note"] = text;
         }
-        if (r.stats.unconvergedPairs > 0)
-            result.warnings.push_back(std::to_string(r.stats.unconvergedPairs) +
+        if (s.unconvergedPairs > 0)
+            result.warnings.push_back(std::to_string(s.unconvergedPairs) +
                                       " pairs did not converge within adaptive's bound: their errors may exceed it");
     } else if (method == "contour+visibility") {
 #ifdef FF_WITH_EMBREE

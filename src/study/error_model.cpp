@@ -338,7 +338,7 @@ SceneFeatures sceneFeatures(const Scene& scene, bool contourClasses) {
     for (const Patch& q : p) f.triangles += q.vertices.size() - 2;
     bool checked = false;
     f.mayOcclude = sceneMayOcclude(scene, &checked);
-    // Once per patch, not per pair (the pair loops are O(n²): 32×32 tiles over a receiver, 39 -> ms).
+    // Once per patch, not per pair (the pair loops are O(n²): 32×32 tiles over a receiver, 39 -> 9 ms).
     std::vector<double> largest(n);
     for (size_t i = 0; i < n; ++i) largest[i] = largestCoordinate(p[i].vertices);
     f.contourClasses = contourClasses || f.mayOcclude;
@@ -557,28 +557,13 @@ AutoCandidate adaptiveCandidate(const SceneFeatures& features, double tolerance)
     std::vector<double> runs{std::clamp(tolerance, 1e-13, 0.1)};
     for (double t : fit::kAdaptiveTolerances)
         if (t != runs.front() && t <= kAdaptiveMaxLoosening * tolerance) runs.push_back(t);
-    const double first = runs.front();
     BestRun run{tolerance / kAdaptiveSafety};
-    bool bestTries = false;
-    const double firstSeconds = adaptiveSeconds(features, first);
     for (double t : runs) {
-        const double e = adaptiveError(t, features.flaggedPairs > 0);
-        // Below T, a run at T may come first (its check may spare the run at t): both counted. Only
-        // where it is the cheaper of the two: a try that costs more than the run at t saves nothing
-        // (obstructed pairs at 1e-4 cost more than at 1e-6, where the rules start one order higher).
-        const double tSeconds = adaptiveSeconds(features, t);
-        const bool tries = t < first && firstSeconds < tSeconds;
-        const double seconds = tSeconds + (tries ? firstSeconds : 0.0);
-        if (!run.offer(e, seconds)) continue;
-        bestTries = tries;
+        if (!run.offer(adaptiveError(t, features.flaggedPairs > 0), adaptiveSeconds(features, t))) continue;
         c.adaptiveTolerance = t;
     }
     run.into(c);
     c.parameters = format("tolerance %.3g", c.adaptiveTolerance);
-    if (bestTries) {
-        c.adaptiveFirstTolerance = first;
-        c.parameters = format("tolerance %.3g", first) + " if every pair converges within it, else " + c.parameters;
-    }
     return c;
 }
 

@@ -85,11 +85,9 @@ struct AutoCandidate {
     int receiverOrder = 0;      // gauss:K of the point methods
     int rays = 0;               // montecarlo
     int visibilitySamples = 0;  // contour+visibility
-    // adaptive: the tolerance whose measured error meets T (≤ T); and, when that is below T, the
-    // tolerance T run first, kept where every pair converged within its bound ≤ T (else the run at
-    // adaptiveTolerance follows: the prediction counts both).
+    // adaptive: the run tolerance, the loosest measured one (up to 10 T) whose measured error, twice
+    // over, is within T (error_model.cpp).
     double adaptiveTolerance = 0.0;
-    double adaptiveFirstTolerance = 0.0;  // 0: none
     double predictedError = 0.0;
     double predictedSeconds = 0.0;
     bool available = true;  // its layer is built and usable

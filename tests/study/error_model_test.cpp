@@ -222,8 +222,8 @@ TEST(ErrorModel, OnlyGaussReceiversAreModelled) {
 // the target less the blocker: tests/study/occluded_reference_test) and exact on the pairs nothing
 // blocks. At 1e-4 no visibility table but adaptive's reaches T (the point methods' gauss:8 floor and
 // contour+visibility at K = 32 stop near 1e-3), so adaptive must be the choice, and at 1e-3 it must be
-// wherever it is the only candidate predicted to; either way the matrix meets T, and adaptive's
-// first run is the plan's (at T when it tries T first).
+// wherever it is the only candidate predicted to; either way the matrix meets T, and adaptive runs
+// once, at the plan's tolerance.
 TEST(ErrorModel, AutoTakesAdaptiveWhereOnlyItMeetsTheTolerance) {
     const Scene s = makeBuiltinScene("builtin:blocker?h=0.25&z=1.5");
     const auto& p = s.patches;
@@ -250,18 +250,13 @@ TEST(ErrorModel, AutoTakesAdaptiveWhereOnlyItMeetsTheTolerance) {
         if (r.plan.occluded.method == "adaptive") {
             const auto& runs = r.ran["adaptive_runs"];
             ASSERT_FALSE(runs.empty()) << r.ran.dump();
-            // The first run is at T when the plan tries T first (it does where that try costs less
-            // than the finer run), else straight at the finer tolerance the plan names.
+            // One run, at the plan's tolerance: at most a decade above T (where the study's measured
+            // error at that tolerance, twice over, is within T: error_model.cpp's kAdaptiveMaxLoosening,
+            // kAdaptiveSafety).
             const AutoCandidate& a = r.plan.occluded;
-            const double first = a.adaptiveFirstTolerance > 0.0 ? a.adaptiveFirstTolerance : a.adaptiveTolerance;
-            if (a.adaptiveFirstTolerance > 0.0) {
-                EXPECT_EQ(a.adaptiveFirstTolerance, t);
-            }
-            // At most a decade above T (where the study's measured error at that tolerance, twice over,
-            // is within T: error_model.cpp's kAdaptiveMaxLoosening, kAdaptiveSafety).
-            EXPECT_LE(first, 10.0 * t);
-            EXPECT_EQ(runs[0]["tolerance"].get<double>(), first);
-            EXPECT_TRUE(runs.back()["kept"].get<bool>());
+            EXPECT_LE(a.adaptiveTolerance, 10.0 * t);
+            ASSERT_EQ(runs.size(), 1u) << r.ran.dump();
+            EXPECT_EQ(runs[0]["tolerance"].get<double>(), a.adaptiveTolerance);
         }
     }
 }
