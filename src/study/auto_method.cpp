@@ -195,9 +195,9 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
                                                          {"unconverged_pairs", s.unconvergedPairs},
                                                          {"escalated_pairs", s.escalatedPairs},
                                                          {"seconds", s.seconds}}})}};
-        // The run's own bound is stated for its tolerance; where that is above T (the measured error
-        // asked for no more), the report says so. A run with unconverged pairs is a warning.
-        ran["stated_bound"] = s.maxBound;
+        // The run's own bound (adaptive_runs' stated_bound) is stated for its tolerance; where that is
+        // above T (the measured error asked for no more), the report says so. A run with unconverged
+        // pairs is a warning.
         if (s.maxBound > options.tolerance) {
             char text[200];
             std::snprintf(text, sizeof text,

@@ -534,8 +534,8 @@ std::string runLabel(const StudyRun& r) {
     return s;
 }
 
-std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>& scenes, const std::vector<StudyRun>& runs,
-                              const std::string& suite) {
+std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>& scenes,
+                              const std::vector<OneSetting>& settings, const std::string& suite) {
     std::ostringstream o;
     char text[160];
     o << "# Cost to reach a max abs error of 1e-2, 1e-3, 1e-4 (" << suite << " suite)\n\n";
@@ -571,7 +571,7 @@ std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>
       << " scenes, by its time summed over them, against auto's runs at that tolerance summed the same way.\n\n"
          "| tolerance | cheapest single setting that met it on every scene | its time | auto's time | auto met it "
          "everywhere |\n|---|---|---|---|---|\n";
-    for (const OneSetting& one : oneSetting(scenes, runs)) {
+    for (const OneSetting& one : settings) {
         std::snprintf(text, sizeof text, "| %g | ", one.tolerance);
         o << text;
         if (one.example) {
@@ -1070,7 +1070,8 @@ StudyResult runStudy(const StudyOptions& options) {
         summaryScript("summary", "formfactor study (" + options.suite + " suite)", scenes, result.runs));
     scripts.push_back("summary");
     const CostTable costs = costTable(scenes, result.runs);
-    writeFileAtomically((dir / "cost_table.md").string(), costTableMarkdown(costs, scenes, result.runs, options.suite));
+    const std::vector<OneSetting> settings = oneSetting(scenes, result.runs);
+    writeFileAtomically((dir / "cost_table.md").string(), costTableMarkdown(costs, scenes, settings, options.suite));
     writeFileAtomically((dir / "cost_table.csv").string(), costTableCsv(costs));
 
     if (!gnuplotOnPath()) {
@@ -1118,7 +1119,7 @@ StudyResult runStudy(const StudyOptions& options) {
     };
     j["setup_seconds"] = {{"gl", medianOf(glSetup)}, {"rays", medianOf(raySetup)}};
     nlohmann::json one = nlohmann::json::array();
-    for (const OneSetting& o : oneSetting(scenes, result.runs)) {
+    for (const OneSetting& o : settings) {
         nlohmann::json x = {{"tolerance", o.tolerance},
                             {"auto_seconds", o.autoSeconds},
                             {"auto_met_everywhere", o.autoMet}};
