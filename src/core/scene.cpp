@@ -11,6 +11,11 @@
 
 namespace ff {
 
+namespace {
+// Non-planar polygons listed one by one in Scene::warnings; beyond, one line counts the rest.
+constexpr size_t kListedWarnings = 10;
+}  // namespace
+
 SceneBuilder::SceneBuilder(std::string source) : source_(std::move(source)) {}
 
 void SceneBuilder::fixOrigin(const Vec3& origin) {
@@ -39,6 +44,14 @@ int SceneBuilder::addVertex(const Vec3& position, int line) {
     }
     vertices_.push_back(position);
     return static_cast<int>(vertices_.size() - 1);
+}
+
+void SceneBuilder::warn(int line, const std::string& message) {
+    std::ostringstream s;
+    s << source_;
+    if (line > 0) s << ':' << line;
+    s << ": " << message;
+    warnings_.push_back(s.str());
 }
 
 void SceneBuilder::addPatch(const std::vector<int>& ids, int surface, int line, bool obstruction) {
@@ -84,11 +97,40 @@ Scene SceneBuilder::build() {
     }
 
     scene.patches.reserve(faces_.size());
+    size_t projected = 0;
+    double worstRelative = 0.0;
+    std::string worst;
     for (const Face& face : faces_) {
         Patch patch;
         patch.vertexIds = face.ids;
         patch.vertices.reserve(face.ids.size());
         for (const int id : face.ids) patch.vertices.push_back(scene.vertices[static_cast<size_t>(id)]);
+        if (!strictPlanarity_) {
+            // A warped polygon becomes its projection onto its best-fit plane. The moved vertices get
+            // ids of their own, so a shared id still means a shared position (neighbours may now leave
+            // a sliver between them of at most the distance reported).
+            const Planarity p = measurePlanarity(patch.vertices);
+            if (!p.planar() && length(areaVector(patch.vertices)) > 0.0) {
+                patch.vertices = projectOntoBestFitPlane(patch.vertices);
+                for (size_t k = 0; k < patch.vertices.size(); ++k) {
+                    if (patch.vertices[k] == scene.vertices[static_cast<size_t>(patch.vertexIds[k])]) continue;
+                    patch.vertexIds[k] = static_cast<int>(scene.vertices.size());
+                    scene.vertices.push_back(patch.vertices[k]);
+                }
+                std::ostringstream m;
+                m << "non-planar polygon: vertex " << p.vertex + 1 << " of " << patch.vertices.size() << " is "
+                  << p.distance << " from its best-fit plane (" << p.distance / p.diameter
+                  << " of the polygon's size " << p.diameter << "); projected onto that plane";
+                if (projected < kListedWarnings) warn(face.line, m.str());
+                if (p.distance / p.diameter > worstRelative) {
+                    worstRelative = p.distance / p.diameter;
+                    std::ostringstream w;
+                    w << source_ << ':' << face.line << " (" << p.distance << " off plane)";
+                    worst = w.str();
+                }
+                ++projected;
+            }
+        }
         validatePolygon(patch.vertices, source_, face.line);
         const Vec3 a = areaVector(patch.vertices);
         patch.area = length(a);
@@ -100,6 +142,12 @@ Scene SceneBuilder::build() {
         patch.obstruction = face.obstruction;
         scene.patches.push_back(std::move(patch));
     }
+    scene.warnings = warnings_;
+    if (projected > kListedWarnings)
+        scene.warnings.push_back(source_ + ": " + std::to_string(projected) +
+                                 " non-planar polygons projected onto their best-fit planes (the first " +
+                                 std::to_string(kListedWarnings) + " listed above; the farthest off plane: " +
+                                 worst + ")");
     return scene;
 }
 

@@ -31,6 +31,15 @@ struct Scene {
     std::vector<Vec3> vertices;         // relative to origin
     std::vector<Patch> patches;         // numbered 0.. in file order
     std::vector<std::string> surfaces;  // surface labels (OBJ o/g names); Patch::surface indexes here
+    // What the readers and the builder accepted but changed or could not make sense of, one line each,
+    // naming file and line (non-planar polygons projected, degenerate facets dropped, unknown words).
+    std::vector<std::string> warnings;
+};
+
+// How the readers (io/) treat what they can read in more than one way.
+struct ReadOptions {
+    bool strictPlanarity = false;  // refuse non-planar polygons instead of projecting them (SceneBuilder)
+    double weldTolerance = -1.0;   // STL: vertices closer than this are one (scene units); < 0: the default
 };
 
 // Builds a Scene and validates every polygon (core/validate.h). Throws InputError naming the source
@@ -42,6 +51,13 @@ public:
     // Coordinates added from now on are relative to `origin` (exact for built-in scenes far from 0).
     // Without it, build() picks the bounding-box centre and subtracts it.
     void fixOrigin(const Vec3& origin);
+
+    // Non-planar polygons (a vertex more than kPlanarityTolerance of the polygon's size off its plane):
+    // by default each is projected onto its best-fit plane (Newell's normal through the vertex mean)
+    // with a warning in Scene::warnings that gives the largest distance; strict: InputError instead.
+    void setStrictPlanarity(bool strict) { strictPlanarity_ = strict; }
+    // A warning the reader found (file:line: message), carried into Scene::warnings.
+    void warn(int line, const std::string& message);
 
     // Returns the surface index; an existing name is reused.
     int surface(const std::string& name);
@@ -66,7 +82,9 @@ private:
         bool obstruction;
     };
     std::string source_;
+    bool strictPlanarity_ = false;
     bool originFixed_ = false;
+    std::vector<std::string> warnings_;
     Vec3 origin_{0.0};
     std::vector<Vec3> vertices_;
     std::vector<Face> faces_;

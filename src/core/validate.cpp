@@ -196,6 +196,43 @@ void validatePolygon(std::span<const Vec3> vertices, const std::string& source, 
     }
 }
 
+namespace {
+// The plane validatePolygon tests against: Newell's normal (unit, or 0 for zero area) and the mean.
+void bestFitPlane(std::span<const Vec3> vertices, Vec3& normal, Vec3& mean) {
+    const Vec3 a = areaVector(vertices);
+    const double len = length(a);
+    normal = len > 0.0 ? a / len : Vec3{0.0};
+    mean = Vec3{0.0};
+    for (const Vec3& v : vertices) mean += v;
+    mean /= static_cast<double>(std::max<size_t>(vertices.size(), 1));
+}
+}  // namespace
+
+Planarity measurePlanarity(std::span<const Vec3> vertices) {
+    Planarity p;
+    for (size_t i = 0; i < vertices.size(); ++i)
+        for (size_t j = i + 1; j < vertices.size(); ++j)
+            p.diameter = std::max(p.diameter, length(vertices[i] - vertices[j]));
+    Vec3 normal, mean;
+    bestFitPlane(vertices, normal, mean);
+    for (size_t k = 0; k < vertices.size(); ++k) {
+        const double d = std::abs(dot(vertices[k] - mean, normal));
+        if (d > p.distance) {
+            p.distance = d;
+            p.vertex = k;
+        }
+    }
+    return p;
+}
+
+std::vector<Vec3> projectOntoBestFitPlane(std::span<const Vec3> vertices) {
+    Vec3 normal, mean;
+    bestFitPlane(vertices, normal, mean);
+    std::vector<Vec3> out(vertices.begin(), vertices.end());
+    for (Vec3& v : out) v -= dot(v - mean, normal) * normal;
+    return out;
+}
+
 int findReflexVertex(std::span<const Vec3> vertices) {
     const size_t n = vertices.size();
     const Vec3 normal = glm::normalize(areaVector(vertices));

@@ -4,6 +4,7 @@
 #pragma once
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/vec.h"
 
@@ -24,6 +25,21 @@ inline constexpr double kPlanarityTolerance = 1e-6;   // a vertex farther than t
 // Vertex numbers in messages are 1-based positions in the polygon (the order of an OBJ `f` line).
 // O(n²) in the vertex count.
 void validatePolygon(std::span<const Vec3> vertices, const std::string& source, int line);
+
+// How far a polygon is from planar: the largest distance of a vertex (0-based `vertex`) from the plane
+// through the vertices' mean with Newell's normal, and the polygon's diameter. distance is 0 for a
+// polygon whose Newell area vanishes (validatePolygon names that problem).
+struct Planarity {
+    double distance = 0.0;
+    size_t vertex = 0;
+    double diameter = 0.0;
+    bool planar() const { return distance <= kPlanarityTolerance * diameter; }
+};
+Planarity measurePlanarity(std::span<const Vec3> vertices);
+
+// The vertices projected onto that plane (a least-squares plane for a slightly warped polygon: its
+// projected area is the Newell area, and each vertex moves by its distance from the plane).
+std::vector<Vec3> projectOntoBestFitPlane(std::span<const Vec3> vertices);
 
 // For a polygon that passed validatePolygon: the 0-based index of the first vertex whose interior
 // angle exceeds 180 degrees (sine of the turn below -kCoincidentTolerance: a straight angle, a vertex

@@ -62,7 +62,9 @@ std::string quoted(std::string_view s) {
 
 class ObjParser {
 public:
-    explicit ObjParser(const std::string& source) : source_(source), builder_(source) {}
+    ObjParser(const std::string& source, const ReadOptions& options) : source_(source), builder_(source) {
+        builder_.setStrictPlanarity(options.strictPlanarity);
+    }
 
     Scene parse(std::istream& in) {
         std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -229,15 +231,17 @@ private:
 
 }  // namespace
 
-Scene parseObj(std::istream& in, const std::string& source) { return ObjParser(source).parse(in); }
+Scene parseObj(std::istream& in, const std::string& source, const ReadOptions& options) {
+    return ObjParser(source, options).parse(in);
+}
 
-Scene readObj(const std::string& path) {
+Scene readObj(const std::string& path, const ReadOptions& options) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         throw InputError(path, 0, "cannot open file: it is a directory");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
-    return parseObj(in, path);
+    return parseObj(in, path, options);
 }
 
 }  // namespace ff

@@ -16,9 +16,9 @@
 namespace ff {
 
 // Reads and validates the scene in `path` (coordinates in scene units). Throws InputError.
-Scene readObj(const std::string& path);
+Scene readObj(const std::string& path, const ReadOptions& options = {});
 
 // The same from a stream; `source` names it in messages.
-Scene parseObj(std::istream& in, const std::string& source);
+Scene parseObj(std::istream& in, const std::string& source, const ReadOptions& options = {});
 
 }  // namespace ff

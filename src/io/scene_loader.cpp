@@ -12,10 +12,10 @@
 
 namespace ff {
 
-Scene loadScene(const std::string& spec) {
+Scene loadScene(const std::string& spec, const ReadOptions& options) {
     if (spec.rfind("builtin:", 0) == 0) return makeBuiltinScene(spec);
-    if (isVs3Path(spec)) return readVs3(spec).scene;
-    return readObj(spec);
+    if (isVs3Path(spec)) return readVs3(spec, options).scene;
+    return readObj(spec, options);
 }
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {

@@ -105,7 +105,9 @@ std::vector<std::string_view> words(std::string_view line, bool equalsSeparates 
 
 class Vs3Parser {
 public:
-    explicit Vs3Parser(const std::string& source) : source_(source), builder_(source) {}
+    Vs3Parser(const std::string& source, const ReadOptions& options) : source_(source), builder_(source) {
+        builder_.setStrictPlanarity(options.strictPlanarity);
+    }
 
     Vs3Model parse(std::istream& in) {
         std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -513,16 +515,16 @@ private:
 
 }  // namespace
 
-Vs3Model parseVs3(std::istream& in, const std::string& source) {
-    return Vs3Parser(source).parse(in);
+Vs3Model parseVs3(std::istream& in, const std::string& source, const ReadOptions& options) {
+    return Vs3Parser(source, options).parse(in);
 }
 
-Vs3Model readVs3(const std::string& path) {
+Vs3Model readVs3(const std::string& path, const ReadOptions& options) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "cannot open file: it is a directory");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
-    return parseVs3(in, path);
+    return parseVs3(in, path, options);
 }
 
 }  // namespace ff

@@ -82,8 +82,8 @@ struct Vs3Model {
 };
 
 // Throws InputError (file, line, problem).
-Vs3Model readVs3(const std::string& path);
-Vs3Model parseVs3(std::istream& in, const std::string& source);
+Vs3Model readVs3(const std::string& path, const ReadOptions& options = {});
+Vs3Model parseVs3(std::istream& in, const std::string& source, const ReadOptions& options = {});
 
 // True when `path` ends in .vs3 (any case).
 bool isVs3Path(const std::string& path);
