@@ -34,7 +34,8 @@ if(FF_WITH_GL)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated)
   ff_embed_shaders(${FF_SHADER_HEADER} NAMES
     kItemBufferVert ${PROJECT_SOURCE_DIR}/shaders/item_buffer.vert
-    kItemBufferFrag ${PROJECT_SOURCE_DIR}/shaders/item_buffer.frag)
+    kItemBufferFrag ${PROJECT_SOURCE_DIR}/shaders/item_buffer.frag
+    kItemBufferCoincidentFrag ${PROJECT_SOURCE_DIR}/shaders/item_buffer_coincident.frag)
   file(GLOB FF_RASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/raster/gl/*.cpp)
   add_library(ff_raster STATIC ${FF_RASTER_SOURCES})
   add_library(ff::raster ALIAS ff_raster)

@@ -21,6 +21,7 @@
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
 #include "core/builtin_scenes.h"
+#include "core/coincidence.h"
 #include "core/error.h"
 #include "core/matrix.h"
 #include "core/receivers.h"
@@ -117,11 +118,28 @@ nlohmann::json sceneJson(const Scene& scene) {
             {"total_area", area}};
 }
 
-std::vector<double> patchAreas(const Scene& scene) {
-    std::vector<double> a;
-    for (const Patch& p : scene.patches) a.push_back(p.area);
-    return a;
+// What core/coincidence.h found and did, for the report.
+nlohmann::json coincidenceJson(const Scene& scene) {
+    const CoincidenceSummary& c = scene.coincidence;
+    return {{"twin_pairs", c.twinPairs},
+            {"subsurfaces", c.subsurfaces},
+            {"explicit_bases", c.explicitBases},
+            {"duplicates", c.duplicates},
+            {"partial_overlaps", c.partialOverlaps},
+            {"meaning",
+             "twins (coplanar, facing opposite ways, overlapping) are one opaque sheet, each face exchanging with its "
+             "own side; a subsurface (coplanar, same facing, inside its base) replaces its base where they overlap: "
+             "the base's row and column are its net part's, and its area the net area"}};
 }
+
+std::string coincidenceLine(const Scene& scene) {
+    const CoincidenceSummary& c = scene.coincidence;
+    std::string s = std::to_string(c.twinPairs) + " back-to-back twin pairs, " + std::to_string(c.subsurfaces) +
+                    " subsurfaces (bases given as their net parts)";
+    if (c.partialOverlaps > 0) s += ", " + std::to_string(c.partialOverlaps) + " partial overlaps (see warnings)";
+    return s;
+}
+
 
 // Options of the item-buffer methods, shared by compute and point.
 struct ProjectionArgs {
@@ -262,6 +280,7 @@ struct ComputeArgs {
     bool sparse = false;  // --sparse: adaptive keeps only the nonzeros
     int threads = 0;
     bool quiet = false;
+    bool strictPlanarity = false;  // --strict-planarity
     std::string dumpDir;        // --dump-item-buffers
     std::string dumpReceivers;  // --dump-receivers; empty: receiver 0
 };
@@ -312,15 +331,18 @@ int runCompute(const ComputeArgs& a) {
     // A .vs3 scene brings its emissivities for the View3D output format (its geometry is all the rest uses).
     std::vector<double> emissivities;
     Scene loaded;
+    ReadOptions readOptions;
+    readOptions.strictPlanarity = a.strictPlanarity;
     if (isVs3Path(a.scene)) {
-        Vs3Model model = readVs3(a.scene);
+        Vs3Model model = readVs3(a.scene, readOptions);
         for (const std::string& w : model.warnings) warnings.push_back(w);
         for (const Vs3Surface& s : model.surfaces) emissivities.push_back(s.emit);
         loaded = std::move(model.scene);
     } else {
-        loaded = loadScene(a.scene);
+        loaded = loadScene(a.scene, readOptions);
     }
     const Scene& scene = loaded;
+    for (const std::string& w : scene.warnings) warnings.push_back(w);
     const double tLoad = secondsSince(t0);
     PairOptions options;
     options.method = a.method == "exact" ? PairMethod::Exact
@@ -450,20 +472,6 @@ int runCompute(const ComputeArgs& a) {
         if (a.sparse) sparse = std::move(r.sparse);
         sigma = std::move(r.bound);
         adaptiveReport = adaptiveJson(r.stats, ao);
-        size_t overfull = 0;
-        double worst = 0.0;
-        for (size_t i = 0; i < scene.patches.size(); ++i) {
-            double sum = 0.0;
-            if (sparse)
-                for (size_t k = sparse->rowStart[i]; k < sparse->rowStart[i + 1]; ++k) sum += sparse->value[k];
-            else
-                for (size_t j = 0; j < f.n; ++j) sum += f(i, j);
-            if (sum > 1.0 + ao.tolerance) ++overfull;
-            worst = std::max(worst, sum - 1.0);
-        }
-        if (overfull > 0)
-            warnings.push_back(std::to_string(overfull) + " rows sum above 1 + tolerance (worst 1 + " + formatShort(worst) +
-                               "): the entries meet it but obstructed entries' errors add up with one sign");
         if (r.stats.unconvergedPairs > 0)
             warnings.push_back(std::to_string(r.stats.unconvergedPairs) +
                                " obstructed pairs reached the refinement limit above their share of --tolerance; "
@@ -472,9 +480,37 @@ int runCompute(const ComputeArgs& a) {
         f = computePairMatrix(scene, options);
         for (const std::string& w : pairMethodWarnings(scene, options)) warnings.push_back(w);
     }
+    // Subsurfaces replace their bases where they overlap (core/coincidence.h): the visibility methods'
+    // base columns are already the net parts (subsurfaces win their ties), the pair methods' are whole.
+    const BaseColumns baseColumns = projection || a.method == "montecarlo" ? BaseColumns::Net : BaseColumns::Whole;
+    if (sparse)
+        applySceneMeaning(*sparse, scene, baseColumns);
+    else
+        applySceneMeaning(f, scene, baseColumns);
+    if (!sigma.values.empty()) {
+        separateErrorBounds(sigma, scene, baseColumns);
+        zeroObstructionOnly(sigma, scene);
+    }
+    if (adaptive) {
+        const double tolerance = a.tolerance > 0.0 ? a.tolerance : 1e-4;
+        size_t overfull = 0;
+        double worst = 0.0;
+        for (size_t i = 0; i < scene.patches.size(); ++i) {
+            double sum = 0.0;
+            if (sparse)
+                for (size_t k = sparse->rowStart[i]; k < sparse->rowStart[i + 1]; ++k) sum += sparse->value[k];
+            else
+                for (size_t j = 0; j < f.n; ++j) sum += f(i, j);
+            if (sum > 1.0 + tolerance) ++overfull;
+            worst = std::max(worst, sum - 1.0);
+        }
+        if (overfull > 0)
+            warnings.push_back(std::to_string(overfull) + " rows sum above 1 + tolerance (worst 1 + " + formatShort(worst) +
+                               "): the entries meet it but obstructed entries' errors add up with one sign");
+    }
     const double tCompute = secondsSince(t1);
 
-    const std::vector<double> areas = patchAreas(scene);
+    const std::vector<double> areas = separatedAreas(scene);
     const MatrixStats stats = sparse ? matrixStats(*sparse, areas) : matrixStats(f, areas);
     const auto t2 = Clock::now();
     std::vector<double> writtenAreas = areas;
@@ -549,6 +585,7 @@ int runCompute(const ComputeArgs& a) {
         }
         report["parameters"] = params;
         report["occlusion_check"] = {{"checked", occlusionChecked}, {"may_occlude", mayOcclude}};
+        report["coincidence"] = coincidenceJson(scene);
         report["patch_count"] = scene.patches.size();
         report["timings_s"] = {{"load", tLoad}, {"compute", tCompute}, {"write", tWrite}, {"total", secondsSince(t0)}};
         report["row_sum"] = {{"min", stats.minRowSum}, {"max", stats.maxRowSum}};
@@ -590,6 +627,7 @@ int runCompute(const ComputeArgs& a) {
         } else if (options.method != PairMethod::Exact) {
             detail = " (order " + std::to_string(a.order) + ")";
         }
+        if (scene.coincidence.any()) std::printf("coincident %s\n", coincidenceLine(scene).c_str());
         std::printf("method     %s%s\n", a.method.c_str(), detail.c_str());
         std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
         std::printf("row sums   min %.17g  max %.17g\n", stats.minRowSum, stats.maxRowSum);
@@ -927,6 +965,8 @@ int run(int argc, char** argv) {
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
     c->add_flag("--quiet", compute.quiet, "No summary and no progress");
+    c->add_flag("--strict-planarity", compute.strictPlanarity,
+                "Refuse non-planar polygons (by default each is projected onto its best-fit plane, with a warning)");
     c->add_option("--receivers", compute.receivers,
                   "Receiving points of hemicube/plane/montecarlo: vertices (shared vertices render once), centroid, "
                   "or gauss:K (K×K Gauss points per patch); rows are area-weighted")

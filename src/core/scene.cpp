@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/coincidence.h"
 #include "core/error.h"
 #include "core/polygon.h"
 #include "core/validate.h"
@@ -70,6 +71,13 @@ void SceneBuilder::addPatch(const std::vector<int>& ids, int surface, int line, 
         }
     }
     faces_.push_back({ids, surface, line, obstruction});
+}
+
+void SceneBuilder::setBase(size_t sub, size_t base) {
+    FF_CHECK(sub, <, faces_.size());
+    FF_CHECK(base, <, faces_.size());
+    FF_CHECK(sub, !=, base);
+    faces_[sub].base = int(base);
 }
 
 Scene SceneBuilder::build() {
@@ -140,6 +148,7 @@ Scene SceneBuilder::build() {
         patch.surface = face.surface;
         patch.line = face.line;
         patch.obstruction = face.obstruction;
+        patch.base = face.base;
         scene.patches.push_back(std::move(patch));
     }
     scene.warnings = warnings_;
@@ -148,6 +157,7 @@ Scene SceneBuilder::build() {
                                  " non-planar polygons projected onto their best-fit planes (the first " +
                                  std::to_string(kListedWarnings) + " listed above; the farthest off plane: " +
                                  worst + ")");
+    resolveCoincidentGeometry(scene);
     return scene;
 }
 

@@ -23,6 +23,21 @@ struct Patch {
     // receiver of its own. Integrators that honour it give it zero rows and columns; the View3D
     // post-processing (io/view3d.h) drops its row and column.
     bool obstruction = false;
+    // Coincident geometry (core/coincidence.h), found when the scene is built.
+    int base = -1;                 // the patch this one lies on (coplanar, same facing, inside it), or -1
+    int layer = 0;                 // 0 for a patch on no base, else its base's layer + 1
+    std::vector<int> subsurfaces;  // the patches whose base this is
+    std::vector<int> twins;        // coplanar patches facing the other way that overlap this one
+};
+
+// What core/coincidence.h found in a scene.
+struct CoincidenceSummary {
+    size_t twinPairs = 0;        // back-to-back pairs (each face exchanges only with its own side)
+    size_t subsurfaces = 0;      // patches lying on a base (the base's factors become its net part's)
+    size_t explicitBases = 0;    // of those, the ones the file named (.vs3 base)
+    size_t duplicates = 0;       // same polygon twice, same facing: the first one's net part is empty
+    size_t partialOverlaps = 0;  // same facing, overlapping, neither inside the other: no meaning, reported
+    bool any() const { return twinPairs + subsurfaces + partialOverlaps > 0; }
 };
 
 struct Scene {
@@ -34,6 +49,7 @@ struct Scene {
     // What the readers and the builder accepted but changed or could not make sense of, one line each,
     // naming file and line (non-planar polygons projected, degenerate facets dropped, unknown words).
     std::vector<std::string> warnings;
+    CoincidenceSummary coincidence;
 };
 
 // How the readers (io/) treat what they can read in more than one way.
@@ -66,6 +82,8 @@ public:
     // ids index the vertices added so far; throws on fewer than 3 ids or an id out of range.
     // `obstruction`: see Patch::obstruction.
     void addPatch(const std::vector<int>& ids, int surface, int line = 0, bool obstruction = false);
+    // The patch `sub` (0-based, in addPatch order) lies on `base`, as a file states it (.vs3 base).
+    void setBase(size_t sub, size_t base);
 
     size_t vertexCount() const { return vertices_.size(); }
     size_t patchCount() const { return faces_.size(); }
@@ -80,6 +98,7 @@ private:
         int surface;
         int line;
         bool obstruction;
+        int base = -1;
     };
     std::string source_;
     bool strictPlanarity_ = false;

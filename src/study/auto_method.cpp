@@ -137,6 +137,14 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
     // only the pair count); with them where that plan cannot meet T.
     SceneFeatures features = sceneFeatures(scene, false);
     AutoLayers layers = builtLayers();
+    if (scene.coincidence.subsurfaces > 0) {
+        // Subsurface separation needs one count of the bases' columns for the whole matrix (whole
+        // polygons, core/coincidence.h): the pair methods give that, the point methods the net parts.
+        layers.gl = layers.rays = false;
+        layers.glNote = "subsurfaces on bases: auto plans over the pair methods only";
+        layers.raysNote.clear();
+        layers.note = layers.glNote;
+    }
     AutoResult result;
     result.plan = planAuto(features, options.tolerance, layers, options.receivers);
     if (result.plan.needsContourClasses) {

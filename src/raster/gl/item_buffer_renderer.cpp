@@ -39,6 +39,27 @@ GLuint compile(const gl::Functions& gl, GLenum type, const char* source, const c
     return s;
 }
 
+// The item-buffer vertex shader with `fragment`, linked.
+GLuint link(const gl::Functions& gl, const char* fragment, const char* fragmentName) {
+    const GLuint vs = compile(gl, GL_VERTEX_SHADER, shaders::kItemBufferVert, "shaders/item_buffer.vert");
+    const GLuint fs = compile(gl, GL_FRAGMENT_SHADER, fragment, fragmentName);
+    const GLuint program = gl.CreateProgram();
+    gl.AttachShader(program, vs);
+    gl.AttachShader(program, fs);
+    gl.LinkProgram(program);
+    gl.DeleteShader(vs);
+    gl.DeleteShader(fs);
+    GLint linked = 0;
+    gl.GetProgramiv(program, GL_LINK_STATUS, &linked);
+    if (!linked) {
+        char log[2048] = {};
+        gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+        gl.DeleteProgram(program);
+        throw std::runtime_error(std::string("linking the item-buffer program with ") + fragmentName + ": " + log);
+    }
+    return program;
+}
+
 // Spreads the low 21 bits of v over every third bit (Morton order).
 uint64_t spread(uint64_t v) {
     v &= 0x1fffff;
@@ -80,6 +101,8 @@ ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& s
     struct Tri {
         std::array<Vec3, 3> v;
         uint32_t id;
+        uint32_t layer;
+        bool coincident;  // drawn with the coincident program (core/coincidence.h)
         uint64_t key;
     };
     std::vector<Tri> tris;
@@ -96,32 +119,40 @@ ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& s
     sceneSize_ = std::max(length(hi - lo), 1e-300);
     for (size_t i = 0; i < scene.patches.size(); ++i) {
         const Patch& p = scene.patches[i];
+        const bool coincident = !p.twins.empty() || p.base >= 0;
         for (const auto& t : triangulatePolygon(p.vertices, p.normal)) {
-            Tri tri{{p.vertices[t[0]], p.vertices[t[1]], p.vertices[t[2]]}, uint32_t(i), 0};
+            Tri tri{{p.vertices[t[0]], p.vertices[t[1]], p.vertices[t[2]]}, uint32_t(i), uint32_t(p.layer), coincident, 0};
             const Vec3 c = (tri.v[0] + tri.v[1] + tri.v[2]) / 3.0;
             const Vec3 q = (c - lo) / std::max(sceneSize_, 1e-300) * double(1 << 20);
             tri.key = spread(uint64_t(q.x)) | spread(uint64_t(q.y)) << 1 | spread(uint64_t(q.z)) << 2;
             tris.push_back(tri);
         }
     }
-    std::stable_sort(tris.begin(), tris.end(), [](const Tri& a, const Tri& b) { return a.key < b.key; });
+    // The plain triangles first, then the coincident ones, each run in Morton order.
+    std::stable_sort(tris.begin(), tris.end(), [](const Tri& a, const Tri& b) {
+        return a.coincident != b.coincident ? b.coincident : a.key < b.key;
+    });
     struct Vertex {
         float x, y, z;
         uint32_t id;
+        uint32_t layer;
     };
     std::vector<Vertex> vertices;
     vertices.reserve(tris.size() * 3);
     const size_t perCluster = clusterSize(tris.size());
-    for (size_t k = 0; k < tris.size(); k += perCluster) {
-        Cluster c{Vec3{1e300}, Vec3{-1e300}, GLint(3 * k), 0};
-        for (size_t t = k; t < std::min(tris.size(), k + perCluster); ++t) {
+    for (size_t k = 0; k < tris.size();) {
+        Cluster c{Vec3{1e300}, Vec3{-1e300}, GLint(3 * k), 0, tris[k].coincident};
+        size_t t = k;
+        for (; t < std::min(tris.size(), k + perCluster) && tris[t].coincident == c.coincident; ++t) {
             for (const Vec3& v : tris[t].v) {
                 c.lo = glm::min(c.lo, v);
                 c.hi = glm::max(c.hi, v);
-                vertices.push_back({float(v.x), float(v.y), float(v.z), tris[t].id});
+                vertices.push_back({float(v.x), float(v.y), float(v.z), tris[t].id, tris[t].layer});
             }
             c.count += 3;
         }
+        k = t;
+        hasCoincident_ = hasCoincident_ || c.coincident;
         // Float positions: widen the box by their rounding so culling stays conservative.
         const Vec3 pad{1e-6 * sceneSize_};
         c.lo -= pad;
@@ -140,22 +171,14 @@ ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& s
     reversedDepth_ = gl_.ClipControl != nullptr;
     placer_ = std::make_unique<EyePlacer>(scene, sceneSize_);
 
-    const GLuint vs = compile(gl_, GL_VERTEX_SHADER, shaders::kItemBufferVert, "shaders/item_buffer.vert");
-    const GLuint fs = compile(gl_, GL_FRAGMENT_SHADER, shaders::kItemBufferFrag, "shaders/item_buffer.frag");
-    program_ = gl_.CreateProgram();
-    gl_.AttachShader(program_, vs);
-    gl_.AttachShader(program_, fs);
-    gl_.LinkProgram(program_);
-    gl_.DeleteShader(vs);
-    gl_.DeleteShader(fs);
-    GLint linked = 0;
-    gl_.GetProgramiv(program_, GL_LINK_STATUS, &linked);
-    if (!linked) {
-        char log[2048] = {};
-        gl_.GetProgramInfoLog(program_, sizeof log, nullptr, log);
-        throw std::runtime_error(std::string("linking the item-buffer program: ") + log);
-    }
+    program_ = link(gl_, shaders::kItemBufferFrag, "shaders/item_buffer.frag");
     viewProjectionLocation_ = gl_.GetUniformLocation(program_, "viewProjection");
+    if (hasCoincident_) {
+        coincidentProgram_ = link(gl_, shaders::kItemBufferCoincidentFrag, "shaders/item_buffer_coincident.frag");
+        coincidentViewProjectionLocation_ = gl_.GetUniformLocation(coincidentProgram_, "viewProjection");
+        gl_.UseProgram(coincidentProgram_);
+        gl_.Uniform1i(gl_.GetUniformLocation(coincidentProgram_, "reversedDepth"), reversedDepth_ ? 1 : 0);
+    }
 
     gl_.GenVertexArrays(1, &vao_);
     gl_.BindVertexArray(vao_);
@@ -166,6 +189,8 @@ ItemBufferRenderer::ItemBufferRenderer(OffscreenContext& context, const Scene& s
     gl_.EnableVertexAttribArray(0);
     gl_.VertexAttribIPointer(1, 1, GL_UNSIGNED_INT, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, id)));
     gl_.EnableVertexAttribArray(1);
+    gl_.VertexAttribIPointer(2, 1, GL_UNSIGNED_INT, sizeof(Vertex), reinterpret_cast<void*>(offsetof(Vertex, layer)));
+    gl_.EnableVertexAttribArray(2);
     check(gl_, "uploading the scene");
 
     gl_.GenFramebuffers(1, &fbo_);
@@ -206,6 +231,7 @@ ItemBufferRenderer::~ItemBufferRenderer() {
     if (vbo_) gl_.DeleteBuffers(1, &vbo_);
     if (vao_) gl_.DeleteVertexArrays(1, &vao_);
     if (program_) gl_.DeleteProgram(program_);
+    if (coincidentProgram_) gl_.DeleteProgram(coincidentProgram_);
 }
 
 void ItemBufferRenderer::render(const Vec3& point, const Vec3& normal, std::vector<uint32_t>& ids,
@@ -288,8 +314,10 @@ void ItemBufferRenderer::drawReceiver(const Vec3& point, const Vec3& normal, int
             face.tMax * f - up,         // t <= tMax   (top)
             f,                          // in front of the eye
         };
-        firsts_.clear();
-        counts_.clear();
+        for (auto& r : ranges_) {
+            r.firsts.clear();
+            r.counts.clear();
+        }
         size_t submitted = 0;
         for (size_t c = 0; c < clusters_.size(); ++c) {
             if (!ahead[c]) continue;
@@ -308,27 +336,34 @@ void ItemBufferRenderer::drawReceiver(const Vec3& point, const Vec3& normal, int
                 }
             }
             if (outside) continue;
-            if (!counts_.empty() && firsts_.back() + counts_.back() == k.first) {
-                counts_.back() += k.count;  // merge adjacent runs into one draw range
+            DrawRanges& r = ranges_[k.coincident ? 1 : 0];
+            if (!r.counts.empty() && r.firsts.back() + r.counts.back() == k.first) {
+                r.counts.back() += k.count;  // merge adjacent runs into one draw range
             } else {
-                firsts_.push_back(k.first);
-                counts_.push_back(k.count);
+                r.firsts.push_back(k.first);
+                r.counts.push_back(k.count);
             }
             submitted += size_t(k.count);
         }
         stats_.trianglesSubmitted += submitted / 3;
         stats_.trianglesCulled += (totalVertices - submitted) / 3;
-        if (counts_.empty()) {
+        if (ranges_[0].counts.empty() && ranges_[1].counts.empty()) {
             ++stats_.facesSkipped;
             continue;
         }
         ++stats_.facesDrawn;
         std::array<float, 16> m;
         for (int k = 0; k < 16; ++k) m[k] = float(vp[k]);
-        gl_.UniformMatrix4fv(viewProjectionLocation_, 1, GL_FALSE, m.data());
         gl_.Viewport(tileX + face.x0, face.y0, face.width, face.height);
         gl_.Scissor(tileX + face.x0, face.y0, face.width, face.height);
-        gl_.MultiDrawArrays(GL_TRIANGLES, firsts_.data(), counts_.data(), GLsizei(counts_.size()));
+        for (int g = 0; g < 2; ++g) {
+            const DrawRanges& r = ranges_[g];
+            if (r.counts.empty()) continue;
+            if (hasCoincident_) gl_.UseProgram(g == 0 ? program_ : coincidentProgram_);
+            gl_.UniformMatrix4fv(g == 0 ? viewProjectionLocation_ : coincidentViewProjectionLocation_, 1, GL_FALSE,
+                                 m.data());
+            gl_.MultiDrawArrays(GL_TRIANGLES, r.firsts.data(), r.counts.data(), GLsizei(r.counts.size()));
+        }
     }
     stats_.drawSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
     ++stats_.receivers;

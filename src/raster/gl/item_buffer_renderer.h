@@ -5,7 +5,9 @@
 // plane can sit close to the receiver; back faces occlude and are marked kBackFace; triangles are
 // culled on the CPU per receiver (behind the tangent plane) and per face (clusters outside the frustum),
 // and faces with nothing in view are not drawn. The eye's offset above the receiver and the near plane
-// are chosen per receiver from the geometry around it (core/eye_placement.h).
+// are chosen per receiver from the geometry around it (core/eye_placement.h). Coincident patches (twins
+// and subsurfaces, core/coincidence.h) are drawn last with a fragment shader that biases their depth,
+// so that a front face wins over a coincident back face and a subsurface over its base.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -72,6 +74,11 @@ private:
         Vec3 lo, hi;  // bounding box, relative to the scene's origin
         GLint first;
         GLsizei count;  // vertices
+        bool coincident;  // twins and subsurfaces: drawn with the depth-biased program
+    };
+    struct DrawRanges {
+        std::vector<GLint> firsts;
+        std::vector<GLsizei> counts;
     };
     OffscreenContext& context_;
     const gl::Functions& gl_;
@@ -90,9 +97,11 @@ private:
     void drawReceiver(const Vec3& point, const Vec3& normal, int tileX);
     GLuint program_ = 0, vao_ = 0, vbo_ = 0, fbo_ = 0, colour_ = 0, depth_ = 0;
     GLint viewProjectionLocation_ = -1;
+    GLuint coincidentProgram_ = 0;
+    GLint coincidentViewProjectionLocation_ = -1;
+    bool hasCoincident_ = false;
     RenderStats stats_;
-    std::vector<GLint> firsts_;
-    std::vector<GLsizei> counts_;
+    DrawRanges ranges_[2];  // per face: plain clusters, coincident clusters
 };
 
 }  // namespace ff
