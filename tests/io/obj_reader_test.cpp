@@ -106,11 +106,15 @@ struct BadFile {
 
 class ObjReaderRejects : public testing::TestWithParam<BadFile> {};
 
+// Read with strict planarity, which only the non-planar fixture needs (by default it is projected:
+// ObjReader.NonPlanarIsProjectedByDefault).
 TEST_P(ObjReaderRejects, NamesFileLineAndProblem) {
     const BadFile& c = GetParam();
     const std::string path = kData + "/bad/" + c.name;
+    ReadOptions strict;
+    strict.strictPlanarity = true;
     try {
-        readObj(path);
+        readObj(path, strict);
         FAIL() << path << " was accepted";
     } catch (const InputError& e) {
         const std::string what = e.what();
@@ -155,12 +159,24 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(ObjReader, NonPlanarMessageStatesTheTolerance) {
+    ReadOptions strict;
+    strict.strictPlanarity = true;
     try {
-        readObj(kData + "/bad/nonplanar.obj");
+        readObj(kData + "/bad/nonplanar.obj", strict);
         FAIL();
     } catch (const InputError& e) {
         EXPECT_NE(e.message().find("(tolerance 1e-06 of the polygon's size"), std::string::npos) << e.what();
     }
+}
+
+TEST(ObjReader, NonPlanarIsProjectedByDefault) {
+    const std::string path = kData + "/bad/nonplanar.obj";
+    const Scene s = readObj(path);
+    ASSERT_EQ(s.patches.size(), 1u);
+    ASSERT_EQ(s.warnings.size(), 1u);
+    const std::string start = path + ":7: non-planar polygon: vertex 4 of 5 is 0.00799982 from its best-fit plane";
+    EXPECT_EQ(s.warnings[0].rfind(start, 0), 0u) << s.warnings[0];
+    EXPECT_NE(s.warnings[0].find("projected onto that plane"), std::string::npos) << s.warnings[0];
 }
 
 TEST(ObjReader, DirectoryIsNotAFile) {
