@@ -22,7 +22,7 @@
 namespace ff {
 namespace {
 
-constexpr std::array kIgnoredKeywords = {"vn", "vt", "vp", "s", "usemtl", "mtllib", "l", "p",
+constexpr std::array kIgnoredKeywords = {"vn", "vt", "vp", "s", "mtllib", "l", "p",
                                          // Render and display attributes: they do not change the geometry.
                                          "lod", "bevel", "c_interp", "d_interp", "usemap", "maplib",
                                          "shadow_obj", "trace_obj", "mg"};
@@ -92,6 +92,7 @@ public:
             statement.clear();
         }
         if (!statement.empty()) parseStatement(statement, statementLine);
+        addFaces();
         return builder_.build();
     }
 
@@ -111,13 +112,10 @@ private:
         } else if (keyword == "f") {
             parseFace(args, line);
         } else if (keyword == "o" || keyword == "g") {
-            // The whole rest of the line: `g left wall` is one label, "left wall".
-            label_.clear();
-            for (const std::string_view a : args) {
-                if (!label_.empty()) label_ += ' ';
-                label_ += a;
-            }
-            if (label_.empty()) label_ = "default";
+            groups_.push_back(joinLabel(args));
+            sawGroup_ = true;
+        } else if (keyword == "usemtl") {
+            materials_.push_back(joinLabel(args));
         } else if (contains(kIgnoredKeywords, keyword)) {
             return;
         } else if (contains(kFreeFormKeywords, keyword)) {
@@ -218,15 +216,48 @@ private:
             fail(line, "face has " + std::to_string(args.size()) +
                            (args.size() == 1 ? " vertex" : " vertices") + "; at least 3 are needed");
         }
-        std::vector<int> ids;
-        ids.reserve(args.size());
-        for (const std::string_view a : args) ids.push_back(parseFaceVertex(a, line));
-        builder_.addPatch(ids, builder_.surface(label_), line);
+        Face face{{}, line, static_cast<int>(groups_.size()) - 1, static_cast<int>(materials_.size()) - 1};
+        face.ids.reserve(args.size());
+        for (const std::string_view a : args) face.ids.push_back(parseFaceVertex(a, line));
+        faces_.push_back(std::move(face));
     }
+
+    // The whole rest of the line: `g left wall` is one label, "left wall"; no name is "default".
+    static std::string joinLabel(std::span<const std::string_view> args) {
+        std::string label;
+        for (const std::string_view a : args) {
+            if (!label.empty()) label += ' ';
+            label += a;
+        }
+        return label.empty() ? "default" : label;
+    }
+
+    // Faces wait for the end of the file: whether usemtl names the surfaces depends on whether any o/g
+    // statement comes, maybe after the first faces.
+    void addFaces() {
+        const bool byMaterial = !sawGroup_ && !materials_.empty();
+        const std::vector<std::string>& labels = byMaterial ? materials_ : groups_;
+        for (const Face& face : faces_) {
+            const int label = byMaterial ? face.material : face.group;
+            const std::string& name = label < 0 ? kDefaultLabel : labels[static_cast<size_t>(label)];
+            builder_.addPatch(face.ids, builder_.surface(name), face.line);
+        }
+    }
+
+    struct Face {
+        std::vector<int> ids;
+        int line;
+        int group;     // index into groups_ of the o/g label in force; -1: none yet
+        int material;  // index into materials_ of the usemtl name in force; -1: none yet
+    };
+    inline static const std::string kDefaultLabel = "default";
 
     std::string source_;
     SceneBuilder builder_;
-    std::string label_ = "default";
+    std::vector<Face> faces_;
+    std::vector<std::string> groups_;     // o/g labels in file order
+    std::vector<std::string> materials_;  // usemtl names in file order
+    bool sawGroup_ = false;
 };
 
 }  // namespace

@@ -96,6 +96,57 @@ TEST(ObjReader, FarFromTheOriginKeepsDigits) {
     EXPECT_NEAR(s.origin.x, 1000000.0005, 1e-9);
 }
 
+// ---- exporters' habits ---------------------------------------------------------------------------
+
+const char* const kTwoTriangles = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+
+Scene parseText(const std::string& text) {
+    std::istringstream in(text);
+    return parseObj(in, "memory");
+}
+
+// Negative indices count back from the last vertex defined so far, each face at its own line.
+TEST(ObjReader, NegativeIndicesAfterMoreVertices) {
+    const Scene s = parseText(std::string(kTwoTriangles) + "f -4 -3 -2\nv 2 0 0\nf -4 -1 -3\n");
+    ASSERT_EQ(s.patches.size(), 2u);
+    EXPECT_EQ(s.patches[0].vertexIds, (std::vector<int>{0, 1, 2}));
+    EXPECT_EQ(s.patches[1].vertexIds, (std::vector<int>{1, 4, 2}));
+}
+
+TEST(ObjReader, UsemtlNamesSurfacesWithoutGroups) {
+    const Scene s = parseText(std::string(kTwoTriangles) +
+                              "f 1 2 3\nusemtl white\nf 1 3 4\nusemtl red paint\nf 1 2 4\nusemtl white\nf 2 3 4\n");
+    EXPECT_EQ(s.surfaces, (std::vector<std::string>{"default", "white", "red paint"}));
+    EXPECT_EQ(surfaceOfEachPatch(s), (std::vector<std::string>{"default", "white", "red paint", "white"}));
+}
+
+// o/g take precedence over usemtl wherever they come in the file, even after the first faces.
+TEST(ObjReader, GroupsOverMaterials) {
+    const Scene s = parseText(std::string(kTwoTriangles) +
+                              "usemtl white\nf 1 2 3\nusemtl red\nf 1 3 4\ng wall\nusemtl white\nf 1 2 4\n");
+    EXPECT_EQ(s.surfaces, (std::vector<std::string>{"default", "wall"}));
+    EXPECT_EQ(surfaceOfEachPatch(s), (std::vector<std::string>{"default", "default", "wall"}));
+    const Scene o = parseText(std::string(kTwoTriangles) + "o box\nusemtl white\nf 1 2 3\nusemtl red\nf 1 3 4\n");
+    EXPECT_EQ(o.surfaces, (std::vector<std::string>{"box"}));
+}
+
+TEST(ObjReader, GroupNamesSurfaces) {
+    const Scene s = parseText(std::string(kTwoTriangles) + "g left wall\nf 1 2 3\ng\nf 1 3 4\no left wall\nf 1 2 4\n");
+    EXPECT_EQ(s.surfaces, (std::vector<std::string>{"left wall", "default"}));
+    EXPECT_EQ(surfaceOfEachPatch(s), (std::vector<std::string>{"left wall", "default", "left wall"}));
+}
+
+// Texture coordinates, normals, smoothing groups and polylines are read past; faces may reference vt/vn.
+TEST(ObjReader, VtVnSAndLAreAccepted) {
+    const Scene s = parseText(std::string(kTwoTriangles) +
+                              "vt 0 0\nvt 1 0 0\nvn 0 0 1\ns 1\ns off\nl 1 2 3\nl 1/1 2/2\n"
+                              "f 1/1/1 2/2/1 3/1/1\nf 1//1 3//1 4//1\nf -4/-2 -3/-1 -1/-2\n");
+    ASSERT_EQ(s.patches.size(), 3u);
+    EXPECT_EQ(s.patches[2].vertexIds, (std::vector<int>{0, 1, 3}));
+    EXPECT_EQ(s.surfaces, (std::vector<std::string>{"default"}));
+    EXPECT_EQ(s.patches[0].normal, Vec3(0, 0, 1));
+}
+
 // ---- malformed files: one fixture per failure ---------------------------------------------------
 
 struct BadFile {
