@@ -8,6 +8,7 @@
 #include "core/builtin_scenes.h"
 #include "core/error.h"
 #include "io/obj_reader.h"
+#include "io/stl_reader.h"
 #include "io/vs3_reader.h"
 
 namespace ff {
@@ -15,6 +16,7 @@ namespace ff {
 Scene loadScene(const std::string& spec, const ReadOptions& options) {
     if (spec.rfind("builtin:", 0) == 0) return makeBuiltinScene(spec);
     if (isVs3Path(spec)) return readVs3(spec, options).scene;
+    if (isStlPath(spec)) return readStl(spec, options);
     return readObj(spec, options);
 }
 

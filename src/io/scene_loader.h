@@ -1,5 +1,5 @@
-// One entry point for every scene source: "builtin:NAME[?k=v&...]", a View3D .vs3 path (any case of
-// the extension) or a Wavefront OBJ path (anything else).
+// One entry point for every scene source: "builtin:NAME[?k=v&...]", a View3D .vs3 path, an STL .stl
+// path (ASCII or binary; any case of either extension) or a Wavefront OBJ path (anything else).
 #pragma once
 #include <functional>
 #include <ostream>
