@@ -320,6 +320,8 @@ int runCompute(const ComputeArgs& a) {
     } else {
         loaded = loadScene(a.scene);
     }
+    // What the reader changed or dropped (projected polygons, degenerate STL facets).
+    for (const std::string& w : loaded.warnings) warnings.push_back(w);
     const Scene& scene = loaded;
     const double tLoad = secondsSince(t0);
     PairOptions options;
