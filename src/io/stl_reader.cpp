@@ -300,13 +300,14 @@ RawStl parseBinary(std::string_view bytes, const std::string& source, const std:
 // ---- welding and the scene ------------------------------------------------------------------------
 
 // A vertex joins the nearest earlier representative within the tolerance, searched in the 27 grid cells
-// around it: cells at least the tolerance wide miss none. Cells are also at least 1e-12 of the extent,
-// which keeps cell indices within int64 for any tolerance (0 included: then equal points share a cell).
+// around it: cells twice the tolerance wide miss none, whatever the rounding of the cell index. Cells are
+// also at least 1e-12 of the extent, which keeps cell indices within int64 for any tolerance (0
+// included: then equal points share a cell).
 class VertexWelder {
 public:
     VertexWelder(double tolerance, double extent)
         : tolerance2_(tolerance * tolerance),
-          cell_(std::max({tolerance, 1e-12 * extent, std::numeric_limits<double>::min()})) {}
+          cell_(std::max({2.0 * tolerance, 1e-12 * extent, std::numeric_limits<double>::min()})) {}
 
     int weld(const Vec3& p) {
         const Key key = keyOf(p);

@@ -9,6 +9,8 @@
 // Surfaces: each ASCII solid's name (an unnamed solid: the file stem when it is the file's only solid,
 // else "solidK", K its 1-based position); a binary file is one surface, the file stem ("part" for
 // part.stl). Solids of the same name share a surface.
+// Coordinates become doubles: ASCII digits as written, binary float32 values exactly (float32 is the
+// format's, not ours). The scene's origin is the centre of the bounding box of all facets.
 // Geometry: vertices are counter-clockwise seen from outside, formfactor's front; the stored normal is
 // not used, but a warning counts the facets whose non-zero normal points against the winding (a zero
 // or non-finite normal, which many exporters write, is no disagreement). Vertices are welded so that
