@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "io/obj_reader.h"
+#include "io/stl_reader.h"
 
 namespace ff {
 namespace {
@@ -17,6 +18,17 @@ TEST(ExampleScenes, TwoSquares) {
     EXPECT_EQ(s.surfaces, (std::vector<std::string>{"bottom", "top"}));
     EXPECT_EQ(s.patches[0].normal, Vec3(0, 0, 1));
     EXPECT_EQ(s.patches[1].normal, Vec3(0, 0, -1));
+}
+
+// Two unit squares at 90 degrees sharing the edge x = z = 0 (STL has no comments: the README gives the
+// reference, F(floor -> wall) = 0.2000437760752, the closed form for perpendicular squares on a shared edge).
+TEST(ExampleScenes, TwoSquaresAt90Stl) {
+    const Scene s = readStl(std::string(FF_SOURCE_DIR) + "/data/two_squares_90.stl");
+    ASSERT_EQ(s.patches.size(), 4u);
+    EXPECT_EQ(s.surfaces, (std::vector<std::string>{"floor", "wall"}));
+    EXPECT_EQ(s.vertices.size(), 6u);  // welded: the squares share an edge, the triangles a diagonal
+    for (size_t k = 0; k < 4; ++k) EXPECT_EQ(s.patches[k].normal, k < 2 ? Vec3(0, 0, 1) : Vec3(1, 0, 0)) << k;
+    EXPECT_TRUE(s.warnings.empty());
 }
 
 TEST(ExampleScenes, CornellBox) {
