@@ -341,6 +341,8 @@ int runCompute(const ComputeArgs& a) {
     } else {
         loaded = loadScene(a.scene, readOptions);
     }
+    // What the reader changed or dropped (projected polygons, degenerate STL facets).
+    for (const std::string& w : loaded.warnings) warnings.push_back(w);
     const Scene& scene = loaded;
     for (const std::string& w : scene.warnings) warnings.push_back(w);
     const double tLoad = secondsSince(t0);
