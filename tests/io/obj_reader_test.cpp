@@ -109,8 +109,10 @@ class ObjReaderRejects : public testing::TestWithParam<BadFile> {};
 TEST_P(ObjReaderRejects, NamesFileLineAndProblem) {
     const BadFile& c = GetParam();
     const std::string path = kData + "/bad/" + c.name;
+    ReadOptions strict;  // nonplanar.obj: by default a non-planar polygon is projected with a warning
+    strict.strictPlanarity = true;
     try {
-        readObj(path);
+        readObj(path, strict);
         FAIL() << path << " was accepted";
     } catch (const InputError& e) {
         const std::string what = e.what();
@@ -155,8 +157,10 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(ObjReader, NonPlanarMessageStatesTheTolerance) {
+    ReadOptions strict;
+    strict.strictPlanarity = true;
     try {
-        readObj(kData + "/bad/nonplanar.obj");
+        readObj(kData + "/bad/nonplanar.obj", strict);
         FAIL();
     } catch (const InputError& e) {
         EXPECT_NE(e.message().find("(tolerance 1e-06 of the polygon's size"), std::string::npos) << e.what();
