@@ -314,7 +314,7 @@ int runCompute(const ComputeArgs& a) {
     Scene loaded;
     if (isVs3Path(a.scene)) {
         Vs3Model model = readVs3(a.scene);
-        for (const std::string& w : model.warnings) warnings.push_back(w);
+        for (const std::string& w : model.scene.warnings) warnings.push_back(w);
         for (const Vs3Surface& s : model.surfaces) emissivities.push_back(s.emit);
         loaded = std::move(model.scene);
     } else {
@@ -774,7 +774,7 @@ int runConvert(const ConvertArgs& a) {
     } else {
         model = vs3ModelFromScene(loadScene(a.scene));
     }
-    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    for (const std::string& w : model.scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     writeVs3(a.output, model);
     size_t patches = 0;
     for (const Vs3Surface& s : model.surfaces) patches += s.cmb == 0;
@@ -796,7 +796,7 @@ struct View3DArgs {
 int runView3D(const View3DArgs& a) {
     const auto t0 = Clock::now();
     const Vs3Model model = readVs3(a.input);
-    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    for (const std::string& w : model.scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const Vs3Controls& c = model.controls;
     if (a.method == "exact") {
         bool obstructions = false;

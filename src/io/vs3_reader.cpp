@@ -1,15 +1,16 @@
-// View3D .vs3 reader (format F 3). Source: View3D 3.2 manual (Walton 2002; doc/view3d-manual.tex of
-// jasondegraw/View3D) for the records and their meaning, NREL/View3D-3.2 src/getdat.c for the checks
-// View3D makes (sequence numbers, base and cmb rules, TestSubSrf's coplanarity, facing and enclosure
-// tests and their tolerances). Our own line-oriented parser: View3D reads word by word, so a record may
-// run over several lines there and trailing words are ignored; here a record is one line and anything
-// unexpected is an error naming file:line.
+// View3D .vs3 reader (formats F 3 and F 3a). Source: View3D 3.2 manual (Walton 2002;
+// doc/view3d-manual.tex of jasondegraw/View3D) for the records and their meaning, NREL/View3D-3.2
+// src/getdat.c for how View3D reads them (CountVS3D, GetVS3D, GetVS3Da, GetSrfD) and the checks it makes
+// (sequence numbers, base and cmb rules, TestSubSrf's coplanarity, facing and enclosure tests and their
+// tolerances), src/misc.c for its word reader (io/vs3_words.h). Differs from View3D in reading in one
+// pass after a pre-pass for F only (View3D's count pass also reads T and C, which is the same unless a
+// record's fields run onto a line that starts with one of those letters), and where io/vs3_reader.h
+// says so; every error names file:line.
 #include "io/vs3_reader.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -22,6 +23,9 @@
 #include "core/error.h"
 #include "core/polygon.h"
 #include "core/validate.h"
+#include "io/vs3_blast.h"
+#include "io/vs3_controls.h"
+#include "io/vs3_words.h"
 
 namespace ff {
 
@@ -54,7 +58,9 @@ constexpr double kCoplanarTolerance = 1e-5;
 constexpr double kFacingCosine = 0.999;
 constexpr double kEnclosureTolerance = 1e-6;
 
-std::string quoted(std::string_view s) {
+enum class Format { F3, F3a };
+
+std::string inQuotes(std::string_view s) {
     std::string q;  // piecewise: GCC 12's false -Wrestrict on "'" + std::string
     q.reserve(s.size() + 2);
     q.push_back('\'');
@@ -83,318 +89,357 @@ std::string lower(std::string_view s) {
     return out;
 }
 
-// Words of a line, View3D's separators (blank, tab, comma, and for C lines '='), up to a comment (a
-// word that starts with ! or /).
-std::vector<std::string_view> words(std::string_view line, bool equalsSeparates = false) {
-    auto separator = [&](char c) {
-        return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\f' || c == '\v' ||
-               (equalsSeparates && c == '=');
-    };
-    std::vector<std::string_view> out;
-    size_t i = 0;
-    while (i < line.size()) {
-        while (i < line.size() && separator(line[i])) ++i;
-        if (i >= line.size()) break;
-        if (line[i] == '!' || line[i] == '/') break;
-        const size_t start = i;
-        while (i < line.size() && !separator(line[i])) ++i;
-        out.push_back(line.substr(start, i - start));
+std::string joined(const std::vector<Vs3Word>& words) {
+    std::string out;
+    for (const Vs3Word& w : words) {
+        if (!out.empty()) out.push_back(' ');
+        out.append(w.text);
     }
     return out;
 }
 
+char upper(char c) {
+    return static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+}
+
+// One record being read: its first line, how to name it in messages, what it takes.
+struct Record {
+    std::string self;   // "S 3", "V 12"
+    std::string usage;  // "S takes n v1 v2 v3 v4 base cmb emit name"
+    int line = 0;
+    bool continued = false;  // a field came from a later line (warned once)
+};
+
 class Vs3Parser {
 public:
-    Vs3Parser(const std::string& source, const ReadOptions& options) : source_(source), builder_(source) {
+    Vs3Parser(const std::string& source, const ReadOptions& options)
+        : source_(source), strictPlanarity_(options.strictPlanarity), builder_(source) {
         builder_.setStrictPlanarity(options.strictPlanarity);
     }
 
     Vs3Model parse(std::istream& in) {
-        std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+        const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
         if (in.bad()) throw InputError(source_, 0, "cannot read file");
-        std::string_view rest = text;
-        if (rest.starts_with("\xEF\xBB\xBF")) rest.remove_prefix(3);  // UTF-8 byte-order mark
-        int lineNo = 0;
-        while (!rest.empty()) {
-            const size_t eol = rest.find('\n');
-            std::string_view line = rest.substr(0, eol);
-            rest = eol == std::string_view::npos ? std::string_view{} : rest.substr(eol + 1);
-            ++lineNo;
-            if (!parseLine(line, lineNo)) break;
-        }
+        format_ = findFormat(text);
+        Vs3Words words(text);
+        while (const std::optional<Vs3Word> key = words.nextLine())
+            if (!parseRecord(words, *key)) break;
         return finish();
     }
 
 private:
     [[noreturn]] void fail(int line, const std::string& message) const { throw InputError(source_, line, message); }
+    void warn(int line, const std::string& message) { builder_.warn(line, message); }
+
+    // CountVS3D's reading of F: the first word of any line, the last F record for the whole file.
+    Format findFormat(const std::string& text) {
+        Vs3Words words(text);
+        Format format = Format::F3;
+        int formatLine = 0;
+        std::string written;
+        while (const std::optional<Vs3Word> key = words.nextLine()) {
+            const char letter = upper(key->text[0]);
+            if (letter == 'E') break;
+            if (letter != 'F') continue;
+            const std::optional<Vs3Word> value = words.next();
+            // "F3": View3D reads the F and takes the next word for the format.
+            const std::string hint = key->text.size() > 1 ? " (the record word " + inQuotes(key->text) +
+                                                                " counts as F alone: write 'F 3' or 'F 3a')"
+                                                          : std::string();
+            if (!value) fail(key->line, "F record without its value, the geometry format (3 or 3a)" + hint);
+            const std::string f = lower(value->text);
+            if (f != "3" && f != "3a")
+                fail(value->line,
+                     "unknown geometry format " + inQuotes(value->text) + ": View3D reads F 3 and F 3a" + hint);
+            const Format now = f == "3" ? Format::F3 : Format::F3a;
+            if (formatLine > 0 && now != format)
+                warn(key->line, "F " + std::string(value->text) + " after F " + written + " on line " +
+                                    std::to_string(formatLine) +
+                                    ": the last F record decides the format of the whole file, as in View3D");
+            format = now;
+            formatLine = key->line;
+            written = std::string(value->text);
+        }
+        return format;
+    }
 
     // False at the end of data.
-    bool parseLine(std::string_view line, int lineNo) {
-        const std::vector<std::string_view> w = words(line);
-        if (w.empty()) return true;
-        const std::string_view key = w[0];
-        const char letter = static_cast<char>(std::toupper(static_cast<unsigned char>(key[0])));
-        if (key[0] == '*' || letter == 'E') return false;  // "E", "End of data", "*"
-        if (key.size() != 1) {
-            if (std::string_view("TCFVSMNOX").find(letter) != std::string_view::npos)
-                fail(lineNo, "unknown record " + quoted(key) + ": the record letter stands alone (write '" +
-                                 std::string(1, key[0]) + " " + std::string(key.substr(1)) + " ...')");
-            fail(lineNo, unknownRecord(key));
+    bool parseRecord(Vs3Words& words, const Vs3Word& key) {
+        const char letter = upper(key.text[0]);
+        if (letter == 'E') return false;  // "E", "End of data"
+        glued_.clear();
+        if (key.text.size() > 1 && std::string_view("TCFVSMNOX").find(letter) != std::string_view::npos &&
+            std::any_of(key.text.begin() + 1, key.text.end(), [](char c) { return std::isdigit(uchar(c)); })) {
+            glued_ = " (the record word " + inQuotes(key.text) + " counts as " + std::string(1, letter) +
+                     " alone: View3D reads only its first letter)";
+            warn(key.line, "record word " + inQuotes(key.text) + " is read as " + std::string(1, letter) +
+                               ", as View3D reads only a record word's first letter");
         }
-        const std::span<const std::string_view> args(w.begin() + 1, w.end());
         switch (letter) {
             case 'T': {
-                // The whole rest of the line, comment characters included (View3D reads it raw).
-                const size_t at = line.find(key[0]);
-                std::string_view t = line.substr(at + 1);
-                while (!t.empty() && std::isspace(static_cast<unsigned char>(t.front()))) t.remove_prefix(1);
-                while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.remove_suffix(1);
+                std::string_view t = words.restOfLine();
+                while (!t.empty() && std::isspace(uchar(t.front()))) t.remove_prefix(1);
+                while (!t.empty() && std::isspace(uchar(t.back()))) t.remove_suffix(1);
                 model_.title = std::string(t);
                 return true;
             }
-            case 'C': {
-                const size_t at = line.find(key[0]);
-                parseControls(line.substr(at + 1), lineNo);
+            case 'C':
+                readVs3Controls(words.restOfLine(), key.line, source_, model_.controls, controlState_,
+                                [&](const std::string& m) { warn(key.line, m); });
                 return true;
-            }
             case 'F':
-                parseFormat(args, lineNo);
-                return true;
-            case 'V':
-                parseVertex(args, lineNo);
-                return true;
-            case 'S':
-                parseSurface(Vs3Type::Surface, args, lineNo);
-                return true;
-            case 'M':
-                parseSurface(Vs3Type::Mask, args, lineNo);
-                return true;
-            case 'N':
-                parseSurface(Vs3Type::Null, args, lineNo);
-                return true;
-            case 'O':
-                parseSurface(Vs3Type::Obstruction, args, lineNo);
+                words.next();  // the format, read by findFormat
+                ignoreRest(words, "the F record");
                 return true;
             case 'X':
-                return true;  // coordinate transformation: View3D's reader skips it too
-            default:
-                fail(lineNo, unknownRecord(key));
-        }
-    }
-
-    static std::string unknownRecord(std::string_view key) {
-        return "unknown record " + quoted(key) +
-               ": records start with T, C, F, V, S, M, N, O, E or * (comments with ! or /)";
-    }
-
-    double parseReal(std::string_view token, int line, const std::string& what) const {
-        std::string_view t = token;
-        if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);  // from_chars refuses '+'
-        double value = 0.0;
-        const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-        if (end != t.data() + t.size() || ec == std::errc::invalid_argument)
-            fail(line, "expected a number for " + what + ", got " + quoted(token));
-        if (ec == std::errc::result_out_of_range) {
-            const std::string copy(t);  // from_chars reports underflow and overflow alike
-            value = std::strtod(copy.c_str(), nullptr);
-            if (!std::isfinite(value)) fail(line, what + " " + quoted(token) + " is too large for a double");
-        }
-        if (std::isnan(value)) fail(line, what + " " + quoted(token) + " is NaN");
-        if (std::isinf(value)) fail(line, what + " " + quoted(token) + " is infinite");
-        return value;
-    }
-
-    long long parseInteger(std::string_view token, int line, const std::string& what) const {
-        std::string_view t = token;
-        if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
-        long long value = 0;
-        const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-        if (ec == std::errc::result_out_of_range) fail(line, what + " " + quoted(token) + " is too large");
-        if (ec != std::errc{} || end != t.data() + t.size())
-            fail(line, "expected an integer for " + what + ", got " + quoted(token));
-        return value;
-    }
-
-    void parseControls(std::string_view text, int line) {
-        const std::vector<std::string_view> w = words(text, true);
-        for (size_t k = 0; k < w.size(); k += 2) {
-            const std::string name = lower(w[k]);
-            static const std::vector<std::string> known = {"eps",  "maxu", "maxo", "mino", "row", "col",
-                                                           "encl", "emit", "out",  "list", "prjd"};
-            if (std::find(known.begin(), known.end(), name) == known.end())
-                fail(line, "unknown control " + quoted(w[k]) +
-                               " (View3D's controls: eps, maxU, maxO, minO, row, col, encl, emit, out, list, prjD)");
-            if (k + 1 >= w.size()) fail(line, "control " + quoted(w[k]) + " has no value (write " + name + "=VALUE)");
-            const std::string_view v = w[k + 1];
-            Vs3Controls& c = model_.controls;
-            if (name == "eps") {
-                c.eps = parseReal(v, line, "eps");
-                if (!(c.eps > 0.0)) fail(line, "eps must be positive, got " + quoted(v));
-                if (c.eps < 0.99e-6)
-                    warn(line, "eps below 1e-6: View3D warns that its single-precision steps cannot reach it");
-                if (c.eps > 1e-2) warn(line, "eps above 1e-2: View3D warns that this convergence limit is loose");
-                continue;
-            }
-            const long long i = parseInteger(v, line, name);
-            auto needRange = [&](long long lo, long long hi, const std::string& meaning) {
-                if (i < lo || i > hi)
-                    fail(line, "control " + name + "=" + std::string(v) + " is out of range: " + meaning);
-            };
-            if (name == "maxu" || name == "maxo") {
-                needRange(0, 1000, "a number of recursion levels");
-                // View3D raises these to 4 (getdat.c GetCtrl).
-                int value = static_cast<int>(i);
-                if (value < 4) {
-                    warn(line, name + " below 4 is raised to 4, as View3D does");
-                    value = 4;
+                words.restOfLine();  // coordinate transformation: View3D's reader skips it too
+                return true;
+            case 'V':
+                if (format_ == Format::F3a) {
+                    warn(key.line,
+                         "V record ignored: an F 3a file gives each surface's corners (View3D ignores "
+                         "V records there too)");
+                    words.restOfLine();
+                } else {
+                    parseVertex(words, key);
                 }
-                (name == "maxu" ? c.maxU : c.maxO) = value;
-            } else if (name == "mino") {
-                needRange(0, 1000, "a number of recursion levels");
-                c.minO = static_cast<int>(i);
-            } else if (name == "row" || name == "col") {
-                needRange(0, 1000000000, "a surface number (1-based), or 0 for all");
-                (name == "row" ? c.row : c.col) = static_cast<int>(i);
-                (name == "row" ? rowLine_ : colLine_) = line;
-            } else if (name == "encl") {
-                c.encl = i != 0;
-            } else if (name == "emit") {
-                c.emit = i != 0;
-            } else if (name == "out") {
-                if (i == 2) fail(line, "out=2 names no output format View3D 3.2 can write (0: text, 1: binary)");
-                needRange(0, 1, "0 for text, 1 for binary");
-                c.out = static_cast<int>(i);
-            } else if (name == "list") {
-                needRange(0, 3, "0 to 3");
-                c.list = static_cast<int>(i);
-            } else if (name == "prjd") {
-                c.prjD = i != 0;
+                return true;
+            case 'S':
+            case 'M':
+            case 'N':
+            case 'O': {
+                const Vs3Type type = letter == 'S'   ? Vs3Type::Surface
+                                     : letter == 'M' ? Vs3Type::Mask
+                                     : letter == 'N' ? Vs3Type::Null
+                                                     : Vs3Type::Obstruction;
+                parseSurface(type, words, key);
+                return true;
             }
+            default:
+                warn(key.line, "unknown record " + inQuotes(key.text) +
+                                   ": line skipped, as View3D skips it (records start with T, C, F, V, S, M, N, "
+                                   "O, X, E or *; comments with ! or /)");
+                words.restOfLine();
+                return true;
         }
     }
 
-    void warn(int line, const std::string& message) {
-        std::ostringstream s;
-        s << source_ << ':' << line << ": " << message;
-        model_.warnings.push_back(s.str());
+    static unsigned char uchar(char c) { return static_cast<unsigned char>(c); }
+
+    // View3D reads nothing more on the line where a record ends.
+    void ignoreRest(Vs3Words& words, const std::string& after) {
+        const std::vector<Vs3Word> rest = words.restOfLineWords();
+        if (rest.empty()) return;
+        warn(rest.front().line, inQuotes(joined(rest)) + " after " + after +
+                                    " ignored, as View3D ignores it (comments start with ! or /)");
     }
 
-    void parseFormat(std::span<const std::string_view> args, int line) {
-        if (formatLine_ > 0) fail(line, "repeated F record (the first is on line " + std::to_string(formatLine_) + ")");
-        if (firstGeometryLine_ > 0)
-            fail(line, "F record after the geometry: it must come before the first V or surface record (line " +
-                           std::to_string(firstGeometryLine_) + ")");
-        if (args.size() != 1) fail(line, "F takes one value, the geometry format (3)");
-        const std::string f = lower(args[0]);
-        if (f == "3a")
-            fail(line,
-                 "F 3a (View3D's BLAST surface format) is not supported: describe the geometry as F 3 "
-                 "(V and S records)");
-        if (f != "3")
-            fail(line, "unknown geometry format " + quoted(args[0]) + ": View3D reads F 3 (or 3a), formfactor F 3");
-        formatLine_ = line;
+    // The next field of a record, on its line or a later one (View3D's NxtWord flag 0).
+    Vs3Word field(Vs3Words& words, Record& r, const std::string& what, bool warnContinued = true) {
+        const std::optional<Vs3Word> w = words.next();
+        if (!w) fail(r.line, r.usage + ": the data ends before " + what + glued_);
+        if (w->line != r.line && warnContinued && !r.continued) {
+            warn(w->line, r.self + " continues on this line, as View3D reads a record's fields across lines");
+            r.continued = true;
+        }
+        return *w;
     }
 
-    void geometry(int line) {
-        if (firstGeometryLine_ == 0) firstGeometryLine_ = line;
+    double real(const Vs3Word& w, const std::string& what) const { return vs3Real(w.text, what, source_, w.line); }
+    long long integer(const Vs3Word& w, const std::string& what) const {
+        return vs3Integer(w.text, what, source_, w.line);
     }
 
-    void parseVertex(std::span<const std::string_view> args, int line) {
-        geometry(line);
-        if (args.size() != 4)
-            fail(line, "V takes a vertex number and x y z, got " + std::to_string(args.size()) +
-                           (args.size() == 1 ? " value" : " values"));
-        const long long n = parseInteger(args[0], line, "the vertex number");
+    void parseVertex(Vs3Words& words, const Vs3Word& key) {
         const long long expected = static_cast<long long>(model_.vertices.size()) + 1;
+        Record r{"V " + std::to_string(expected), "V takes a vertex number and x y z", key.line};
+        const long long n = integer(field(words, r, "the vertex number"), "the vertex number");
         if (n != expected)
-            fail(line, "vertex number " + std::to_string(n) + " is out of sequence: expected " +
-                           std::to_string(expected) + " (vertices are numbered 1, 2, ... in order)");
-        const Vec3 p{parseReal(args[1], line, "x"), parseReal(args[2], line, "y"), parseReal(args[3], line, "z")};
+            fail(key.line, "vertex number " + std::to_string(n) + " is out of sequence: expected " +
+                               std::to_string(expected) + " (vertices are numbered 1, 2, ... in order)" + glued_);
+        Vec3 p;
+        for (int k = 0; k < 3; ++k) {
+            const std::string what(1, char('x' + k));
+            p[k] = real(field(words, r, what), what);
+        }
+        ignoreRest(words, r.self);
+        addVertex(p, key.line);
+    }
+
+    void addVertex(const Vec3& p, int line) {
         model_.vertices.push_back(p);
         builder_.addVertex(p, line);
     }
 
-    void parseSurface(Vs3Type type, std::span<const std::string_view> args, int line) {
-        geometry(line);
+    void parseSurface(Vs3Type type, Vs3Words& words, const Vs3Word& key) {
         const bool obstruction = type == Vs3Type::Obstruction;
+        const bool blast = format_ == Format::F3a;
         const char letter = vs3TypeLetter(type);
-        const std::string usage = std::string(1, letter) + (obstruction ? " takes n v1 v2 v3 v4 [base cmb emit name]"
-                                                                        : " takes n v1 v2 v3 v4 base cmb emit name");
-        if (args.size() < 5 || (!obstruction && args.size() < 9) ||
-            (obstruction && args.size() != 5 && args.size() < 9)) {
-            fail(line, usage + ", got " + std::to_string(args.size()) + (args.size() == 1 ? " value" : " values") +
-                           (args.size() == 8 ? " (the name is missing)" : ""));
-        }
-        if (args.size() > 9)
-            fail(line, "unexpected " + quoted(args[9]) +
-                           " after the surface name (a name is one word; comments start with ! or /)");
-        const long long n = parseInteger(args[0], line, "the surface number");
         const long long expected = static_cast<long long>(model_.surfaces.size()) + 1;
+        Record r{std::string(1, letter) + " " + std::to_string(expected), std::string(1, letter) + " takes ", key.line};
+        r.usage += blast ? (obstruction ? "n shape, then x y z azimuth tilt and the shape's dimensions"
+                                        : "n shape base cmb emit name, then x y z azimuth tilt and the shape's "
+                                          "dimensions")
+                         : (obstruction ? "n v1 v2 v3 v4 [base cmb emit name]" : "n v1 v2 v3 v4 base cmb emit name");
+        const long long n = integer(field(words, r, "the surface number", !blast), "the surface number");
         if (n != expected)
-            fail(line, "surface number " + std::to_string(n) + " is out of sequence: expected " +
-                           std::to_string(expected) + " (surfaces are numbered 1, 2, ... in order)");
+            fail(key.line, "surface number " + std::to_string(n) + " is out of sequence: expected " +
+                               std::to_string(expected) + " (surfaces are numbered 1, 2, ... in order)" + glued_);
         if (!obstruction && firstObstructionLine_ > 0)
-            fail(line, typeName(type) + " " + std::to_string(n) + " follows an obstruction surface (line " +
-                           std::to_string(firstObstructionLine_) +
-                           "): View3D needs every O surface after all S, M and N surfaces");
-        if (obstruction && firstObstructionLine_ == 0) firstObstructionLine_ = line;
+            fail(key.line, typeName(type) + " " + std::to_string(n) + " follows an obstruction surface (line " +
+                               std::to_string(firstObstructionLine_) +
+                               "): View3D needs every O surface after all S, M and N surfaces");
+        if (obstruction && firstObstructionLine_ == 0) firstObstructionLine_ = key.line;
 
+        Vs3Surface s;
+        s.type = type;
+        s.line = key.line;
+        std::vector<int> ids;
+        char shape = 0;
+        if (blast) {
+            const Vs3Word w = field(words, r, "the shape (R, T or Q)", false);
+            shape = upper(w.text[0]);
+            if (shape != 'R' && shape != 'T' && shape != 'Q')
+                fail(w.line, "unknown shape " + inQuotes(w.text) + " of " + r.self +
+                                 ": F 3a surfaces are R (rectangle), T (triangle) or Q (quadrilateral)");
+        } else {
+            ids = vertexIds(words, r);
+        }
+        if (obstruction)
+            obstructionTail(words, s, static_cast<int>(n));
+        else
+            surfaceData(words, r, s, blast);
+        if (blast) ids = readBlastGeometry(words, r, shape);
+        addSurface(s, ids, static_cast<int>(n));
+    }
+
+    // F 3: v1 v2 v3 v4 as 0-based vertex ids (v4 = 0: a triangle).
+    std::vector<int> vertexIds(Vs3Words& words, Record& r) {
         std::vector<int> ids;
         const long long defined = static_cast<long long>(model_.vertices.size());
         for (int k = 0; k < 4; ++k) {
             std::string what = "v";  // piecewise: GCC 12's false -Wrestrict on "literal" + std::string
             what += std::to_string(k + 1);
-            const long long v = parseInteger(args[size_t(k + 1)], line, what);
+            const Vs3Word w = field(words, r, what);
+            const long long v = integer(w, what);
             if (v == 0 && k == 3) break;  // a triangle
             if (v < 1)
-                fail(line, what + " = " + std::to_string(v) +
-                               " is not a vertex number (vertices count from 1; only v4 " +
-                               "may be 0, for a triangle)");
+                fail(w.line, what + " = " + std::to_string(v) +
+                                 " is not a vertex number (vertices count from 1; only v4 may be 0, for a triangle)");
             if (v > defined)
-                fail(line, what + " = " + std::to_string(v) + " is out of range: " + std::to_string(defined) +
-                               (defined == 1 ? " vertex" : " vertices") + " defined so far");
+                fail(w.line, what + " = " + std::to_string(v) + " is out of range: " + std::to_string(defined) +
+                                 (defined == 1 ? " vertex" : " vertices") + " defined so far");
             ids.push_back(static_cast<int>(v - 1));
         }
-        Vs3Surface s;
-        s.type = type;
-        s.line = line;
-        if (args.size() >= 9) {
-            const long long base = parseInteger(args[5], line, "base");
-            const long long cmb = parseInteger(args[6], line, "cmb");
-            s.emit = parseReal(args[7], line, "emit");
-            s.name = std::string(args[8]);
-            if (base < 0) fail(line, "base " + std::to_string(base) + " is negative (0: no base surface)");
-            if (cmb < 0) fail(line, "cmb " + std::to_string(cmb) + " is negative (0: not combined)");
-            if (base > 1000000000 || cmb > 1000000000) fail(line, "base or cmb is out of range");
-            s.base = static_cast<int>(base);
-            s.cmb = static_cast<int>(cmb);
-        } else {
-            s.name = "obstruction" + std::to_string(n);
-        }
-        checkLinks(s, static_cast<int>(n), line);
+        return ids;
+    }
 
+    // base cmb emit name of an S, M or N surface (GetSrfD).
+    void surfaceData(Vs3Words& words, Record& r, Vs3Surface& s, bool blast) {
+        const long long base = integer(field(words, r, "base", !blast), "base");
+        const long long cmb = integer(field(words, r, "cmb", !blast), "cmb");
+        s.emit = real(field(words, r, "emit", !blast), "emit");
+        if (base < 0) fail(r.line, "base " + std::to_string(base) + " is negative (0: no base surface)");
+        if (cmb < 0) fail(r.line, "cmb " + std::to_string(cmb) + " is negative (0: not combined)");
+        if (base > 1000000000 || cmb > 1000000000) fail(r.line, "base or cmb is out of range");
+        s.base = static_cast<int>(base);
+        s.cmb = static_cast<int>(cmb);
+        s.name = name(words, r, blast);
+        ignoreRest(words, "the name of " + r.self + " (a name is one word)");
+    }
+
+    // The name: the next word, unless the data ends first or the name would be the first word of a
+    // line that starts a record (a single letter, or E...: View3D would take "End" for the name).
+    std::string name(Vs3Words& words, Record& r, bool blast) {
+        const std::string fallback = "surface" + std::to_string(model_.surfaces.size() + 1);
+        const std::optional<Vs3Word> next = words.peek();
+        const bool startsRecord =
+            next && next->line != words.line() && (next->text.size() == 1 || upper(next->text[0]) == 'E');
+        if (!next || startsRecord || (blast && next->line != words.line())) {
+            warn(r.line, r.self + " has no name" +
+                             (next ? " (View3D would read the next line's " + inQuotes(next->text) + " as its name)"
+                                   : std::string()) +
+                             ": named " + inQuotes(fallback));
+            return fallback;
+        }
+        return std::string(field(words, r, "the name").text);
+    }
+
+    // An O record's optional "base cmb emit name" on its own line: View3D reads none of it.
+    void obstructionTail(Vs3Words& words, Vs3Surface& s, int n) {
+        s.name = "obstruction" + std::to_string(n);
+        const std::vector<Vs3Word> rest = words.restOfLineWords();
+        if (rest.empty()) return;
+        const std::optional<double> base = tryVs3Real(rest[0].text);
+        const std::optional<double> cmb = rest.size() == 4 ? tryVs3Real(rest[1].text) : std::nullopt;
+        const std::optional<double> emit = rest.size() == 4 ? tryVs3Real(rest[2].text) : std::nullopt;
+        if (rest.size() != 4 || !base || !cmb || !emit) {
+            warn(rest.front().line, inQuotes(joined(rest)) + " after O " + std::to_string(n) +
+                                        " ignored: View3D reads no more of an O record (an optional tail is "
+                                        "base cmb emit name)");
+            return;
+        }
+        if (*base != 0.0 || *cmb != 0.0)
+            warn(rest.front().line, "base " + std::string(rest[0].text) + " and cmb " + std::string(rest[1].text) +
+                                        " of obstruction surface " + std::to_string(n) +
+                                        " ignored, as View3D ignores them");
+        s.emit = *emit;
+        s.name = std::string(rest[3].text);
+    }
+
+    // F 3a: the surface's plane and shape from the next line on (GetVS3Da), as new vertices
+    // (io/vs3_blast.h).
+    std::vector<int> readBlastGeometry(Vs3Words& words, Record& r, char shape) {
+        const std::optional<Vs3Word> first = words.nextLine();
+        if (!first) fail(r.line, r.usage + ": the data ends before the surface's x y z" + glued_);
+        const Vec3 origin{real(*first, "x"), real(field(words, r, "y", false), "y"),
+                          real(field(words, r, "z", false), "z")};
+        const double azimuth = real(field(words, r, "the azimuth", false), "the azimuth");
+        const double tilt = real(field(words, r, "the tilt", false), "the tilt");
+        std::vector<BlastPoint> plane;
+        if (shape == 'R') {
+            const double w = real(field(words, r, "the width", false), "the width");
+            plane = blastRectangle(w, real(field(words, r, "the height", false), "the height"));
+        } else {
+            for (int k = 0; k < (shape == 'T' ? 3 : 4); ++k) {
+                const std::string u = "x" + std::to_string(k + 1), v = "y" + std::to_string(k + 1);
+                const double pu = real(field(words, r, u, false), u);
+                plane.push_back({pu, real(field(words, r, v, false), v)});
+            }
+        }
+        ignoreRest(words, "the geometry of " + r.self);
+        std::vector<int> ids;
+        for (const Vec3& p : blastCorners(origin, azimuth, tilt, plane)) {
+            ids.push_back(static_cast<int>(model_.vertices.size()));
+            addVertex(p, r.line);
+        }
+        return ids;
+    }
+
+    void addSurface(const Vs3Surface& s, const std::vector<int>& ids, int n) {
+        checkLinks(s, n, s.line);
         std::vector<Vec3> polygon;
         for (const int id : ids) polygon.push_back(model_.vertices[size_t(id)]);
-        validatePolygon(polygon, source_, line);
+        // The checks see what the scene will hold: a non-planar polygon projected (SceneBuilder::build
+        // projects it again and warns with the distance), unless planarity is strict.
+        if (!strictPlanarity_ && !measurePlanarity(polygon).planar() && length(areaVector(polygon)) > 0.0)
+            polygon = projectOntoBestFitPlane(polygon);
+        validatePolygon(polygon, source_, s.line);
         if (const int k = findReflexVertex(polygon); k >= 0)
-            fail(line, "non-convex quadrilateral: the interior angle at v" + std::to_string(k + 1) + " (vertex " +
-                           std::to_string(ids[size_t(k)] + 1) +
-                           ") exceeds 180 degrees; View3D needs convex quadrilaterals (split it into triangles "
-                           "combined with cmb)");
-        builder_.addPatch(ids, builder_.surface(s.name), line, obstruction);
+            fail(s.line, "non-convex quadrilateral: the interior angle at v" + std::to_string(k + 1) + " (vertex " +
+                             std::to_string(ids[size_t(k)] + 1) +
+                             ") exceeds 180 degrees; View3D needs convex quadrilaterals (split it into triangles "
+                             "combined with cmb)");
+        builder_.addPatch(ids, builder_.surface(s.name), s.line, s.type == Vs3Type::Obstruction);
         model_.surfaces.push_back(s);
+        ids_.push_back(ids);
     }
 
     // base and cmb against what is known at surface n (the later O surfaces a base may name are checked
     // in finish()).
     void checkLinks(const Vs3Surface& s, int n, int line) const {
         const std::string self = typeName(s.type) + " " + std::to_string(n);
-        if (s.type == Vs3Type::Obstruction) {
-            if (s.base != 0 || s.cmb != 0)
-                fail(line, self + " has base " + std::to_string(s.base) + " and cmb " + std::to_string(s.cmb) +
-                               ": an obstruction surface takes neither (View3D ignores both; write 0 0)");
-            return;
-        }
+        if (s.type == Vs3Type::Obstruction) return;  // base and cmb were dropped (View3D never reads them)
         const bool mask = s.type == Vs3Type::Mask || s.type == Vs3Type::Null;
         if (mask && s.base == 0)
             fail(line, self + " needs a base: the earlier surface it " +
@@ -430,6 +475,8 @@ private:
 
     // TestSubSrf: in the plane of the base, facing its way (masks and nulls the other way), inside it.
     void checkSubsurface(const Scene& scene, size_t k) const {
+        // Vertex numbers as written: projection gives moved vertices new scene ids.
+        auto written = [&](size_t surface, size_t v) { return std::to_string(ids_[surface][v] + 1); };
         const Vs3Surface& s = model_.surfaces[k];
         const size_t b = size_t(s.base - 1);
         const Patch& sub = scene.patches[k];
@@ -441,7 +488,7 @@ private:
             const double d = dot(sub.vertices[v] - base.centroid, base.normal);
             if (std::abs(d) > tolerance) {
                 std::ostringstream m;
-                m << self << " is not in the plane" << ofBase << ": its vertex " << sub.vertexIds[v] + 1 << " is "
+                m << self << " is not in the plane" << ofBase << ": its vertex " << written(k, v) << " is "
                   << std::abs(d) << " from it (tolerance " << tolerance << ")";
                 fail(s.line, m.str());
             }
@@ -462,10 +509,8 @@ private:
             for (size_t v = 0; v < sub.vertices.size(); ++v) {
                 if (dot(sub.vertices[v] - a, inward) < -inside) {
                     fail(s.line, self + " is not inside its base " + std::to_string(b + 1) + ": its vertex " +
-                                     std::to_string(sub.vertexIds[v] + 1) +
-                                     " lies outside the base's edge from vertex " +
-                                     std::to_string(base.vertexIds[e] + 1) + " to vertex " +
-                                     std::to_string(base.vertexIds[(e + 1) % nb] + 1));
+                                     written(k, v) + " lies outside the base's edge from vertex " + written(b, e) +
+                                     " to vertex " + written(b, (e + 1) % nb));
                 }
             }
         }
@@ -490,27 +535,32 @@ private:
             }
         }
         const Vs3Controls& c = model_.controls;
-        if (c.col != 0 && c.row == 0) fail(colLine_, "col is set without row: View3D needs row to pick a single entry");
+        const int rowLine = controlState_.rowLine, colLine = controlState_.colLine;
+        if (c.col != 0 && c.row == 0) fail(colLine, "col is set without row: View3D needs row to pick a single entry");
         if (c.row > radiating)
-            fail(rowLine_, "row=" + std::to_string(c.row) + " is beyond the " + std::to_string(radiating) +
-                               " radiating surfaces");
+            fail(rowLine, "row=" + std::to_string(c.row) + " is beyond the " + std::to_string(radiating) +
+                              " radiating surfaces");
         if (c.col > radiating)
-            fail(colLine_, "col=" + std::to_string(c.col) + " is beyond the " + std::to_string(radiating) +
-                               " radiating surfaces");
+            fail(colLine, "col=" + std::to_string(c.col) + " is beyond the " + std::to_string(radiating) +
+                              " radiating surfaces");
         model_.scene = builder_.build();
+        // Vertices that projection moved were appended to the scene's: the model lists them too.
+        for (size_t k = model_.vertices.size(); k < model_.scene.vertices.size(); ++k)
+            model_.vertices.push_back(model_.scene.origin + model_.scene.vertices[k]);
         for (size_t k = 0; k < model_.surfaces.size(); ++k)
             if (model_.surfaces[k].base != 0) checkSubsurface(model_.scene, k);
         return std::move(model_);
     }
 
     std::string source_;
+    bool strictPlanarity_ = false;
     SceneBuilder builder_;
     Vs3Model model_;
-    int formatLine_ = 0;
-    int firstGeometryLine_ = 0;
+    Format format_ = Format::F3;
+    Vs3ControlState controlState_;
+    std::vector<std::vector<int>> ids_;  // per surface: its vertices as written (0-based V numbers)
+    std::string glued_;                  // the current record's hint when its word was glued to a number
     int firstObstructionLine_ = 0;
-    int rowLine_ = 0;
-    int colLine_ = 0;
 };
 
 }  // namespace

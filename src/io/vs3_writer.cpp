@@ -159,6 +159,8 @@ Vs3Model vs3ModelFromScene(const Scene& scene, double emissivity) {
         }
     }
     model.scene = builder.build();
+    // What reading the scene warned about (non-planar polygons projected) stays with the model.
+    model.scene.warnings.insert(model.scene.warnings.begin(), scene.warnings.begin(), scene.warnings.end());
     return model;
 }
 

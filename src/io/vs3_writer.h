@@ -30,7 +30,7 @@ void writeVs3(const std::string& path, const Vs3Model& model);
 // patch order. Obstruction patches (Patch::obstruction) become O surfaces after all the others
 // (their pieces uncombined: they only block); readVs3 of the result therefore lists them last.
 // Surface names are the patch's surface label; every surface gets `emissivity`; the title names the
-// scene's source; the controls are View3D's defaults.
+// scene's source; the controls are View3D's defaults; the scene's warnings stay in model.scene.warnings.
 Vs3Model vs3ModelFromScene(const Scene& scene, double emissivity = kVs3DefaultEmissivity);
 
 }  // namespace ff

@@ -109,8 +109,8 @@ TEST(Vs3Reader, TrianglesObstructionsAndLenientSyntax) {
 
 TEST(Vs3Reader, WarnsWhereView3DWarns) {
     const Vs3Model m = parse("C eps=1e-7 maxU=2\nF 3\nV 1 0 0 0\nV 2 1 0 0\nV 3 0 1 0\nS 1 1 2 3 0 0 0 0.9 a\n");
-    ASSERT_EQ(m.warnings.size(), 2u);
-    EXPECT_NE(m.warnings[0].find("memory.vs3:1: eps below 1e-6"), std::string::npos) << m.warnings[0];
+    ASSERT_EQ(m.scene.warnings.size(), 2u);
+    EXPECT_NE(m.scene.warnings[0].find("memory.vs3:1: eps below 1e-6"), std::string::npos) << m.scene.warnings[0];
     EXPECT_EQ(m.controls.maxU, 4);  // raised, as View3D raises it
 }
 
@@ -142,23 +142,27 @@ TEST_P(Vs3ReaderRejects, NamesFileLineAndProblem) {
 
 INSTANTIATE_TEST_SUITE_P(
     BadFiles, Vs3ReaderRejects,
-    testing::Values(BadFile{"unknown_record.vs3", 4, "unknown record 'Q'"},
-                    BadFile{"glued_record.vs3", 3, "the record letter stands alone"},
+    testing::Values(BadFile{"glued_record.vs3", 3, "vertex number 0 is out of sequence: expected 1"},
                     BadFile{"bad_number.vs3", 4, "expected a number for y, got 'zero'"},
                     BadFile{"nan.vs3", 4, "x 'nan' is NaN"},
                     BadFile{"vertex_out_of_sequence.vs3", 4, "vertex number 3 is out of sequence: expected 2"},
                     BadFile{"duplicate_vertex_number.vs3", 4, "vertex number 1 is out of sequence: expected 2"},
                     BadFile{"surface_out_of_sequence.vs3", 8, "surface number 3 is out of sequence: expected 2"},
                     BadFile{"vertex_out_of_range.vs3", 7, "v4 = 9 is out of range: 4 vertices defined so far"},
+                    BadFile{"record_ends_early.vs3", 6,
+                            "S takes n v1 v2 v3 v4 base cmb emit name: the data ends "
+                            "before v3"},
                     BadFile{"repeated_vertex.vs3", 7, "repeated vertex: vertices 2 and 3"},
                     BadFile{"base_later.vs3", 10, "base 2 of surface 1 is a later surface"},
                     BadFile{"base_missing.vs3", 7, "base 7 of surface 1 does not exist (1 surfaces)"},
                     BadFile{"cmb_later.vs3", 7, "cmb 2 of surface 1 must name an earlier surface"},
                     BadFile{"cmb_chain.vs3", 11, "is itself combined into surface 1"},
-                    BadFile{"nonplanar.vs3", 7, "non-planar polygon"}, BadFile{"degenerate.vs3", 6, "zero area"},
+                    BadFile{"degenerate.vs3", 6, "zero area"},
                     BadFile{"nonconvex.vs3", 7, "non-convex quadrilateral: the interior angle at v3 (vertex 3)"},
-                    BadFile{"f3a.vs3", 2, "F 3a (View3D's BLAST surface format) is not supported"},
-                    BadFile{"unknown_control.vs3", 2, "unknown control 'epsilon'"},
+                    BadFile{"unknown_format.vs3", 2, "unknown geometry format '2': View3D reads F 3 and F 3a"},
+                    BadFile{"f3a_no_geometry.vs3", 3, "the data ends before the surface's x y z"},
+                    BadFile{"f3a_unknown_shape.vs3", 3, "unknown shape 'P' of S 1: F 3a surfaces are R"},
+                    BadFile{"eps_not_a_number.vs3", 2, "expected a number for eps"},
                     BadFile{"col_without_row.vs3", 2, "col is set without row"},
                     BadFile{"row_too_large.vs3", 2, "row=3 is beyond the 2 radiating surfaces"},
                     BadFile{"obstruction_first.vs3", 8, "surface 2 follows an obstruction surface (line 7)"},
@@ -166,9 +170,6 @@ INSTANTIATE_TEST_SUITE_P(
                     BadFile{"subsurface_outside.vs3", 11, "surface 2 is not inside its base 1: its vertex 6"},
                     BadFile{"subsurface_wrong_facing.vs3", 11, "must face the same way as its base 1"},
                     BadFile{"mask_without_base.vs3", 8, "mask surface 2 needs a base"},
-                    BadFile{"missing_name.vs3", 7, "(the name is missing)"},
-                    BadFile{"extra_words.vs3", 7, "unexpected 'wall' after the surface name"},
-                    BadFile{"f_after_geometry.vs3", 3, "F record after the geometry"},
                     BadFile{"no_surfaces.vs3", 0, "no surfaces"},
                     BadFile{"null_on_subsurface.vs3", 16, "masks and nulls on subsurfaces are not supported"},
                     BadFile{"out_two.vs3", 2, "out=2 names no output format"}),
