@@ -11,6 +11,7 @@
 #include "io/matrix_writer.h"
 #include "io/view3d_file.h"
 #include "io/vs3_reader.h"
+#include "io/vs3_writer.h"
 #include "support/test_support.h"
 
 namespace ff {
@@ -126,6 +127,63 @@ TEST_F(View3DCli, RowModeWritesTheRow) {
     const std::string out = slurp(path("row.out"));
     EXPECT_EQ(out.rfind("F[1][3] = 0.06195", 0), 0u) << out;
     EXPECT_EQ(r.out, out);
+}
+
+// A file as Windows editors and old Macs leave it (CRLF, a lone CR, tabs) with a control word View3D
+// does not know reads as the clean file: the same model, the same output file byte for byte, and
+// the warning on stderr naming file, line and word.
+TEST_F(View3DCli, LineEndsTabsAndUnknownControlWordsChangeNothing) {
+    const std::string clean = slurp(kVs3 + "/cube.vs3");
+    std::string messy;
+    for (const char c : clean) {
+        if (c == '\n')
+            messy += "\r\n";
+        else
+            messy.push_back(c == ' ' && messy.rfind('\n') != std::string::npos ? '\t' : c);  // not in the title
+    }
+    const size_t control = messy.find("C\tencl=1"), format = messy.find("\r\nF\t3");
+    ASSERT_TRUE(control < format && format != std::string::npos);
+    messy.erase(format + 1, 1);  // a lone CR ends the C line
+    messy.insert(control + 2, "foo=3\t");
+    std::ofstream(path("messy.vs3"), std::ios::binary) << messy;
+    EXPECT_EQ(formatVs3(readVs3(path("messy.vs3"))), formatVs3(readVs3(kVs3 + "/cube.vs3")));
+
+    const auto a = ff("view3d " + kVs3 + "/cube.vs3 " + path("clean.out") + " --quiet");
+    const auto b = ff("view3d " + path("messy.vs3") + " " + path("messy.out") + " --quiet");
+    ASSERT_EQ(a.exitCode, 0) << a.err;
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    EXPECT_TRUE(a.err.empty()) << a.err;
+    std::string warning = "warning: ";  // piecewise: GCC 12's false -Wrestrict on "literal" + std::string
+    warning += path("messy.vs3");
+    warning += ":2: unknown control word 'foo'";
+    EXPECT_EQ(b.err, warning +
+                         " ignored with the word after it, '3', as View3D does; View3D's control words: eps, maxU, "
+                         "maxO, minO, row, col, encl, emit, out, list, prjD\n");
+    EXPECT_EQ(slurp(path("messy.out")), slurp(path("clean.out")));
+    // compute prints the reader's warnings too.
+    const auto c = ff("compute " + path("messy.vs3") + " --quiet --output " + path("F.csv"));
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    EXPECT_NE(c.err.find(warning), std::string::npos) << c.err;
+}
+
+// A non-planar quadrilateral is projected with a warning giving its distance off plane, from both
+// commands; the F 3a form of View3D's L-shaped room gives the F 3 form's output.
+TEST_F(View3DCli, WarningsAndF3a) {
+    const std::string warped = kVs3 + "/nonplanar.vs3";
+    std::string expected = "warning: ";
+    expected += warped;
+    expected += ":7: non-planar polygon: vertex 3 of 4 is 0.0249377 from its";
+    const auto v = ff("view3d " + warped + " " + path("w.out") + " --quiet");
+    ASSERT_EQ(v.exitCode, 0) << v.err;
+    EXPECT_EQ(v.err.rfind(expected, 0), 0u) << v.err;
+    const auto c = ff("compute " + warped + " --quiet --output " + path("w.csv"));
+    ASSERT_EQ(c.exitCode, 0) << c.err;
+    EXPECT_EQ(c.err.rfind(expected, 0), 0u) << c.err;
+    const auto f3 = ff("view3d " + kVs3 + "/view3d/test4.vs3 " + path("f3.out") + " --quiet --method exact");
+    const auto f3a = ff("view3d " + kVs3 + "/view3d/test4a.vs3 " + path("f3a.out") + " --quiet --method exact");
+    ASSERT_EQ(f3.exitCode, 0) << f3.err;
+    ASSERT_EQ(f3a.exitCode, 0) << f3a.err;
+    EXPECT_EQ(slurp(path("f3a.out")), slurp(path("f3.out")));
 }
 
 TEST_F(View3DCli, BadInputNamesFileAndLineAndLeavesNoOutput) {
