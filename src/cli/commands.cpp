@@ -335,7 +335,6 @@ int runCompute(const ComputeArgs& a) {
     readOptions.strictPlanarity = a.strictPlanarity;
     if (isVs3Path(a.scene)) {
         Vs3Model model = readVs3(a.scene, readOptions);
-        for (const std::string& w : model.warnings) warnings.push_back(w);
         for (const Vs3Surface& s : model.surfaces) emissivities.push_back(s.emit);
         loaded = std::move(model.scene);
     } else {
@@ -344,7 +343,6 @@ int runCompute(const ComputeArgs& a) {
     // What the reader changed or dropped (projected polygons, degenerate STL facets).
     for (const std::string& w : loaded.warnings) warnings.push_back(w);
     const Scene& scene = loaded;
-    for (const std::string& w : scene.warnings) warnings.push_back(w);
     const double tLoad = secondsSince(t0);
     PairOptions options;
     options.method = a.method == "exact" ? PairMethod::Exact
@@ -814,7 +812,7 @@ int runConvert(const ConvertArgs& a) {
     } else {
         model = vs3ModelFromScene(loadScene(a.scene));
     }
-    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    for (const std::string& w : model.scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     writeVs3(a.output, model);
     size_t patches = 0;
     for (const Vs3Surface& s : model.surfaces) patches += s.cmb == 0;
@@ -836,7 +834,7 @@ struct View3DArgs {
 int runView3D(const View3DArgs& a) {
     const auto t0 = Clock::now();
     const Vs3Model model = readVs3(a.input);
-    for (const std::string& w : model.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    for (const std::string& w : model.scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const Vs3Controls& c = model.controls;
     if (a.method == "exact") {
         bool obstructions = false;

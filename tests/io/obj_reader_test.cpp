@@ -162,7 +162,7 @@ class ObjReaderRejects : public testing::TestWithParam<BadFile> {};
 TEST_P(ObjReaderRejects, NamesFileLineAndProblem) {
     const BadFile& c = GetParam();
     const std::string path = kData + "/bad/" + c.name;
-    ReadOptions strict;
+    ReadOptions strict;  // nonplanar.obj: by default a non-planar polygon is projected with a warning
     strict.strictPlanarity = true;
     try {
         readObj(path, strict);
