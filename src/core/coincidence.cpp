@@ -140,6 +140,8 @@ void resolveCoincidentGeometry(Scene& scene) {
                 ++summary.twinPairs;
                 return false;
             }
+            // Two obstruction-only patches exchange nothing either way: overlapping ones just both block.
+            if (a.obstruction && b.obstruction) return false;
             const bool bInA = overlap >= (1.0 - kContainedTolerance) * b.area;
             const bool aInB = overlap >= (1.0 - kContainedTolerance) * a.area;
             auto contain = [&](size_t sub, size_t base) {

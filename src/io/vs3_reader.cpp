@@ -543,6 +543,11 @@ private:
         if (c.col > radiating)
             fail(colLine, "col=" + std::to_string(c.col) + " is beyond the " + std::to_string(radiating) +
                               " radiating surfaces");
+        // A subsurface's base, as the file states it (core/coincidence.h then takes it as given). Masks
+        // and nulls face their base: the scene finds them as its twins.
+        for (size_t k = 0; k < model_.surfaces.size(); ++k)
+            if (model_.surfaces[k].type == Vs3Type::Surface && model_.surfaces[k].base != 0)
+                builder_.setBase(k, size_t(model_.surfaces[k].base - 1));
         model_.scene = builder_.build();
         // Vertices that projection moved were appended to the scene's: the model lists them too.
         for (size_t k = model_.vertices.size(); k < model_.scene.vertices.size(); ++k)

@@ -107,8 +107,10 @@ TEST_F(View3DCli, ComputeOnVs3WithView3DFormat) {
     const auto r = ff("compute " + kVs3 + "/window.vs3 --quiet --output " + path("F.txt") + " --output-format view3d");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const View3DFile f = readView3DFile(path("F.txt"));
-    ASSERT_EQ(f.f.n, 3u);  // compute gives the raw patch matrix: the window is not separated
-    EXPECT_EQ(f.area, (std::vector<double>{2.0, 2.0, 0.5}));
+    // One row per patch; the window replaces its wall where they overlap, so the wall's row and area
+    // are its net part's (core/coincidence.h), as in `formfactor view3d`.
+    ASSERT_EQ(f.f.n, 3u);
+    EXPECT_EQ(f.area, (std::vector<double>{2.0, 1.5, 0.5}));
     EXPECT_EQ(f.emissivity, (std::vector<double>{0.9, 0.9, 0.8}));
     EXPECT_EQ(f.encl, 0);
     // Without --output-format an unknown extension is refused before any work, naming the option.
