@@ -801,6 +801,7 @@ int runStudyCommand(const StudyArgs& a) {
 struct ConvertArgs {
     std::string scene;
     std::string output;
+    bool strictPlanarity = false;
 };
 
 // Any scene to a .vs3 file for View3D; a .vs3 input keeps its controls, types, bases and combinations.
@@ -808,9 +809,9 @@ int runConvert(const ConvertArgs& a) {
     if (!isVs3Path(a.output)) throw InputError(a.output, 0, "convert writes View3D input: the output must end in .vs3");
     Vs3Model model;
     if (isVs3Path(a.scene)) {
-        model = readVs3(a.scene);
+        model = readVs3(a.scene, {.strictPlanarity = a.strictPlanarity});
     } else {
-        model = vs3ModelFromScene(loadScene(a.scene));
+        model = vs3ModelFromScene(loadScene(a.scene, {.strictPlanarity = a.strictPlanarity}));
     }
     for (const std::string& w : model.scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     writeVs3(a.output, model);
@@ -828,12 +829,13 @@ struct View3DArgs {
     int threads = 0;
     std::optional<int> decimals;  // unset: auto
     bool quiet = false;
+    bool strictPlanarity = false;
 };
 
 // `View3D INPUT.vs3 OUTPUT`: the model's controls decide what is written (encl, emit, out, row, col).
 int runView3D(const View3DArgs& a) {
     const auto t0 = Clock::now();
-    const Vs3Model model = readVs3(a.input);
+    const Vs3Model model = readVs3(a.input, {.strictPlanarity = a.strictPlanarity});
     for (const std::string& w : model.scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     const Vs3Controls& c = model.controls;
     if (a.method == "exact") {
@@ -1077,6 +1079,7 @@ int run(int argc, char** argv) {
                    "concave) are split into convex pieces combined with cmb, so View3D's output has one row per patch");
     cv->add_option("scene", convert.scene, "OBJ file, .vs3 file or builtin:NAME[?k=v&...]")->required();
     cv->add_option("output", convert.output, "OUT.vs3 to write")->required();
+    cv->add_flag("--strict-planarity", convert.strictPlanarity, "Refuse non-planar polygons instead of projecting them");
 
     View3DArgs view3d;
     CLI::App* v3 = app.add_subcommand(
@@ -1098,6 +1101,7 @@ int run(int argc, char** argv) {
                    "eps/200) and -1 for exact")
         ->check(CLI::Range(-1, kMaxDecimals));
     v3->add_flag("--quiet", view3d.quiet, "No summary");
+    v3->add_flag("--strict-planarity", view3d.strictPlanarity, "Refuse non-planar polygons instead of projecting them");
 
     StudyArgs study;
     CLI::App* st = app.add_subcommand(
