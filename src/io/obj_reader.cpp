@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/text.h"
 
 namespace ff {
 namespace {
@@ -50,15 +51,6 @@ std::vector<std::string_view> tokenize(std::string_view s) {
     return tokens;
 }
 
-std::string quoted(std::string_view s) {
-    // Appended piece by piece: `"'" + std::string(s)` trips GCC 12's false -Wrestrict at -O3.
-    std::string q;
-    q.reserve(s.size() + 2);
-    q.push_back('\'');
-    q.append(s);
-    q.push_back('\'');
-    return q;
-}
 
 class ObjParser {
 public:
@@ -119,10 +111,10 @@ private:
         } else if (contains(kIgnoredKeywords, keyword)) {
             return;
         } else if (contains(kFreeFormKeywords, keyword)) {
-            fail(line, "unsupported OBJ keyword " + quoted(keyword) +
+            fail(line, "unsupported OBJ keyword " + inQuotes(keyword) +
                            ": free-form curves and surfaces are not supported, only polygonal faces ('f')");
         } else {
-            fail(line, "unknown OBJ keyword " + quoted(keyword));
+            fail(line, "unknown OBJ keyword " + inQuotes(keyword));
         }
     }
 
@@ -132,15 +124,15 @@ private:
         double value = 0.0;
         const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
         if (end != t.data() + t.size() || ec == std::errc::invalid_argument)
-            fail(line, "expected a number, got " + quoted(token));
+            fail(line, "expected a number, got " + inQuotes(token));
         if (ec == std::errc::result_out_of_range) {
             // from_chars reports underflow and overflow alike; strtod tells them apart.
             const std::string copy(t);
             value = std::strtod(copy.c_str(), nullptr);
-            if (!std::isfinite(value)) fail(line, "number " + quoted(token) + " is too large for a double");
+            if (!std::isfinite(value)) fail(line, "number " + inQuotes(token) + " is too large for a double");
         }
-        if (std::isnan(value)) fail(line, "coordinate " + quoted(token) + " is NaN");
-        if (std::isinf(value)) fail(line, "coordinate " + quoted(token) + " is infinite");
+        if (std::isnan(value)) fail(line, "coordinate " + inQuotes(token) + " is NaN");
+        if (std::isinf(value)) fail(line, "coordinate " + inQuotes(token) + " is infinite");
         return value;
     }
 
@@ -167,7 +159,7 @@ private:
         for (;;) {
             const size_t slash = token.find('/', start);
             if (count == 3)
-                fail(line, "malformed face vertex " + quoted(token) + " (expected i, i/t, i/t/n or i//n)");
+                fail(line, "malformed face vertex " + inQuotes(token) + " (expected i, i/t, i/t/n or i//n)");
             parts[count++] = token.substr(start, slash == std::string_view::npos ? slash : slash - start);
             if (slash == std::string_view::npos) break;
             start = slash + 1;
@@ -176,7 +168,7 @@ private:
         const bool wellFormed = !parts[0].empty() && (count < 2 || !parts[1].empty() || count == 3) &&
                                 (count < 3 || !parts[2].empty());
         if (!wellFormed)
-            fail(line, "malformed face vertex " + quoted(token) + " (expected i, i/t, i/t/n or i//n)");
+            fail(line, "malformed face vertex " + inQuotes(token) + " (expected i, i/t, i/t/n or i//n)");
         for (size_t k = 1; k < count; ++k) {
             if (!parts[k].empty()) parseIndex(parts[k], token, line);  // syntax only: vt and vn are unused
         }
@@ -185,7 +177,7 @@ private:
         const long long defined = static_cast<long long>(builder_.vertexCount());
         if (index == 0) {
             fail(line,
-                 "vertex index 0 in " + quoted(token) +
+                 "vertex index 0 in " + inQuotes(token) +
                      " is invalid: OBJ indices start at 1 (negative ones count back from the last vertex)");
         }
         const long long id = index > 0 ? index - 1 : defined + index;
@@ -203,10 +195,10 @@ private:
         long long value = 0;
         const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
         if (ec == std::errc::result_out_of_range)
-            fail(line, "index " + quoted(part) + " in face vertex " + quoted(token) + " is too large");
+            fail(line, "index " + inQuotes(part) + " in face vertex " + inQuotes(token) + " is too large");
         if (ec != std::errc{} || end != t.data() + t.size()) {
-            fail(line, "expected an integer index, got " + quoted(part) +
-                           (part.size() == token.size() ? "" : " in face vertex " + quoted(token)));
+            fail(line, "expected an integer index, got " + inQuotes(part) +
+                           (part.size() == token.size() ? "" : " in face vertex " + inQuotes(token)));
         }
         return value;
     }

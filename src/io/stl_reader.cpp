@@ -27,6 +27,7 @@
 
 #include "core/error.h"
 #include "core/validate.h"
+#include "io/text.h"
 
 namespace ff {
 namespace {
@@ -64,14 +65,6 @@ bool equalsIgnoringCase(std::string_view a, std::string_view b) {
     return true;
 }
 
-std::string quoted(std::string_view s) {
-    std::string q;  // appended piece by piece: `"'" + std::string(s)` trips GCC 12's false -Wrestrict
-    q.reserve(s.size() + 2);
-    q.push_back('\'');
-    q.append(s);
-    q.push_back('\'');
-    return q;
-}
 
 std::string_view withoutByteOrderMark(std::string_view bytes) {
     if (bytes.starts_with("\xEF\xBB\xBF")) bytes.remove_prefix(3);
@@ -109,7 +102,7 @@ public:
         RawStl out;
         out.ascii = true;
         for (Token t = next(); !t.text.empty(); t = next()) {
-            if (!is(t, "solid")) fail(t.line, "expected 'solid', got " + quoted(t.text));
+            if (!is(t, "solid")) fail(t.line, "expected 'solid', got " + inQuotes(t.text));
             const int solid = static_cast<int>(out.solidNames.size());
             out.solidNames.push_back(readName());
             for (;;) {
@@ -136,7 +129,7 @@ private:
     [[noreturn]] void fail(int line, const std::string& message) const { throw InputError(source_, line, message); }
 
     static bool is(const Token& t, std::string_view keyword) { return equalsIgnoringCase(t.text, keyword); }
-    static std::string describe(const Token& t) { return t.text.empty() ? "the end of the file" : quoted(t.text); }
+    static std::string describe(const Token& t) { return t.text.empty() ? "the end of the file" : inQuotes(t.text); }
 
     Token next() {
         while (pos_ < text_.size() && isSpace(text_[pos_])) {
@@ -168,7 +161,7 @@ private:
 
     void expect(std::string_view keyword, const std::string& facet) {
         const Token t = next();
-        if (!is(t, keyword)) fail(t.line, facet + ": expected " + quoted(keyword) + ", got " + describe(t));
+        if (!is(t, keyword)) fail(t.line, facet + ": expected " + inQuotes(keyword) + ", got " + describe(t));
     }
 
     // A normal component may be non-finite (some exporters write NaN normals for degenerate facets: the
@@ -185,10 +178,10 @@ private:
             // from_chars reports underflow and overflow alike; strtod tells them apart.
             value = std::strtod(std::string(s).c_str(), nullptr);
             if (coordinate && !std::isfinite(value))
-                fail(t.line, facet + ": number " + quoted(t.text) + " is too large for a double");
+                fail(t.line, facet + ": number " + inQuotes(t.text) + " is too large for a double");
         }
-        if (coordinate && std::isnan(value)) fail(t.line, facet + ": coordinate " + quoted(t.text) + " is NaN");
-        if (coordinate && std::isinf(value)) fail(t.line, facet + ": coordinate " + quoted(t.text) + " is infinite");
+        if (coordinate && std::isnan(value)) fail(t.line, facet + ": coordinate " + inQuotes(t.text) + " is NaN");
+        if (coordinate && std::isinf(value)) fail(t.line, facet + ": coordinate " + inQuotes(t.text) + " is infinite");
         return value;
     }
 

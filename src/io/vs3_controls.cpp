@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "io/vs3_words.h"
+#include "io/text.h"
 
 namespace ff {
 
@@ -30,14 +31,6 @@ std::string lower(std::string_view s) {
     return out;
 }
 
-std::string inQuotes(std::string_view s) {
-    std::string q;
-    q.reserve(s.size() + 2);
-    q.push_back('\'');
-    q.append(s);
-    q.push_back('\'');
-    return q;
-}
 
 std::string str(double v) {
     std::ostringstream s;

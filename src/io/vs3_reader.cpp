@@ -26,6 +26,7 @@
 #include "io/vs3_blast.h"
 #include "io/vs3_controls.h"
 #include "io/vs3_words.h"
+#include "io/text.h"
 
 namespace ff {
 
@@ -60,14 +61,6 @@ constexpr double kEnclosureTolerance = 1e-6;
 
 enum class Format { F3, F3a };
 
-std::string inQuotes(std::string_view s) {
-    std::string q;  // piecewise: GCC 12's false -Wrestrict on "'" + std::string
-    q.reserve(s.size() + 2);
-    q.push_back('\'');
-    q.append(s);
-    q.push_back('\'');
-    return q;
-}
 
 std::string typeName(Vs3Type t) {
     switch (t) {

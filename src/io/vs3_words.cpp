@@ -7,19 +7,12 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "io/text.h"
 
 namespace ff {
 
 namespace {
 
-std::string inQuotes(std::string_view s) {
-    std::string q;  // piecewise: GCC 12's false -Wrestrict on "'" + std::string
-    q.reserve(s.size() + 2);
-    q.push_back('\'');
-    q.append(s);
-    q.push_back('\'');
-    return q;
-}
 
 std::string_view withoutPlus(std::string_view t) {
     if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);  // from_chars refuses '+'
