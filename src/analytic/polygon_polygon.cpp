@@ -366,15 +366,6 @@ double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::
 
 }  // namespace
 
-double edgePairLogIntegral(const Vec3& p, const Vec3& dirE, double lengthE, const Vec3& q, const Vec3& dirF,
-                           double lengthF) {
-    if (lengthE == 0.0 || lengthF == 0.0) return 0.0;
-    EdgePairKind kind = classifyEdgePair(p, dirE, lengthE, q, dirF, lengthF);
-    if (kind == EdgePairKind::Perpendicular) kind = EdgePairKind::Skew;  // the integral itself is not 0
-    using V = xp::V3<double>;
-    return edgePairIn<double>(kind, V::from(p), V::from(dirE), lengthE, V::from(q), V::from(dirF), lengthF).value;
-}
-
 double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec3> polygonJ) {
     double unused = 0.0;
     return doubleContourIntegral(polygonI, polygonJ, 0.0, unused);

@@ -49,10 +49,6 @@ double contourAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI
 double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI,
                                 std::span<const Vec3> polygonJ, const Vec3& normalJ, int order);
 
-// ∫_0^{lengthE} ∫_0^{lengthF} ln|p + s·dirE - q - t·dirF| dt ds for unit directions dirE, dirF.
-double edgePairLogIntegral(const Vec3& p, const Vec3& dirE, double lengthE, const Vec3& q,
-                           const Vec3& dirF, double lengthF);
-
 // (1/2π) Σ_e Σ_f (d_e·d_f) ∫∫ ln r over the boundaries: equals A_i F_ij when every point of i sees all
 // of j (the caller clips).
 double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec3> polygonJ);

@@ -636,7 +636,8 @@ int runCompute(const ComputeArgs& a) {
             std::printf("matrix     %s (%zux%zu%s)\n", a.output.c_str(), writtenAreas.size(), writtenAreas.size(),
                         a.bySurface ? ", per surface" : sparse ? ", sparse" : "");
         if (!a.rays.errorOutput.empty())
-            std::printf("errors     %s (standard errors%s)\n", a.rays.errorOutput.c_str(),
+            std::printf("errors     %s (%s%s)\n", a.rays.errorOutput.c_str(),
+                        a.method == "montecarlo" ? "standard errors" : "stated errors",
                         a.bySurface ? ", per surface: bound by the triangle inequality" : "");
         if (!a.report.empty()) std::printf("report     %s\n", a.report.c_str());
         if (!a.dumpDir.empty())

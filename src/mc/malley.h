@@ -81,7 +81,6 @@ public:
     nlohmann::json report() const override;
 
     const MalleyOptions& options() const { return options_; }
-    const RayScene& rayScene() const { return rays_; }
     // m of the jittered m×m grid (0 for independent sampling).
     int gridSide() const;
     uint64_t raysCast() const { return raysCast_.load(); }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -227,17 +228,24 @@ TEST_F(Cli, WarnsWhenUnoccludedMethodMeetsPossibleOccluders) {
 namespace ff {
 namespace {
 
+// A run that found no headless GL skips, except under CI=true, where GL must be there (Mesa llvmpipe,
+// installed by scripts/setup.sh).
+#define FF_SKIP_WITHOUT_GL(r)                                                                     \
+    do {                                                                                          \
+        if ((r).exitCode == 2 && (r).err.find("no headless OpenGL") != std::string::npos) {       \
+            const char* ci = std::getenv("CI");                                                   \
+            if (ci && std::string(ci) == "true") FAIL() << "CI must run the GL tests: " << (r).err; \
+            GTEST_SKIP() << (r).err;                                                              \
+        }                                                                                         \
+    } while (0)
+
 // The item-buffer methods through the CLI (GL through Mesa llvmpipe; scripts/setup.sh installs it).
 class CliProjection : public Cli {};
 
 TEST_F(CliProjection, HemicubeComputeReportsBackendAndCounts) {
     const auto r = ff("compute 'builtin:cube?n=2' --method hemicube --resolution 32 --receivers gauss:2 --quiet "
                       "--output " + path("F.csv") + " --report " + path("r.json"));
-    if (r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos) {
-        const char* ci = std::getenv("CI");
-        if (ci && std::string(ci) == "true") FAIL() << "CI must run the GL tests: " << r.err;
-        GTEST_SKIP() << r.err;
-    }
+    FF_SKIP_WITHOUT_GL(r);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto report = nlohmann::json::parse(slurp(path("r.json")));
     EXPECT_EQ(report["method"], "hemicube");
@@ -256,7 +264,7 @@ TEST_F(CliProjection, HemicubeComputeReportsBackendAndCounts) {
 TEST_F(CliProjection, PlaneReportsMissedFraction) {
     const auto r = ff("compute builtin:cube --method plane --resolution 32 --plane-extent 2 --quiet --report " +
                       path("r.json"));
-    if (r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos) GTEST_SKIP() << r.err;
+    FF_SKIP_WITHOUT_GL(r);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto report = nlohmann::json::parse(slurp(path("r.json")));
     // 1 - 4 F_corner(2, 2, 1): the plane of half-width 2 misses 16.9% of the cosine-weighted hemisphere.
@@ -267,7 +275,7 @@ TEST_F(CliProjection, PointMatchesExactWhereEdgesFallOnPixelBoundaries) {
     // From the floor centre the ceiling's edges lie on hemicube pixel boundaries (N divisible by 4), so
     // exact pixel weights give the ceiling's factor up to the 5e-7 sliver above the raised eye.
     const auto r = ff("point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method hemicube --resolution 64");
-    if (r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos) GTEST_SKIP() << r.err;
+    FF_SKIP_WITHOUT_GL(r);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto e = ff("point builtin:cube --at 0.5,0.5,0 --normal 0,0,1 --method exact");
     const double hemicubeCeiling = std::stod(r.out.substr(r.out.rfind(',') + 1));
@@ -293,7 +301,7 @@ TEST_F(CliProjection, RejectsBadProjectionOptions) {
 TEST_F(CliProjection, UnresolvedReceiverWarnsOnStderrAndInTheReport) {
     const std::string scene = "'builtin:parallel-squares?a=1e3&d=1e-3'";
     const auto r = ff("point " + scene + " --at 300,400,0 --normal 0,0,1 --method hemicube --resolution 32");
-    if (r.exitCode == 2 && r.err.find("no headless OpenGL") != std::string::npos) GTEST_SKIP() << r.err;
+    FF_SKIP_WITHOUT_GL(r);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("warning: hemicube: 1 of 1 receivers have a patch in front closer than float"),
               std::string::npos)

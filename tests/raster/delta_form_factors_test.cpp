@@ -243,16 +243,14 @@ TEST(CachedTable, SameTableForSameParametersAcrossThreads) {
     EXPECT_EQ(cachedTable(ItemBufferLayout::plane(64, 2.0), DeltaRule::CentrePoint).layout.planeHalfWidth, 2.0);
 }
 
-TEST(ExactTable, BuildsLargeTablesQuickly) {
-    // The specification asks for < 0.5 s at N = 1024 (Release). Measured ~0.1 s on the 2-core build
-    // machine; the assertion allows 4× for a loaded machine, so it catches an accidental O(N^3) or a
-    // per-pixel binary128 evaluation, not jitter.
-    const auto start = std::chrono::steady_clock::now();
+TEST(ExactTable, LargeTableCoversTheHemisphere) {
+    // N = 1024 (3.1 Mpixel; its build time is measured by bench/bench_hemicube, not asserted here):
+    // the exact weights sum to the hemisphere's 1 within rounding of 3e6 terms (1e-12).
     const DeltaFormFactorTable t = DeltaFormFactorTable::build(ItemBufferLayout::hemicube(1024), DeltaRule::Exact);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("exact hemicube N=1024 built in %.3f s\n", seconds);
     EXPECT_EQ(t.weights.size(), 1024u * 3072u);
-    EXPECT_LT(seconds, 2.0);
+    double sum = 0.0;
+    for (const double w : t.weights) sum += w;
+    EXPECT_NEAR(sum, 1.0, 1e-12);
 }
 
 }  // namespace

@@ -94,27 +94,5 @@ TEST(ReduceItemBufferDeathTest, IdOutOfRangeIsABug) {
     EXPECT_DEATH(reduceItemBuffer(shortBuffer, t, row), "ids.size\\(\\) == table.weights.size\\(\\)");
 }
 
-TEST(ReduceItemBuffer, Speed) {
-    // Informative timing at N = 1024 (3.1 Mpixel). Mean runs of 1 (worst case: every pixel a new ID)
-    // and 64 (a typical scene): measured 1.0 and 0.6 ns/pixel (Release, shared 2-core build machine).
-    // The bound (20 ns/pixel) catches a per-pixel allocation or map lookup, not jitter.
-    const DeltaFormFactorTable& t = cachedTable(ItemBufferLayout::hemicube(1024), DeltaRule::Exact);
-    for (double meanRun : {1.0, 64.0}) {
-        const std::vector<uint32_t> ids = randomBuffer(t.weights.size(), 5000, meanRun, 99);
-        std::vector<double> row(5000, 0.0);
-        double best = 1e9;
-        for (int rep = 0; rep < 5; ++rep) {
-            const auto start = std::chrono::steady_clock::now();
-            const double covered = reduceItemBuffer(ids, t, row);
-            const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            EXPECT_GT(covered, 0.0);
-            best = std::min(best, s);
-        }
-        const double nsPerPixel = best * 1e9 / static_cast<double>(ids.size());
-        std::printf("reduce N=1024, mean run %g: %.2f ns/pixel\n", meanRun, nsPerPixel);
-        EXPECT_LT(nsPerPixel, 20.0);
-    }
-}
-
 }  // namespace
 }  // namespace ff

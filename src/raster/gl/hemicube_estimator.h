@@ -41,8 +41,6 @@ public:
     using DumpSink = std::function<void(ItemBufferDump& dump)>;
     void setDumpSink(DumpSelect select, DumpSink sink);
 
-    // The last receiver's item buffer (for dumps and tests).
-    const std::vector<uint32_t>& lastItemBuffer() const { return ids_; }
     const DeltaFormFactorTable& table() const { return table_; }
     ItemBufferRenderer& renderer() { return *renderer_; }
     OffscreenContext& context() { return *context_; }

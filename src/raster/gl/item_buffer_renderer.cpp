@@ -314,9 +314,9 @@ void ItemBufferRenderer::drawReceiver(const Vec3& point, const Vec3& normal, int
             face.tMax * f - up,         // t <= tMax   (top)
             f,                          // in front of the eye
         };
-        for (auto& r : ranges_) {
-            r.firsts.clear();
-            r.counts.clear();
+        for (DrawRanges& group : ranges_) {
+            group.firsts.clear();
+            group.counts.clear();
         }
         size_t submitted = 0;
         for (size_t c = 0; c < clusters_.size(); ++c) {
@@ -336,12 +336,12 @@ void ItemBufferRenderer::drawReceiver(const Vec3& point, const Vec3& normal, int
                 }
             }
             if (outside) continue;
-            DrawRanges& r = ranges_[k.coincident ? 1 : 0];
-            if (!r.counts.empty() && r.firsts.back() + r.counts.back() == k.first) {
-                r.counts.back() += k.count;  // merge adjacent runs into one draw range
+            DrawRanges& group = ranges_[k.coincident ? 1 : 0];
+            if (!group.counts.empty() && group.firsts.back() + group.counts.back() == k.first) {
+                group.counts.back() += k.count;  // merge adjacent runs into one draw range
             } else {
-                r.firsts.push_back(k.first);
-                r.counts.push_back(k.count);
+                group.firsts.push_back(k.first);
+                group.counts.push_back(k.count);
             }
             submitted += size_t(k.count);
         }
@@ -357,12 +357,12 @@ void ItemBufferRenderer::drawReceiver(const Vec3& point, const Vec3& normal, int
         gl_.Viewport(tileX + face.x0, face.y0, face.width, face.height);
         gl_.Scissor(tileX + face.x0, face.y0, face.width, face.height);
         for (int g = 0; g < 2; ++g) {
-            const DrawRanges& r = ranges_[g];
-            if (r.counts.empty()) continue;
+            const DrawRanges& group = ranges_[g];
+            if (group.counts.empty()) continue;
             if (hasCoincident_) gl_.UseProgram(g == 0 ? program_ : coincidentProgram_);
             gl_.UniformMatrix4fv(g == 0 ? viewProjectionLocation_ : coincidentViewProjectionLocation_, 1, GL_FALSE,
                                  m.data());
-            gl_.MultiDrawArrays(GL_TRIANGLES, r.firsts.data(), r.counts.data(), GLsizei(r.counts.size()));
+            gl_.MultiDrawArrays(GL_TRIANGLES, group.firsts.data(), group.counts.data(), GLsizei(group.counts.size()));
         }
     }
     stats_.drawSeconds += std::chrono::duration<double>(Clock::now() - t0).count();

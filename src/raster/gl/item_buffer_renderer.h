@@ -61,10 +61,9 @@ public:
 
     const ItemBufferLayout& layout() const { return layout_; }
     const RenderStats& stats() const { return stats_; }
-    // The last receiver's placement (its eye, offset and clearance) and near plane.
+    // The last receiver's placement (its eye, offset and clearance).
     const EyePlacement& lastPlacement() const { return last_; }
     double eyeOffset() const { return last_.offset; }
-    double nearPlane() const { return near_; }
     // Every placement so far (for the report and its warning).
     const EyeStats& eyeStats() const { return eyeStats_; }
     bool reversedDepth() const { return reversedDepth_; }
