@@ -260,7 +260,7 @@ void writeItemBufferExr(const std::string& path, const ItemBufferDump& dump) {
 
 namespace {
 
-// The file's bytes, after the checks that give their own messages (missing, a directory, not EXR).
+// The file's bytes, after the checks that give their own messages (missing, a directory).
 std::string readExrBytes(const std::string& path) {
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
@@ -270,15 +270,14 @@ std::string readExrBytes(const std::string& path) {
     if (!in) throw InputError(path, 0, std::string("cannot read: ") + std::strerror(errno));
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) throw InputError(path, 0, "cannot read: I/O error");
-    if (bytes.size() < 4 || !Imf::isImfMagic(bytes.data()))
-        throw InputError(path, 0, "not an OpenEXR file (it does not start with the EXR magic number 76 2f 31 01)");
     return bytes;
 }
 
-// Runs read(file, dump header) on the parsed file; every failure becomes an InputError naming the path.
+// Runs read(file, dump header) on the parsed bytes; every failure becomes an InputError naming `path`.
 template <class Read>
-auto readDump(const std::string& path, Read&& read) {
-    const std::string bytes = readExrBytes(path);
+auto parseDump(const std::string& bytes, const std::string& path, Read&& read) {
+    if (bytes.size() < 4 || !Imf::isImfMagic(bytes.data()))
+        throw InputError(path, 0, "not an OpenEXR file (it does not start with the EXR magic number 76 2f 31 01)");
     try {
         Imf::StdISStream stream;
         stream.str(bytes);
@@ -299,7 +298,11 @@ auto readDump(const std::string& path, Read&& read) {
 }  // namespace
 
 ItemBufferDump readItemBufferExr(const std::string& path) {
-    return readDump(path, [&](Imf::InputFile& file, ItemBufferDump& d) {
+    return parseItemBufferExr(readExrBytes(path), path);
+}
+
+ItemBufferDump parseItemBufferExr(const std::string& bytes, const std::string& source) {
+    return parseDump(bytes, source, [&](Imf::InputFile& file, ItemBufferDump& d) {
         const int w = d.layout.width, h = d.layout.height;
         d.ids.assign(size_t(w) * size_t(h), kNoPatch);
         d.depth.assign(d.ids.size(), 0.0f);
@@ -310,13 +313,13 @@ ItemBufferDump readItemBufferExr(const std::string& path) {
         file.readPixels(0, h - 1);
         d.ids = flipRows(d.ids, w, h);
         d.depth = flipRows(d.depth, w, h);
-        checkItemBufferDump(d, path);
+        checkItemBufferDump(d, source);
         return std::move(d);
     });
 }
 
 std::vector<float> readItemBufferDffChannel(const std::string& path) {
-    return readDump(path, [&](Imf::InputFile& file, const ItemBufferDump& d) {
+    return parseDump(readExrBytes(path), path, [&](Imf::InputFile& file, const ItemBufferDump& d) {
         requireChannel(file.header(), "dff", Imf::FLOAT, "FLOAT");
         const int w = d.layout.width, h = d.layout.height;
         std::vector<float> dff(size_t(w) * size_t(h), 0.0f);

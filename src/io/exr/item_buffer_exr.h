@@ -28,6 +28,8 @@ void writeItemBufferExr(const std::string& path, const ItemBufferDump& dump);
 // truncated, foreign (an EXR without formfactor's attributes or channels), or inconsistent (sizes,
 // attribute values, IDs out of range).
 ItemBufferDump readItemBufferExr(const std::string& path);
+// The same from the bytes of a file; `source` names it in messages.
+ItemBufferDump parseItemBufferExr(const std::string& bytes, const std::string& source);
 
 // A difference image for golden tests (RGB only): red where the IDs differ, the expected preview at a
 // quarter brightness elsewhere. Same layout required.
