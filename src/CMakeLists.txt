@@ -56,7 +56,7 @@ endif()
 if(FF_WITH_EXR)
   add_library(ff_exr STATIC ${CMAKE_CURRENT_SOURCE_DIR}/io/exr/item_buffer_exr.cpp)
   add_library(ff::exr ALIAS ff_exr)
-  target_link_libraries(ff_exr PUBLIC ff::itembuffer PRIVATE OpenEXR::OpenEXR ff_warnings)
+  target_link_libraries(ff_exr PUBLIC ff::itembuffer PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRCore ff_warnings)
   target_compile_definitions(ff_exr PUBLIC FF_WITH_EXR=1)
 endif()
 

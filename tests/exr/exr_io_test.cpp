@@ -4,10 +4,13 @@
 
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -186,6 +189,39 @@ TEST_F(ExrDump, RejectsBadFilesNamingPathAndProblem) {
         EXPECT_EQ(message.rfind(path(c.name) + ": ", 0), 0u) << message;
         EXPECT_NE(message.find(c.message), std::string::npos) << c.name << ": " << message;
     }
+}
+
+// A good dump's bytes with the int32 fields at `offset` bytes after `key` replaced.
+std::string patchedDump(const std::string& file, const std::string& key, size_t offset,
+                        const std::vector<int32_t>& values) {
+    std::ifstream in(file, std::ios::binary);
+    std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const size_t at = bytes.find(key);
+    if (at == std::string::npos) throw std::runtime_error("no " + key + " in " + file);
+    for (size_t k = 0; k < values.size(); ++k)
+        std::memcpy(bytes.data() + at + key.size() + offset + 4 * k, &values[k], 4);  // little-endian host
+    return bytes;
+}
+
+// Found by fuzzing (tests/fuzz/exr_fuzz.cpp): OpenEXR's C++ reader allocated, and zeroed, what a string
+// attribute's size claimed before reading it: a 1.5 kB dump took 11 s and 2 GB (exrheader, the same
+// library, still does).
+TEST_F(ExrDump, FuzzAttributeSizeBeyondTheFileIsRefusedBeforeAllocating) {
+    writeItemBufferExr(path("good.exr"), syntheticDump(ItemBufferLayout::hemicube(2), DeltaRule::Exact, 7));
+    const std::string key("ffBackend\0string\0", 17);
+    const std::string bytes = patchedDump(path("good.exr"), key, 0, {2000000000});
+    EXPECT_EQ(errorOf([&] { parseItemBufferExr(bytes, "big-attribute.exr"); }),
+              "big-attribute.exr: corrupt or truncated OpenEXR file: Attribute 'ffBackend', type 'string': "
+              "Invalid size 2000000000");
+}
+
+// The same header check bounds the data window by the largest dump (hemicube N=4096: 4096 x 12288).
+TEST_F(ExrDump, DataWindowBeyondTheLargestDumpIsRefusedByTheHeaderCheck) {
+    writeItemBufferExr(path("good.exr"), syntheticDump(ItemBufferLayout::hemicube(2), DeltaRule::Exact, 8));
+    const std::string key("dataWindow\0box2i\0", 17);
+    const std::string bytes = patchedDump(path("good.exr"), key, 4, {0, 0, 1, 100000000});
+    EXPECT_EQ(errorOf([&] { parseItemBufferExr(bytes, "tall.exr"); }),
+              "tall.exr: corrupt or truncated OpenEXR file: Invalid height (100000001) too large (max 12288)");
 }
 
 TEST_F(ExrDump, RejectsInconsistentDumps) {

@@ -1,6 +1,7 @@
 // OpenEXR 3 scanline files through in-memory streams: the bytes are written atomically with the
-// project's one file writer, and a file is checked (exists, EXR magic) before OpenEXR parses it, so each
-// failure gets its own message. The only translation unit that includes OpenEXR headers (STYLE.md).
+// project's one file writer, and a file is checked (exists, EXR magic, then its header by OpenEXRCore)
+// before OpenEXR's C++ reader parses it, so each failure gets its own message. The only translation
+// unit that includes OpenEXR headers (STYLE.md).
 #include "io/exr/item_buffer_exr.h"
 
 #include <ImfChannelList.h>
@@ -16,8 +17,10 @@
 #include <ImfVersion.h>
 #include <OpenEXRConfig.h>
 #include <half.h>
+#include <openexr.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +39,7 @@ namespace {
 // ffFormat marks our files; ffFormatVersion changes when a reader of the old layout could misread a file.
 constexpr const char* kFormat = "formfactor item buffer";
 constexpr int kFormatVersion = 1;
+constexpr int kMaxResolution = 4096;  // ffResolution; the largest image is the hemicube's N x 3N
 
 constexpr const char* kRowOrder = "EXR row y = atlas row height-1-y (GL rows are bottom-up): the image is upright";
 constexpr const char* kIdMeaning =
@@ -150,7 +154,7 @@ ItemBufferDump dumpFromHeader(const Imf::Header& h) {
     const std::string method = required<Imf::StringAttribute>(h, "ffMethod", "string");
     const int n = required<Imf::IntAttribute>(h, "ffResolution", "int");
     const double a = required<Imf::DoubleAttribute>(h, "ffPlaneHalfWidth", "double");
-    if (n < 2 || n > 4096 || n % 2 != 0)
+    if (n < 2 || n > kMaxResolution || n % 2 != 0)
         throw InputError("inconsistent dump: ffResolution " + std::to_string(n) + " is not an even N in [2, 4096]");
     if (method == "hemicube") {
         d.layout = ItemBufferLayout::hemicube(n);
@@ -273,11 +277,61 @@ std::string readExrBytes(const std::string& path) {
     return bytes;
 }
 
+// OpenEXR's C++ reader (3.1) allocates, and zeroes, what a string attribute's size field claims before
+// it reads the value: a damaged 1.5 kB dump can make it take 2 GB. OpenEXRCore's header parser checks
+// every size against the bytes there are (and the data window against the largest dump), so it reads
+// the header first; its first complaint is the message.
+struct CoreSource {
+    const std::string& bytes;
+    std::string error;
+};
+
+int64_t readCore(exr_const_context_t, void* user, void* buffer, uint64_t size, uint64_t offset,
+                 exr_stream_error_func_ptr_t) {
+    const std::string& bytes = static_cast<CoreSource*>(user)->bytes;
+    if (offset >= bytes.size()) return 0;
+    const uint64_t n = std::min<uint64_t>(size, bytes.size() - offset);
+    std::memcpy(buffer, bytes.data() + offset, n);
+    return int64_t(n);
+}
+
+int64_t sizeOfCore(exr_const_context_t, void* user) {
+    return int64_t(static_cast<CoreSource*>(user)->bytes.size());
+}
+
+void keepCoreError(exr_const_context_t context, exr_result_t, const char* message) {
+    void* user = nullptr;
+    if (exr_get_user_data(context, &user) == EXR_ERR_SUCCESS && user) {
+        std::string& error = static_cast<CoreSource*>(user)->error;
+        if (error.empty()) error = message;
+    }
+}
+
+void checkHeaderWithCore(const std::string& bytes, const std::string& path) {
+    CoreSource source{bytes, {}};
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.user_data = &source;
+    init.read_fn = readCore;
+    init.size_fn = sizeOfCore;
+    init.error_handler_fn = keepCoreError;
+    init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;  // as the C++ reader: names of at most 31 characters
+    init.max_image_width = init.max_tile_width = kMaxResolution;
+    init.max_image_height = init.max_tile_height = 3 * kMaxResolution;
+    exr_context_t context = nullptr;
+    const exr_result_t result = exr_start_read(&context, path.c_str(), &init);
+    exr_finish(&context);
+    if (result != EXR_ERR_SUCCESS) {
+        if (source.error.empty()) source.error = exr_get_default_error_message(result);
+        throw InputError(path, 0, "corrupt or truncated OpenEXR file: " + source.error);
+    }
+}
+
 // Runs read(file, dump header) on the parsed bytes; every failure becomes an InputError naming `path`.
 template <class Read>
 auto parseDump(const std::string& bytes, const std::string& path, Read&& read) {
     if (bytes.size() < 4 || !Imf::isImfMagic(bytes.data()))
         throw InputError(path, 0, "not an OpenEXR file (it does not start with the EXR magic number 76 2f 31 01)");
+    checkHeaderWithCore(bytes, path);
     try {
         Imf::StdISStream stream;
         stream.str(bytes);
