@@ -5,7 +5,3 @@ target_compile_options(ff_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -
 if(FF_WARNINGS_AS_ERRORS)
   target_compile_options(ff_warnings INTERFACE -Werror)
 endif()
-if(FF_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
-endif()

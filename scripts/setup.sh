@@ -12,6 +12,7 @@ packages=(
   libopenexr-dev openexr                         # EXR item-buffer dumps (and exrheader for people)
   libembree-dev                                  # Embree 3 ray casting (Monte Carlo, visibility)
   gnuplot-nox                                    # accuracy study plots (pngcairo, svg terminals)
+  clang libclang-rt-dev                          # fuzz build (scripts/fuzz.sh): libFuzzer, ASan, UBSan runtimes
 )
 
 missing=()

@@ -9,6 +9,16 @@ target_include_directories(ff_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ff_core PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads quadmath
   PRIVATE ff_warnings)
 target_compile_definitions(ff_core PUBLIC FF_VERSION="${PROJECT_VERSION}")
+# quadmath.h lives in GCC's own include folder, which clang (the fuzz build) does not search; after
+# every other folder, so clang's own intrinsics headers still win.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  execute_process(COMMAND gcc -print-file-name=include OUTPUT_VARIABLE FF_GCC_INCLUDE
+    OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT EXISTS ${FF_GCC_INCLUDE}/quadmath.h)
+    message(FATAL_ERROR "quadmath.h not found in GCC's include folder '${FF_GCC_INCLUDE}' (gcc, libgcc-12-dev)")
+  endif()
+  target_compile_options(ff_core PUBLIC -idirafter ${FF_GCC_INCLUDE})
+endif()
 
 # ff::itembuffer: item-buffer layouts, delta form-factor tables, reduction and the CPU reference
 # rasterizer. No GL: the GL renderers fill its buffers, everything else reads them.

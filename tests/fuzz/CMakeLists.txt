@@ -1,0 +1,20 @@
+# libFuzzer targets, one per reader (FF_FUZZ=ON, clang; scripts/fuzz.sh builds and runs them). Seed
+# corpora are in corpus/<reader>/.
+function(ff_add_fuzz_target name source)  # extra arguments: the libraries the reader needs
+  add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${ARGN} ff_warnings)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(ff_fuzz ${name})
+endfunction()
+
+add_custom_target(ff_fuzz)
+ff_add_fuzz_target(ff_fuzz_obj obj_fuzz.cpp ff::core)
+ff_add_fuzz_target(ff_fuzz_vs3 vs3_fuzz.cpp ff::core)
+# The STL reader is being written on another branch: its target builds once src/io/stl_reader.cpp exists.
+if(EXISTS ${PROJECT_SOURCE_DIR}/src/io/stl_reader.cpp)
+  ff_add_fuzz_target(ff_fuzz_stl stl_fuzz.cpp ff::core)
+endif()
+if(FF_WITH_EXR)
+  ff_add_fuzz_target(ff_fuzz_exr exr_fuzz.cpp ff::exr)
+endif()
