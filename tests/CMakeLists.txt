@@ -12,7 +12,7 @@ function(ff_add_test_suite name dir)  # extra arguments: more libraries to link
     FF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FF_FORMFACTOR_EXE="$<TARGET_FILE:formfactor>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})  # ctest -L ff_io_tests
 endfunction()
 
 ff_add_test_suite(ff_core_tests core)
