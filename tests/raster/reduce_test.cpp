@@ -12,6 +12,8 @@
 #include <random>
 #include <vector>
 
+#include "support/test_support.h"
+
 namespace ff {
 namespace {
 
@@ -112,7 +114,7 @@ TEST(ReduceItemBuffer, Speed) {
         }
         const double nsPerPixel = best * 1e9 / static_cast<double>(ids.size());
         std::printf("reduce N=1024, mean run %g: %.2f ns/pixel\n", meanRun, nsPerPixel);
-        EXPECT_LT(nsPerPixel, 20.0);
+        if (!test::kSanitized) EXPECT_LT(nsPerPixel, 20.0);
     }
 }
 

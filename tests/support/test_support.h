@@ -4,6 +4,14 @@
 
 namespace ff::test {
 
+// True in an ASan build (scripts/sanitize.sh): the few tests that bound a time keep only their
+// printout there, since instrumented loads and stores run several times slower.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitized = true;
+#else
+inline constexpr bool kSanitized = false;
+#endif
+
 // |a - b| / |b|, or |a - b| when b == 0.
 double relativeError(double a, double b);
 
