@@ -252,7 +252,9 @@ TEST(ExactTable, BuildsLargeTablesQuickly) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("exact hemicube N=1024 built in %.3f s\n", seconds);
     EXPECT_EQ(t.weights.size(), 1024u * 3072u);
-    if (!test::kSanitized) EXPECT_LT(seconds, 2.0);
+    if (!test::kSanitized) {
+        EXPECT_LT(seconds, 2.0);
+    }
 }
 
 }  // namespace

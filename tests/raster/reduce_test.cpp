@@ -114,7 +114,9 @@ TEST(ReduceItemBuffer, Speed) {
         }
         const double nsPerPixel = best * 1e9 / static_cast<double>(ids.size());
         std::printf("reduce N=1024, mean run %g: %.2f ns/pixel\n", meanRun, nsPerPixel);
-        if (!test::kSanitized) EXPECT_LT(nsPerPixel, 20.0);
+        if (!test::kSanitized) {
+            EXPECT_LT(nsPerPixel, 20.0);
+        }
     }
 }
 
