@@ -1,13 +1,16 @@
-// Item-buffer throughput and accuracy (issue 3). Not a test: nothing here asserts a time.
+// Item-buffer throughput and accuracy. Not a test: nothing here asserts a time.
 //   ff_bench_hemicube throughput [out.csv]   hemicubes/s at N = 64..512 for ~12, ~1,000 and ~100,000
 //                                            triangles, with the split draw / readback / reduction
 //   ff_bench_hemicube error [out.csv]        max |F - exact| against N for hemicube and plane on three
 //                                            unoccluded configurations, with the time per row
 //   ff_bench_hemicube extent [out.csv]       the single plane's worst error over four configurations
 //                                            against its half-width a (how the default a was chosen)
+//   ff_bench_hemicube tables [out.csv]       exact delta-form-factor table build time per N, and the
+//                                            CPU reduction's ns/pixel at N = 1024 (no GL)
 // Backend: FF_BENCH_BACKEND=egl|osmesa (default egl). One GL thread.
 #include <malloc.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -190,6 +193,41 @@ int extent(int argc, char** argv) {
     return 0;
 }
 
+// The delta form-factor tables (exact rule) and the CPU reduction, without GL: build seconds per N, and
+// nanoseconds per pixel of reduceItemBuffer at N = 1024 for mean runs of 1 (every pixel a new ID) and
+// 64 (a typical scene).
+int tables(int argc, char** argv) {
+    FILE* f = openOut(argc, argv, "bench/results/delta_tables.csv");
+    emit(f, "what,N,mean_run,seconds,ns_per_pixel\n");
+    for (int res : {128, 512, 1024}) {
+        const auto t0 = Clock::now();
+        const DeltaFormFactorTable t = DeltaFormFactorTable::build(ItemBufferLayout::hemicube(res), DeltaRule::Exact);
+        const double seconds = since(t0);
+        emit(f, "table_build,%d,,%.4f,%.3f\n", res, seconds, 1e9 * seconds / double(t.weights.size()));
+    }
+    const DeltaFormFactorTable& t = cachedTable(ItemBufferLayout::hemicube(1024), DeltaRule::Exact);
+    std::mt19937_64 random(99);
+    for (const double meanRun : {1.0, 64.0}) {
+        std::vector<uint32_t> ids(t.weights.size());
+        std::geometric_distribution<int> runLength(1.0 / meanRun);
+        std::uniform_int_distribution<uint32_t> patch(0, 4999);
+        for (size_t k = 0; k < ids.size();) {
+            const uint32_t id = patch(random);
+            for (int r = runLength(random) + 1; r > 0 && k < ids.size(); --r) ids[k++] = id;
+        }
+        std::vector<double> row(5000, 0.0);
+        double best = 1e9;
+        for (int rep = 0; rep < 5; ++rep) {
+            const auto t0 = Clock::now();
+            reduceItemBuffer(ids, t, row);
+            best = std::min(best, since(t0));
+        }
+        emit(f, "reduce,1024,%g,%.5f,%.3f\n", meanRun, best, 1e9 * best / double(ids.size()));
+    }
+    if (f) std::fclose(f);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -201,10 +239,11 @@ int main(int argc, char** argv) {
         if (what == "throughput") return throughput(argc, argv);
         if (what == "error") return error(argc, argv);
         if (what == "extent") return extent(argc, argv);
+        if (what == "tables") return tables(argc, argv);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ff_bench_hemicube: %s\n", e.what());
         return 2;
     }
-    std::fprintf(stderr, "usage: ff_bench_hemicube throughput|error|extent [out.csv]\n");
+    std::fprintf(stderr, "usage: ff_bench_hemicube throughput|error|extent|tables [out.csv]\n");
     return 2;
 }
