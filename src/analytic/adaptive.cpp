@@ -1215,8 +1215,8 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
         const double target = share[k] * tolerance * std::min(p[i].area, p[j].area);
         thread_local Refinement refinement;
         // A repaired pair (its share cut) is the hard kind: it gets the event cuts and rules from order
-        // 2, whose convergence between the cuts pays for the cells (12×12 cube + box at 1e-4: 0.74 s
-        // -> 0.70 s; furnished room 1.9 s -> 1.4 s, no pair left unconverged).
+        // 2, whose convergence between the cuts pays for the cells (on the furnished room it leaves no
+        // pair unconverged).
         const bool repair = share[k] < kObstructedShare;
         const PairOutcome out =
             obstructedPair(ctx, i, j, unobstructedOf[k], target, candidates, scratch, row, refinement,

@@ -180,8 +180,7 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
     const auto t1 = Clock::now();
     const AutoPlan& plan = result.plan;
     // Threads as the methods' own runs take them (each splits its work by its size): one thread forced
-    // on small plans cost more than it saved where the second core is free (adaptive on cube?n=2 at
-    // 1e-2: 0.75 ms on one thread, 0.49 ms on two, this machine at load 1.3). Results do not depend on it.
+    // on small plans costs more than it saves where a second core is free. Results do not depend on it.
     const int threads = options.threads;
     const std::string& method = plan.occluded.method;
     Matrix f(n);

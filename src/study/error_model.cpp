@@ -338,7 +338,7 @@ SceneFeatures sceneFeatures(const Scene& scene, bool contourClasses) {
     for (const Patch& q : p) f.triangles += q.vertices.size() - 2;
     bool checked = false;
     f.mayOcclude = sceneMayOcclude(scene, &checked);
-    // Once per patch, not per pair (the pair loops are O(n²): 32×32 tiles over a receiver, 39 -> 9 ms).
+    // Once per patch, not per pair: the pair loops are O(n²).
     std::vector<double> largest(n);
     for (size_t i = 0; i < n; ++i) largest[i] = largestCoordinate(p[i].vertices);
     f.contourClasses = contourClasses || f.mayOcclude;

@@ -15,10 +15,8 @@
 //     stated bounds meet, and the error the study measured at t (max over the suite's occluded scenes,
 //     or over the others for a scene with no flagged pair, the reference's error added): its stated bound is an
 //     estimate that the occluded Cornell box exceeds (an entry 1.3e-3 off at bounds of 2.6e-5, at every tolerance from
-//     1e-3 to 1e-4), so the measurement, not the bound, sets the margin. Where that asks for t < T, adaptive runs at T
-//     first and keeps it if every pair converged and the bound is within T (measured there: error ≤ 0.1 of the bound on
-//     the blocker, ≤ 0.51 where nothing occludes; the Cornell box, the one scene whose bound failed, is also the one
-//     with unconverged pairs at every tolerance), else runs at t.
+//     1e-3 to 1e-4), so the measurement, not the bound, sets the margin. auto runs adaptive once, at the
+//     loosest measured run tolerance (1e-1 … 1e-6, at most 10 T) whose measured error, doubled, is within T.
 // Cost (seconds on the 2-core build machine, all threads): per pair for exact (near and far pairs
 // apart) and per point evaluation for contour, per receiver for the point methods (a + b·N², a + b·rays),
 // per ray for contour+visibility, per pair and per flagged pair for adaptive (by tolerance), plus the
