@@ -118,6 +118,11 @@ nlohmann::json sceneJson(const Scene& scene) {
             {"total_area", area}};
 }
 
+// What the reader changed or dropped, and what coincident geometry it found, on stderr.
+void printReaderWarnings(const Scene& scene) {
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
 // What core/coincidence.h found and did, for the report.
 nlohmann::json coincidenceJson(const Scene& scene) {
     const CoincidenceSummary& c = scene.coincidence;
@@ -659,6 +664,7 @@ int runPoint(const PointArgs& a) {
     const auto [at, n] = parsePointReceiver(a.at, a.normal);
     checkErrorOutput(a.method, a.rays);
     const Scene scene = loadScene(a.scene);
+    printReaderWarnings(scene);
     const Vec3 p = at - scene.origin;
     std::vector<double> row;
     row.reserve(scene.patches.size());
@@ -712,6 +718,7 @@ int runDump(const DumpArgs& a) {
     if (ext != ".exr" && ext != ".EXR") throw InputError(a.output, 0, "the dump is OpenEXR: --output must end in .exr");
 #if defined(FF_WITH_GL) && defined(FF_WITH_EXR)
     const Scene scene = loadScene(a.scene);
+    printReaderWarnings(scene);
     ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
     ItemBufferDump dump;
     estimator.setDumpSink({}, [&](ItemBufferDump& d) {
@@ -747,6 +754,7 @@ int runReduce(const ReduceArgs& a) {
     const ItemBufferDump dump = readItemBufferExr(a.input);
     if (!a.scene.empty()) {
         const Scene scene = loadScene(a.scene);
+        printReaderWarnings(scene);
         const std::string hash = sceneHashString(scene);
         if (hash != dump.sceneHash || scene.patches.size() != dump.patchCount) {
             throw InputError(a.input, 0,
