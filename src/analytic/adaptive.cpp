@@ -1109,7 +1109,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     const auto t0 = std::chrono::steady_clock::now();
     const double tolerance = options.tolerance;
     if (!(tolerance >= 1e-13 && tolerance <= 0.1))
-        throw InputError("--tolerance", 0, "must lie in [1e-13, 0.1] (an absolute bound on each F_ij)");
+        throw InputError::ofParameter("tolerance", "must lie in [1e-13, 0.1] (an absolute bound on each F_ij)");
     const size_t n = scene.patches.size();
     const auto& p = scene.patches;
     AdaptiveResult result;

@@ -118,6 +118,18 @@ nlohmann::json sceneJson(const Scene& scene) {
             {"total_area", area}};
 }
 
+// A library error about a value names its meaning; the message names the flag that set it.
+std::string withFlag(const InputError& e) {
+    static const std::pair<const char*, const char*> kFlags[] = {
+        {"tolerance", "--tolerance"},       {"resolution", "--resolution"},   {"plane half-width", "--plane-extent"},
+        {"GL backend", "--backend"},        {"receiver rule", "--receivers"}, {"dump directory", "--dump-item-buffers"},
+        {"suite", "--suite"},               {"output directory", "--output"}};
+    if (e.parameter().empty()) return e.what();
+    for (const auto& [meaning, flag] : kFlags)
+        if (e.parameter() == meaning) return std::string(flag) + ": " + e.message();
+    return e.what();
+}
+
 // What the reader changed or dropped, and what coincident geometry it found, on stderr.
 void printReaderWarnings(const Scene& scene) {
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -1163,7 +1175,7 @@ int run(int argc, char** argv) {
         if (v3->parsed()) return runView3D(view3d);
         return runScenes();
     } catch (const InputError& e) {
-        std::fprintf(stderr, "formfactor: error: %s\n", e.what());
+        std::fprintf(stderr, "formfactor: error: %s\n", withFlag(e).c_str());
         return 2;
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "formfactor: error: out of memory\n");

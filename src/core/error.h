@@ -16,10 +16,18 @@ public:
         : std::runtime_error(format(file, line, message)), file_(std::move(file)), line_(line),
           message_(message) {}
     explicit InputError(const std::string& message) : InputError("", 0, message) {}
+    // Bad input that is a value the caller chose, named by its meaning ("tolerance", "receiver rule"):
+    // library code says what the value means, the CLI maps the meaning to its flag (cli/commands.cpp).
+    static InputError ofParameter(const std::string& parameter, const std::string& message) {
+        InputError e(parameter, 0, message);
+        e.parameter_ = parameter;
+        return e;
+    }
 
     const std::string& file() const { return file_; }
     int line() const { return line_; }
     const std::string& message() const { return message_; }
+    const std::string& parameter() const { return parameter_; }  // empty unless ofParameter
 
 private:
     static std::string format(const std::string& file, int line, const std::string& message) {
@@ -35,6 +43,7 @@ private:
     std::string file_;
     int line_;
     std::string message_;
+    std::string parameter_;
 };
 
 namespace detail {

@@ -34,10 +34,10 @@ ReceiverRule parseReceiverRule(const std::string& text) {
             used = 0;
         }
         if (used == 0 || used != text.size() - 6 || k < 1 || k > 16)
-            throw InputError("--receivers", 0, "gauss:K needs an integer K from 1 to 16, got '" + text + "'");
+            throw InputError::ofParameter("receiver rule", "gauss:K needs an integer K from 1 to 16, got '" + text + "'");
         r.order = k;
     } else {
-        throw InputError("--receivers", 0, "expected vertices, centroid or gauss:K, got '" + text + "'");
+        throw InputError::ofParameter("receiver rule", "expected vertices, centroid or gauss:K, got '" + text + "'");
     }
     return r;
 }

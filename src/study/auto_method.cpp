@@ -130,7 +130,7 @@ void analyticPairs(const Scene& scene, const SceneFeatures& features, const Auto
 
 AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
     if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance))
-        throw InputError("--tolerance", 0, "expected a positive number, the max error asked of each entry");
+        throw InputError::ofParameter("tolerance", "expected a positive number, the max error asked of each entry");
     if (!options.receivers.empty()) parseReceiverRule(options.receivers);  // names --receivers when bad
     const auto t0 = Clock::now();
     // Where nothing can occlude, first without the per-pair contour classes (adaptive's plan needs

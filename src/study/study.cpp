@@ -707,7 +707,7 @@ std::vector<std::string> studySuiteScenes(const std::string& suite) {
     std::string message = "expected quick, default, stiff or all, got '";
     message += suite;
     message += "'";
-    throw InputError("--suite", 0, message);
+    throw InputError::ofParameter("suite", message);
 }
 
 StudyResult runStudy(const StudyOptions& options) {
@@ -725,7 +725,7 @@ StudyResult runStudy(const StudyOptions& options) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) {
-        throw InputError("--output", 0, "cannot create the directory '" + options.outputDir + "': " + ec.message());
+        throw InputError::ofParameter("output directory", "cannot create the directory '" + options.outputDir + "': " + ec.message());
     }
     // Fail before the work, not after it.
     writeFileAtomically((dir / "study.csv").string(), "");

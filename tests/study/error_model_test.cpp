@@ -270,7 +270,9 @@ TEST(ErrorModel, BadToleranceIsAnInputError) {
             computeAuto(s, o);
             FAIL() << t << " accepted";
         } catch (const InputError& e) {
-            EXPECT_NE(std::string(e.what()).find("--tolerance"), std::string::npos) << e.what();
+            // Named by its meaning; the CLI adds the flag (tests/cli).
+            EXPECT_EQ(e.parameter(), "tolerance") << e.what();
+            EXPECT_NE(e.message().find("expected a positive number"), std::string::npos) << e.what();
         }
     }
 }

@@ -208,7 +208,7 @@ TEST(Study, BadSuiteIsAnInputError) {
         studySuiteScenes("huge");
         FAIL() << "no throw";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("--suite"), std::string::npos) << e.what();
+        EXPECT_EQ(e.parameter(), "suite") << e.what();  // the CLI names it --suite (tests/cli)
     }
 }
 

@@ -386,7 +386,7 @@ std::vector<float> readItemBufferDffChannel(const std::string& path) {
 }
 
 void prepareDumpDirectory(const std::string& dir) {
-    if (dir.empty()) throw InputError("--dump-item-buffers", 0, "needs a directory");
+    if (dir.empty()) throw InputError::ofParameter("dump directory", "needs a directory");
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw InputError(dir, 0, "cannot create the dump directory: " + ec.message());

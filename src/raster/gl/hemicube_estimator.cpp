@@ -12,9 +12,9 @@ namespace {
 
 ItemBufferLayout layoutFor(const ProjectionOptions& o) {
     if (o.resolution < 2 || o.resolution % 2 != 0 || o.resolution > 4096)
-        throw InputError("--resolution", 0, "N must be an even integer from 2 to 4096, got " + std::to_string(o.resolution));
+        throw InputError::ofParameter("resolution", "N must be an even integer from 2 to 4096, got " + std::to_string(o.resolution));
     if (o.method == ProjectionMethod::Plane && !(o.planeHalfWidth > 0.0 && o.planeHalfWidth <= 1e3))
-        throw InputError("--plane-extent", 0, "the plane's half-width must be in (0, 1000]");
+        throw InputError::ofParameter("plane half-width", "the plane's half-width must be in (0, 1000]");
     return o.method == ProjectionMethod::Hemicube ? ItemBufferLayout::hemicube(o.resolution)
                                                   : ItemBufferLayout::plane(o.resolution, o.planeHalfWidth);
 }

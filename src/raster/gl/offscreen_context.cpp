@@ -27,7 +27,7 @@ GlBackend parseGlBackend(const std::string& name) {
     if (name == "auto") return GlBackend::Auto;
     if (name == "egl") return GlBackend::Egl;
     if (name == "osmesa") return GlBackend::OsMesa;
-    throw InputError("--backend", 0, "unknown backend '" + name + "' (expected auto, egl or osmesa)");
+    throw InputError::ofParameter("GL backend", "unknown backend '" + name + "' (expected auto, egl or osmesa)");
 }
 
 void OffscreenContext::initGl(gl::ProcLoader loader, void* user) {
@@ -63,7 +63,7 @@ std::unique_ptr<OffscreenContext> createOffscreenContext(GlBackend backend) {
             why += std::string(why.empty() ? "" : "; ") + "OSMesa: " + e.what();
         }
     }
-    throw InputError("--backend", 0,
+    throw InputError::ofParameter("GL backend",
                      "no headless OpenGL 3.3 core context could be created (" + why +
                          "). Install Mesa (scripts/setup.sh does) or use an analytic --method.");
 }
