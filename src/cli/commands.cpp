@@ -157,7 +157,6 @@ std::string coincidenceLine(const Scene& scene) {
     return s;
 }
 
-
 // Options of the item-buffer methods, shared by compute and point.
 struct ProjectionArgs {
     int resolution = 128;
@@ -537,7 +536,7 @@ int runCompute(const ComputeArgs& a) {
         const Matrix written = sparse ? groupMatrix(*sparse, areas, group, scene.surfaces.size())
                                       : groupMatrix(f, areas, group, scene.surfaces.size());
         writtenAreas.assign(scene.surfaces.size(), 0.0);
-        for (const Patch& p : scene.patches) writtenAreas[size_t(p.surface)] += p.area;
+        for (size_t i = 0; i < scene.patches.size(); ++i) writtenAreas[size_t(scene.patches[i].surface)] += areas[i];
         emissivities.clear();  // per surface label there is no one emissivity: the View3D file gets the default
         if (!a.output.empty()) writeMatrix(a.output, written, outputFormat, writtenAreas, emissivities);
     } else if (!a.output.empty()) {

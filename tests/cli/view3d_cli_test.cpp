@@ -111,6 +111,11 @@ TEST_F(View3DCli, ComputeOnVs3WithView3DFormat) {
     // are its net part's (core/coincidence.h), as in `formfactor view3d`.
     ASSERT_EQ(f.f.n, 3u);
     EXPECT_EQ(f.area, (std::vector<double>{2.0, 1.5, 0.5}));
+    // Per surface (one patch each here) the areas are the same net ones.
+    const auto g = ff("compute " + kVs3 + "/window.vs3 --quiet --by-surface --output " + path("G.out") +
+                      " --output-format view3d");
+    ASSERT_EQ(g.exitCode, 0) << g.err;
+    EXPECT_EQ(readView3DFile(path("G.out")).area, f.area);
     EXPECT_EQ(f.emissivity, (std::vector<double>{0.9, 0.9, 0.8}));
     EXPECT_EQ(f.encl, 0);
     // Without --output-format an unknown extension is refused before any work, naming the option.
