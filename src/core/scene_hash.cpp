@@ -40,10 +40,21 @@ uint64_t sceneHash(const Scene& scene) {
     return h.value();
 }
 
-std::string sceneHashString(const Scene& scene) {
+namespace {
+std::string hashText(uint64_t h) {
     char text[32];
-    std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(sceneHash(scene)));
+    std::snprintf(text, sizeof text, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
     return text;
+}
+}  // namespace
+
+std::string sceneHashString(const Scene& scene) { return hashText(sceneHash(scene)); }
+
+std::string matrixHashString(const Matrix& f) {
+    Fnv1a64 h;
+    h.add(uint64_t(f.n));
+    for (double x : f.values) h.add(std::bit_cast<uint64_t>(x));
+    return hashText(h.value());
 }
 
 }  // namespace ff

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/matrix.h"
 #include "core/scene.h"
 
 namespace ff {
@@ -15,5 +16,9 @@ namespace ff {
 uint64_t sceneHash(const Scene& scene);
 // "fnv1a64:" and 16 lower-case hex digits.
 std::string sceneHashString(const Scene& scene);
+
+// FNV-1a (64 bit) over the matrix's size and its entries' exact bits, row by row (-0 and +0 differ):
+// equal strings mean bit-identical matrices. "fnv1a64:" and 16 lower-case hex digits.
+std::string matrixHashString(const Matrix& f);
 
 }  // namespace ff

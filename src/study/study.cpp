@@ -24,6 +24,7 @@
 #include "core/matrix.h"
 #include "core/receivers.h"
 #include "core/row_estimator.h"
+#include "core/scene_hash.h"
 #include "io/scene_loader.h"
 #include "study/auto_method.h"
 #include "study/error_model.h"
@@ -825,6 +826,7 @@ StudyResult runStudy(const StudyOptions& options) {
             run.scene = spec;
             run.referenceError = reference.statedError;
             measure(run, f, truth, areas);
+            run.matrixHash = matrixHashString(f);
             run.warnings.clear();
             for (const std::string& w : methodWarnings) run.warnings = joinWarnings(run.warnings, w);
             run.warnings = joinWarnings(run.warnings, selfWarnings(f, areas, closed));
@@ -978,6 +980,8 @@ StudyResult runStudy(const StudyOptions& options) {
                     const MalleyRowEstimator estimator(rays, mo);
                     const auto t0 = Clock::now();
                     const Matrix f = assembleMonteCarlo(scene, receivers, estimator, 0).f;
+                    if (!run.matrixHash.empty()) run.matrixHash.push_back('+');
+                    run.matrixHash.append(matrixHashString(f));
                     seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
                     StudyRun one = run;
                     measure(one, f, truth, areas);
@@ -1149,7 +1153,8 @@ StudyResult runStudy(const StudyOptions& options) {
                         {"receiver_rms_error", r.receiverRmsError},
                         {"reference_error", r.referenceError},
                         {"warnings", r.warnings},
-                        {"note", r.note}});
+                        {"note", r.note},
+                        {"matrix_hash", r.matrixHash}});
     }
     j["runs"] = runs;
     writeFileAtomically((dir / "study.json").string(), j.dump(2) + "\n");

@@ -43,6 +43,9 @@ struct StudyRun {
     // "; "-separated, "" when none.
     std::string warnings;
     std::string note;  // auto: what it chose; adaptive: the bound it stated; else ""
+    // matrixHashString of the run's matrix (montecarlo: of its seeds' hashes, "+"-joined): equal hashes
+    // mean bit-identical matrices, so a change to the code can show it left every result as it was.
+    std::string matrixHash;
 };
 
 // The reference of one scene: the exact matrix where nothing can occlude, else exact minus the hidden
