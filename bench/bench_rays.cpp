@@ -19,7 +19,7 @@
 #include "core/builtin_scenes.h"
 #include "core/receivers.h"
 #include "core/sampling.h"
-#include "mc/malley.h"
+#include "rays/malley.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
 #endif

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Fits auto's error and cost model (src/study/error_model.h) and writes src/study/error_model_fit.h.
+"""Fits auto's error and cost model (src/auto/error_model.h) and writes src/auto/error_model_fit.h.
 
     ./build/src/formfactor study --suite default --output study-results
-    python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/study/error_model_fit.h
+    python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/auto/error_model_fit.h
 
 From the study (DIR/study.csv and DIR/study.json): the receiver rule's error where patches may hide one
 another, each point method's excess over that floor, contour+visibility's and adaptive's error, and every cost. From
@@ -201,9 +201,9 @@ def main():
                      for g in (0.01, 0.03, 0.1, 0.3, 1, 2, 4)]
 
     o = []
-    o.append("// auto's measured error and cost tables (study/error_model.h). Generated, do not edit: refit with")
+    o.append("// auto's measured error and cost tables (auto/error_model.h). Generated, do not edit: refit with")
     o.append("//   ./build/src/formfactor study --suite default --output study-results")
-    o.append("//   python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/study/error_model_fit.h")
+    o.append("//   python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/auto/error_model_fit.h")
     o.append("// Fitted %s from the %s suite (%d runs, formfactor %s) on the 2-core build machine (Release," %
              (date.today().isoformat(), meta["suite"], len(runs), meta["formfactor_version"]))
     o.append("// llvmpipe); costs are seconds there with all threads. Errors are max |F - F_reference| per entry.")

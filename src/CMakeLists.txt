@@ -1,14 +1,39 @@
-# ff::core: scene, geometry, analytic kernels, quadrature, assembly, readers and writers. No GL, no EXR.
-file(GLOB FF_CORE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/analytic/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp)
-add_library(ff_core STATIC ${FF_CORE_SOURCES})
-add_library(ff::core ALIAS ff_core)
+# One static library per layer, each linking only the layers below it (README "Architecture"):
+#   cli                                   formfactor: options -> method -> sinks -> writers
+#   study                                 the accuracy study
+#   methods                               every method by name (MethodSpec -> MatrixMethod)
+#   auto · view3d                         auto's plan and error model; View3D's pipeline on a .vs3 model
+#   io · exr                              scene readers and matrix writers; item-buffer dumps (OpenEXR)
+#   analytic · raster · raster_gl · rays  the methods' kernels: pair integrals; item buffers without GL
+#                                         and their GL renderer; Embree ray casting (on analytic)
+#   core                                  geometry, scene, receivers, quadrature, matrices, sinks
+# cmake/FFCheckLayers.cmake fails the build when a file includes a header across a forbidden seam.
+file(GLOB_RECURSE FF_ALL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(FF_LAYER_STAMP ${CMAKE_CURRENT_BINARY_DIR}/layer_check.stamp)
+add_custom_command(OUTPUT ${FF_LAYER_STAMP}
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR} -DSTAMP=${FF_LAYER_STAMP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/FFCheckLayers.cmake
+  DEPENDS ${FF_ALL_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/FFCheckLayers.cmake
+  COMMENT "Checking the layer rule of src/")
+add_custom_target(ff_layer_check DEPENDS ${FF_LAYER_STAMP})
+
+# ff_add_layer(<name> <folder> [libraries...]): ff_<name> (alias ff::<name>) from src/<folder>/*.cpp.
+function(ff_add_layer name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(ff_${name} STATIC ${sources})
+  add_library(ff::${name} ALIAS ff_${name})
+  target_link_libraries(ff_${name} PUBLIC ${ARGN} PRIVATE ff_warnings)
+  add_dependencies(ff_${name} ff_layer_check)
+endfunction()
+
+# core: no GL, no Embree, no files, no other layer.
+ff_add_layer(core core glm::glm nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(ff_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ff_core PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads quadmath
-  PRIVATE ff_warnings)
 target_compile_definitions(ff_core PUBLIC FF_VERSION="${PROJECT_VERSION}")
+
+# analytic: point-to-polygon and polygon-to-polygon integrals, the pair methods, adaptive, the
+# closed-form catalogue (quadmath).
+ff_add_layer(analytic analytic ff::core quadmath)
 # quadmath.h lives in GCC's own include folder, which clang (the fuzz build) does not search; after
 # every other folder, so clang's own intrinsics headers still win.
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -17,18 +42,18 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   if(NOT EXISTS ${FF_GCC_INCLUDE}/quadmath.h)
     message(FATAL_ERROR "quadmath.h not found in GCC's include folder '${FF_GCC_INCLUDE}' (gcc, libgcc-12-dev)")
   endif()
-  target_compile_options(ff_core PUBLIC -idirafter ${FF_GCC_INCLUDE})
+  target_compile_options(ff_analytic PUBLIC -idirafter ${FF_GCC_INCLUDE})
 endif()
 
-# ff::itembuffer: item-buffer layouts, delta form-factor tables, reduction and the CPU reference
-# rasterizer. No GL: the GL renderers fill its buffers, everything else reads them.
-file(GLOB FF_ITEMBUFFER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/raster/*.cpp)
-add_library(ff_itembuffer STATIC ${FF_ITEMBUFFER_SOURCES})
-add_library(ff::itembuffer ALIAS ff_itembuffer)
-target_link_libraries(ff_itembuffer PUBLIC ff::core PRIVATE ff_warnings)
+# raster: item-buffer layouts, delta form-factor tables, reduction and the CPU reference rasterizer.
+# No GL: the GL renderer fills its buffers, everything else reads them.
+ff_add_layer(raster raster ff::core)
 
-# ff::raster: headless GL (EGL, OSMesa, both opened at run time) and the item-buffer renderer. The
-# only target that includes GL headers; built when the headers are present (scripts/setup.sh installs them).
+# io: scene readers (OBJ, STL, .vs3, builtin) and matrix writers. Calls no method.
+ff_add_layer(io io ff::core)
+
+# raster_gl: headless GL (EGL, OSMesa, both opened at run time) and the item-buffer renderer. The only
+# target that includes GL headers; built when the headers are present (scripts/setup.sh installs them).
 include(EmbedShaders)
 find_path(FF_GLCOREARB_INCLUDE GL/glcorearb.h)
 find_path(FF_EGL_INCLUDE EGL/egl.h)
@@ -46,17 +71,14 @@ if(FF_WITH_GL)
     kItemBufferVert ${PROJECT_SOURCE_DIR}/shaders/item_buffer.vert
     kItemBufferFrag ${PROJECT_SOURCE_DIR}/shaders/item_buffer.frag
     kItemBufferCoincidentFrag ${PROJECT_SOURCE_DIR}/shaders/item_buffer_coincident.frag)
-  file(GLOB FF_RASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/raster/gl/*.cpp)
-  add_library(ff_raster STATIC ${FF_RASTER_SOURCES})
-  add_library(ff::raster ALIAS ff_raster)
-  target_include_directories(ff_raster PUBLIC ${FF_GLCOREARB_INCLUDE} ${FF_EGL_INCLUDE}
+  ff_add_layer(raster_gl raster/gl ff::raster ${CMAKE_DL_LIBS})
+  target_include_directories(ff_raster_gl PUBLIC ${FF_GLCOREARB_INCLUDE} ${FF_EGL_INCLUDE}
     PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  target_link_libraries(ff_raster PUBLIC ff::itembuffer ${CMAKE_DL_LIBS} PRIVATE ff_warnings)
-  target_compile_definitions(ff_raster PUBLIC FF_WITH_GL=1)
+  target_compile_definitions(ff_raster_gl PUBLIC FF_WITH_GL=1)
 endif()
 
-# ff::exr: item-buffer dumps as OpenEXR (io/exr). The only target that includes OpenEXR headers; needs
-# no GL. Built when Debian's libopenexr-dev is present (scripts/setup.sh installs it).
+# exr: item-buffer dumps as OpenEXR. The only target that includes OpenEXR headers; needs no GL.
+# Built when Debian's libopenexr-dev is present (scripts/setup.sh installs it).
 find_package(OpenEXR CONFIG QUIET)
 if(OpenEXR_FOUND)
   set(FF_WITH_EXR ON CACHE BOOL "Build the OpenEXR item-buffer dumps")
@@ -65,14 +87,13 @@ else()
   message(WARNING "OpenEXR not found: building without item-buffer dumps (dump, reduce, --dump-item-buffers)")
 endif()
 if(FF_WITH_EXR)
-  add_library(ff_exr STATIC ${CMAKE_CURRENT_SOURCE_DIR}/io/exr/item_buffer_exr.cpp)
-  add_library(ff::exr ALIAS ff_exr)
-  target_link_libraries(ff_exr PUBLIC ff::itembuffer PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRCore ff_warnings)
+  ff_add_layer(exr exr ff::raster ff::io)
+  target_link_libraries(ff_exr PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRCore)
   target_compile_definitions(ff_exr PUBLIC FF_WITH_EXR=1)
 endif()
 
-# ff::rays: Malley's method and visibility sampling, ray cast with Embree 3 (libembree-dev). Optional;
-# on when Embree is found. ff::core does not link it.
+# rays: Malley's method and contour+visibility, ray cast with Embree 3 (libembree-dev). Optional; on
+# when Embree is found.
 find_package(embree 3 CONFIG QUIET)
 if(embree_FOUND)
   set(FF_WITH_EMBREE ON CACHE BOOL "Build the ray-casting methods (Embree 3)")
@@ -84,35 +105,35 @@ if(FF_WITH_EMBREE AND NOT embree_FOUND)
   message(FATAL_ERROR "FF_WITH_EMBREE is ON but Embree 3 was not found (libembree-dev: scripts/setup.sh)")
 endif()
 if(FF_WITH_EMBREE)
-  file(GLOB FF_RAYS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mc/*.cpp)
-  add_library(ff_rays STATIC ${FF_RAYS_SOURCES})
-  add_library(ff::rays ALIAS ff_rays)
-  target_link_libraries(ff_rays PUBLIC ff::core PRIVATE embree ff_warnings)
+  ff_add_layer(rays rays ff::analytic)
+  target_link_libraries(ff_rays PRIVATE embree)
   target_compile_definitions(ff_rays PUBLIC FF_WITH_EMBREE=1)
 endif()
 
-# ff::study: the accuracy study (`formfactor study`), every method that is built against exact references.
-file(GLOB FF_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
-add_library(ff_study STATIC ${FF_STUDY_SOURCES})
-add_library(ff::study ALIAS ff_study)
-target_link_libraries(ff_study PUBLIC ff::core PRIVATE ff_warnings)
-# The stiff suite's OBJ scenes (data/*.obj), found here when not under the working directory.
-target_compile_definitions(ff_study PRIVATE FF_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# The optional method layers, for the layers above that drive every built method.
+set(FF_METHOD_LAYERS ff::analytic)
 if(FF_WITH_GL)
-  target_link_libraries(ff_study PUBLIC ff::raster)
+  list(APPEND FF_METHOD_LAYERS ff::raster_gl)
 endif()
 if(FF_WITH_EMBREE)
-  target_link_libraries(ff_study PUBLIC ff::rays)
+  list(APPEND FF_METHOD_LAYERS ff::rays)
 endif()
 
-add_executable(formfactor cli/main.cpp cli/commands.cpp)
-target_link_libraries(formfactor PRIVATE ff::core ff::itembuffer ff::study CLI11::CLI11 ff_warnings)
-if(FF_WITH_GL)
-  target_link_libraries(formfactor PRIVATE ff::raster)
-endif()
+# view3d: what View3D 3.2 does with a .vs3 model around the integration.
+ff_add_layer(view3d view3d ff::io ff::analytic)
+
+# auto: the error and cost model and `--method auto`, planned over every built method.
+ff_add_layer(auto auto ${FF_METHOD_LAYERS})
+
+# study: the accuracy study (`formfactor study`), every built method against exact references.
+ff_add_layer(study study ff::auto ff::io)
+# The stiff suite's OBJ scenes (data/*.obj), found here when not under the working directory.
+target_compile_definitions(ff_study PRIVATE FF_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(formfactor ${FF_CLI_SOURCES})
+target_link_libraries(formfactor PRIVATE ff::study ff::view3d ff::io CLI11::CLI11 ff_warnings)
 if(FF_WITH_EXR)
   target_link_libraries(formfactor PRIVATE ff::exr)
 endif()
-if(FF_WITH_EMBREE)
-  target_link_libraries(formfactor PRIVATE ff::rays)
-endif()
+add_dependencies(formfactor ff_layer_check)

@@ -29,20 +29,20 @@
 #include "core/scene_hash.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
-#include "io/view3d.h"
+#include "view3d/view3d.h"
 #include "io/vs3_reader.h"
 #include "io/vs3_writer.h"
-#include "study/auto_method.h"
+#include "auto/auto_method.h"
 #include "study/study.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
 #endif
 #ifdef FF_WITH_EXR
-#include "io/exr/item_buffer_exr.h"
+#include "exr/item_buffer_exr.h"
 #endif
 #ifdef FF_WITH_EMBREE
-#include "mc/malley.h"
-#include "mc/visibility.h"
+#include "rays/malley.h"
+#include "rays/visibility.h"
 #endif
 
 namespace ff::cli {

@@ -300,7 +300,7 @@ void buildHinge(const Params& p, Geometry& g) {
     g.polygon({kO, b * d, b * d + l * kX, l * kX}, g.surface("flap"));  // normal d × x = (0, s, -c)
 }
 
-// The occluded oracle (tests/mc/mc_scenes.h): the blocker's shadow on the target's plane, seen from a
+// The occluded oracle (tests/rays/mc_scenes.h): the blocker's shadow on the target's plane, seen from a
 // floor point x, is the square of centre x (1 - 2/z) and half-width 2h/z; while it lies inside the
 // target for every floor point, F(floor -> target) = F_unoccluded(floor -> target) - F(floor -> blocker)
 // exactly, so the whole matrix has a closed-form reference (the study's occluded reference is tested

@@ -2,7 +2,7 @@
 // tangent frame they are lifted into, and the seeded generator the estimators own.
 //   - Concentric disk map: Shirley & Chiu, "A Low Distortion Map Between Disk and Square" (JGT 1997).
 //   - Uniform disk lifted to the hemisphere = cosine-weighted directions: Malley (1988, MS thesis, Utah),
-//     the estimator of src/mc/malley.h.
+//     the estimator of src/rays/malley.h.
 //   - Jittered grid: cells visited in serpentine order, so consecutive cells (the pairs the collapsed-strata
 //     variance estimate uses) are always neighbours.
 // Double precision throughout: the ray layer converts to float only at Embree's interface.

@@ -1,6 +1,6 @@
 // One receiver's item buffer with everything needed to inspect it and to reduce it again without the
 // scene or GL: what `formfactor dump` and `compute --dump-item-buffers` write as OpenEXR
-// (io/exr/item_buffer_exr.h) and what `formfactor reduce` and the golden tests read back.
+// (exr/item_buffer_exr.h) and what `formfactor reduce` and the golden tests read back.
 #pragma once
 #include <cstdint>
 #include <string>

@@ -26,15 +26,15 @@
 #include "core/row_estimator.h"
 #include "core/scene_hash.h"
 #include "io/scene_loader.h"
-#include "study/auto_method.h"
-#include "study/error_model.h"
+#include "auto/auto_method.h"
+#include "auto/error_model.h"
 #include "study/occluded_reference.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
 #endif
 #ifdef FF_WITH_EMBREE
-#include "mc/malley.h"
-#include "mc/visibility.h"
+#include "rays/malley.h"
+#include "rays/visibility.h"
 #endif
 
 namespace ff {

@@ -14,7 +14,7 @@
 #include "core/builtin_scenes.h"
 #include "core/scene_hash.h"
 #include "exr/minimal_exr.h"
-#include "io/exr/item_buffer_exr.h"
+#include "exr/item_buffer_exr.h"
 #include "support/test_support.h"
 
 namespace ff {

@@ -16,7 +16,7 @@
 
 #include "core/error.h"
 #include "exr/minimal_exr.h"
-#include "io/exr/item_buffer_exr.h"
+#include "exr/item_buffer_exr.h"
 #include "raster/reduce.h"
 #include "support/test_support.h"
 

@@ -17,7 +17,7 @@
 #include "core/builtin_scenes.h"
 #include "core/error.h"
 #include "core/scene_hash.h"
-#include "io/exr/item_buffer_exr.h"
+#include "exr/item_buffer_exr.h"
 #include "raster/cpu_reference.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"

@@ -9,12 +9,9 @@ function(ff_add_fuzz_target name source)  # extra arguments: the libraries the r
 endfunction()
 
 add_custom_target(ff_fuzz)
-ff_add_fuzz_target(ff_fuzz_obj obj_fuzz.cpp ff::core)
-ff_add_fuzz_target(ff_fuzz_vs3 vs3_fuzz.cpp ff::core)
-# The STL reader is being written on another branch: its target builds once src/io/stl_reader.cpp exists.
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/io/stl_reader.cpp)
-  ff_add_fuzz_target(ff_fuzz_stl stl_fuzz.cpp ff::core)
-endif()
+ff_add_fuzz_target(ff_fuzz_obj obj_fuzz.cpp ff::io)
+ff_add_fuzz_target(ff_fuzz_vs3 vs3_fuzz.cpp ff::io)
+ff_add_fuzz_target(ff_fuzz_stl stl_fuzz.cpp ff::io)
 if(FF_WITH_EXR)
-  ff_add_fuzz_target(ff_fuzz_exr exr_fuzz.cpp ff::exr)
+  ff_add_fuzz_target(ff_fuzz_exr exr_fuzz.cpp ff::exr ff::io)
 endif()

@@ -1,7 +1,7 @@
-// libFuzzer target for the item-buffer dump reader (io/exr/item_buffer_exr.h), from memory. OpenEXR
+// libFuzzer target for the item-buffer dump reader (exr/item_buffer_exr.h), from memory. OpenEXR
 // itself is Debian's build, not instrumented: ASan sees its heap through malloc, not its reads.
 #include "fuzz/fuzz_support.h"
-#include "io/exr/item_buffer_exr.h"
+#include "exr/item_buffer_exr.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string bytes(ff::fuzz::bytesOf(data, size));

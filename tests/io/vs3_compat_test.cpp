@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "io/view3d.h"
+#include "view3d/view3d.h"
 #include "io/vs3_reader.h"
 #include "io/vs3_writer.h"
 

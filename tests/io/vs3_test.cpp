@@ -18,7 +18,7 @@
 #include "io/matrix_writer.h"
 #include "io/obj_reader.h"
 #include "io/scene_loader.h"
-#include "io/view3d.h"
+#include "view3d/view3d.h"
 #include "io/view3d_file.h"
 #include "io/vs3_reader.h"
 #include "io/vs3_writer.h"

@@ -1,4 +1,4 @@
-#include "mc/malley.h"
+#include "rays/malley.h"
 
 #include <algorithm>
 #include <cmath>

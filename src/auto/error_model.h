@@ -1,5 +1,5 @@
 // The study's error and cost model, and the choice `formfactor compute --method auto --tolerance T`
-// makes from it. GL-free and Embree-free: it only predicts; study/auto_method.h runs the choice.
+// makes from it. GL-free and Embree-free: it only predicts; auto/auto_method.h runs the choice.
 //
 // Error (max |F_ij - F_ij,true| over the entries a method computes), from tables measured by the study
 // (error_model.cpp says which run each came from and how to refit them):

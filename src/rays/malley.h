@@ -32,7 +32,7 @@
 #include "core/matrix.h"
 #include "core/receivers.h"
 #include "core/row_estimator.h"
-#include "mc/ray_scene.h"
+#include "rays/ray_scene.h"
 
 namespace ff {
 

@@ -1,6 +1,6 @@
 // contour+visibility: exact where nothing can occlude (bit for bit, no rays), the occluded oracle,
 // conservative culling, agreement with Monte Carlo on a room with blocks, thread independence.
-#include "mc/visibility.h"
+#include "rays/visibility.h"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +14,8 @@
 #include "core/polygon.h"
 #include "core/quadrature.h"
 #include "core/receivers.h"
-#include "mc/malley.h"
-#include "mc/mc_scenes.h"
+#include "rays/malley.h"
+#include "rays/mc_scenes.h"
 #include "raster/test_scenes.h"
 
 namespace ff {

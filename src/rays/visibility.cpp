@@ -1,4 +1,4 @@
-#include "mc/visibility.h"
+#include "rays/visibility.h"
 
 #include <atomic>
 #include <chrono>
@@ -9,7 +9,7 @@
 #include "analytic/pair_matrix.h"
 #include "core/error.h"
 #include "core/quadrature.h"
-#include "mc/ray_scene.h"
+#include "rays/ray_scene.h"
 
 namespace ff {
 

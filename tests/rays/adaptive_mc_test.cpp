@@ -11,8 +11,8 @@
 #include "core/builtin_scenes.h"
 #include "core/occlusion_culler.h"
 #include "core/receivers.h"
-#include "mc/malley.h"
-#include "mc/ray_scene.h"
+#include "rays/malley.h"
+#include "rays/ray_scene.h"
 
 namespace ff {
 namespace {

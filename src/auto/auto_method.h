@@ -1,4 +1,4 @@
-// `formfactor compute --method auto --tolerance T`: the matrix from the plan of study/error_model.h.
+// `formfactor compute --method auto --tolerance T`: the matrix from the plan of auto/error_model.h.
 // The pairs nothing can block (core/occlusion_culler.h) get exact or, where the model says it is
 // enough and cheaper, the contour rule of the order it names; the pairs some patch may block get the
 // cheapest visibility method predicted to meet T: hemicube, single plane or Monte Carlo on the rows
@@ -16,7 +16,7 @@
 
 #include "core/matrix.h"
 #include "core/scene.h"
-#include "study/error_model.h"
+#include "auto/error_model.h"
 
 namespace ff {
 

@@ -1,6 +1,6 @@
-// auto's error model and plan (study/error_model.h) and what computeAuto delivers: the promises the
+// auto's error model and plan (auto/error_model.h) and what computeAuto delivers: the promises the
 // model makes are checked against exact matrices on scenes its tables were not fitted on.
-#include "study/error_model.h"
+#include "auto/error_model.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include "core/builtin_scenes.h"
 #include "core/error.h"
 #include "core/occlusion_culler.h"
-#include "study/auto_method.h"
+#include "auto/auto_method.h"
 
 namespace ff {
 namespace {

@@ -1,6 +1,6 @@
 // The error and cost model of `auto`: see error_model.h. The measured tables are in
-// study/error_model_fit.h, written by scripts/fit_error_model.py (which also says how to refit them).
-#include "study/error_model.h"
+// auto/error_model_fit.h, written by scripts/fit_error_model.py (which also says how to refit them).
+#include "auto/error_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 #include "analytic/polygon_polygon.h"
 #include "core/occlusion_culler.h"
 #include "core/polygon.h"
-#include "study/error_model_fit.h"
+#include "auto/error_model_fit.h"
 
 namespace ff {
 

@@ -1,4 +1,4 @@
-#include "mc/ray_scene.h"
+#include "rays/ray_scene.h"
 
 #include <embree3/rtcore.h>
 

@@ -4,7 +4,7 @@
 // symmetric AF in float-rounded areas; we apply the same steps as explicit matrix products on the full
 // AF in double (header: the equivalences), and differ where View3D 3.2 slips (emissivities after
 // combination, row mode with masks), as stated in the header.
-#include "io/view3d.h"
+#include "view3d/view3d.h"
 
 #include <algorithm>
 #include <charconv>

@@ -1,6 +1,6 @@
-// auto's measured error and cost tables (study/error_model.h). Generated, do not edit: refit with
+// auto's measured error and cost tables (auto/error_model.h). Generated, do not edit: refit with
 //   ./build/src/formfactor study --suite default --output study-results
-//   python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/study/error_model_fit.h
+//   python3 scripts/fit_error_model.py study-results ./build/src/formfactor > src/auto/error_model_fit.h
 // Fitted 2026-12-20 from the default suite (520 runs, formfactor 0.1.0) on the 2-core build machine (Release,
 // llvmpipe); costs are seconds there with all threads. Errors are max |F - F_reference| per entry.
 #pragma once

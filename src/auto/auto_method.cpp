@@ -1,5 +1,5 @@
 // `--method auto`: see auto_method.h.
-#include "study/auto_method.h"
+#include "auto/auto_method.h"
 
 #include <algorithm>
 #include <atomic>
@@ -19,8 +19,8 @@
 #include "raster/gl/hemicube_estimator.h"
 #endif
 #ifdef FF_WITH_EMBREE
-#include "mc/malley.h"
-#include "mc/visibility.h"
+#include "rays/malley.h"
+#include "rays/visibility.h"
 #endif
 
 namespace ff {
@@ -290,7 +290,7 @@ nlohmann::json autoReport(const AutoResult& result) {
             {"warnings", result.warnings},
             {"seconds", {{"plan", result.planSeconds}, {"compute", result.computeSeconds}}},
             {"model",
-             "study/error_model.h; tables in study/error_model_fit.h, fitted from `formfactor study --suite "
+             "auto/error_model.h; tables in auto/error_model_fit.h, fitted from `formfactor study --suite "
              "default` by scripts/fit_error_model.py"}};
 }
 

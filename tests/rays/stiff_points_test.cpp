@@ -9,7 +9,7 @@
 
 #include "analytic/point_polygon.h"
 #include "core/builtin_scenes.h"
-#include "mc/malley.h"
+#include "rays/malley.h"
 #include "support/stiff_scenes.h"
 
 namespace ff {

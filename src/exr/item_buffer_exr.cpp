@@ -2,7 +2,7 @@
 // project's one file writer, and a file is checked (exists, EXR magic, then its header by OpenEXRCore)
 // before OpenEXR's C++ reader parses it, so each failure gets its own message. The only translation
 // unit that includes OpenEXR headers (STYLE.md).
-#include "io/exr/item_buffer_exr.h"
+#include "exr/item_buffer_exr.h"
 
 #include <ImfChannelList.h>
 #include <ImfDoubleAttribute.h>

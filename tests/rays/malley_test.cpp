@@ -1,6 +1,6 @@
 // Malley's method against closed forms on fixed seeds: entries within 4 stated standard errors, the
 // error law over a sweep of N, the occluded oracle, closure, and independence of the thread count.
-#include "mc/malley.h"
+#include "rays/malley.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "core/builtin_scenes.h"
 #include "core/receivers.h"
 #include "core/sampling.h"
-#include "mc/mc_scenes.h"
+#include "rays/mc_scenes.h"
 
 namespace ff {
 namespace {
