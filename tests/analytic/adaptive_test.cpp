@@ -20,46 +20,14 @@
 #include "core/polygon.h"
 #include "core/quadrature.h"
 #include "core/scene.h"
+#include "support/boxes.h"
 
 namespace ff {
 namespace {
 
-// Axis-aligned box [lo, hi]³ with k×k quads per face, normals inward (a room) or outward (a block).
-void addBox(SceneBuilder& b, const Vec3& lo, const Vec3& hi, int k, bool inward, const std::string& label) {
-    const int surface = b.surface(label);
-    for (int axis = 0; axis < 3; ++axis) {
-        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-        for (int side = 0; side < 2; ++side) {
-            // The face at lo (side 0) faces +axis from inside the box, the one at hi faces -axis.
-            const bool plusNormal = (side == 0) == inward;
-            for (int a = 0; a < k; ++a) {
-                for (int c = 0; c < k; ++c) {
-                    Vec3 corner[4];
-                    const double ua[4] = {double(a), double(a + 1), double(a + 1), double(a)};
-                    const double vc[4] = {double(c), double(c), double(c + 1), double(c + 1)};
-                    for (int m = 0; m < 4; ++m) {
-                        Vec3 x;
-                        x[axis] = side == 0 ? lo[axis] : hi[axis];
-                        x[u] = lo[u] + (hi[u] - lo[u]) * ua[m] / k;
-                        x[v] = lo[v] + (hi[v] - lo[v]) * vc[m] / k;
-                        corner[m] = x;
-                    }
-                    // (u, v) order has normal +axis; reverse for -axis.
-                    std::vector<int> ids;
-                    for (int m = 0; m < 4; ++m) ids.push_back(b.addVertex(corner[plusNormal ? m : 3 - m]));
-                    b.addPatch(ids, surface);
-                }
-            }
-        }
-    }
-}
-
-Scene roomWithBlock(int k, double side) {
-    SceneBuilder b("test:room-with-block");
-    addBox(b, Vec3(0.0), Vec3(1.0), k, true, "room");
-    if (side > 0.0) addBox(b, Vec3(0.5 - 0.5 * side), Vec3(0.5 + 0.5 * side), 1, false, "block");
-    return b.build();
-}
+using test::addBox;
+using test::BoxNormals;
+using test::roomWithBlock;
 
 [[maybe_unused]] Matrix exactMatrix(const Scene& s) {
     PairOptions o;
@@ -378,8 +346,8 @@ TEST(Adaptive, SparseOutputIsTheDenseResultsNonzeros) {
     const int k = 3;
     for (int room = 0; room < 3; ++room) {
         const Vec3 at(3.0 * room, 0.0, 0.0);
-        addBox(b, at, at + Vec3(1.0), k, true, "room");
-        if (room == 1) addBox(b, at + Vec3(0.35), at + Vec3(0.65), 1, false, "block");
+        addBox(b, at, at + Vec3(1.0), k, BoxNormals::Inward, "room");
+        if (room == 1) addBox(b, at + Vec3(0.35), at + Vec3(0.65), 1, BoxNormals::Outward, "block");
     }
     const Scene s = b.build();
     AdaptiveOptions o;
