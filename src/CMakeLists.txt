@@ -125,8 +125,11 @@ ff_add_layer(view3d view3d ff::io ff::analytic)
 # auto: the error and cost model and `--method auto`, planned over every built method.
 ff_add_layer(auto auto ${FF_METHOD_LAYERS})
 
+# methods: every method by name, as a MatrixMethod.
+ff_add_layer(methods methods ff::auto ${FF_METHOD_LAYERS})
+
 # study: the accuracy study (`formfactor study`), every built method against exact references.
-ff_add_layer(study study ff::auto ff::io)
+ff_add_layer(study study ff::methods ff::io)
 # The stiff suite's OBJ scenes (data/*.obj), found here when not under the working directory.
 target_compile_definitions(ff_study PRIVATE FF_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -292,6 +293,25 @@ nlohmann::json autoReport(const AutoResult& result) {
             {"model",
              "auto/error_model.h; tables in auto/error_model_fit.h, fitted from `formfactor study --suite "
              "default` by scripts/fit_error_model.py"}};
+}
+
+MethodMatrix AutoMatrixMethod::compute(const Scene& scene) {
+    AutoResult r = computeAuto(scene, options_);
+    MethodMatrix m;
+    m.f = std::move(r.f);
+    const nlohmann::json report = autoReport(r);
+    if (!r.plan.meetsTolerance) report_.warnings.push_back("auto: " + r.plan.reason);
+    for (const std::string& w : r.warnings) report_.warnings.push_back("auto: " + w);
+    if (!report["layers"].value("note", std::string()).empty())
+        report_.warnings.push_back("auto: " + report["layers"].value("note", std::string()));
+    const int threads = options_.threads > 0 ? options_.threads : int(std::thread::hardware_concurrency());
+    report_.parameters = {{"tolerance", options_.tolerance}, {"threads", threads}};
+    report_.fragment["auto"] = report;
+    report_.visibility = report["chosen"]["occluded_pairs"].is_null() ? "none" : "by auto's choice";
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, " (tolerance %g): ", options_.tolerance);
+    report_.detail = buffer + report.value("why", std::string());
+    return m;
 }
 
 }  // namespace ff

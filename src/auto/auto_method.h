@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/matrix.h"
+#include "core/matrix_method.h"
 #include "core/scene.h"
 #include "auto/error_model.h"
 
@@ -44,7 +45,22 @@ struct AutoResult {
 // cost, why, which layers were usable, what ran.
 nlohmann::json autoReport(const AutoResult& result);
 
-// Throws InputError for a tolerance that is not a positive finite number (naming --tolerance).
+// Throws InputError for a tolerance that is not a positive finite number (its parameter "tolerance").
 AutoResult computeAuto(const Scene& scene, const AutoOptions& options);
+
+// auto as a MatrixMethod: computeAuto, with the plan in the report's "auto" object and its warnings
+// prefixed "auto: ". Plans over the pair methods only where the scene has subsurfaces, so its base
+// columns are whole polygons.
+class AutoMatrixMethod final : public MatrixMethod {
+public:
+    explicit AutoMatrixMethod(AutoOptions options) : options_(std::move(options)) {}
+
+protected:
+    std::string name() const override { return "auto"; }
+    MethodMatrix compute(const Scene& scene) override;
+
+private:
+    AutoOptions options_;
+};
 
 }  // namespace ff

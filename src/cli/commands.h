@@ -1,6 +1,92 @@
+// The commands of the formfactor command line: each parses nothing itself (commands.cpp declares
+// the options with CLI11 and fills these), runs its work through the libraries and prints or writes
+// the result. Every run function returns the exit code and throws InputError for bad input.
 #pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "cli/cli_support.h"
+
 namespace ff::cli {
+
 // Parses the command line and runs one command. Returns the process exit code:
 // 0 success, 2 bad input or bad options (message on stderr), 1 an unexpected internal error.
 int run(int argc, char** argv);
+
+struct ComputeArgs {
+    std::string scene = "builtin:cornell";
+    std::string method = "exact";
+    int order = 8;
+    double tolerance = 0.0;  // --tolerance; 0: the method's default (auto 1e-3, adaptive 1e-4)
+    bool toleranceGiven = false;
+    std::string receivers = "centroid";
+    bool receiversGiven = false;   // auto chooses gauss:K unless --receivers was given
+    ProjectionArgs projection;
+    RayArgs rays;
+    std::string output;
+    std::string outputFormat;  // --output-format; empty: from the extension
+    std::string report;
+    bool bySurface = false;
+    bool sparse = false;  // --sparse: adaptive keeps only the nonzeros
+    int threads = 0;
+    bool quiet = false;
+    bool strictPlanarity = false;  // --strict-planarity
+    std::string dumpDir;        // --dump-item-buffers
+    std::string dumpReceivers;  // --dump-receivers; empty: receiver 0
+};
+
+struct PointArgs {
+    std::string scene = "builtin:cornell";
+    std::string at, normal;
+    std::string method = "exact";
+    int order = 8;
+    ProjectionArgs projection;
+    RayArgs rays;
+};
+
+struct DumpArgs {
+    std::string scene = "builtin:cornell";
+    std::string at, normal;
+    std::string method = "hemicube";
+    ProjectionArgs projection;
+    std::string output;
+};
+
+struct ReduceArgs {
+    std::string input;
+    std::string scene;  // optional: checked against the dump's scene hash
+};
+
+struct StudyArgs {
+    std::string suite = "quick";
+    std::string output = "study-results";
+    bool quiet = false;
+};
+
+struct ConvertArgs {
+    std::string scene;
+    std::string output;
+    bool strictPlanarity = false;
+};
+
+struct View3DArgs {
+    std::string input;
+    std::string output;
+    std::string method = "adaptive";
+    int threads = 0;
+    std::optional<int> decimals;  // unset: auto
+    bool quiet = false;
+    bool strictPlanarity = false;
+};
+
+int runCompute(const ComputeArgs& a);    // compute_command.cpp
+int runPoint(const PointArgs& a);        // point_command.cpp
+int runDump(const DumpArgs& a);          // point_command.cpp
+int runReduce(const ReduceArgs& a);      // point_command.cpp
+int runStudyCommand(const StudyArgs& a); // study_command.cpp
+int runConvert(const ConvertArgs& a);    // view3d_command.cpp
+int runView3D(const View3DArgs& a);      // view3d_command.cpp
+int runScenes();                         // commands.cpp
+
 }  // namespace ff::cli

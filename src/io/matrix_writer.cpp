@@ -50,8 +50,8 @@ MatrixFormat matrixFormatForPath(const std::string& path) {
     if (endsWith(path, ".mtx")) return MatrixFormat::MatrixMarket;
     if (endsWith(path, ".npy")) return MatrixFormat::Npy;
     throw InputError(path, 0,
-                     "unknown matrix format: the output must end in .csv, .mtx or .npy (or name the format with "
-                     "--output-format csv|mtx|npy|view3d)");
+                     "unknown matrix format: the output must end in .csv, .mtx or .npy, or its format be named "
+                     "(csv, mtx, npy or view3d)");
 }
 
 MatrixFormat matrixFormatFromName(const std::string& name, const std::string& option) {

@@ -8,25 +8,16 @@
 #include <numbers>
 
 #include "core/builtin_scenes.h"
+#include "support/boxes.h"
 
 using namespace ff;
 
 namespace {
 
-// An axis-aligned box [lo, hi] of six quads, normals outward (or inward), vertices not shared
-// between faces (the analysis matches them by position). `skip` leaves one face out (an open box).
-void addBox(SceneBuilder& b, const Vec3& lo, const Vec3& hi, bool inward, int skip = -1) {
-    const int s = b.surface("box");
-    const Vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
-                       {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
-    // Outward-facing corner orders (counter-clockwise seen from outside).
-    const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
-    for (int f = 0; f < 6; ++f) {
-        if (f == skip) continue;
-        std::vector<int> ids;
-        for (int k = 0; k < 4; ++k) ids.push_back(b.addVertex(c[faces[f][inward ? 3 - k : k]]));
-        b.addPatch(ids, s);
-    }
+// Boxes of one quad per face, vertices not shared between faces (the analysis matches them by
+// position).
+void addBox(SceneBuilder& b, const Vec3& lo, const Vec3& hi, bool inward, test::BoxFace skip = test::kNoBoxFace) {
+    test::addBox(b, lo, hi, 1, inward ? test::BoxNormals::Inward : test::BoxNormals::Outward, "box", skip);
 }
 
 }  // namespace
@@ -58,7 +49,7 @@ TEST(ClosedSolids, BoxInsideARoomBothOrientations) {
 
 TEST(ClosedSolids, OpenBoxAndAPatchInsideABoxAreNotSkipped) {
     SceneBuilder b("test:open");
-    addBox(b, {0, 0, 0}, {1, 1, 1}, false, 1);  // no lid: open, patches 0..4
+    addBox(b, {0, 0, 0}, {1, 1, 1}, false, test::kBoxZ1);  // no lid: open, patches 0..4
     addBox(b, {3, 0, 0}, {5, 2, 2}, false);     // closed, patches 5..10
     // A small patch inside the closed box, facing up: it lies in the box's R-.
     const int s = b.surface("inner");

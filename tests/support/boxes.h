@@ -11,20 +11,23 @@
 namespace ff::test {
 
 enum class BoxNormals { Inward, Outward };  // a room, or a block
+// A box's faces in the order addBox adds them: kBoxX0 is the face x = lo.x.
+enum BoxFace { kBoxX0, kBoxX1, kBoxY0, kBoxY1, kBoxZ0, kBoxZ1, kNoBoxFace = -1 };
 
 // The box [lo, hi] with k×k quads per face, all in surface `label`. Faces in the order x0, x1, y0, y1,
 // z0, z1 (x0 is the face x = lo.x); a face on `axis` spans (u, v) = ((axis + 1) % 3, (axis + 2) % 3),
 // its quads u-column by u-column (a outer, c inner), each quad starting at its corner (a, c) and
 // walked +u first when its normal is +axis, else the reverse of that walk. Coordinates are
 // lo + (hi - lo)·m/k. Every patch adds its own 4 vertices (none shared, so code that matches vertices
-// by position sees them apart).
+// by position sees them apart). `skip` leaves that face out (an open box).
 inline void addBox(SceneBuilder& b, const Vec3& lo, const Vec3& hi, int k, BoxNormals normals,
-                   const std::string& label) {
+                   const std::string& label, BoxFace skip = kNoBoxFace) {
     const bool inward = normals == BoxNormals::Inward;
     const int surface = b.surface(label);
     for (int axis = 0; axis < 3; ++axis) {
         const int u = (axis + 1) % 3, v = (axis + 2) % 3;
         for (int side = 0; side < 2; ++side) {
+            if (2 * axis + side == skip) continue;
             // The face at lo (side 0) faces +axis from inside the box, the one at hi faces -axis.
             const bool plusNormal = (side == 0) == inward;
             for (int a = 0; a < k; ++a) {

@@ -1,0 +1,223 @@
+// compute: parse → method → sinks → writers. The method (methods/method_factory.h) computes the rows
+// with the scene's meaning applied; the sinks keep them dense, sparse or per surface; the writers
+// write the matrix, the stated errors and the report.
+#include "cli/commands.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "analytic/pair_matrix.h"
+#include "core/coincidence.h"
+#include "core/matrix.h"
+#include "core/receivers.h"
+#include "core/row_sink.h"
+#include "io/matrix_writer.h"
+#include "io/scene_loader.h"
+#include "io/vs3_reader.h"
+#ifdef FF_WITH_EXR
+#include "exr/item_buffer_exr.h"
+#endif
+
+namespace ff::cli {
+
+namespace {
+
+// The format of an output path from its extension; the error names the flag that names it instead.
+MatrixFormat formatOfPath(const std::string& path) {
+    try {
+        return matrixFormatForPath(path);
+    } catch (const InputError& e) {
+        throw InputError(e.file(), e.line(), e.message() + " with --output-format");
+    }
+}
+
+MethodSpec methodSpec(const ComputeArgs& a) {
+    MethodSpec s;
+    s.method = a.method;
+    s.threads = a.threads;
+    s.order = a.order;
+    s.tolerance = a.tolerance;
+    s.receivers = a.receivers;
+    s.receiversGiven = a.receiversGiven;
+    s.resolution = a.projection.resolution;
+    s.backend = a.projection.backend;
+    s.planeExtent = a.projection.planeExtent;
+    s.delta = a.projection.delta;
+    s.rays = a.rays.rays;
+    s.seed = a.rays.seed;
+    s.sampling = a.rays.sampling;
+    s.visibilitySamples = a.rays.visibilitySamples;
+    s.sparse = a.sparse;
+    s.keepErrors = !a.rays.errorOutput.empty();
+    return s;
+}
+
+}  // namespace
+
+int runCompute(const ComputeArgs& a) {
+    const auto t0 = Clock::now();
+    std::vector<std::string> warnings;
+    // Formats and flags are settled before the work, so a bad path or combination fails at once.
+    if (!a.outputFormat.empty() && a.output.empty() && a.rays.errorOutput.empty())
+        throw InputError("--output-format", 0, "needs --output (or --error-output)");
+    const std::optional<MatrixFormat> namedFormat =
+        a.outputFormat.empty() ? std::nullopt
+                               : std::optional<MatrixFormat>(matrixFormatFromName(a.outputFormat, "--output-format"));
+    const MatrixFormat outputFormat =
+        namedFormat ? *namedFormat : a.output.empty() ? MatrixFormat::Csv : formatOfPath(a.output);
+    checkErrorOutput(a.method, a.rays);
+    const MatrixFormat errorFormat = namedFormat                 ? *namedFormat
+                                     : a.rays.errorOutput.empty() ? MatrixFormat::Csv
+                                                                  : formatOfPath(a.rays.errorOutput);
+    const bool projection = isProjectionMethod(a.method);
+    const bool adaptive = a.method == "adaptive";
+    if (a.toleranceGiven && a.method != "auto" && !adaptive)
+        throw InputError("--tolerance", 0, "applies to --method auto and adaptive only (--method " + a.method +
+                                               " has its own resolution options)");
+    if (a.sparse) {
+        if (!adaptive)
+            throw InputError("--sparse", 0, "applies to --method adaptive only (the other methods fill the dense matrix)");
+        if (!a.output.empty() && outputFormat == MatrixFormat::View3D)
+            throw InputError("--sparse", 0, "the View3D output format needs the dense matrix: write .mtx, .csv or .npy");
+        if (!a.rays.errorOutput.empty())
+            throw InputError("--sparse", 0, "--error-output needs the dense bounds: leave out one of the two");
+    }
+    std::vector<size_t> dumpList;
+    if (!a.dumpReceivers.empty() && a.dumpDir.empty())
+        throw InputError("--dump-receivers", 0, "needs --dump-item-buffers DIR");
+    if (!a.dumpDir.empty()) {
+        if (!projection)
+            throw InputError("--dump-item-buffers", 0, "item buffers exist only for --method hemicube or plane");
+        dumpList = parseIndexList(a.dumpReceivers.empty() ? "0" : a.dumpReceivers, "--dump-receivers");
+#ifdef FF_WITH_EXR
+        prepareDumpDirectory(a.dumpDir);
+#else
+        noExr("--dump-item-buffers");
+#endif
+    }
+    MethodSpec spec = methodSpec(a);
+    Progress progress(!a.quiet, isPointMethod(a.method) ? "receivers"
+                                : adaptive                 ? "adaptive (rows, obstructed pairs, repairs)"
+                                                           : "rows");
+    spec.progress = [&](size_t done, size_t total) { progress(done, total); };
+#ifdef FF_WITH_EXR
+    if (!dumpList.empty()) {
+        spec.dumpSelect = [&](size_t r) { return std::binary_search(dumpList.begin(), dumpList.end(), r); };
+        spec.dumpSink = [&](ItemBufferDump& d) {
+            writeItemBufferExr(receiverDumpPath(a.dumpDir, size_t(d.receiverIndex)), d);
+        };
+    }
+#endif
+    const std::unique_ptr<MatrixMethod> method = makeMethod(spec);
+
+    // A .vs3 scene brings its emissivities for the View3D output format (its geometry is all the rest uses).
+    std::vector<double> emissivities;
+    Scene loaded;
+    ReadOptions readOptions;
+    readOptions.strictPlanarity = a.strictPlanarity;
+    if (isVs3Path(a.scene)) {
+        Vs3Model model = readVs3(a.scene, readOptions);
+        for (const Vs3Surface& s : model.surfaces) emissivities.push_back(s.emit);
+        loaded = std::move(model.scene);
+    } else {
+        loaded = loadScene(a.scene, readOptions);
+    }
+    // What the reader changed or dropped (projected polygons, degenerate STL facets).
+    for (const std::string& w : loaded.warnings) warnings.push_back(w);
+    const Scene& scene = loaded;
+    const double tLoad = secondsSince(t0);
+    if (!dumpList.empty()) {
+        const size_t receiverCount = makeReceivers(scene, parseReceiverRule(a.receivers)).size();
+        if (dumpList.back() >= receiverCount) {
+            throw InputError("--dump-receivers", 0,
+                             "there is no receiver " + std::to_string(dumpList.back()) + ": " + a.scene +
+                                 " with --receivers " + parseReceiverRule(a.receivers).describe() + " has " +
+                                 std::to_string(receiverCount) + " (0 to " + std::to_string(receiverCount - 1) + ")");
+        }
+    }
+    bool occlusionChecked = false;
+    const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
+
+    // The sinks: the matrix dense or sparse, and per surface label with --by-surface.
+    const auto t1 = Clock::now();
+    DenseSink dense;
+    SparseSink sparse;
+    SurfaceSink surfaces;
+    std::vector<RowSink*> sinks{a.sparse ? static_cast<RowSink*>(&sparse) : &dense};
+    if (a.bySurface) sinks.push_back(&surfaces);
+    TeeSink sink(sinks);
+    method->run(scene, sink);
+    const MethodReport& m = method->report();
+    for (const std::string& w : m.warnings) warnings.push_back(w);
+    const double tCompute = secondsSince(t1);
+
+    const std::vector<double> areas = separatedAreas(scene);
+    const MatrixStats stats = a.sparse ? matrixStats(sparse.f, areas) : matrixStats(dense.f, areas);
+    const auto t2 = Clock::now();
+    std::vector<double> writtenAreas = areas;
+    if (a.bySurface) {
+        writtenAreas = surfaces.areas;
+        emissivities.clear();  // per surface label there is no one emissivity: the View3D file gets the default
+        if (!a.output.empty()) writeMatrix(a.output, surfaces.f, outputFormat, writtenAreas, emissivities);
+    } else if (!a.output.empty()) {
+        if (a.sparse)
+            writeMatrix(a.output, sparse.f, outputFormat);
+        else
+            writeMatrix(a.output, dense.f, outputFormat, writtenAreas, emissivities);
+    }
+    // Per surface, the stated errors are summed with the same area weights: an upper bound by the
+    // triangle inequality (it ignores that the errors of one receiver's entries partly cancel).
+    if (!a.rays.errorOutput.empty())
+        writeMatrix(a.rays.errorOutput, a.bySurface ? surfaces.errors : dense.errors, errorFormat, writtenAreas,
+                    emissivities);
+    const double tWrite = secondsSince(t2);
+
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    if (!a.report.empty()) {
+        nlohmann::json report = m.fragment;
+        report["formfactor_version"] = FF_VERSION;
+        report["command"] = "compute";
+        report["scene"] = sceneJson(scene);
+        report["method"] = a.method;
+        report["parameters"] = m.parameters;
+        report["visibility"] = m.visibility;
+        if (!m.errorKind.empty()) report["error_output"] = a.rays.errorOutput;
+        if (!a.dumpDir.empty()) report["item_buffer_dumps"] = {{"directory", a.dumpDir}, {"receivers", dumpList}};
+        report["occlusion_check"] = {{"checked", occlusionChecked}, {"may_occlude", mayOcclude}};
+        report["coincidence"] = coincidenceJson(scene);
+        report["patch_count"] = scene.patches.size();
+        report["timings_s"] = {{"load", tLoad}, {"compute", tCompute}, {"write", tWrite}, {"total", secondsSince(t0)}};
+        report["row_sum"] = {{"min", stats.minRowSum}, {"max", stats.maxRowSum}};
+        report["reciprocity_error"] = stats.reciprocityError;
+        report["min_entry"] = stats.minEntry;
+        report["nonzeros"] = stats.nonzeros;
+        report["by_surface"] = a.bySurface;
+        report["output"] = a.output;
+        report["warnings"] = warnings;
+        writeFileAtomically(a.report, report.dump(2) + "\n");
+    }
+    if (!a.quiet) {
+        std::printf("scene      %s (%zu patches, %zu surfaces)\n", scene.source.c_str(), scene.patches.size(),
+                    scene.surfaces.size());
+        if (scene.coincidence.any()) std::printf("coincident %s\n", coincidenceLine(scene).c_str());
+        std::printf("method     %s%s\n", a.method.c_str(), m.detail.c_str());
+        std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
+        std::printf("row sums   min %.17g  max %.17g\n", stats.minRowSum, stats.maxRowSum);
+        std::printf("reciprocity max |A_i F_ij - A_j F_ji| / max A_i F_ij = %.3g\n", stats.reciprocityError);
+        if (!a.output.empty())
+            std::printf("matrix     %s (%zux%zu%s)\n", a.output.c_str(), writtenAreas.size(), writtenAreas.size(),
+                        a.bySurface ? ", per surface" : a.sparse ? ", sparse" : "");
+        if (!a.rays.errorOutput.empty())
+            std::printf("errors     %s (%s%s)\n", a.rays.errorOutput.c_str(), m.errorKind.c_str(),
+                        a.bySurface ? ", per surface: bound by the triangle inequality" : "");
+        if (!a.report.empty()) std::printf("report     %s\n", a.report.c_str());
+        if (!a.dumpDir.empty())
+            std::printf("dumps      %zu item buffers in %s\n", dumpList.size(), a.dumpDir.c_str());
+    }
+    return 0;
+}
+
+}  // namespace ff::cli

@@ -1,0 +1,85 @@
+// convert and view3d: any scene to View3D input, and View3D's run of a .vs3 model (view3d/view3d.h).
+#include "cli/commands.h"
+
+#include <cmath>
+
+#include "analytic/pair_matrix.h"
+#include "io/scene_loader.h"
+#include "io/vs3_reader.h"
+#include "io/vs3_writer.h"
+#include "view3d/view3d.h"
+
+namespace ff::cli {
+
+// Any scene to a .vs3 file for View3D; a .vs3 input keeps its controls, types, bases and combinations.
+int runConvert(const ConvertArgs& a) {
+    if (!isVs3Path(a.output)) throw InputError(a.output, 0, "convert writes View3D input: the output must end in .vs3");
+    Vs3Model model;
+    if (isVs3Path(a.scene)) {
+        model = readVs3(a.scene, {.strictPlanarity = a.strictPlanarity});
+    } else {
+        model = vs3ModelFromScene(loadScene(a.scene, {.strictPlanarity = a.strictPlanarity}));
+    }
+    for (const std::string& w : model.scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    writeVs3(a.output, model);
+    size_t patches = 0;
+    for (const Vs3Surface& s : model.surfaces) patches += s.cmb == 0;
+    std::printf("%s: %zu vertices, %zu View3D surfaces (%zu after combination)\n", a.output.c_str(),
+                model.vertices.size(), model.surfaces.size(), patches);
+    return 0;
+}
+
+// `View3D INPUT.vs3 OUTPUT`: the model's controls decide what is written (encl, emit, out, row, col).
+int runView3D(const View3DArgs& a) {
+    const auto t0 = Clock::now();
+    const Vs3Model model = readVs3(a.input, {.strictPlanarity = a.strictPlanarity});
+    for (const std::string& w : model.scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const Vs3Controls& c = model.controls;
+    if (a.method == "exact") {
+        bool obstructions = false;
+        for (const Vs3Surface& s : model.surfaces) obstructions = obstructions || s.type == Vs3Type::Obstruction;
+        if (obstructions || sceneMayOcclude(view3dComputeScene(model)))
+            std::fprintf(stderr, "warning: %s; --method exact ignores visibility (unoccluded factors)\n",
+                         obstructions ? "the model has O (obstruction) surfaces" : "some surfaces may block others");
+    }
+    const auto t1 = Clock::now();
+    Matrix raw = computeView3DMatrix(model, c.eps, a.threads, a.method == "adaptive");
+    const double tCompute = secondsSince(t1);
+    if (c.row > 0) {
+        // View3D leaves its output file empty in row mode and logs the row; we write that log's lines.
+        const std::string report = view3dRowReport(model, raw);
+        writeFileAtomically(a.output, report);
+        if (!a.quiet) std::printf("%s", report.c_str());
+        return 0;
+    }
+    View3DResult r = view3dPostProcess(model, std::move(raw));
+    if (a.decimals)
+        r.file.decimals = *a.decimals;
+    else if (a.method == "adaptive")
+        r.file.decimals = std::clamp(int(std::ceil(-std::log10(std::clamp(c.eps, 1e-13, 0.1)) - 1e-9)) + 2, 0,
+                                     kMaxDecimals);
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    writeView3DFile(a.output, r.file);
+    if (!a.quiet) {
+        const Matrix& f = r.file.f;
+        double lo = 0.0, hi = 0.0;
+        for (size_t i = 0; i < f.n; ++i) {
+            double sum = 0.0;
+            for (size_t j = 0; j < f.n; ++j) sum += f(i, j);
+            lo = i == 0 ? sum : std::min(lo, sum);
+            hi = i == 0 ? sum : std::max(hi, sum);
+        }
+        std::printf("input      %s (%s; %zu surfaces)\n", a.input.c_str(), model.title.c_str(), model.surfaces.size());
+        std::printf("method     %s\n", a.method.c_str());
+        std::printf("output     %s (%zu surfaces, %s%s%s)\n", a.output.c_str(), f.n, c.out ? "binary" : "text",
+                    c.encl ? ", enclosure" : "", c.emit ? ", script-F" : "");
+        if (c.encl)
+            std::printf("normalise  %d sweeps, max row error before the last %.3g\n", r.normalization.iterations,
+                        r.normalization.maxRowError);
+        std::printf("row sums   min %.17g  max %.17g\n", lo, hi);
+        std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
+    }
+    return 0;
+}
+
+}  // namespace ff::cli

@@ -1,0 +1,52 @@
+#include "core/matrix_method.h"
+
+#include <algorithm>
+
+namespace ff {
+
+void MatrixMethod::run(const Scene& scene, RowSink& sink, RowRange rows) {
+    report_ = MethodReport{};
+    report_.method = name();
+    MethodMatrix m = compute(scene);
+    report_.method = name();
+    const BaseColumns columns = baseColumns();
+    if (m.sparse)
+        applySceneMeaning(*m.sparse, scene, columns);
+    else
+        applySceneMeaning(m.f, scene, columns);
+    if (!m.errors.values.empty()) {
+        separateErrorBounds(m.errors, scene, columns);
+        zeroObstructionOnly(m.errors, scene);
+    }
+    finish(scene, m);
+
+    const size_t n = scene.patches.size();
+    const size_t first = std::min(rows.first, n), last = std::min(rows.last, n);
+    const bool withErrors = !m.errors.values.empty();
+    sink.begin(scene, withErrors);
+    for (size_t i = first; i < last; ++i) {
+        RowView r;
+        r.row = i;
+        if (m.sparse) {
+            const size_t a = m.sparse->rowStart[i], b = m.sparse->rowStart[i + 1];
+            r.columns = std::span<const uint32_t>(m.sparse->column.data() + a, b - a);
+            r.values = std::span<const double>(m.sparse->value.data() + a, b - a);
+        } else {
+            r.values = m.f.row(i);
+        }
+        if (withErrors) r.errors = m.errors.row(i);
+        sink.put(r);
+    }
+    sink.end();
+}
+
+nlohmann::json errorSummaryJson(const Matrix& errors) {
+    double max = 0.0, sum = 0.0;
+    for (double v : errors.values) {
+        max = std::max(max, v);
+        sum += v;
+    }
+    return {{"max", max}, {"mean", errors.values.empty() ? 0.0 : sum / double(errors.values.size())}};
+}
+
+}  // namespace ff

@@ -1,0 +1,84 @@
+// The one interface every method implements (DESIGN.md: MatrixMethod). A method is built from its
+// options (methods/method_factory.h builds any of them by name), computes F over a scene and pushes
+// the rows asked for into a RowSink (core/row_sink.h), with the scene's meaning applied in one place
+// (core/coincidence.h: subsurface separation, obstruction-only patches), and says what it did in a
+// MethodReport. The CLI, the study and auto drive every method through it.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/coincidence.h"
+#include "core/matrix.h"
+#include "core/row_sink.h"
+#include "core/scene.h"
+
+namespace ff {
+
+// Rows [first, last) of F, clipped to the scene's patches.
+struct RowRange {
+    size_t first = 0;
+    size_t last = std::numeric_limits<size_t>::max();
+};
+
+// What a method says about a run, for the report and the console (filled by MatrixMethod::run).
+struct MethodReport {
+    std::string method;                 // its name: exact, contour, ..., auto
+    nlohmann::json parameters = nlohmann::json::object();  // the report's "parameters"
+    // Keys added to the report beside the common ones: "adaptive", "raster", "rays", "auto",
+    // "receiver_count", ...
+    nlohmann::json fragment = nlohmann::json::object();
+    std::string visibility = "none";    // none, item-buffer, ray-cast, shadow-clipped, by auto's choice
+    std::vector<std::string> warnings;  // what the run found, in the order found
+    std::string detail;                 // the console's method line after the name
+    // What the rows' errors are: "standard errors" (sampling), "stated errors" (bounds or estimates),
+    // "" when the method states none.
+    std::string errorKind;
+};
+
+// The matrix a method computes, before the scene's meaning is applied.
+struct MethodMatrix {
+    Matrix f;                            // dense; 0×0 when sparse holds the result
+    std::optional<SparseMatrix> sparse;  // the nonzeros, for methods that can keep only them
+    Matrix errors;                       // stated error per entry, 0×0 when none
+};
+
+class MatrixMethod {
+public:
+    virtual ~MatrixMethod() = default;
+    MatrixMethod() = default;
+    MatrixMethod(const MatrixMethod&) = delete;
+    MatrixMethod& operator=(const MatrixMethod&) = delete;
+
+    // Computes F over `scene` and pushes rows [rows.first, rows.last) into `sink`, in increasing
+    // order (begin, put per row, end), each with its stated errors where the method has them. The
+    // matrix means what core/coincidence.h says (applySceneMeaning with this method's BaseColumns,
+    // error bounds through the same combination). Throws InputError for options the scene cannot
+    // meet (no GL context, a receiver rule it cannot use).
+    void run(const Scene& scene, RowSink& sink, RowRange rows = {});
+    // After run: what it did.
+    const MethodReport& report() const { return report_; }
+
+protected:
+    // The whole matrix, in the method's own meaning of base columns; fills report_ (not its method
+    // name or the warnings that finish adds).
+    virtual MethodMatrix compute(const Scene& scene) = 0;
+    virtual std::string name() const = 0;
+    // How the matrix counts a base's column before separation (core/coincidence.h).
+    virtual BaseColumns baseColumns() const { return BaseColumns::Whole; }
+    // After the scene's meaning is applied, before the rows are pushed (checks on the final rows).
+    virtual void finish(const Scene& scene, const MethodMatrix& m) {
+        static_cast<void>(scene);
+        static_cast<void>(m);
+    }
+    MethodReport report_;
+};
+
+// {"max": ..., "mean": ...} of a matrix of stated errors.
+nlohmann::json errorSummaryJson(const Matrix& errors);
+
+}  // namespace ff

@@ -1,0 +1,60 @@
+// Every method by name (DESIGN.md: "built from its options"): one MethodSpec, as the command line or
+// the study gives it, becomes the MatrixMethod that computes it (core/matrix_method.h). The only code
+// that knows every method; the CLI and the study drive them all through it.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/matrix_method.h"
+#include "raster/item_buffer_dump.h"
+
+namespace ff {
+
+struct MethodSpec {
+    // exact, contour, quadrature, adaptive, hemicube, plane, montecarlo, contour+visibility, auto
+    std::string method = "exact";
+    int threads = 0;  // 0: all hardware threads; no method's result depends on it
+    std::function<void(size_t, size_t)> progress;  // rows, receivers or pairs done (from worker threads, serialised)
+    // contour, quadrature: Gauss points per direction.
+    int order = 8;
+    // adaptive and auto: the error asked of each entry; 0: the method's default (adaptive 1e-4, auto 1e-3).
+    double tolerance = 0.0;
+    // Point methods: the receiver rule ("centroid", "vertices", "gauss:K"). auto: chooses gauss:K
+    // itself unless receiversGiven.
+    std::string receivers = "centroid";
+    bool receiversGiven = false;
+    // hemicube, plane.
+    int resolution = 128;
+    std::string backend = "auto";  // auto, egl, osmesa
+    double planeExtent = 10.0;     // the single plane's half-width at distance 1
+    std::string delta = "exact";   // exact or centre (the delta form factors' rule)
+    // Item-buffer dumps of the receivers `dumpSelect` accepts, handed to dumpSink (hemicube, plane).
+    std::function<bool(size_t receiver)> dumpSelect;
+    std::function<void(ItemBufferDump&)> dumpSink;
+    // montecarlo (and auto's Monte Carlo).
+    int rays = 4096;
+    uint64_t seed = 1;
+    std::string sampling = "jittered";  // jittered or independent
+    // contour+visibility: K×K points per patch.
+    int visibilitySamples = 4;
+    // adaptive: keep the nonzeros alone (the rows are pushed sparse), and state a bound per entry.
+    bool sparse = false;
+    bool keepErrors = false;
+};
+
+// The methods this build has (GL and Embree are optional layers), in the order the CLI lists them.
+std::vector<std::string> builtMethods();
+bool isKnownMethod(const std::string& name);  // built or not
+// What a method needs that a scene may lack, for the caller's checks before the work.
+bool isPointMethod(const std::string& name);        // hemicube, plane, montecarlo: rows from receivers
+bool isProjectionMethod(const std::string& name);   // hemicube, plane: item buffers
+bool statesErrors(const std::string& name);         // montecarlo, contour+visibility, adaptive
+
+// The method of the spec. Throws InputError (its parameter "method") for an unknown method or one
+// this build lacks, and (parameter "receiver rule") for a bad receiver rule.
+std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& spec);
+
+}  // namespace ff

@@ -1,0 +1,39 @@
+// hemicube and single plane as a MatrixMethod (core/matrix_method.h): the receivers of a rule, each
+// rendered into an item buffer and reduced into its row (ProjectionRowEstimator), assembled into F.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "core/matrix_method.h"
+#include "core/receivers.h"
+#include "raster/gl/hemicube_estimator.h"
+
+namespace ff {
+
+struct ProjectionMethodOptions {
+    ProjectionOptions projection;
+    ReceiverRule receivers;
+    // As the user named them, for the report's parameters.
+    std::string backendName = "auto";
+    std::string deltaName = "exact";
+    std::function<void(size_t, size_t)> progress;  // receivers done
+    // Item-buffer dumps (ProjectionRowEstimator::setDumpSink); empty: none.
+    ProjectionRowEstimator::DumpSelect dumpSelect;
+    ProjectionRowEstimator::DumpSink dumpSink;
+};
+
+class ProjectionMatrixMethod final : public MatrixMethod {
+public:
+    explicit ProjectionMatrixMethod(ProjectionMethodOptions options) : options_(std::move(options)) {}
+
+protected:
+    std::string name() const override;
+    MethodMatrix compute(const Scene& scene) override;
+    // The receivers see the net parts of bases: a subsurface wins its depth ties.
+    BaseColumns baseColumns() const override { return BaseColumns::Net; }
+
+private:
+    ProjectionMethodOptions options_;
+};
+
+}  // namespace ff

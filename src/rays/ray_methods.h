@@ -1,0 +1,49 @@
+// The ray-cast methods as MatrixMethods (core/matrix_method.h): Malley's Monte Carlo over the
+// receivers of a rule (rays/malley.h) and contour+visibility (rays/visibility.h). Both state an error
+// per entry.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "core/matrix_method.h"
+#include "core/receivers.h"
+#include "rays/malley.h"
+#include "rays/visibility.h"
+
+namespace ff {
+
+struct MonteCarloMethodOptions {
+    MalleyOptions malley;
+    ReceiverRule receivers;
+    std::string samplingName = "jittered";  // as the user named it, for the report
+    int threads = 0;                        // 0: all cores; results do not depend on it
+    std::function<void(size_t, size_t)> progress;  // receivers done
+};
+
+class MonteCarloMethod final : public MatrixMethod {
+public:
+    explicit MonteCarloMethod(MonteCarloMethodOptions options) : options_(std::move(options)) {}
+
+protected:
+    std::string name() const override { return "montecarlo"; }
+    MethodMatrix compute(const Scene& scene) override;
+    // Rays end on the net parts of bases: a subsurface wins its ties.
+    BaseColumns baseColumns() const override { return BaseColumns::Net; }
+
+private:
+    MonteCarloMethodOptions options_;
+};
+
+class ContourVisibilityMethod final : public MatrixMethod {
+public:
+    explicit ContourVisibilityMethod(VisibilityOptions options) : options_(std::move(options)) {}
+
+protected:
+    std::string name() const override { return "contour+visibility"; }
+    MethodMatrix compute(const Scene& scene) override;
+
+private:
+    VisibilityOptions options_;
+};
+
+}  // namespace ff
