@@ -230,14 +230,6 @@ namespace {
 
 // A run that found no headless GL skips, except under CI=true, where GL must be there (Mesa llvmpipe,
 // installed by scripts/setup.sh).
-#define FF_SKIP_WITHOUT_GL(r)                                                                     \
-    do {                                                                                          \
-        if ((r).exitCode == 2 && (r).err.find("no headless OpenGL") != std::string::npos) {       \
-            const char* ci = std::getenv("CI");                                                   \
-            if (ci && std::string(ci) == "true") FAIL() << "CI must run the GL tests: " << (r).err; \
-            GTEST_SKIP() << (r).err;                                                              \
-        }                                                                                         \
-    } while (0)
 
 // The item-buffer methods through the CLI (GL through Mesa llvmpipe; scripts/setup.sh installs it).
 class CliProjection : public Cli {};

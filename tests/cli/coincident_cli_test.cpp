@@ -55,8 +55,7 @@ bool skipped(const Computed& r) {
     if (!r.report.contains("error")) return false;
     const std::string e = r.report["error"];
     if (e.find("no headless OpenGL") != std::string::npos) {
-        const char* ci = std::getenv("CI");
-        if (ci && std::string(ci) == "true") ADD_FAILURE() << "CI must run the GL tests: " << e;
+        if (test::inCi()) ADD_FAILURE() << "CI must run the GL tests: " << e;
         return true;
     }
     return e.find("built without") != std::string::npos;

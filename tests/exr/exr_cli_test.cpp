@@ -40,18 +40,6 @@ std::vector<std::string> lines(const std::string& text) {
     return out;
 }
 
-bool noGl(const test::CommandResult& r) {
-    return r.exitCode == 2 && (r.err.find("no headless OpenGL") != std::string::npos ||
-                               r.err.find("built without the GL rasterizers") != std::string::npos);
-}
-
-// Like the GL tests: skip without a context, fail in CI.
-#define FF_SKIP_WITHOUT_GL(r)                                                                   \
-    if (noGl(r)) {                                                                              \
-        const char* ci = std::getenv("CI");                                                     \
-        if (ci && std::string(ci) == "true") FAIL() << "CI must run the GL tests: " << (r).err; \
-        GTEST_SKIP() << (r).err;                                                                \
-    }
 
 class ExrCli : public ::testing::Test {
 protected:
@@ -237,7 +225,7 @@ TEST_F(ExrCli, BadPathsAndFilesExitWith2) {
         const auto r = ff(args + (compute ? " --output " + path("F.csv") : ""));
         EXPECT_EQ(r.exitCode, 2) << args << "\n" << r.err;
         EXPECT_FALSE(std::filesystem::exists(path("F.csv"))) << args;
-        if (noGl(r) && r.err.find("built without") != std::string::npos) continue;  // a GL-less build stops there
+        if (test::noGl(r) && r.err.find("built without") != std::string::npos) continue;  // a GL-less build stops there
         EXPECT_NE(r.err.find(expand(c.message, dir_)), std::string::npos) << args << "\n" << r.err;
         EXPECT_FALSE(std::filesystem::exists(path("d.exr"))) << args;
     }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "raster/gl/offscreen_context.h"
+#include "support/test_support.h"
 
 namespace ff::test {
 
@@ -29,8 +30,4 @@ inline std::unique_ptr<OffscreenContext> contextOrSkip(GlBackend backend, std::s
 #define FF_GL_CONTEXT_OR_SKIP(ctx, backend)                                                        \
     std::string ctx##SkipReason;                                                                   \
     auto ctx = ::ff::test::contextOrSkip(backend, ctx##SkipReason);                                \
-    if (!ctx) {                                                                                    \
-        const char* ctx##Ci = std::getenv("CI");                                                   \
-        if (ctx##Ci && std::string(ctx##Ci) == "true") FAIL() << "CI must run the GL tests: " << ctx##SkipReason; \
-        GTEST_SKIP() << ctx##SkipReason;                                                           \
-    }
+    if (!ctx) FF_GL_SKIP(ctx##SkipReason);

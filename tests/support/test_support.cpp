@@ -45,4 +45,14 @@ std::string makeTempDir(const std::string& prefix) {
     }
 }
 
+bool inCi() {
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) == "true";
+}
+
+bool noGl(const CommandResult& r) {
+    return r.exitCode == 2 && (r.err.find("no headless OpenGL") != std::string::npos ||
+                               r.err.find("built without the GL rasterizers") != std::string::npos);
+}
+
 }  // namespace ff::test
