@@ -2,7 +2,7 @@
 // makes from it. GL-free and Embree-free: it only predicts; auto/auto_method.h runs the choice.
 //
 // Error (max |F_ij - F_ij,true| over the entries a method computes), from tables measured by the study
-// (error_model.cpp says which run each came from and how to refit them):
+// (auto/error_model_fit.h says which runs each came from and how to refit them):
 //   - exact: 1e-13 (≤ 2e-14 relative on the catalogue);
 //   - contour (Gauss rule of order q over patch i of the exact point factor), per pair from its
 //     geometry: patches sharing a whole edge at an included angle α (tabulated by α), or apart by a
