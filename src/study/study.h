@@ -3,7 +3,9 @@
 // nothing can occlude, and the shadow-clipped occluded reference (study/occluded_reference.h, its
 // error stated) where patches may hide one another.
 // Each run records its wall time and its errors against that reference; runStudy writes them as
-// DIR/study.csv and DIR/study.json and, with gnuplot on PATH, draws error against time (log-log).
+// DIR/study.csv and DIR/study.json, the cost to reach each tolerance as DIR/cost_table.md and
+// DIR/cost_table.csv, and a gnuplot script per scene and a summary (DIR/*.gp), which it draws (error
+// against time, log-log, .png and .svg) when gnuplot is on PATH.
 #pragma once
 #include <functional>
 #include <string>
@@ -11,10 +13,11 @@
 
 namespace ff {
 
-// "quick" (three small scenes, the CI test), "default" (adds cornell, hinge and a finer cube), "stiff"
-// (near-singular configurations: tiny gaps, shared edges, grazing hinges, aspect 1e3..1e4, tiny-far and
-// huge-close patches, translations 1e3..1e7, many small patches; a reduced sweep, see docs/accuracy.md)
-// or "all" (default then stiff). Throws InputError naming --suite for anything else.
+// "quick" (four small scenes, one of them occluded; the CI test), "default" (adds two Cornell boxes, one
+// with its blocks, a hinge and a finer cube), "stiff" (near-singular configurations: tiny gaps, shared
+// edges, grazing hinges, aspect 1e3..1e4, tiny-far and huge-close patches, translations 1e3..1e7, many
+// small patches, a patch through the receivers' plane, a file at coordinates ~1e6; a reduced sweep, see
+// docs/accuracy.md) or "all" (default then stiff). Throws InputError naming the suite for anything else.
 std::vector<std::string> studySuiteScenes(const std::string& suite);
 
 struct StudyRun {
@@ -27,7 +30,9 @@ struct StudyRun {
     // (receivers) the number of receivers
     double parameter = 0;
     std::string receivers;  // receiver rule of the point methods, "" for the pair methods
-    double seconds = 0;     // median of 3 repeats when one run takes under 0.2 s, else one run
+    // The median of 3 repeats when a run takes under 2 s (under 1 ms: up to 9, until 5 ms of runs), else
+    // one run; montecarlo: the median over its seeds.
+    double seconds = 0;
     double maxAbsError = 0;      // max_ij |F_ij - F_exact_ij|
     double rmsError = 0;         // over all n² entries
     double rowSumDeviation = 0;  // max_i |Σ_j F_ij - Σ_j F_exact_ij|
@@ -39,7 +44,8 @@ struct StudyRun {
     // What the run itself flags without the reference matrix: entries negative or not finite, a row
     // sum above 1, reciprocity off by more than 1e-3, a closed scene's row sum off 1 by more than 1e-3,
     // an unoccluded method on a scene whose patches may hide others; for auto, the study's check of it
-    // (tolerance not met, or more than kAutoCostSlack times the cheapest single method that met it).
+    // (tolerance not met, or more than kAutoCostSlack times the cheapest single run that met it plus
+    // kAutoCostFloorSeconds).
     // "; "-separated, "" when none.
     std::string warnings;
     std::string note;  // auto: what it chose; adaptive: the bound it stated; else ""
@@ -62,11 +68,10 @@ struct StudyReference {
 
 // The tolerances auto runs at in every suite, and the slack of the study's cost check: auto may take
 // up to kAutoCostSlack times the cheapest single run that met the tolerance plus kAutoCostFloorSeconds.
-// The ratio because the machine's run-to-run noise is ±15-25 % (README) and auto's time includes its
+// The ratio because run times vary by ±15-25 % from run to run (README) and auto's time includes its
 // plan (the culler over all pairs) and the GL context or Embree scene it builds, which the single runs'
-// times leave out; the floor because sub-millisecond runs swing by milliseconds there (thread start-up
-// on the loaded 2-core machine: 1-4 ms; a 0.5 ms auto run measured 3.2 ms while CTest ran two tests
-// at once), so their ratios say nothing.
+// times leave out; the floor because thread start-up makes sub-millisecond runs vary by milliseconds,
+// so their ratios say nothing.
 inline constexpr double kAutoTolerances[] = {1e-2, 1e-3, 1e-4};
 inline constexpr double kAutoCostSlack = 1.5;
 inline constexpr double kAutoCostFloorSeconds = 5e-3;
@@ -92,7 +97,8 @@ struct StudyResult {
     double seconds = 0;                // the whole study
 };
 
-// Creates outputDir if missing (InputError naming --output when that or writing fails).
+// Creates outputDir if missing (InputError naming the output directory when that fails; writing a file
+// there throws InputError naming the file).
 StudyResult runStudy(const StudyOptions& options);
 
 }  // namespace ff
