@@ -102,7 +102,7 @@ std::vector<std::string> pairMethodWarnings(const Scene& scene, const PairOption
         std::snprintf(text, sizeof text,
                       "%s: %zu %s (a shared edge or vertex): the point-to-point kernel is singular there and the "
                       "error decays only algebraically: ~order^-0.7 (measured 3.9e-2 at order 16 and 1.4e-2 at 64 on "
-                      "perpendicular squares); use --method exact",
+                      "perpendicular squares); the exact method is exact there",
                       name, c.touching, pairs(c.touching));
         w.push_back(text);
     }
@@ -110,15 +110,15 @@ std::vector<std::string> pairMethodWarnings(const Scene& scene, const PairOption
         std::snprintf(text, sizeof text,
                       "%s: %zu %s at an angle other than 90 degrees (a shared edge or vertex): the error decays only "
                       "algebraically there: ~order^-3.8 (measured 3.5e-6 at order 16 and 1.5e-8 at 64 on a 60-degree "
-                      "hinge); use --method exact",
+                      "hinge); the exact method is exact there",
                       name, c.touchingOblique, pairs(c.touchingOblique));
         w.push_back(text);
     }
     if (c.near > 0 && options.method == PairMethod::Quadrature) {
         std::snprintf(text, sizeof text,
                       "%s: %zu %s closer than 1/order of their size (down to %.3g of it): the Gauss rule has not "
-                      "converged there (measured 7e-3 at order 16 for a gap of 1e-2); raise --order above "
-                      "size/gap or use --method exact",
+                      "converged there (measured 7e-3 at order 16 for a gap of 1e-2); raise the order above "
+                      "size/gap or use the exact method",
                       name, c.near, c.near == 1 ? "pair of patches is" : "pairs of patches are", c.smallestNearGap);
         w.push_back(text);
     }

@@ -239,8 +239,8 @@ int run(int argc, char** argv) {
     CLI::App* st = app.add_subcommand(
         "study", "Accuracy study: every built method over a sweep, errors against exact references, "
                  "as CSV, JSON and log-log plots of error against time (gnuplot)");
-    st->add_option("--suite", study.suite, "quick (three scenes, under a minute), default (six scenes), stiff (near-singular cases, see "
-                   "docs/accuracy.md) or all (default and stiff)")
+    st->add_option("--suite", study.suite, "quick (four small scenes, the CI test), default (eight scenes), stiff (near-singular cases, "
+                   "see docs/accuracy.md) or all (default and stiff)")
         ->capture_default_str();
     st->add_option("--output", study.output, "Directory for study.csv, study.json, *.gp, *.png, *.svg (created)")
         ->capture_default_str();

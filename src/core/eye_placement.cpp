@@ -190,7 +190,7 @@ std::string EyeStats::warning(const std::string& method, const Vec3& origin) con
     std::snprintf(text, sizeof text,
                   "%s: %zu of %zu receivers have a patch in front closer than float positions resolve there "
                   "(worst: clearance %.3g at (%.9g %.9g %.9g) where %g float floors are %.3g): their rows may "
-                  "miss part of it; --method exact or contour do not have this limit",
+                  "miss part of it; the exact and contour methods do not have this limit",
                   method.c_str(), unresolved, receivers, worstClearance, p.x, p.y, p.z, kResolvedFloors,
                   kResolvedFloors * worstFloor);
     return text;

@@ -2,9 +2,21 @@
 
 #include <algorithm>
 
+#include "core/scene_hash.h"
+
 namespace ff {
 
+void MatrixMethod::prepare(const Scene& scene) {
+    // The same object with the same geometry (another scene may live at a freed one's address).
+    const uint64_t hash = sceneHash(scene);
+    if (prepared_ == &scene && preparedHash_ == hash) return;
+    prepareFor(scene);
+    prepared_ = &scene;
+    preparedHash_ = hash;
+}
+
 void MatrixMethod::run(const Scene& scene, RowSink& sink, RowRange rows) {
+    prepare(scene);
     report_ = MethodReport{};
     report_.method = name();
     MethodMatrix m = compute(scene);

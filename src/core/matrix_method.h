@@ -60,6 +60,10 @@ public:
     // error bounds through the same combination). Throws InputError for options the scene cannot
     // meet (no GL context, a receiver rule it cannot use).
     void run(const Scene& scene, RowSink& sink, RowRange rows = {});
+    // Builds what runs on `scene` need before their first row (a GL context with the scene uploaded,
+    // an Embree BVH), so that a driver that times runs can leave it out; run() calls it when this
+    // scene (the same object with the same geometry) was not prepared.
+    void prepare(const Scene& scene);
     // After run: what it did.
     const MethodReport& report() const { return report_; }
 
@@ -68,6 +72,8 @@ protected:
     // name or the warnings that finish adds).
     virtual MethodMatrix compute(const Scene& scene) = 0;
     virtual std::string name() const = 0;
+    // What prepare() builds; the default needs nothing.
+    virtual void prepareFor(const Scene& scene) { static_cast<void>(scene); }
     // How the matrix counts a base's column before separation (core/coincidence.h).
     virtual BaseColumns baseColumns() const { return BaseColumns::Whole; }
     // After the scene's meaning is applied, before the rows are pushed (checks on the final rows).
@@ -76,6 +82,10 @@ protected:
         static_cast<void>(m);
     }
     MethodReport report_;
+
+private:
+    const Scene* prepared_ = nullptr;
+    uint64_t preparedHash_ = 0;
 };
 
 // {"max": ..., "mean": ...} of a matrix of stated errors.

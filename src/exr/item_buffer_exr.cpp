@@ -143,7 +143,7 @@ ItemBufferDump dumpFromHeader(const Imf::Header& h) {
     const Imf::StringAttribute* format = h.findTypedAttribute<Imf::StringAttribute>("ffFormat");
     if (!format || format->value() != kFormat) {
         throw InputError("foreign OpenEXR file: no ffFormat attribute \"" + std::string(kFormat) +
-                         "\" (not written by formfactor dump or compute --dump-item-buffers)");
+                         "\" (not an item-buffer dump of formfactor)");
     }
     const int version = required<Imf::IntAttribute>(h, "ffFormatVersion", "int");
     if (version != kFormatVersion) {

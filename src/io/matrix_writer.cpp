@@ -123,7 +123,7 @@ void writeMatrix(const std::string& path, const Matrix& m, MatrixFormat format, 
 
 void writeMatrix(const std::string& path, const SparseMatrix& m, MatrixFormat format) {
     if (format == MatrixFormat::View3D)
-        throw InputError(path, 0, "the View3D output format needs the dense matrix (leave out --sparse)");
+        throw InputError(path, 0, "the View3D output format needs the dense matrix, not its nonzeros alone");
     writeFileAtomically(path, [&](std::ostream& out) {
         if (format == MatrixFormat::MatrixMarket) {
             out << "%%MatrixMarket matrix coordinate real general\n";

@@ -6,7 +6,6 @@
 #include <thread>
 #include <vector>
 
-#include "rays/ray_scene.h"
 
 namespace ff {
 
@@ -16,10 +15,14 @@ int threadsUsed(int threads) { return threads > 0 ? threads : int(std::thread::h
 
 }  // namespace
 
+void MonteCarloMethod::prepareFor(const Scene& scene) {
+    rays_.reset();
+    rays_ = std::make_unique<RayScene>(scene, options_.threads);
+}
+
 MethodMatrix MonteCarloMethod::compute(const Scene& scene) {
     const std::vector<Receiver> receivers = makeReceivers(scene, options_.receivers);
-    const RayScene rays(scene, options_.threads);
-    const MalleyRowEstimator estimator(rays, options_.malley);
+    const MalleyRowEstimator estimator(*rays_, options_.malley);
     const auto t0 = std::chrono::steady_clock::now();
     MonteCarloMatrix mc = assembleMonteCarlo(scene, receivers, estimator, options_.threads, options_.progress);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

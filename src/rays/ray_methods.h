@@ -3,11 +3,13 @@
 // per entry.
 #pragma once
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "core/matrix_method.h"
 #include "core/receivers.h"
 #include "rays/malley.h"
+#include "rays/ray_scene.h"
 #include "rays/visibility.h"
 
 namespace ff {
@@ -27,11 +29,14 @@ public:
 protected:
     std::string name() const override { return "montecarlo"; }
     MethodMatrix compute(const Scene& scene) override;
+    // The Embree scene.
+    void prepareFor(const Scene& scene) override;
     // Rays end on the net parts of bases: a subsurface wins its ties.
     BaseColumns baseColumns() const override { return BaseColumns::Net; }
 
 private:
     MonteCarloMethodOptions options_;
+    std::unique_ptr<RayScene> rays_;
 };
 
 class ContourVisibilityMethod final : public MatrixMethod {

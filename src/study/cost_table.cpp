@@ -188,13 +188,14 @@ std::string costTableCsv(const CostTable& t) {
     return o.str();
 }
 
-std::string autoChoice(const AutoPlan& plan) {
+std::string autoChoice(const nlohmann::json& autoReport) {
+    const nlohmann::json& chosen = autoReport.at("chosen");
     std::string s;
-    if (!plan.occluded.method.empty()) {
-        s = plan.occluded.method + " " + plan.occluded.parameters + " on the pairs that may be occluded; ";
-    }
-    s += plan.unoccluded.parameters;
-    if (!plan.meetsTolerance) s += " (none predicted to meet the tolerance)";
+    if (const nlohmann::json& o = chosen.at("occluded_pairs"); !o.is_null())
+        s = o.at("method").get<std::string>() + " " + o.at("parameters").get<std::string>() +
+            " on the pairs that may be occluded; ";
+    s += chosen.at("unoccluded_pairs").at("parameters").get<std::string>();
+    if (!autoReport.at("meets_tolerance").get<bool>()) s += " (none predicted to meet the tolerance)";
     return s;
 }
 

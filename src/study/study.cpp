@@ -15,23 +15,17 @@
 #include <utility>
 #include <vector>
 
-#include "analytic/adaptive.h"
 #include "analytic/pair_matrix.h"
 #include "core/matrix.h"
+#include "core/matrix_method.h"
 #include "core/receivers.h"
 #include "core/row_estimator.h"
+#include "core/row_sink.h"
 #include "core/scene_hash.h"
 #include "io/scene_loader.h"
-#include "auto/auto_method.h"
+#include "methods/method_factory.h"
 #include "study/occluded_reference.h"
 #include "study/study_internal.h"
-#ifdef FF_WITH_GL
-#include "raster/gl/hemicube_estimator.h"
-#endif
-#ifdef FF_WITH_EMBREE
-#include "rays/malley.h"
-#include "rays/visibility.h"
-#endif
 
 namespace ff {
 
@@ -119,186 +113,112 @@ StudyResult runStudy(const StudyOptions& options) {
             run.seconds = exactSeconds;
             record(run, exact, blindWarning.empty() ? std::vector<std::string>{} : std::vector<std::string>{blindWarning});
         }
-        for (PairMethod m : {PairMethod::Quadrature, PairMethod::Contour}) {
-            for (int order : sweep.orders) {
-                PairOptions po;
-                po.method = m;
-                po.order = order;
-                Matrix f;
-                StudyRun run;
-                run.method = pairMethodName(m);
-                run.parameter = order;
-                run.seconds = timeRuns([&] { return computePairMatrix(scene, po); }, f);
-                std::vector<std::string> warned = pairMethodWarnings(scene, po);
-                if (!blindWarning.empty()) warned.insert(warned.begin(), blindWarning);
-                record(run, f, warned);
-            }
-        }
-        // adaptive (analytic/adaptive.h): its parameter is the tolerance asked of each entry, its note the
-        // bound it stated (max over entries), which the fit compares with the measured error.
-        for (double tolerance : sweep.adaptiveTolerances) {
-            AdaptiveOptions ao;
-            ao.tolerance = tolerance;
-            AdaptiveStats stats;
-            Matrix f;
-            StudyRun run;
-            run.method = "adaptive";
-            run.parameter = tolerance;
-            run.seconds = timeRuns(
-                [&] {
-                    AdaptiveResult r = computeAdaptiveMatrix(scene, ao);
-                    stats = r.stats;
-                    return std::move(r.f);
-                },
-                f);
-            char text[160];
-            std::snprintf(text, sizeof text, "stated bound %.3g; %zu obstructed pairs, %zu unconverged", stats.maxBound,
-                          stats.obstructedPairs, stats.unconvergedPairs);
-            run.note = text;
-            std::vector<std::string> warned;
-            if (stats.unconvergedPairs > 0) warned.push_back("obstructed pairs reached the refinement limit");
-            record(run, f, warned);
-        }
-
-#ifdef FF_WITH_EMBREE
+        // Every method of the sweep through the seam (methods/method_factory.h): what a run needs before
+        // its first row (a GL context, an Embree scene) is prepared outside the time.
         double crossCheck = -1.0;
-        for (int k : sweep.visibilitySamples) {
-            VisibilityOptions vo;
-            vo.samples = k;
-            Matrix f;
+        int crossCheckK = 0;
+        for (const SweepRun& sr : sweepRuns(sweep)) {
             StudyRun run;
-            run.method = "contour+visibility";
-            run.parameter = k;
-            run.seconds = timeRuns([&] { return computeContourVisibility(scene, vo).f; }, f);
-            record(run, f);
-            crossCheck = result.runs.back().maxAbsError;
+            run.method = sr.method;
+            run.parameter = sr.parameter;
+            run.receivers = sr.receivers;
+            if (sr.seeds == 1) {
+                const std::unique_ptr<MatrixMethod> method = makeMethod(sr.spec);
+                method->prepare(scene);
+                Matrix f;
+                run.seconds = timeRuns(
+                    [&] {
+                        DenseSink sink;
+                        method->run(scene, sink);
+                        return std::move(sink.f);
+                    },
+                    f);
+                const MethodReport& report = method->report();
+                if (sr.spec.method == "adaptive") {
+                    // its note: the bound it stated (max over entries), which the fit compares with the error
+                    const nlohmann::json& a = report.fragment.at("adaptive");
+                    char text[160];
+                    std::snprintf(text, sizeof text, "stated bound %.3g; %zu obstructed pairs, %zu unconverged",
+                                  a.at("achieved_bound").get<double>(), a.at("obstructed_pairs").get<size_t>(),
+                                  a.at("unconverged_pairs").get<size_t>());
+                    run.note = text;
+                } else if (sr.spec.method == "auto") {
+                    run.note = autoChoice(report.fragment.at("auto"));
+                }
+                record(run, f, report.warnings);
+                if (sr.spec.method == "contour+visibility") {
+                    crossCheck = result.runs.back().maxAbsError;
+                    crossCheckK = sr.spec.visibilitySamples;
+                }
+                if (sr.spec.method == "auto") {
+                    // Did it meet the tolerance, and did it cost more than kAutoCostSlack times the cheapest
+                    // single run of this scene that met it?
+                    StudyRun& recorded = result.runs.back();
+                    recorded.warnings = joinWarnings(recorded.warnings, autoCheck(result.runs, recorded));
+                    if (!recorded.warnings.empty()) say("  check: " + recorded.warnings);
+                }
+                continue;
+            }
+            // One seed's error on scenes of a few patches swings by 2x; the errors are the RMS over the
+            // seeds (the time the median of their runs), so the law shows.
+            std::vector<double> seconds;
+            StudyRun sum;
+            std::string warnings;
+            int seedsWarned = 0;
+            for (int seed = 1; seed <= sr.seeds; ++seed) {
+                MethodSpec seeded = sr.spec;
+                seeded.seed = uint64_t(seed);
+                const std::unique_ptr<MatrixMethod> method = makeMethod(seeded);
+                method->prepare(scene);
+                DenseSink sink;
+                const auto t0 = Clock::now();
+                method->run(scene, sink);
+                seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+                const Matrix& f = sink.f;
+                if (!run.matrixHash.empty()) run.matrixHash.push_back('+');
+                run.matrixHash.append(matrixHashString(f));
+                StudyRun one = run;
+                measure(one, f, truth, areas);
+                // the first seed's symptoms that has any, and in how many seeds there were some
+                std::string w;
+                for (const std::string& m : method->report().warnings) w = joinWarnings(w, m);
+                w = joinWarnings(w, selfWarnings(f, areas, closed));
+                if (!w.empty()) {
+                    if (warnings.empty()) warnings = w;
+                    ++seedsWarned;
+                }
+                const double atRules = rmsDifference(f, atReceivers.at(run.receivers));
+                sum.maxAbsError += one.maxAbsError * one.maxAbsError;
+                sum.rmsError += one.rmsError * one.rmsError;
+                sum.rowSumDeviation += one.rowSumDeviation * one.rowSumDeviation;
+                sum.reciprocityError += one.reciprocityError * one.reciprocityError;
+                sum.receiverRmsError += atRules * atRules;
+            }
+            std::sort(seconds.begin(), seconds.end());
+            const double k = double(sr.seeds);
+            run.seconds = seconds[seconds.size() / 2];
+            run.maxAbsError = std::sqrt(sum.maxAbsError / k);
+            run.rmsError = std::sqrt(sum.rmsError / k);
+            run.rowSumDeviation = std::sqrt(sum.rowSumDeviation / k);
+            run.reciprocityError = std::sqrt(sum.reciprocityError / k);
+            run.receiverRmsError = std::sqrt(sum.receiverRmsError / k);
+            if (seedsWarned > 0) {
+                char seedText[96];
+                std::snprintf(seedText, sizeof seedText, " (the first warned seed; %d of %d warned)", seedsWarned,
+                              sr.seeds);
+                warnings += seedText;
+            }
+            run.warnings = warnings;
+            run.scene = spec;
+            run.referenceError = reference.statedError;
+            say(line(spec, run));
+            result.runs.push_back(run);
         }
         if (crossCheck >= 0.0) {
             char text[96];
-            std::snprintf(text, sizeof text, "contour+visibility K=%d", sweep.visibilitySamples.back());
+            std::snprintf(text, sizeof text, "contour+visibility K=%d", crossCheckK);
             reference.crossCheckMethod = text;
             reference.crossCheckDifference = crossCheck;
-        }
-#endif
-
-#ifdef FF_WITH_GL
-        for (const std::string& rules : sweep.projectionReceivers) {
-            const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rules));
-            std::vector<std::pair<ProjectionMethod, double>> variants{{ProjectionMethod::Hemicube, 0.0}};
-            for (double a : sweep.planeExtents) variants.push_back({ProjectionMethod::Plane, a});
-            for (const auto& [method, extent] : variants) {
-                for (int n : sweep.resolutions) {
-                    ProjectionOptions po;
-                    po.method = method;
-                    po.resolution = n;
-                    if (method == ProjectionMethod::Plane) po.planeHalfWidth = extent;
-                    ProjectionRowEstimator estimator(scene, po);
-                    Matrix f;
-                    StudyRun run;
-                    if (method == ProjectionMethod::Hemicube) {
-                        run.method = "hemicube";
-                    } else {
-                        char name[32];
-                        std::snprintf(name, sizeof name, "plane(a=%g)", extent);
-                        run.method = name;
-                    }
-                    run.parameter = n;
-                    run.receivers = rules;
-                    run.seconds = timeRuns([&] { return assembleFromReceivers(scene, receivers, estimator); }, f);
-                    record(run, f, estimator.report()["warnings"].get<std::vector<std::string>>());
-                }
-            }
-        }
-#endif
-
-#ifdef FF_WITH_EMBREE
-        const RayScene rays(scene, 0);
-        for (const auto& [rules, maxRays] : sweep.rayReceivers) {
-            const std::vector<Receiver> receivers = makeReceivers(scene, parseReceiverRule(rules));
-            for (int n : sweep.rays) {
-                if (n > maxRays) continue;
-                // One seed's error on scenes of a few patches swings by 2x; the errors are the RMS over
-                // kMonteCarloSeeds seeds (the time the median of their runs), so the law shows.
-                StudyRun run;
-                run.method = "montecarlo";
-                run.parameter = n;
-                run.receivers = rules;
-                std::vector<double> seconds;
-                StudyRun sum;
-                std::string warnings;
-                int seedsWarned = 0;
-                for (uint64_t seed = 1; seed <= kMonteCarloSeeds; ++seed) {
-                    MalleyOptions mo;
-                    mo.rays = n;
-                    mo.seed = seed;
-                    mo.stratification = Stratification::Jittered;
-                    const MalleyRowEstimator estimator(rays, mo);
-                    const auto t0 = Clock::now();
-                    const Matrix f = assembleMonteCarlo(scene, receivers, estimator, 0).f;
-                    if (!run.matrixHash.empty()) run.matrixHash.push_back('+');
-                    run.matrixHash.append(matrixHashString(f));
-                    seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-                    StudyRun one = run;
-                    measure(one, f, truth, areas);
-                    // the first seed's symptoms that has any, and in how many seeds there were some
-                    std::string w;
-                    const nlohmann::json report = estimator.report();
-                    for (const auto& m : report["warnings"]) w = joinWarnings(w, m.get<std::string>());
-                    w = joinWarnings(w, selfWarnings(f, areas, closed));
-                    if (!w.empty()) {
-                        if (warnings.empty()) warnings = w;
-                        ++seedsWarned;
-                    }
-                    const double atRules = rmsDifference(f, atReceivers.at(rules));
-                    sum.maxAbsError += one.maxAbsError * one.maxAbsError;
-                    sum.rmsError += one.rmsError * one.rmsError;
-                    sum.rowSumDeviation += one.rowSumDeviation * one.rowSumDeviation;
-                    sum.reciprocityError += one.reciprocityError * one.reciprocityError;
-                    sum.receiverRmsError += atRules * atRules;
-                }
-                std::sort(seconds.begin(), seconds.end());
-                const double k = double(kMonteCarloSeeds);
-                run.seconds = seconds[seconds.size() / 2];
-                run.maxAbsError = std::sqrt(sum.maxAbsError / k);
-                run.rmsError = std::sqrt(sum.rmsError / k);
-                run.rowSumDeviation = std::sqrt(sum.rowSumDeviation / k);
-                run.reciprocityError = std::sqrt(sum.reciprocityError / k);
-                run.receiverRmsError = std::sqrt(sum.receiverRmsError / k);
-                if (seedsWarned > 0) {
-                    char seedText[96];
-                    std::snprintf(seedText, sizeof seedText, " (the first warned seed; %d of %d warned)", seedsWarned,
-                                  int(kMonteCarloSeeds));
-                    warnings += seedText;
-                }
-                run.warnings = warnings;
-                run.scene = spec;
-                run.referenceError = reference.statedError;
-                say(line(spec, run));
-                result.runs.push_back(run);
-            }
-        }
-#endif
-        // auto at each tolerance, then the check: did it meet the tolerance, and did it cost more than
-        // kAutoCostSlack times the cheapest single run of this scene that met it?
-        for (double tolerance : kAutoTolerances) {
-            AutoOptions ao;
-            ao.tolerance = tolerance;
-            AutoResult last;
-            Matrix f;
-            StudyRun run;
-            run.method = "auto";
-            run.parameter = tolerance;
-            run.seconds = timeRuns(
-                [&] {
-                    last = computeAuto(scene, ao);
-                    return last.f;
-                },
-                f);
-            run.note = autoChoice(last.plan);
-            record(run, f, last.warnings);
-            StudyRun& recorded = result.runs.back();
-            recorded.warnings = joinWarnings(recorded.warnings, autoCheck(result.runs, recorded));
-            if (!recorded.warnings.empty()) say("  check: " + recorded.warnings);
         }
         result.references.push_back(reference);
     }

@@ -19,11 +19,11 @@
 #include "core/matrix.h"
 #include "core/row_estimator.h"
 #include "core/scene.h"
+#include "methods/method_factory.h"
 #include "study/study.h"
 
 namespace ff {
 
-struct AutoPlan;
 
 namespace study_internal {
 
@@ -56,6 +56,19 @@ Sweep suiteSweep(const std::string& suite);
 // receiver rules, contour+visibility's K); the vertices rule as well on the stiff scenes whose
 // receivers sit on shared edges.
 Sweep sceneSweep(const std::string& suite, const std::string& spec, bool mayOcclude, const Sweep& suiteSweepOf);
+
+// One run of a sweep: the method's spec (methods/method_factory.h) and how the study names it.
+struct SweepRun {
+    std::string method;     // StudyRun::method: the method's name, or plane(a=A) for the single plane
+    double parameter = 0;   // StudyRun::parameter
+    std::string receivers;  // the point methods' rule, "" for the others
+    MethodSpec spec;
+    int seeds = 1;          // montecarlo: kMonteCarloSeeds runs with seeds 1.. (their errors' RMS)
+};
+// The sweep's runs of the methods this build has, in the study's order: quadrature and contour by
+// order, adaptive by tolerance, contour+visibility by K, hemicube and the planes per receiver rule by
+// N, montecarlo per rule by rays, auto at kAutoTolerances.
+std::vector<SweepRun> sweepRuns(const Sweep& sweep);
 
 // --- the reference and the measurement of a run (measure.cpp) --------------------------------------
 
@@ -178,7 +191,7 @@ std::string costTableMarkdown(const CostTable& t, const std::vector<std::string>
 std::string costTableCsv(const CostTable& t);
 
 // What auto chose, in one line: the occluded pairs' method (if any) and the analytic part.
-std::string autoChoice(const AutoPlan& plan);
+std::string autoChoice(const nlohmann::json& autoReport);  // from the report's "auto" object
 // The study's check of an auto run against the other runs of its scene (see StudyRun::warnings).
 std::string autoCheck(const std::vector<StudyRun>& runs, const StudyRun& a);
 

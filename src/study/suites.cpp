@@ -1,5 +1,6 @@
 // The study's suites (study.h's studySuiteScenes) and the sweep each scene runs (study_internal.h).
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -141,5 +142,84 @@ std::vector<std::string> studySuiteScenes(const std::string& suite) {
     message += "'";
     throw InputError::ofParameter("suite", message);
 }
+
+namespace study_internal {
+
+std::vector<SweepRun> sweepRuns(const Sweep& sweep) {
+    const std::vector<std::string> built = builtMethods();
+    const auto has = [&](const std::string& m) { return std::find(built.begin(), built.end(), m) != built.end(); };
+    std::vector<SweepRun> runs;
+    const auto add = [&](const std::string& name, double parameter, const std::string& receivers, MethodSpec spec,
+                         int seeds = 1) {
+        runs.push_back(SweepRun{name, parameter, receivers, std::move(spec), seeds});
+    };
+    for (const std::string m : {"quadrature", "contour"}) {
+        for (int order : sweep.orders) {
+            MethodSpec s;
+            s.method = m;
+            s.order = order;
+            add(m, order, "", s);
+        }
+    }
+    // adaptive's parameter is the tolerance asked of each entry.
+    for (double tolerance : sweep.adaptiveTolerances) {
+        MethodSpec s;
+        s.method = "adaptive";
+        s.tolerance = tolerance;
+        add("adaptive", tolerance, "", s);
+    }
+    if (has("contour+visibility")) {
+        for (int k : sweep.visibilitySamples) {
+            MethodSpec s;
+            s.method = "contour+visibility";
+            s.visibilitySamples = k;
+            add("contour+visibility", k, "", s);
+        }
+    }
+    if (has("hemicube")) {
+        for (const std::string& rule : sweep.projectionReceivers) {
+            std::vector<std::pair<std::string, double>> variants{{"hemicube", 0.0}};
+            for (double a : sweep.planeExtents) variants.push_back({"plane", a});
+            for (const auto& [method, extent] : variants) {
+                for (int n : sweep.resolutions) {
+                    MethodSpec s;
+                    s.method = method;
+                    s.resolution = n;
+                    s.receivers = rule;
+                    std::string name = method;
+                    if (method == "plane") {
+                        s.planeExtent = extent;
+                        char text[32];
+                        std::snprintf(text, sizeof text, "plane(a=%g)", extent);
+                        name = text;
+                    }
+                    add(name, n, rule, s);
+                }
+            }
+        }
+    }
+    if (has("montecarlo")) {
+        for (const auto& [rule, maxRays] : sweep.rayReceivers) {
+            for (int n : sweep.rays) {
+                if (n > maxRays) continue;
+                MethodSpec s;
+                s.method = "montecarlo";
+                s.rays = n;
+                s.receivers = rule;
+                s.sampling = "jittered";
+                add("montecarlo", n, rule, s, int(kMonteCarloSeeds));
+            }
+        }
+    }
+    for (double tolerance : kAutoTolerances) {
+        MethodSpec s;
+        s.method = "auto";
+        s.tolerance = tolerance;
+        add("auto", tolerance, "", s);
+    }
+    return runs;
+}
+
+}  // namespace study_internal
 
 }  // namespace ff

@@ -88,6 +88,13 @@ void ProjectionRowEstimator::addRow(const Vec3& point, const Vec3& normal, std::
     dumpSink_(d);
 }
 
+void ProjectionRowEstimator::restart() {
+    receiversSeen_ = 0;
+    reduceSeconds_ = 0.0;
+    coveredSum_ = 0.0;
+    renderer_->resetStats();
+}
+
 nlohmann::json ProjectionRowEstimator::report() const {
     const RenderStats& s = renderer_->stats();
     nlohmann::json j;

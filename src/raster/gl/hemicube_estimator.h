@@ -40,6 +40,9 @@ public:
     using DumpSelect = std::function<bool(size_t receiver)>;
     using DumpSink = std::function<void(ItemBufferDump& dump)>;
     void setDumpSink(DumpSelect select, DumpSink sink);
+    // Another run over the same scene: receivers counted from 0 again (for the dumps), and the
+    // report's counts and timings from zero. The context and the uploaded scene are kept.
+    void restart();
 
     const DeltaFormFactorTable& table() const { return table_; }
     ItemBufferRenderer& renderer() { return *renderer_; }

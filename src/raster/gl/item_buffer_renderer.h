@@ -61,6 +61,11 @@ public:
 
     const ItemBufferLayout& layout() const { return layout_; }
     const RenderStats& stats() const { return stats_; }
+    // Counts and timings from zero again, for another run over the same scene.
+    void resetStats() {
+        stats_ = RenderStats{};
+        eyeStats_ = EyeStats{};
+    }
     // The last receiver's placement (its eye, offset and clearance).
     const EyePlacement& lastPlacement() const { return last_; }
     double eyeOffset() const { return last_.offset; }

@@ -65,7 +65,7 @@ std::unique_ptr<OffscreenContext> createOffscreenContext(GlBackend backend) {
     }
     throw InputError::ofParameter("GL backend",
                      "no headless OpenGL 3.3 core context could be created (" + why +
-                         "). Install Mesa (scripts/setup.sh does) or use an analytic --method.");
+                         "). Install Mesa (scripts/setup.sh does) or use an analytic method.");
 }
 
 bool offscreenContextAvailable(GlBackend backend, std::string* reason) {

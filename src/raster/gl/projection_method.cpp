@@ -8,10 +8,16 @@ std::string ProjectionMatrixMethod::name() const {
     return options_.projection.method == ProjectionMethod::Plane ? "plane" : "hemicube";
 }
 
+void ProjectionMatrixMethod::prepareFor(const Scene& scene) {
+    estimator_.reset();  // one GL context at a time
+    estimator_ = std::make_unique<ProjectionRowEstimator>(scene, options_.projection);
+    if (options_.dumpSelect && options_.dumpSink) estimator_->setDumpSink(options_.dumpSelect, options_.dumpSink);
+}
+
 MethodMatrix ProjectionMatrixMethod::compute(const Scene& scene) {
     const std::vector<Receiver> receivers = makeReceivers(scene, options_.receivers);
-    ProjectionRowEstimator estimator(scene, options_.projection);
-    if (options_.dumpSelect && options_.dumpSink) estimator.setDumpSink(options_.dumpSelect, options_.dumpSink);
+    ProjectionRowEstimator& estimator = *estimator_;
+    estimator.restart();
     MethodMatrix m;
     m.f = assembleFromReceivers(scene, receivers, estimator, options_.progress);
     const nlohmann::json raster = estimator.report();

@@ -2,6 +2,7 @@
 // rendered into an item buffer and reduced into its row (ProjectionRowEstimator), assembled into F.
 #pragma once
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "core/matrix_method.h"
@@ -29,11 +30,14 @@ public:
 protected:
     std::string name() const override;
     MethodMatrix compute(const Scene& scene) override;
+    // The GL context and the scene uploaded (ProjectionRowEstimator).
+    void prepareFor(const Scene& scene) override;
     // The receivers see the net parts of bases: a subsurface wins its depth ties.
     BaseColumns baseColumns() const override { return BaseColumns::Net; }
 
 private:
     ProjectionMethodOptions options_;
+    std::unique_ptr<ProjectionRowEstimator> estimator_;
 };
 
 }  // namespace ff
