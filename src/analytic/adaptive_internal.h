@@ -1,0 +1,269 @@
+// What the files of the adaptive integrator (analytic/adaptive.h, docs/adaptive.md) share: the pair
+// context, the unobstructed rules, shadow clipping, the refinement of obstructed pairs and the row
+// repair. Internal: nothing here is API, and only src/analytic/adaptive*.cpp include it.
+//   adaptive.cpp               the driver, computeAdaptiveMatrix
+//   adaptive_unobstructed.cpp  patch shapes, facing, the centroid Taylor and Gauss rules, gaussRuleBound
+//   adaptive_shadow.cpp        shadow cones and the visible point factor
+//   adaptive_refinement.cpp    elements of o, their indicators and refinement
+//   adaptive_obstructed.cpp    obstructed pairs: cuts of o, the cheap-first escalation, the cap
+//   adaptive_row_repair.cpp    recomputation of the pairs of rows off 1
+//   adaptive_pair_store.cpp    the pairs' values and bounds, dense or by sparse rows
+#pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+
+#include "analytic/adaptive.h"
+#include "core/closed_solids.h"
+#include "core/occlusion_culler.h"
+#include "core/polygon.h"
+#include "core/quadrature.h"
+#include "core/scene.h"
+
+namespace ff::adaptive_detail {
+
+class PairStore;  // analytic/adaptive_pair_store.h
+
+// Obstructed pairs' share of T · min area: 1 (a quarter was tried: no better rows, 3x the time).
+constexpr double kObstructedShare = 1.0;
+
+// ---- Patches and pairs (adaptive_unobstructed.cpp)
+
+struct PatchShape {
+    double mapRadius;  // largest displacement per unit of the reference square (see gaussRuleBound)
+    bool convexQuad;
+    // Moments about the area centroid c, for the centroid rules' Taylor terms and bounds.
+    glm::dmat3 moment{0.0};      // M = ∫ (x - c)(x - c)ᵀ dA
+    double polarMoment = 0.0;    // J = tr M = ∫ |x - c|² dA
+    double fourthMoment = 0.0;   // Q = ∫ |x - c|⁴ dA
+    bool centrallySymmetric = false;  // odd moments about c vanish (parallelograms)
+    double maxCoordinate = 0.0;  // max |coordinate| of a vertex (planeTolerance's float floor)
+};
+
+// The parameter map's radius and the moments about the centroid (maxCoordinate is left 0).
+PatchShape shapeOf(const Patch& p);
+
+// Everything the pairs share: the scene, the patches' parameter maps, the culler, tolerances.
+struct PairContext {
+    const Scene& scene;
+    std::vector<PatchShape> shapes;
+    std::unique_ptr<OcclusionCuller> culler;
+    std::unique_ptr<ClosedSolids> solids;
+    int obstructedOrder = 1;
+    int maxDepth = 8;
+    double lengthTolerance = 0.0;
+    bool eventCuts = false;  // cut o along the shadows' critical planes (see obstructedPair)
+};
+
+// The pair's points: the smaller parameter map carries them.
+inline size_t outerOf(const PairContext& ctx, size_t i, size_t j) {
+    return ctx.shapes[i].mapRadius <= ctx.shapes[j].mapRadius ? i : j;
+}
+
+struct PairOutcome {
+    double g = 0.0;      // A_i F_ij
+    double bound = 0.0;  // on |g - exact|
+};
+
+// How patches i and j face each other: not at all (one wholly behind the other's plane: they exchange
+// nothing), in part, or in front (neither polygon reaches behind the other's plane). patchEntirelyBehind
+// both ways and the clipping test from one pass over the vertices, with planeTolerance's value (from the
+// precomputed coordinates).
+enum class Facing { None, Partly, Front };
+
+Facing facingOf(const PairContext& ctx, size_t i, size_t j);
+
+// Unoccluded A_i F_ij (i < j) to `target` (absolute, on A_i F_ij), tallying into `row`. front: no
+// vertex of either polygon behind the other's plane (then the kernel has no clipping kink). Cheapest
+// first: the centroid rules, the Gauss rules of the point factor, the closed form.
+PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool front, double target,
+                             AdaptiveStats& row);
+
+// ---- Shadow clipping (adaptive_shadow.cpp)
+
+// Convex polygons stored back to back: piece k is v[start[k], start[k+1]).
+struct PolygonPool {
+    std::vector<Vec3> v;
+    std::vector<uint32_t> start{0};
+    void clear() {
+        v.clear();
+        start.assign(1, 0);
+    }
+    size_t size() const { return start.size() - 1; }
+    std::span<const Vec3> piece(size_t k) const { return {v.data() + start[k], start[k + 1] - start[k]}; }
+    // Closes the vertices pushed since the last close as a piece (dropped when under 3).
+    void close() {
+        if (v.size() - start.back() >= 3)
+            start.push_back(uint32_t(v.size()));
+        else
+            v.resize(start.back());
+    }
+};
+
+// Splits `poly` by the plane through `apex`: the part with d < 0 goes to `outside` (closed as a
+// piece), the part with d > 0 to `inside`. Vertices within `tolerance` count as on the plane.
+// Returns false when nothing is inside (then all of poly went outside).
+bool splitByPlane(std::span<const Vec3> poly, const Vec3& apex, const Vec3& normal, double tolerance,
+                  PolygonPool& outside, std::vector<Vec3>& inside);
+
+// One plane of a shadow cone: inside is dot(normal, y - apex) > 0, normal unit.
+struct ConePlane {
+    Vec3 normal;
+};
+
+// What a pair's obstructed integration needs: the target polygon q (clipped to the front of o), its
+// plane, the blockers, tolerances. outer only supplies the viewpoints' normal.
+struct ShadowPair {
+    const Patch* outer = nullptr;
+    Vec3 viewNormal{0.0};
+    const Patch* inner = nullptr;
+    std::vector<Vec3> target;  // q clipped to o's front half-space
+    std::vector<const Patch*> blockers;
+    // The blockers clipped to the front of q's plane once per pair (it does not depend on the
+    // viewpoint), with their largest height above it.
+    struct Prepared {
+        const Patch* patch;
+        std::vector<Vec3> vertices;
+        double maxHeight;
+        bool skipBackFacing = false;  // a face of a closed solid whose R+ holds the viewpoints
+        int hider = -1;               // its convex solid (ClosedSolids::convexShell), else unique to it
+        BoundingSphere sphere{Vec3{0.0}, 0.0};  // of `vertices`
+    };
+    std::vector<Prepared> prepared;
+    BoundingSphere targetSphere{Vec3{0.0}, 0.0};  // of `target`
+    double lengthTolerance;  // absolute, scene units
+    // Back-face skipping (core/closed_solids.h): the scene's patches and solids, with the viewpoints'
+    // patch; null without them.
+    const ClosedSolids* solids = nullptr;
+    const Patch* scenePatches = nullptr;
+};
+
+struct Scratch {
+    PolygonPool pieces, next;
+    std::vector<Vec3> current, spare, blocker, clipped;
+    std::vector<ConePlane> cone;
+    std::vector<AreaSample> samples;
+    // Set by visiblePointFactor: the hider id of the one convex set that hid all of q from the point
+    // (a blocker polygon or a convex solid: every cut was its), or kNoHider.
+    int lastHider = -1;
+};
+constexpr int kNoHider = -1;
+
+// Heights of b's vertices above a's plane: lowest and highest.
+struct Heights {
+    double lo, hi;
+};
+Heights heightsOver(const Patch& a, const Patch& b);
+
+// Fills pair.prepared from pair.blockers (each clipped to the front of q's plane, its hider id) and
+// pair.targetSphere.
+void prepareBlockers(ShadowPair& pair);
+
+// What a viewpoint saw: bits of kShadowed (some of q hidden), kVisible (some of q left).
+constexpr unsigned kShadowed = 1, kVisible = 2;
+
+// F(dA_x -> visible part of q): q minus every blocker's shadow cone from x, by Lambert's contour sum
+// on each convex piece left. Adds to `seen` what x saw; sets s.lastHider.
+double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, unsigned& seen);
+
+// ---- Refinement of an obstructed pair's viewpoint polygon o (adaptive_refinement.cpp)
+
+struct ObstructedTally {
+    double bound = 0.0;
+    bool unconverged = false;
+    uint64_t evaluations = 0;
+};
+
+// The visible point factor at an element's corner, with what the point saw and its hider. Corners
+// are pulled in by 1e-6 of the way to `towards` (a point inside the element): o is cut where blockers
+// stand on it, and on such a cut the integrand jumps, so an exact corner would see either side. A
+// corner is computed once and shared by the elements that meet there (a parent's corners and edge
+// midpoints are its children's corners).
+struct Corner {
+    double f = 0.0;
+    int hider = kNoHider;
+    unsigned seen = 0;
+};
+
+// One element of a pair's viewpoint polygon o (a triangle or a convex quad) with its two rules.
+struct Element {
+    std::array<Vec3, 4> v;
+    std::array<Corner, 4> corner;
+    uint8_t corners = 0;  // 3 or 4
+    uint8_t depth = 0;
+    double high = 0.0;       // the higher rule
+    double difference = 0.0;  // |high - low|
+    double indicator = 0.0;  // what the element is charged against the pair's target
+    std::span<const Vec3> span() const { return {v.data(), corners}; }
+};
+
+// A pair's refinement of ∫_o F_vis(x -> q) dA_x: the elements still refinable (a max-heap by
+// indicator) and what the elements at maxDepth added.
+struct Refinement {
+    std::vector<Element> heap;
+    double budget = 0.0;            // Σ indicators over heap
+    double sum = 0.0, bound = 0.0;  // over the elements at maxDepth
+    bool unconverged = false;       // one of those had an infinite indicator
+    void clear() {  // keeps the heap's capacity
+        heap.clear();
+        budget = sum = bound = 0.0;
+        unconverged = false;
+    }
+};
+
+// Starts `r` afresh with the elements `roots` (triangles and convex quads covering o): their corners,
+// rules and indicators.
+void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
+                     Scratch& s, ObstructedTally& tally, Refinement& r);
+
+// Refines the element with the largest indicator four ways until the indicators add up to at most
+// `target` (a global budget: the error goes where it is cheapest to leave, shadow boundaries mostly),
+// or every element left over it is at maxDepth. Returns the integral; the stated error (the
+// indicators: a rule difference, 1/kKinkSafety of it across shadow boundaries, what an unproven
+// hidden element could lose) goes to tally.bound.
+double refine(Refinement& r, double target, int order, int maxDepth, const ShadowPair& pair, Scratch& s,
+              ObstructedTally& tally, uint64_t evaluationLimit = 0);
+
+// ---- Obstructed pairs (adaptive_obstructed.cpp)
+
+// A_i F_ij (i < j) with the candidate blockers by shadow clipping, to `target` (absolute, on A_i F_ij),
+// capped by the unoccluded value `un`.
+// `refinement`: working storage (a thread's, reused).
+PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const PairOutcome& un, double target,
+                           const std::vector<uint32_t>& candidates, Scratch& scratch, AdaptiveStats& row,
+                           Refinement& refinement, bool eventCuts, int obstructedOrder);
+
+// A pair the culler says may be obstructed: row i, column j (i < j), its slot in the store.
+struct ObstructedPair {
+    uint32_t i, j, slot;
+};
+
+// The obstructed pairs, each computed (and recomputed by the row repair) to its share of T · min area.
+struct ObstructedPairs {
+    // The pairs at the full share, their unoccluded values and bounds taken from `store`.
+    ObstructedPairs(std::vector<ObstructedPair> list, const PairStore& store);
+    std::vector<ObstructedPair> pairs;      // in row order
+    std::vector<PairOutcome> unobstructed;  // each pair's unoccluded value and bound: the cap
+    std::vector<double> share;              // kObstructedShare, cut by the row repair
+    std::vector<uint8_t> flags;             // 1 hidden, 2 unconverged, 4 escalated
+};
+
+// Pair k of `obstructed` to its share, into `store` and its flags; its shadow evaluations go to `total`
+// under `tallyMutex`. Called from worker threads, one k at a time each.
+void solveObstructed(const PairContext& ctx, double tolerance, ObstructedPairs& obstructed, size_t k,
+                     PairStore& store, AdaptiveStats& total, std::mutex& tallyMutex);
+
+// ---- Row repair (adaptive_row_repair.cpp)
+
+// Recomputes, to a fraction of their targets, the pairs of the rows whose sums stray from 1 (see
+// adaptive_row_repair.cpp), up to a few rounds; counts them in total.repairedPairs.
+void repairRows(const PairContext& ctx, const AdaptiveOptions& options, ObstructedPairs& obstructed,
+                PairStore& store, AdaptiveStats& total, std::mutex& tallyMutex);
+
+}  // namespace ff::adaptive_detail

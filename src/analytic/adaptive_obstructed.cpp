@@ -1,0 +1,199 @@
+// The adaptive integrator's obstructed pairs (docs/adaptive.md): A_o F_oq as the integral over the
+// viewpoint polygon o of the visible point factor (adaptive_shadow.cpp), o first cut along the planes
+// of blockers standing on it and, where asked, along the shadows' critical planes, then refined
+// (adaptive_refinement.cpp). The result is clamped to [0, unobstructed]. View3D (Walton 1986, NISTIR
+// 6925) integrates o with fixed 7- and 13-point rules and projects the shadows onto q's plane.
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "analytic/adaptive_internal.h"
+#include "analytic/adaptive_pair_store.h"
+#include "core/polygon.h"
+#include "core/quadrature.h"
+
+namespace ff::adaptive_detail {
+
+namespace {
+
+// Visible point factors an obstructed pair may take at order 1 without the event cuts before it starts
+// again with them at order 2 (see obstructedPair).
+constexpr uint64_t kOrderOneEvaluations = 4096;
+
+// Where the rays from `apex` through a and b meet o's plane (point c, normal n): the segment of o's
+// plane on which a critical plane through apex, a and b is a real event. False where a ray runs
+// parallel to the plane or away from it: then the event reaches infinitely far, and the caller cuts.
+bool eventSegment(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, Vec3& pa, Vec3& pb) {
+    const double h = dot(n, c - apex);
+    const double da = dot(n, a - apex), db = dot(n, b - apex);
+    if (!(h * da > 0.0) || !(h * db > 0.0)) return false;
+    pa = apex + (h / da) * (a - apex);
+    pb = apex + (h / db) * (b - apex);
+    return true;
+}
+
+// The visible part of A_o F_oq over o's part `viewpoints` in front of q: o cut along the blockers
+// standing on it (and, with eventCuts, along the shadows' critical planes), then refined to `target`
+// with rules of `order` (see refine for evaluationLimit).
+// `tol`: the pair's planeTolerance.
+double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, const ShadowPair& pair, double tol,
+                          double target, bool eventCuts, int order, uint64_t evaluationLimit, const PairContext& ctx,
+                          Scratch& scratch, Refinement& refinement, ObstructedTally& tally) {
+    const double lengthTolerance = ctx.lengthTolerance;
+    // Blockers that touch or cross o's plane (a box standing on the floor o) make the integrand
+    // jump where they meet o: under the box nothing is seen. No rule point need fall in a small
+    // footprint, so o is first cut along the planes of those blockers, and every jump lies on the
+    // elements' edges.
+    PolygonPool cut, next;
+    cut.v = viewpoints;
+    cut.close();
+    std::vector<Vec3> inside;
+    auto cutAlong = [&](const Vec3& point, const Vec3& normal) {
+        next.clear();
+        for (size_t k = 0; k < cut.size(); ++k) {
+            if (splitByPlane(cut.piece(k), point, normal, lengthTolerance, next, inside)) {
+                next.v.insert(next.v.end(), inside.begin(), inside.end());
+                next.close();
+            }
+        }
+        std::swap(cut, next);
+    };
+    for (const Patch* b : pair.blockers) {
+        const auto [lo, hi] = heightsOver(po, *b);
+        if (lo > tol || hi < -tol || std::abs(dot(b->normal, po.normal)) > 1.0 - 1e-12) continue;
+        cutAlong(b->centroid, b->normal);
+    }
+    if (eventCuts) {
+        // At tight tolerances, also along the planes where a shadow's combinatorics change as the
+        // viewpoint moves: through a blocker edge and a target vertex (a shadow edge passes the
+        // vertex), through a blocker vertex and a target edge (a shadow vertex crosses the edge),
+        // and a blocker's own plane (it turns edge-on): there F_vis has kinks, which refinement
+        // meets only at O(h³) per element; between them it is smooth. Only planes whose event
+        // segment on o's plane comes near o. (Events between two blockers' shadows are left to
+        // the refinement.)
+        const Vec3 c = po.centroid, nrm = po.normal;
+        const std::vector<Vec3>& t = pair.target;
+        auto consider = [&](const Vec3& apex, const Vec3& a, const Vec3& b) {
+            Vec3 normal = cross(a - apex, b - apex);
+            const double len = length(normal);
+            if (!(len > 0.0)) return;
+            Vec3 pa, pb;
+            // A segment that stays outside o's bounding ball cannot meet o.
+            if (eventSegment(apex, a, b, c, nrm, pa, pb) && pointSegmentDistance(c, pa, pb) > po.radius) return;
+            cutAlong(apex, normal / len);
+        };
+        for (const ShadowPair::Prepared& prep : pair.prepared) {
+            const std::vector<Vec3>& bv = prep.vertices;
+            const size_t m = bv.size();
+            cutAlong(prep.patch->centroid, prep.patch->normal);  // splits only the pieces it crosses
+            for (size_t e = 0; e < m; ++e)
+                for (const Vec3& v : t) consider(v, bv[e], bv[(e + 1) % m]);
+            for (const Vec3& w : bv)
+                for (size_t e = 0; e < t.size(); ++e) consider(w, t[e], t[(e + 1) % t.size()]);
+        }
+    }
+    std::vector<std::vector<Vec3>> roots;
+    for (size_t k = 0; k < cut.size(); ++k) {
+        const std::span<const Vec3> piece = cut.piece(k);
+        if (piece.size() <= 4 && (piece.size() == 3 || isConvexQuad(piece, po.normal)))
+            roots.emplace_back(piece.begin(), piece.end());
+        else
+            for (const auto& t : triangulatePolygon(piece, po.normal))
+                roots.push_back({piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])]});
+    }
+    startRefinement(roots, order, ctx.maxDepth, pair, scratch, tally, refinement);
+    return refine(refinement, target, order, ctx.maxDepth, pair, scratch, tally, evaluationLimit);
+}
+
+}  // namespace
+
+PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const PairOutcome& un, double target,
+                           const std::vector<uint32_t>& candidates, Scratch& scratch, AdaptiveStats& row,
+                           Refinement& refinement, bool eventCuts, int obstructedOrder) {
+    const auto& p = ctx.scene.patches;
+    const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
+    const Patch& po = p[o];
+    const Patch& pq = p[q];
+    const double lengthTolerance = ctx.lengthTolerance;
+    PairOutcome out = un;
+    ShadowPair pair;
+    pair.outer = &po;
+    pair.viewNormal = po.normal;
+    pair.inner = &pq;
+    pair.lengthTolerance = lengthTolerance;
+    pair.solids = ctx.solids.get();
+    pair.scenePatches = p.data();
+    const double tol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
+    pair.target = clipToHalfSpace(pq.vertices, po.centroid, po.normal, tol);
+    const std::vector<Vec3> viewpoints = clipToHalfSpace(po.vertices, pq.centroid, pq.normal, tol);
+    for (uint32_t k : candidates) pair.blockers.push_back(&p[k]);
+    prepareBlockers(pair);
+    ObstructedTally tally;
+    double g = 0.0;
+    uint64_t evaluations = 0;
+    if (pair.target.size() >= 3 && viewpoints.size() >= 3) {
+        // Order 1 without the event cuts is the cheap way for most pairs (a shadow edge or two across
+        // o), but where several shadows' edges cross o the kinks between them keep it refining to
+        // maxDepth (the Cornell box's blocks at 1e-4: 2 pairs unconverged, 6 s, against 1.9 s with the
+        // cuts and order 2). Past kOrderOneEvaluations it gives up and the pair starts again so.
+        const bool cheapFirst = !eventCuts && obstructedOrder == 1;
+        g = obstructedIntegral(po, viewpoints, pair, tol, target, eventCuts, obstructedOrder,
+                               cheapFirst ? kOrderOneEvaluations : 0, ctx, scratch, refinement, tally);
+        evaluations = tally.evaluations;
+        if (cheapFirst && tally.unconverged) {
+            tally = ObstructedTally{};
+            g = obstructedIntegral(po, viewpoints, pair, tol, target, true, 2, 0, ctx, scratch, refinement, tally);
+            evaluations += tally.evaluations;
+            ++row.escalatedPairs;
+        }
+    }
+    // Shadows only remove: the unobstructed value (and its bound) caps the result.
+    out.g = std::clamp(g, 0.0, un.g);
+    // Clamped, the result is within the larger of the two bounds; otherwise the cap played no part.
+    out.bound = g > un.g ? std::max(tally.bound, un.bound) : tally.bound;
+    ++row.obstructedPairs;
+    if (out.g == 0.0) ++row.hiddenPairs;
+    if (tally.unconverged) ++row.unconvergedPairs;
+    row.shadowEvaluations += evaluations;
+    return out;
+}
+
+ObstructedPairs::ObstructedPairs(std::vector<ObstructedPair> list, const PairStore& store)
+    : pairs(std::move(list)),
+      unobstructed(pairs.size()),
+      share(pairs.size(), kObstructedShare),
+      flags(pairs.size(), 0) {
+    for (size_t k = 0; k < pairs.size(); ++k) {
+        const auto [i, j, slot] = pairs[k];
+        unobstructed[k] = {store.g(i, j, slot), store.bound(i, j, slot)};
+    }
+}
+
+void solveObstructed(const PairContext& ctx, double tolerance, ObstructedPairs& obstructed, size_t k,
+                     PairStore& store, AdaptiveStats& total, std::mutex& tallyMutex) {
+    const auto& p = ctx.scene.patches;
+    const auto [i, j, slot] = obstructed.pairs[k];
+    AdaptiveStats row;
+    // Reused from pair to pair on a thread: their buffers keep their capacity.
+    thread_local Scratch scratch;
+    thread_local std::vector<uint32_t> candidates;
+    ctx.culler->candidateBlockers(i, j, candidates);
+    const double target = obstructed.share[k] * tolerance * std::min(p[i].area, p[j].area);
+    thread_local Refinement refinement;
+    // A repaired pair (its share cut) is the hard kind: it gets the event cuts and rules from order
+    // 2, whose convergence between the cuts pays for the cells (on the furnished room it leaves no
+    // pair unconverged).
+    const bool repair = obstructed.share[k] < kObstructedShare;
+    const PairOutcome out =
+        obstructedPair(ctx, i, j, obstructed.unobstructed[k], target, candidates, scratch, row, refinement,
+                       ctx.eventCuts || repair, repair ? std::max(2, ctx.obstructedOrder) : ctx.obstructedOrder);
+    store.set(i, j, slot, out.g, out.bound);
+    obstructed.flags[k] =
+        uint8_t((row.hiddenPairs ? 1 : 0) | (row.unconvergedPairs ? 2 : 0) | (row.escalatedPairs ? 4 : 0));
+    std::lock_guard<std::mutex> lock(tallyMutex);
+    total.shadowEvaluations += row.shadowEvaluations;
+}
+
+}  // namespace ff::adaptive_detail

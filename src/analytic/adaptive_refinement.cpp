@@ -1,0 +1,219 @@
+// Refinement of an obstructed pair's viewpoint polygon o (docs/adaptive.md): A_o F_oq = ∫_o F_vis(x -> q)
+// dA_x over elements of o (triangles and convex quads), each with two Gauss rules (orders m and m + 1;
+// View3D, Walton 1986: fixed 7- and 13-point rules) and its corners, split four ways, the element with
+// the largest indicator first, until the indicators add up to the pair's target. Corners are shared
+// between an element and its children.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "analytic/adaptive_internal.h"
+#include "core/polygon.h"
+#include "core/quadrature.h"
+
+namespace ff::adaptive_detail {
+
+namespace {
+
+// Obstructed elements crossed by a shadow boundary accept the rules' difference only below this
+// fraction of their target: measured on a room with a block (tests/analytic/adaptive_test.cpp), the
+// error of the higher rule was up to 7x the difference there, and within 1x where nothing was hidden.
+constexpr double kKinkSafety = 0.25;
+// Levels of refinement before an element seen hidden at every point, by several blockers together,
+// counts as hidden (one convex blocker or shell proves it at any level).
+constexpr int kUnprovenHiddenDepth = 2;
+// Weight of the corners' trapezoid rule against the higher Gauss rule (evaluateElement): on smooth
+// integrands it errs about twice as much as the one-point rule, so half the difference matches.
+constexpr double kCornerRuleWeight = 0.5;
+
+// Range of the values seen over an element, and whether one convex set hid q from every point.
+struct Range {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    int hider = -2;  // -2 none yet, kNoHider when the points disagree or one was not provably hidden
+    void add(double v, int pointHider) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+        hider = hider == -2 ? pointHider : (hider == pointHider ? hider : kNoHider);
+    }
+};
+
+// The order-`order` rule of F_vis over `element`; each point's value and hider go into `range`.
+double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPair& pair, Scratch& s,
+                       ObstructedTally& tally, unsigned& seen, Range& range) {
+    std::vector<AreaSample>& samples = s.samples;
+    samples.clear();
+    polygonQuadrature(element, pair.outer->normal, order, samples);
+    // visiblePointFactor reuses the scratch buffers but not `samples`: copy before the loop.
+    thread_local std::vector<AreaSample> local;
+    local.assign(samples.begin(), samples.end());
+    double sum = 0.0;
+    for (const AreaSample& a : local) {
+        const double f = visiblePointFactor(a.point, pair, s, seen);
+        range.add(f, s.lastHider);
+        sum += a.weight * f;
+    }
+    tally.evaluations += local.size();
+    return sum;
+}
+
+// The visible point factor at corner v, pulled in towards `towards` (see Corner).
+Corner cornerAt(const Vec3& v, const Vec3& towards, const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
+    Corner c;
+    c.f = visiblePointFactor(v + 1e-6 * (towards - v), pair, s, c.seen);
+    c.hider = s.lastHider;
+    ++tally.evaluations;
+    return c;
+}
+
+// Rules and corners over one element; the indicator says how much of the target its error may take:
+// the difference where nothing was hidden (the integrand is smooth there, as far as the points tell),
+// 1/kKinkSafety of it where a shadow boundary crosses (kinks, on which two rules can agree by chance),
+// the element's area times the range of the values seen where a corner sees what no rule point sees
+// (a shadow or a window the rules cannot have integrated), and for elements hidden at every point 0
+// or infinity (below).
+Element evaluateElement(const std::array<Vec3, 4>& v, const std::array<Corner, 4>& corner, size_t corners, int depth,
+                        int order, const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
+    Element e;
+    e.v = v;
+    e.corner = corner;
+    e.corners = uint8_t(corners);
+    e.depth = uint8_t(depth);
+    unsigned seen = 0;
+    Range range;
+    const double low = ruleOverElement(e.span(), order, pair, s, tally, seen, range);
+    e.high = ruleOverElement(e.span(), order + 1, pair, s, tally, seen, range);
+    e.difference = std::abs(e.high - low);
+    unsigned cornerSeen = 0;
+    double cornerMean = 0.0;
+    for (size_t k = 0; k < corners; ++k) {
+        range.add(corner[k].f, corner[k].hider);
+        cornerSeen |= corner[k].seen;
+        cornerMean += corner[k].f;
+    }
+    cornerMean /= double(corners);
+    // With the one-point rule as the lower (order 1), the corners' rule too (area times their mean: the
+    // trapezoid rule, degree 1 as the one-point rule, with about twice its error on smooth integrands)
+    // against the higher rule: half their difference is about the rules' own where the integrand is
+    // smooth, and much more where it falls steeply at an edge the rule points do not reach (a viewpoint
+    // patch under a shelf standing on its wall: F_vis drops from 2.4e-3 to 0 within 0.06 m of the
+    // shelf, 10% of the pair, the Gauss rules agreeing to 1e-6). From order 2 on the trapezoid rule is
+    // the far less accurate one and would drive the refinement (the blocker scene at 1e-6: 0.5 ms to
+    // 190 ms), so there the rules' difference stands alone.
+    if (order == 1) {
+        const double cornerRule = length(areaVector(e.span())) * cornerMean;
+        e.difference = std::max(e.difference, kCornerRuleWeight * std::abs(e.high - cornerRule));
+    }
+    constexpr double kMust = std::numeric_limits<double>::infinity();
+    if (cornerSeen & ~seen)
+        e.indicator = std::max(e.difference / kKinkSafety, length(areaVector(e.span())) * (range.hi - range.lo));
+    else if (!(seen & kShadowed))
+        e.indicator = e.difference;
+    else if (!(seen & kVisible)) {
+        // Hidden at every point. By one convex set at all corners (and the rule points), the element is
+        // hidden from every point (ClosedSolids::convexShell): exactly 0. Otherwise (several blockers
+        // hide q together) a gap between them could open inside it; such elements are looked at
+        // kUnprovenHiddenDepth levels down before they count as hidden. (Charging them their unoccluded
+        // share instead refines every such region to maxDepth: 30 s for the 30-patch Cornell box.)
+        e.indicator = range.hider >= 0 || depth >= kUnprovenHiddenDepth ? 0.0 : kMust;
+    }
+    else
+        e.indicator = e.difference / kKinkSafety;
+    return e;
+}
+
+bool lessIndicator(const Element& a, const Element& b) {
+    return a.indicator < b.indicator;
+}
+
+void pushElement(Refinement& r, const Element& e, int maxDepth) {
+    if (e.depth >= maxDepth) {
+        r.sum += e.high;
+        r.bound += std::isinf(e.indicator) ? e.difference : e.indicator;
+        r.unconverged = r.unconverged || std::isinf(e.indicator);
+        return;
+    }
+    r.budget += e.indicator;
+    r.heap.push_back(e);
+    std::push_heap(r.heap.begin(), r.heap.end(), lessIndicator);
+}
+
+}  // namespace
+
+void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
+                     Scratch& s, ObstructedTally& tally, Refinement& r) {
+    r.clear();
+    for (const auto& root : roots) {
+        std::array<Vec3, 4> v{};
+        std::copy(root.begin(), root.end(), v.begin());
+        Vec3 centre{0.0};
+        for (const Vec3& x : root) centre += x;
+        centre /= double(root.size());
+        std::array<Corner, 4> c{};
+        for (size_t k = 0; k < root.size(); ++k) c[k] = cornerAt(v[k], centre, pair, s, tally);
+        pushElement(r, evaluateElement(v, c, root.size(), 0, order, pair, s, tally), maxDepth);
+    }
+}
+
+double refine(Refinement& r, double target, int order, int maxDepth, const ShadowPair& pair, Scratch& s,
+              ObstructedTally& tally, uint64_t evaluationLimit) {
+    auto& heap = r.heap;
+    // Refine while the indicators exceed the target, unless the elements already at maxDepth alone do
+    // (then nothing can meet it: the pair is reported unconverged), or the evaluations pass
+    // evaluationLimit (when not 0: the caller gives up on this rule; the pair is then unconverged).
+    while (!heap.empty() && r.budget + r.bound > target && r.bound < target) {
+        if (!(heap.front().indicator > 0.0)) break;  // nothing left worth refining
+        if (evaluationLimit != 0 && tally.evaluations > evaluationLimit) {
+            tally.unconverged = true;
+            return 0.0;
+        }
+        std::pop_heap(heap.begin(), heap.end(), lessIndicator);
+        const Element e = heap.back();
+        heap.pop_back();
+        r.budget -= e.indicator;
+        // Four children; their corners are the parent's and the edge midpoints (and, for a quad, its
+        // centre), each evaluated once.
+        std::array<std::array<Vec3, 4>, 4> child{};
+        std::array<std::array<Corner, 4>, 4> childCorner{};
+        const std::array<Corner, 4>& pc = e.corner;
+        if (e.corners == 4) {
+            const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2], &d = e.v[3];
+            const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), cd = 0.5 * (c + d), da = 0.5 * (d + a);
+            const Vec3 m = 0.25 * (a + b + c + d);
+            const Corner cab = cornerAt(ab, m, pair, s, tally), cbc = cornerAt(bc, m, pair, s, tally),
+                         ccd = cornerAt(cd, m, pair, s, tally), cda = cornerAt(da, m, pair, s, tally),
+                         cm = cornerAt(m, m, pair, s, tally);
+            child = {{{a, ab, m, da}, {ab, b, bc, m}, {m, bc, c, cd}, {da, m, cd, d}}};
+            childCorner = {{{pc[0], cab, cm, cda}, {cab, pc[1], cbc, cm}, {cm, cbc, pc[2], ccd}, {cda, cm, ccd, pc[3]}}};
+        } else {
+            const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2];
+            const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+            const Vec3 m = (a + b + c) / 3.0;
+            const Corner cab = cornerAt(ab, m, pair, s, tally), cbc = cornerAt(bc, m, pair, s, tally),
+                         cca = cornerAt(ca, m, pair, s, tally);
+            child = {{{a, ab, ca, Vec3{0.0}}, {ab, b, bc, Vec3{0.0}}, {ca, bc, c, Vec3{0.0}}, {ab, bc, ca, Vec3{0.0}}}};
+            childCorner = {{{pc[0], cab, cca, Corner{}}, {cab, pc[1], cbc, Corner{}}, {cca, cbc, pc[2], Corner{}},
+                            {cab, cbc, cca, Corner{}}}};
+        }
+        for (size_t k = 0; k < 4; ++k)
+            pushElement(r, evaluateElement(child[k], childCorner[k], e.corners, e.depth + 1, order, pair, s, tally),
+                        maxDepth);
+        // An infinite indicator subtracted from an infinite budget leaves NaN: recount then.
+        if (!std::isfinite(r.budget)) {
+            r.budget = 0.0;
+            for (const Element& x : heap) r.budget += x.indicator;
+        }
+    }
+    double sum = r.sum, bound = r.bound;
+    for (const Element& e : heap) {
+        sum += e.high;
+        bound += std::isinf(e.indicator) ? e.difference : e.indicator;
+    }
+    tally.bound += bound;
+    if (r.budget + r.bound > target || r.unconverged) tally.unconverged = true;
+    return sum;
+}
+
+}  // namespace ff::adaptive_detail

@@ -1,0 +1,249 @@
+// The adaptive integrator's unobstructed pairs (docs/adaptive.md), cheapest rule first: the kernel at
+// the two area centroids with its second-order Taylor correction, the exact point factor at one
+// centroid (both with a-priori bounds), Gauss rules of orders m and m + 1 of the exact point factor
+// (their difference the stated error), and the closed form. View3D (Walton 1986, NISTIR 6925) picks
+// between its rules by relative-separation thresholds; here each pair's error bound against the
+// target decides. Also the patches' shapes (parameter maps, moments) and how pairs face each other.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+#include "analytic/adaptive.h"
+#include "analytic/adaptive_internal.h"
+#include "analytic/point_polygon.h"
+#include "analytic/polygon_polygon.h"
+#include "core/polygon.h"
+#include "core/quadrature.h"
+
+namespace ff {
+namespace adaptive_detail {
+
+namespace {
+
+// Stated error of the closed form, relative: the catalogue and enclosure tests measure ≤ 2e-14
+// (tests/analytic); 1e-12 leaves room for the conditioning guard's 1e-13 target.
+constexpr double kExactRelativeBound = 1e-12;
+// Highest Gauss order tried before the closed form: an order-m rule costs m² point factors (~0.14 µs
+// each here), the closed form of two quads ~3 µs (bench/results/kernels.csv), so beyond 4 it loses.
+constexpr int kMaxRuleOrder = 4;
+// Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
+// size, for the Gauss rules to be tried on them (else the closed form).
+constexpr double kRuleClearance = 0.25;
+
+// M, J and Q exactly: Gauss order 3 is exact for degree 5 per direction on the triangles' collapsed
+// squares, and |x - c|⁴ times the Duffy Jacobian has degree 5.
+void momentsOf(const Patch& p, PatchShape& shape) {
+    std::vector<AreaSample> samples;
+    for (const auto& t : triangulatePolygon(p.vertices, p.normal)) {
+        const Vec3 tri[3] = {p.vertices[size_t(t[0])], p.vertices[size_t(t[1])], p.vertices[size_t(t[2])]};
+        polygonQuadrature(tri, p.normal, 3, samples);
+    }
+    for (const AreaSample& a : samples) {
+        const Vec3 d = a.point - p.centroid;
+        const double dd = dot(d, d);
+        shape.moment += a.weight * glm::outerProduct(d, d);
+        shape.polarMoment += a.weight * dd;
+        shape.fourthMoment += a.weight * dd * dd;
+    }
+    const size_t n = p.vertices.size();
+    shape.centrallySymmetric = n % 2 == 0;
+    for (size_t k = 0; k < n / 2 && shape.centrallySymmetric; ++k) {
+        const Vec3 mid = 0.5 * (p.vertices[k] + p.vertices[k + n / 2]);
+        shape.centrallySymmetric = length(mid - p.centroid) <= 1e-12 * p.radius;
+    }
+}
+
+bool sharesVertex(const Patch& a, const Patch& b) {
+    for (int x : a.vertexIds)
+        for (int y : b.vertexIds)
+            if (x == y) return true;
+    return false;
+}
+
+// Unobstructed separated pair by Gauss rules of the point factor over o: orders m and m + 1 from the
+// predicted one, keeping the higher while the two differ by more than the target; their difference is
+// the stated error (the rules converge like ρ^(-2m), ρ ≈ 4 d / mapRadius, so the kept rule's error is
+// about ρ^(-2) of it). Returns the order kept, 0 when the closed form would be cheaper.
+int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, double distance, double target, PairOutcome& out,
+            AdaptiveStats& stats) {
+    const size_t pieces = shape.convexQuad ? 1 : o.vertices.size() - 2;
+    // Predicted start: g ≈ A_o A_q / (π d²) and error_m ≈ g ρ^(-2m).
+    const double rho = 4.0 * distance / shape.mapRadius;
+    int m = 1;
+    const double g = o.area * q.area / (std::numbers::pi * distance * distance);
+    for (double e = g / (rho * rho); m < kMaxRuleOrder && e > target; e /= rho * rho) ++m;
+    auto rule = [&](int order) {
+        stats.pointEvaluations += uint64_t(order * order) * pieces;
+        return integrateOverPolygon(o.vertices, o.normal, order, [&](const Vec3& x) {
+            return pointToPolygonFormFactor(x, o.normal, q.vertices, q.normal);
+        });
+    };
+    double low = rule(m);
+    for (; m <= kMaxRuleOrder; ++m) {
+        const double high = rule(m + 1);
+        // From one point to four the rules can agree by chance: there the kept rule's error was measured
+        // up to 2.04x the difference (cube n=6, tests), so the stated bound is 4x; from order 2 on it was
+        // at most 0.35x.
+        const double difference = (m == 1 ? 4.0 : 1.0) * std::abs(high - low);
+        if (difference <= target) {
+            out.g = std::max(0.0, high);
+            out.bound = difference;
+            return m + 1;
+        }
+        low = high;
+    }
+    return 0;
+}
+
+}  // namespace
+
+PatchShape shapeOf(const Patch& p) {
+    PatchShape shape{2.0 * p.radius, false};
+    if (isConvexQuad(p.vertices, p.normal)) {
+        const Vec3& a = p.vertices[0];
+        const double e1 = 0.5 * std::max(length(p.vertices[1] - a), length(p.vertices[2] - p.vertices[3]));
+        const double e2 = 0.5 * std::max(length(p.vertices[3] - a), length(p.vertices[2] - p.vertices[1]));
+        shape.mapRadius = e1 + e2;
+        shape.convexQuad = true;
+    }
+    // Otherwise Duffy fans from vertex 0: the collapsed square's derivatives are at most the fan's edge
+    // lengths, half of them per unit of the reference coordinates; the bounding diameter bounds those.
+    momentsOf(p, shape);
+    return shape;
+}
+
+// The cheapest rules come with an a-priori bound. Over the region where both cosines are positive,
+// the kernel K(x, y) = k(y - x), k(r) = (n_o·r)(-n_q·r) / (π |r|⁴), has |v·D²k(r) v| <= 6 |v|² / (π |r|⁴)
+// for every direction v (the maximum of a homogeneous function of degree -2 with unit-vector
+// cosines, reached along r: (1 + t)^-2 has second derivative 6). The midpoint rule at the area
+// centroids has no linear error term, so with d the gap between the bounding spheres (a lower bound on
+// |y - x| over the segments the Taylor remainder runs along) and J = ∫|x - c|² dA:
+//   centroid × centroid:           |A_o A_q k(c_q - c_o) - g| <= 3 (A_q J_o + A_o J_q) / (π d⁴);
+//   centroid × the exact contour:  |A_o F(c_o -> q) - g|      <= 3 A_q J_o / (π d⁴)  (the point factor's
+//                                   Hessian is bounded by A_q times the kernel's).
+PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool front, double target,
+                             AdaptiveStats& row) {
+    const auto& p = ctx.scene.patches;
+    const auto& shapes = ctx.shapes;
+    const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
+    const Patch& po = p[o];
+    const Patch& pq = p[q];
+    PairOutcome un;
+    const Vec3 r = pq.centroid - po.centroid;
+    const double rr = dot(r, r);
+    const double centreDistance = std::sqrt(rr);
+    const double gap = centreDistance - po.radius - pq.radius;
+    if (front && gap > 0.0) {
+        const double d4 = gap * gap * gap * gap;
+        // Second-order Taylor at the centroids: g ≈ A_o A_q k(r) + ½ tr(D²k(r) (A_q M_o + A_o M_q)) with
+        // a = n_o, b = -n_q, u = a·r, w = b·r, D²k = [G(abᵀ + baᵀ) + u(b∇Gᵀ + ∇G bᵀ) + w(a∇Gᵀ + ∇G aᵀ)
+        // + uw D²G] / π, G = |r|⁻⁴. The remainder: fourth order when both polygons are centrally
+        // symmetric (the third-order term then integrates to 0), |D⁴k| <= 120/(π|r|⁶); else third,
+        // |D³k| <= 24/(π|r|⁵) (the maxima of (1+t)^-2's derivatives, as for the 6 above), with
+        // W4 = ∫∫|w|⁴ = A_q Q_o + A_o Q_q + 2 J_o J_q + 4 tr(M_o M_q) and ∫∫|w|³ <= sqrt(W2 W4).
+        const PatchShape& so = shapes[o];
+        const PatchShape& sq = shapes[q];
+        const Vec3 a = po.normal, b = -pq.normal;
+        const double u = dot(a, r), w = dot(b, r);
+        const double inv = 1.0 / rr, G = inv * inv;
+        const glm::dmat3 m = pq.area * so.moment + po.area * sq.moment;
+        const Vec3 mr = m * r;
+        const double trace = m[0][0] + m[1][1] + m[2][2];
+        const double trHM = 2.0 * G * dot(a, m * b) - 8.0 * G * inv * (u * dot(b, mr) + w * dot(a, mr)) +
+                            u * w * G * inv * (-4.0 * trace + 24.0 * inv * dot(r, mr));
+        const double value = po.area * pq.area * u * w * G / std::numbers::pi;
+        const double correction = 0.5 * trHM / std::numbers::pi;
+        const double w2 = pq.area * so.polarMoment + po.area * sq.polarMoment;
+        double traceMM = 0.0;
+        for (int x = 0; x < 3; ++x)
+            for (int y = 0; y < 3; ++y) traceMM += so.moment[x][y] * sq.moment[y][x];
+        const double w4 = pq.area * so.fourthMoment + po.area * sq.fourthMoment +
+                          2.0 * so.polarMoment * sq.polarMoment + 4.0 * traceMM;
+        const double remainder = so.centrallySymmetric && sq.centrallySymmetric
+                                     ? 5.0 * w4 / (std::numbers::pi * d4 * gap * gap)
+                                     : 4.0 * std::sqrt(w2 * w4) / (std::numbers::pi * d4 * gap);
+        const double byCentroids = std::min(remainder, 3.0 * w2 / (std::numbers::pi * d4) + std::abs(correction));
+        if (byCentroids <= target) {
+            ++row.centroidPairs;
+            return {std::max(0.0, value + correction), byCentroids};
+        }
+        // The exact contour from the centroid of the polygon whose J weighs less.
+        const bool outerO = pq.area * shapes[o].polarMoment <= po.area * shapes[q].polarMoment;
+        const Patch& from = outerO ? po : pq;
+        const Patch& to = outerO ? pq : po;
+        const double byPoint = 3.0 * to.area * shapes[outerO ? o : q].polarMoment / (std::numbers::pi * d4);
+        if (byPoint <= target) {
+            const double g = from.area * pointToPolygonFormFactor(from.centroid, from.normal, to.vertices, to.normal);
+            ++row.centroidPointPairs;
+            ++row.pointEvaluations;
+            return {std::max(0.0, g), byPoint};
+        }
+    }
+    int order = 0;
+    // Rules are also tried on pairs whose bounding spheres overlap if their centres are apart by more
+    // than 3/4 of the outer map's size (ρ >= 3) and the polygons are apart by a quarter of it: closer,
+    // two low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests),
+    // and where they touch without sharing a vertex (a shelf's side face on a wall, meeting a wall
+    // patch along part of its edge) the point factor has a log singularity on the contact: the rules
+    // agreed to 4e-6 there, 3.2e-4 off.
+    if (front && (gap > 0.0 || (!sharesVertex(po, pq) && 4.0 * centreDistance >= 3.0 * shapes[o].mapRadius &&
+                                polygonDistance(po.vertices, po.normal, pq.vertices, pq.normal) >=
+                                    kRuleClearance * shapes[o].mapRadius)))
+        order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
+    if (order > 0) {
+        ++row.rulePairs;
+        ++row.orderCounts[order];
+    } else {
+        // Extended precision only where the entry's target asks for it: a grazing crease's contour
+        // sum cancels to ~1e-10 in double, within any target here, and binary128 took 12 ms a pair.
+        double rounding = 0.0;
+        un.g = exactAreaFormFactorWithin(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal, 0.5 * target,
+                                         rounding);
+        un.bound = kExactRelativeBound * un.g + rounding;
+        ++row.exactPairs;
+    }
+    return un;
+}
+
+Facing facingOf(const PairContext& ctx, size_t i, size_t j) {
+    const Patch& a = ctx.scene.patches[i];
+    const Patch& b = ctx.scene.patches[j];
+    const double tol = planeTolerance(a.radius, ctx.shapes[i].maxCoordinate, b.radius, ctx.shapes[j].maxCoordinate);
+    const Heights hab = heightsOver(a, b);
+    if (hab.hi <= tol) return Facing::None;
+    const Heights hba = heightsOver(b, a);
+    if (hba.hi <= tol) return Facing::None;
+    return hab.lo >= -tol && hba.lo >= -tol ? Facing::Front : Facing::Partly;
+}
+
+}  // namespace adaptive_detail
+
+double gaussRuleBound(double mapRadius, bool convexQuad, double outerArea, double innerArea, double gap, double span,
+                      int order, double ellipse) {
+    if (!(gap > 0.0) || !(mapRadius > 0.0) || !(ellipse > 2.0)) return std::numeric_limits<double>::infinity();
+    // Bernstein polyellipse E_ρ × E_ρ of the reference square, ρ = b + sqrt(b² + 1): its points move off
+    // the polygon by at most δ = (sqrt(1 + b²) - 1) r along the plane and ε = b r off it. With ε = gap/c
+    // the complexified r = R + iI between the two keeps |r·r| >= |R|² - |I|² >= (gap - δ)² - ε² > 0.
+    const double b = gap / (ellipse * mapRadius);
+    const double root = std::sqrt(b * b + 1.0);
+    const double rho = b + root;
+    const double delta = (root - 1.0) * mapRadius, eps = b * mapRadius;
+    const double near = (gap - delta) * (gap - delta) - eps * eps;
+    if (!(near > 0.0)) return std::numeric_limits<double>::infinity();
+    // Point factor f(x) = ∫_q (n_o·r)(n_q·r) / (π (r·r)²) dA: |n·r| <= |R| + |I| <= span + δ + ε.
+    const double reach = span + delta + eps;
+    const double m = innerArea * reach * reach / (std::numbers::pi * near * near);
+    // Duffy fans: the Jacobian u·2A grows to (1 + b) of its real maximum on the ellipse.
+    const double jacobian = convexQuad ? 1.0 : 1.0 + b;
+    // Trefethen (SIAM Review 2008, Thm 4.5) per direction for n points: (64/15) M ρ^(2-2n) / (ρ² - 1); the
+    // tensor rule adds both directions, each over a reference length 2 (factor 4 on the square of
+    // area 4, whose map carries A_o / 4).
+    return outerArea * jacobian * (64.0 / 15.0) * m * std::pow(rho, 2.0 - 2.0 * order) / (rho * rho - 1.0);
+}
+
+}  // namespace ff
