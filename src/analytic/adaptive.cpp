@@ -83,7 +83,7 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
         total.unconvergedPairs += row.unconvergedPairs;
         total.pointEvaluations += row.pointEvaluations;
         total.shadowEvaluations += row.shadowEvaluations;
-        for (int m = 0; m < 9; ++m) total.orderCounts[m] += row.orderCounts[m];
+        for (int m = 0; m <= kMaxAdaptiveOrder; ++m) total.orderCounts[m] += row.orderCounts[m];
     };
 
     // Targets per entry, as View3D's eps · min area (|ΔF| <= T in both directions). Row-safe shares

@@ -61,6 +61,9 @@
 
 namespace ff {
 
+// Highest Gauss order an unobstructed pair's rule keeps: its rule pair (orders m, m + 1) stops at m = 4.
+constexpr int kMaxAdaptiveOrder = 5;
+
 struct AdaptiveOptions {
     // Target for every entry: |F_ij - exact| <= tolerance and |F_ji - exact| <= tolerance (absolute, as
     // View3D's eps: its test |ΔAF| < eps · min area is the same per-entry bound). 1e-13 .. 0.1.
@@ -91,7 +94,7 @@ struct AdaptiveStats {
     size_t escalatedPairs = 0;    // obstructed pairs that gave up on order 1 and started again with the event cuts
     uint64_t pointEvaluations = 0;     // point-to-polygon factors (unobstructed rules)
     uint64_t shadowEvaluations = 0;    // visible point factors (obstructed viewpoints)
-    size_t orderCounts[9] = {};        // rule pairs by order 1..8 (index = order)
+    size_t orderCounts[kMaxAdaptiveOrder + 1] = {};  // rule pairs by the order kept (index; 2..kMaxAdaptiveOrder)
     double maxBound = 0.0;             // max over entries of the stated error bound (F units)
     double maxRowBound = 0.0;          // max over rows of the sum of the row's stated bounds
     double seconds = 0.0;

@@ -28,9 +28,10 @@ namespace {
 // Stated error of the closed form, relative: the catalogue and enclosure tests measure ≤ 2e-14
 // (tests/analytic); 1e-12 leaves room for the conditioning guard's 1e-13 target.
 constexpr double kExactRelativeBound = 1e-12;
-// Highest Gauss order tried before the closed form: an order-m rule costs m² point factors (~0.14 µs
-// each here), the closed form of two quads ~3 µs (bench/results/kernels.csv), so beyond 4 it loses.
-constexpr int kMaxRuleOrder = 4;
+// Highest lower order m of the Gauss rule pair (m, m + 1) before the closed form, so the order kept is
+// at most kMaxAdaptiveOrder: an order-m rule costs m² point factors (~0.14 µs each here), the closed
+// form of two quads ~3 µs (bench/results/kernels.csv), so beyond it the rules lose.
+constexpr int kMaxRuleOrder = kMaxAdaptiveOrder - 1;
 // Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
 // size, for the Gauss rules to be tried on them (else the closed form).
 constexpr double kRuleClearance = 0.25;

@@ -254,7 +254,7 @@ std::string formatShort(double v) {
 
 nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
     nlohmann::json orders = nlohmann::json::object();
-    for (int m = 1; m < 9; ++m)
+    for (int m = 1; m <= kMaxAdaptiveOrder; ++m)
         if (s.orderCounts[m] > 0) orders[std::to_string(m)] = s.orderCounts[m];
     return {{"tolerance", o.tolerance},
             {"achieved_bound", s.maxBound},
