@@ -1,55 +1,12 @@
 // The adaptive full-matrix integrator (`--method adaptive --tolerance T`): View3D's idea (Walton 1986,
-// NISTIR 6925: pick the cheapest rule per pair, clip obstruction shadows exactly) driven by an error
-// bound per entry instead of fixed separation thresholds, in double precision throughout.
-//
-// Unobstructed pairs (no patch passes the shaft test of core/occlusion_culler.h), cheapest first:
-//   - far pairs (disjoint bounding spheres, neither polygon behind the other's plane) whose a-priori
-//     bound allows it get the kernel at the two area centroids with its second-order Taylor correction
-//     (the patches' second moments against the kernel's Hessian, ~60 flops); the bound is the Taylor
-//     remainder, fourth order for centrally symmetric polygons and third otherwise, from the maxima of
-//     the kernel's derivatives (|D^m k| <= (m+1)!/(π|r|^(m+2))) over the gap between the spheres. It is
-//     rigorous; on a 24×24 cube at T = 1e-4 it takes 99% of the pairs. Failing that, the exact point
-//     factor at one centroid (second-order bound);
-//   - then Gauss rules of orders m and m + 1 over the smaller polygon of the exact point-to-polygon
-//     factor (Lambert's contour integral inside), m predicted from ρ ≈ 4 d / size; the higher rule is
-//     kept once the two differ by less than the target, and the difference (4x from one point to four)
-//     is the stated error. The point factor is analytic there, so the rules converge like ρ^(-2m):
-//     measured, the kept rule's error is at most 0.51 of the stated one (tests). gaussRuleBound is the
-//     rigorous Bernstein-ellipse bound (Trefethen 2008); it is 1e3..1e5 times the actual error on
-//     rooms, so it is a test oracle, not the driver. View3D chooses between its rules from relSep
-//     thresholds instead.
-//   - touching, straddling or near pairs (polygons closer than a quarter of the outer map's size,
-//     or touching without a shared vertex: a log singularity on the contact), and those no order <= 5
-//     meets, get exactAreaFormFactor (the double contour integral, stated 1e-12 relative).
-// Obstructed pairs: the visible point factor at a viewpoint x of the smaller polygon o is the exact
-// contour integral over the part of q outside every blocker's shadow cone from x. Each blocker, clipped
-// to the slab between q's plane and x, spans a convex cone of planes through x and its edges; q is cut
-// into convex pieces by those planes (View3D projects the blockers onto q's plane and clips there; the
-// planes through x never need a projection to infinity). Faces of closed solids seen from behind are
-// skipped (core/closed_solids.h). o is first cut along the planes of blockers standing on it (under a
-// box nothing is seen: the jump then lies on element edges) and, below T = 1e-5, along the shadows'
-// critical planes (a blocker edge and a target vertex, a blocker vertex and a target edge, the
-// blockers' planes: where F_vis has kinks; between them it is smooth, and the Gauss rules converge),
-// then refined four ways, the element with the largest indicator first, until the indicators add up to
-// the pair's target: two Gauss rules' (orders m and m+1; View3D: 7 and 13 points) difference (with
-// the one-point rule, at least half the corners' trapezoid rule's difference from the higher rule: a
-// steep fall at an edge), 4x that where a shadow boundary crosses (kinks), the element's area times the
-// range of its values where a corner sees what no rule point does. Corners are shared between an
-// element and its children. An element
-// hidden at every point is an exact 0 when one convex shell hides q at all its points (the hidden
-// viewpoints of a convex blocker form a convex set), else after two more levels. The value is clamped to
-// [0, unobstructed], so no entry exceeds its unoccluded factor or 1. Stated error: the sum of the
-// indicators (an estimate, not a proof: on the study's occluded scenes the error beyond the
-// reference's own was at most 0.25 of it).
-// Targets per entry (View3D's eps · min area). Unobstructed rows then stay within 2e-5 at T = 1e-4; on
-// obstructed rooms the entries' errors share a sign, so rows above 1 + 0.75 T (and, in enclosures,
-// below 1 - 0.75 T) get the obstructed pairs holding most of their stated bounds recomputed to 1/8 of
-// the target, with the event cuts and rules from order 2 (all of a row's pairs, the unobstructed ones
-// too, where that did not cut its excess by a tenth), up to 3 rounds; the CLI
-// warns about rows still above 1 + T. (Row-safe shares of T from the start were measured 60-100x
-// slower.) With `sparse` the pairs are kept per row and the result is compressed rows of the nonzeros.
-// Every unordered pair is computed once and stored in both directions (A_i F_ij == A_j F_ji to the
-// division), by rows over threads with no shared accumulation: results are identical for any count.
+// NISTIR 6925: the cheapest rule per pair, obstruction shadows clipped exactly) driven by an error
+// bound per entry instead of fixed separation thresholds, in double precision. Unobstructed pairs take
+// the first rule whose bound meets the target: the centroid Taylor rule, the point factor at one
+// centroid, Gauss rules of the exact point factor, the closed form. Obstructed pairs integrate the
+// exact visible point factor (shadow cones from each viewpoint) over the viewpoint polygon, refined by
+// error indicators; rows whose sums stray beyond 1 ± 0.75 T get their pairs recomputed to tighter
+// targets. Every pair is computed once and stored in both directions; results do not depend on the
+// thread count. The algorithm in full: docs/adaptive.md.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -116,7 +73,8 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
 double visiblePointFactor(const Vec3& point, const Vec3& normal, const Patch& target,
                           std::span<const Patch* const> blockers, double lengthTolerance);
 
-// The a-priori bound above on |Gauss error| of A_o F_oq for an order-m rule (public for tests).
+// The a-priori Bernstein-ellipse bound (Trefethen 2008; docs/adaptive.md) on |Gauss error| of A_o F_oq
+// for an order-m rule: rigorous but far above the actual error, a test oracle (public for tests).
 // mapRadius: the largest displacement per unit of the reference square's coordinates in the outer
 // polygon's parameter map (|e1| + |e2| for a quad); convexQuad: the bilinear map (else Duffy fans, whose
 // Jacobian grows on the ellipse); gap: distance between the bounding spheres (> 0); span: an upper
