@@ -25,9 +25,8 @@ using namespace adaptive_detail;
 namespace {
 
 // Tolerances below which obstructed pairs' viewpoint patches are cut along the shadows' critical
-// planes (those of the order-2 rules): the 4×4 cube with a box at 5e-6 0.14 s against 2.7 s uncut (156
-// pairs unconverged there), the Cornell box with blocks 0.84 s against 0.36 s; at 1e-4 (order 1) the
-// cells cost more than they save (12×12 + box: 1.2 s against 0.75 s).
+// planes: there the rules are of order 2 and up, whose convergence between the cuts pays for the cells
+// (uncut, such pairs refine to maxDepth); with order 1 the cells cost more than they save.
 constexpr double kEventCutTolerance = 1e-5;
 // Fewer pairs than this are computed on one thread (see unobstructedPass).
 constexpr size_t kPairsForThreads = 64;
@@ -50,10 +49,8 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
         ctx.solids = std::make_unique<ClosedSolids>(scene);
     }
     // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
-    // Between the event cuts the integrand is smooth, and tighter targets want higher rules: at 1e-8
-    // orders 3 and 4 took the 4×4 cube + box 0.25 s against 1.6 s with 2 and 3 (8×8 + box: 0.88 s
-    // against 1.8 s); at 1e-7 0.23 s against 0.46 s (the Cornell box 1.7 s against 3.9 s); at 1e-6 the
-    // same time either way.
+    // Between the event cuts the integrand is smooth, so tighter targets take higher rules, which need
+    // fewer elements: orders 3 and 4 below 1e-6.
     ctx.obstructedOrder = options.obstructedOrder > 0 ? options.obstructedOrder
                           : tolerance >= 1e-5         ? 1
                           : tolerance >= 1e-6         ? 2
@@ -86,13 +83,12 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
         for (int m = 0; m <= kMaxAdaptiveOrder; ++m) total.orderCounts[m] += row.orderCounts[m];
     };
 
-    // Targets per entry, as View3D's eps · min area (|ΔF| <= T in both directions). Row-safe shares
-    // (T/2 relative for unobstructed pairs, T/2 of the unoccluded share for obstructed ones, so that a
-    // row's bounds add up to T) were measured 3x slower on a 12×12 cube and 60-100x on a 3×3 room with a
-    // block; unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests).
+    // Targets per entry, as View3D's eps · min area (|ΔF| <= T in both directions), not row-safe
+    // shares (targets whose bounds add up to T over a row, far costlier, above all for obstructed
+    // pairs): unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests), obstructed rows are
+    // the row repair's.
     std::vector<std::vector<ObstructedPair>> rowObstructed(n);
-    // A second thread costs its start and join (~50 µs here), more than a few pairs' rules: one pair
-    // took 0.08 ms on two threads and 0.03 ms on one; 276 pairs (cube?n=2) 0.49 ms on two, 0.75 on one.
+    // A second thread costs its start and join (~50 µs), more than a few pairs' rules.
     const int rowThreads = n * (n - 1) / 2 < kPairsForThreads ? 1 : options.threads;
     forEachRowParallel(n, rowThreads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;

@@ -30,7 +30,8 @@ namespace ff::adaptive_detail {
 
 class PairStore;  // analytic/adaptive_pair_store.h
 
-// Obstructed pairs' share of T · min area: 1 (a quarter was tried: no better rows, 3x the time).
+// Obstructed pairs' share of T · min area: the whole target. Rows are kept near 1 by the row repair,
+// which tightens only the pairs of the rows that need it; a smaller share for all costs more.
 constexpr double kObstructedShare = 1.0;
 
 // ---- Patches and pairs (adaptive_unobstructed.cpp)

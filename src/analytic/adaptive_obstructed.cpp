@@ -136,8 +136,8 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     if (pair.target.size() >= 3 && viewpoints.size() >= 3) {
         // Order 1 without the event cuts is the cheap way for most pairs (a shadow edge or two across
         // o), but where several shadows' edges cross o the kinks between them keep it refining to
-        // maxDepth (the Cornell box's blocks at 1e-4: 2 pairs unconverged, 6 s, against 1.9 s with the
-        // cuts and order 2). Past kOrderOneEvaluations it gives up and the pair starts again so.
+        // maxDepth, which the cuts and order 2 avoid. Past kOrderOneEvaluations it gives up and the pair
+        // starts again so.
         const bool cheapFirst = !eventCuts && obstructedOrder == 1;
         g = obstructedIntegral(po, viewpoints, pair, tol, target, eventCuts, obstructedOrder,
                                cheapFirst ? kOrderOneEvaluations : 0, ctx, scratch, refinement, tally);

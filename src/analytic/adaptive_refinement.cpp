@@ -18,8 +18,8 @@ namespace ff::adaptive_detail {
 namespace {
 
 // Obstructed elements crossed by a shadow boundary accept the rules' difference only below this
-// fraction of their target: measured on a room with a block (tests/analytic/adaptive_test.cpp), the
-// error of the higher rule was up to 7x the difference there, and within 1x where nothing was hidden.
+// fraction of their target: on a room with a block (tests/analytic/adaptive_test.cpp) the error of the
+// higher rule reaches 7x the difference there, and stays within 1x where nothing is hidden.
 constexpr double kKinkSafety = 0.25;
 // Levels of refinement before an element seen hidden at every point, by several blockers together,
 // counts as hidden (one convex blocker or shell proves it at any level).
@@ -100,8 +100,8 @@ Element evaluateElement(const std::array<Vec3, 4>& v, const std::array<Corner, 4
     // smooth, and much more where it falls steeply at an edge the rule points do not reach (a viewpoint
     // patch under a shelf standing on its wall: F_vis drops from 2.4e-3 to 0 within 0.06 m of the
     // shelf, 10% of the pair, the Gauss rules agreeing to 1e-6). From order 2 on the trapezoid rule is
-    // the far less accurate one and would drive the refinement (the blocker scene at 1e-6: 0.5 ms to
-    // 190 ms), so there the rules' difference stands alone.
+    // the far less accurate one and would drive the refinement far past the rules' need, so there the
+    // rules' difference stands alone.
     if (order == 1) {
         const double cornerRule = length(areaVector(e.span())) * cornerMean;
         e.difference = std::max(e.difference, kCornerRuleWeight * std::abs(e.high - cornerRule));
@@ -116,7 +116,7 @@ Element evaluateElement(const std::array<Vec3, 4>& v, const std::array<Corner, 4
         // hidden from every point (ClosedSolids::convexShell): exactly 0. Otherwise (several blockers
         // hide q together) a gap between them could open inside it; such elements are looked at
         // kUnprovenHiddenDepth levels down before they count as hidden. (Charging them their unoccluded
-        // share instead refines every such region to maxDepth: 30 s for the 30-patch Cornell box.)
+        // share instead would refine every such region to maxDepth.)
         e.indicator = range.hider >= 0 || depth >= kUnprovenHiddenDepth ? 0.0 : kMust;
     }
     else

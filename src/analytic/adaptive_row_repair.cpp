@@ -3,8 +3,7 @@
 // invented); the rows that exceed 1 + kRowSlack·T (the true sum of any row is at most 1) get the
 // obstructed pairs that hold most of their stated bounds recomputed to an eighth of their target, up
 // to kRepairRounds times. The rows are judged from the matrix alone, so the result does not depend on
-// the thread count. (Slack T/2 and aim T/4: 12×12 cube + box rows within 4e-5 and 0.45 s of repair;
-// 0.75 and 0.4: within 7.2e-5 and 0.29 s.)
+// the thread count. kRowSlack and kRowAim trade how near 1 the rows end against the pairs recomputed.
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -24,11 +23,11 @@ namespace {
 constexpr double kRowSlack = 0.75;
 constexpr int kRepairRounds = 3;
 constexpr double kRepairFactor = 0.125;
-// A row whose excess a round of its chosen pairs did not cut by a tenth gets a round of all its
-// pairs (the bounds did not tell where the error is: a furnished room's wall patch by a shelf had
-// its largest error, 5.9e-5, on a pair with a bound below half of the others'); after a round of
-// all it is left as it is: its error is not the refinement's (a feature the rules cannot see), and
-// further rounds would only cost.
+// A row whose excess a round of its chosen pairs did not cut by a tenth offers all its pairs from
+// then on (the bounds do not tell where its error is: a furnished room's wall patch by a shelf has its
+// largest error on a pair with a bound below half of the others'); once a round of all does not cut
+// it by a tenth either it is left as it is: its error is not the refinement's (a feature the rules
+// cannot see), and further rounds would only cost.
 constexpr double kRepairProgress = 0.9;
 constexpr double kRowAim = 0.4;
 // Keys of the pairs a row offers: k for obstructed pair k, kOpen | (i·n + j) for an unobstructed one.
@@ -113,9 +112,8 @@ private:
     // is on the whole row); all of them where the excess is more than their bounds (errors beyond the
     // bounds: no bound tells which pairs hold them). In a round of all of a row's pairs its
     // unobstructed pairs are taken too: their errors can share a sign as well (an 18×18 cube with a
-    // box at T = 1e-8: corner patches' rows 8.8e-8 high, all of it in unobstructed entries within
-    // their bounds, ~7e-10 each; after: 1e-10). Before that only the obstructed ones (counting the
-    // unobstructed from the start cost the 12×12 cube + box 23% more at 1e-4).
+    // box at T = 1e-8: the corner patches' rows are high by the sum of unobstructed entries' errors,
+    // each within its bound). Before that only the obstructed ones, which hold most rows' excess.
     void choose(size_t r, std::vector<uint8_t>& chosen, std::vector<uint64_t>& chosenOpen) const {
         const auto& p = ctx_.scene.patches;
         const double tolerance = options_.tolerance;
@@ -172,8 +170,8 @@ private:
             const size_t i = size_t(key / n), j = size_t(key % n);
             const bool front = facingOf(ctx_, i, j) == Facing::Front;
             AdaptiveStats row;
-            const PairOutcome un = unobstructedPair(ctx_, i, j, front,
-                                                    openShare_.at(key) * tolerance * std::min(p[i].area, p[j].area), row);
+            const PairOutcome un = unobstructedPair(
+                ctx_, i, j, front, openShare_.at(key) * tolerance * std::min(p[i].area, p[j].area), row);
             uint32_t slot = 0;
             store_.find(i, j, slot);
             store_.set(i, j, slot, un.g, un.bound);

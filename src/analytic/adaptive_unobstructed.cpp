@@ -87,9 +87,9 @@ int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, double dist
     double low = rule(m);
     for (; m <= kMaxRuleOrder; ++m) {
         const double high = rule(m + 1);
-        // From one point to four the rules can agree by chance: there the kept rule's error was measured
-        // up to 2.04x the difference (cube n=6, tests), so the stated bound is 4x; from order 2 on it was
-        // at most 0.35x.
+        // From one point to four the rules can agree by chance: there the kept rule's error reaches 2.04x
+        // the difference (cube n=6, tests), so the stated bound is 4x; from order 2 on it stays within
+        // 0.35x.
         const double difference = (m == 1 ? 4.0 : 1.0) * std::abs(high - low);
         if (difference <= target) {
             out.g = std::max(0.0, high);
@@ -190,8 +190,8 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     // than 3/4 of the outer map's size (ρ >= 3) and the polygons are apart by a quarter of it: closer,
     // two low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests),
     // and where they touch without sharing a vertex (a shelf's side face on a wall, meeting a wall
-    // patch along part of its edge) the point factor has a log singularity on the contact: the rules
-    // agreed to 4e-6 there, 3.2e-4 off.
+    // patch along part of its edge) the point factor has a log singularity on the contact, where two
+    // rules can agree to 4e-6 and be 3.2e-4 off.
     if (front && (gap > 0.0 || (!sharesVertex(po, pq) && 4.0 * centreDistance >= 3.0 * shapes[o].mapRadius &&
                                 polygonDistance(po.vertices, po.normal, pq.vertices, pq.normal) >=
                                     kRuleClearance * shapes[o].mapRadius)))
@@ -201,7 +201,7 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
         ++row.orderCounts[order];
     } else {
         // Extended precision only where the entry's target asks for it: a grazing crease's contour
-        // sum cancels to ~1e-10 in double, within any target here, and binary128 took 12 ms a pair.
+        // sum cancels to ~1e-10 in double, within any target here, and binary128 costs ~12 ms a pair.
         double rounding = 0.0;
         un.g = exactAreaFormFactorWithin(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal, 0.5 * target,
                                          rounding);
