@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "analytic/adaptive.h"
+#include "analytic/pair_methods.h"
 #include "analytic/polygon_polygon.h"
 #include "core/error.h"
 #include "core/receivers.h"
@@ -21,7 +21,7 @@
 #endif
 #ifdef FF_WITH_EMBREE
 #include "rays/malley.h"
-#include "rays/visibility.h"
+#include "rays/ray_methods.h"
 #endif
 
 namespace ff {
@@ -194,28 +194,30 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
         ao.visibility = features.mayOcclude;
         ao.progress = options.progress;
         ao.tolerance = a->adaptiveTolerance;
-        AdaptiveResult r = computeAdaptiveMatrix(scene, ao);
-        const AdaptiveStats& s = r.stats;
-        f = std::move(r.f);
+        AdaptiveMethod adaptive(ao);
+        f = std::move(adaptive.computeRaw(scene).f);
+        const nlohmann::json& s = adaptive.report().fragment.at("adaptive");
+        const double maxBound = s.at("achieved_bound").get<double>();
+        const size_t unconverged = s.at("unconverged_pairs").get<size_t>();
         ran = {{"adaptive_runs", nlohmann::json::array({{{"tolerance", ao.tolerance},
-                                                         {"stated_bound", s.maxBound},
-                                                         {"obstructed_pairs", s.obstructedPairs},
-                                                         {"unconverged_pairs", s.unconvergedPairs},
-                                                         {"escalated_pairs", s.escalatedPairs},
-                                                         {"seconds", s.seconds}}})}};
+                                                         {"stated_bound", maxBound},
+                                                         {"obstructed_pairs", s.at("obstructed_pairs")},
+                                                         {"unconverged_pairs", unconverged},
+                                                         {"escalated_pairs", s.at("escalated_pairs")},
+                                                         {"seconds", s.at("compute_s")}}})}};
         // The run's own bound (adaptive_runs' stated_bound) is stated for its tolerance; where that is
         // above T (the measured error asked for no more), the report says so. A run with unconverged
         // pairs is a warning.
-        if (s.maxBound > options.tolerance) {
+        if (maxBound > options.tolerance) {
             char text[200];
             std::snprintf(text, sizeof text,
                           "adaptive ran at tolerance %.3g (predicted error %.3g from the study); its own bound %.3g "
                           "is above T",
-                          ao.tolerance, a->predictedError, s.maxBound);
+                          ao.tolerance, a->predictedError, maxBound);
             ran["note"] = text;
         }
-        if (s.unconvergedPairs > 0)
-            result.warnings.push_back(std::to_string(s.unconvergedPairs) +
+        if (unconverged > 0)
+            result.warnings.push_back(std::to_string(unconverged) +
                                       " pairs did not converge within adaptive's bound: their errors may exceed it");
     } else if (method == "contour+visibility") {
 #ifdef FF_WITH_EMBREE
@@ -223,9 +225,10 @@ AutoResult computeAuto(const Scene& scene, const AutoOptions& options) {
         vo.samples = plan.occluded.visibilitySamples;
         vo.threads = threads;
         vo.progress = options.progress;
-        VisibilityMatrix v = computeContourVisibility(scene, vo);
-        f = std::move(v.f);
-        ran = {{"rays_cast", v.raysCast}, {"visibility_pairs", v.visibilityPairs}};
+        ContourVisibilityMethod visibility(vo);
+        f = std::move(visibility.computeRaw(scene).f);
+        const nlohmann::json& rays = visibility.report().fragment.at("rays");
+        ran = {{"rays_cast", rays.at("rays_cast")}, {"visibility_pairs", rays.at("visibility_pairs")}};
 #endif
     } else {
         // No visibility method at all: every pair analytic (unoccluded), as the plan's reason says.

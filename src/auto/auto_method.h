@@ -4,9 +4,10 @@
 // cheapest visibility method predicted to meet T: hemicube, single plane or Monte Carlo on the rows
 // that hold such pairs (their entries for those pairs only), or, computing the whole matrix,
 // contour+visibility or adaptive (exact shadow clipping; also where no pair is flagged, when it is
-// predicted cheaper than exact and contour per pair). Without GL or
-// Embree (or with no GL context at run time) the candidates that need them are left out, and the
-// report says so.
+// predicted cheaper than exact and contour per pair). The whole-matrix choices run as their
+// MatrixMethods (computeRaw: auto's own run applies the scene's meaning once); the row choices run
+// their RowEstimators on the flagged rows' receivers. Without GL or Embree (or with no GL context at
+// run time) the candidates that need them are left out, and the report says so.
 #pragma once
 #include <cstdint>
 #include <functional>

@@ -15,12 +15,16 @@ void MatrixMethod::prepare(const Scene& scene) {
     preparedHash_ = hash;
 }
 
-void MatrixMethod::run(const Scene& scene, RowSink& sink, RowRange rows) {
+MethodMatrix MatrixMethod::computeRaw(const Scene& scene) {
     prepare(scene);
     report_ = MethodReport{};
-    report_.method = name();
     MethodMatrix m = compute(scene);
     report_.method = name();
+    return m;
+}
+
+void MatrixMethod::run(const Scene& scene, RowSink& sink, RowRange rows) {
+    MethodMatrix m = computeRaw(scene);
     const BaseColumns columns = baseColumns();
     if (m.sparse)
         applySceneMeaning(*m.sparse, scene, columns);

@@ -64,7 +64,10 @@ public:
     // an Embree BVH), so that a driver that times runs can leave it out; run() calls it when this
     // scene (the same object with the same geometry) was not prepared.
     void prepare(const Scene& scene);
-    // After run: what it did.
+    // The whole matrix before the scene's meaning, for a method made of others (auto): the parts are
+    // computed raw and the composite's own run applies the meaning once. report() says what it did.
+    MethodMatrix computeRaw(const Scene& scene);
+    // After run or computeRaw: what it did.
     const MethodReport& report() const { return report_; }
 
 protected:

@@ -10,8 +10,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "analytic/adaptive.h"
-#include "analytic/pair_matrix.h"
+#include "analytic/pair_methods.h"
 #include "core/enclosure.h"
 #include "core/error.h"
 
@@ -89,16 +88,19 @@ Scene view3dComputeScene(const Vs3Model& model) {
 }
 
 Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, bool adaptive) {
+    // The pipeline below gives the model's masks, nulls and subsurfaces their meaning in View3D's
+    // order, so the integrator's matrix is taken as computed (computeRaw), before any scene meaning.
+    const Scene scene = view3dComputeScene(model);
     if (adaptive) {
         AdaptiveOptions options;
         options.tolerance = std::clamp(tolerance, 1e-13, 0.1);
         options.threads = threads;
-        return computeAdaptiveMatrix(view3dComputeScene(model), options).f;
+        return AdaptiveMethod(options).computeRaw(scene).f;
     }
     PairOptions options;
     options.method = PairMethod::Exact;
     options.threads = threads;
-    return computePairMatrix(view3dComputeScene(model), options);
+    return PairMatrixMethod(options).computeRaw(scene).f;
 }
 
 View3DResult view3dPostProcess(const Vs3Model& model, Matrix raw) {
