@@ -98,6 +98,11 @@ int run(int argc, char** argv) {
     c->add_option("--threads", compute.threads, "Worker threads (0: all cores); results do not depend on it")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
+    c->add_option("--row-block", compute.rowBlock,
+                  "Rows per block for the methods that compute rows block by block (hemicube, plane, montecarlo "
+                  "on scenes without subsurfaces: memory for one block, not N²); 0: about 4 Mi entries per block")
+        ->check(CLI::Range(0, 1 << 30))
+        ->capture_default_str();
     c->add_flag("--quiet", compute.quiet, "No summary and no progress");
     c->add_flag("--strict-planarity", compute.strictPlanarity,
                 "Refuse non-planar polygons (by default each is projected onto its best-fit plane, with a warning)");

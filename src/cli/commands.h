@@ -30,6 +30,7 @@ struct ComputeArgs {
     bool bySurface = false;
     bool sparse = false;  // --sparse: adaptive keeps only the nonzeros
     int threads = 0;
+    size_t rowBlock = 0;  // --row-block; 0: the method's default for the scene
     bool quiet = false;
     bool strictPlanarity = false;  // --strict-planarity
     std::string dumpDir;        // --dump-item-buffers

@@ -112,6 +112,7 @@ int runCompute(const ComputeArgs& a) {
     }
 #endif
     const std::unique_ptr<MatrixMethod> method = makeMethod(spec);
+    method->setRowBlock(a.rowBlock);
 
     // A .vs3 scene brings its emissivities for the View3D output format (its geometry is all the rest uses).
     std::vector<double> emissivities;

@@ -23,7 +23,64 @@ MethodMatrix MatrixMethod::computeRaw(const Scene& scene) {
     return m;
 }
 
+size_t MatrixMethod::defaultRowBlock(size_t patches) {
+    // A multiple of 64 where it can be, so that blocks of centroid and Gauss receivers hold whole
+    // item-buffer batches (16 receivers).
+    const size_t rows = std::clamp<size_t>((size_t(1) << 22) / std::max<size_t>(patches, 1), 1, 1024);
+    return rows >= 64 ? rows / 64 * 64 : rows;
+}
+
+void MatrixMethod::runBlocks(const Scene& scene, RowSink& sink, size_t first, size_t last) {
+    prepare(scene);
+    report_ = MethodReport{};
+    const size_t n = scene.patches.size();
+    const size_t per = rowBlock(n);
+    std::vector<size_t> obstructions;
+    for (size_t j = 0; j < n; ++j)
+        if (scene.patches[j].obstruction) obstructions.push_back(j);
+    beginBlocks(scene, first, last, per);
+    const bool withErrors = blockErrors();
+    sink.begin(scene, withErrors);
+    RowBlock block;
+    block.n = n;
+    for (size_t b = first; b < last;) {
+        const size_t end = std::min(last, (b / per + 1) * per);  // blocks aligned to multiples of `per`
+        block.first = b;
+        block.rows = end - b;
+        block.values.assign(block.rows * n, 0.0);
+        block.errors.assign(withErrors ? block.rows * n : 0, 0.0);
+        computeBlock(scene, block);
+        // The scene's meaning, row by row: obstruction-only patches have no rows or columns.
+        for (size_t r = 0; r < block.rows; ++r) {
+            double* v = block.values.data() + r * n;
+            double* e = withErrors ? block.errors.data() + r * n : nullptr;
+            if (scene.patches[b + r].obstruction) {
+                std::fill(v, v + n, 0.0);
+                if (e) std::fill(e, e + n, 0.0);
+            }
+            for (const size_t j : obstructions) {
+                v[j] = 0.0;
+                if (e) e[j] = 0.0;
+            }
+            RowView row;
+            row.row = b + r;
+            row.values = std::span<const double>(v, n);
+            if (e) row.errors = std::span<const double>(e, n);
+            sink.put(row);
+        }
+        b = end;
+    }
+    endBlocks(scene);
+    report_.method = name();
+    sink.end();
+}
+
 void MatrixMethod::run(const Scene& scene, RowSink& sink, RowRange rows) {
+    if (streams(scene)) {
+        const size_t n = scene.patches.size();
+        runBlocks(scene, sink, std::min(rows.first, n), std::min(rows.last, n));
+        return;
+    }
     MethodMatrix m = computeRaw(scene);
     const BaseColumns columns = baseColumns();
     if (m.sparse)

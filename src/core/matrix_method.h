@@ -40,6 +40,14 @@ struct MethodReport {
     std::string errorKind;
 };
 
+// Rows [first, first + rows) of F, one entry per patch each (row-major), with their stated errors
+// (empty when the method states none).
+struct RowBlock {
+    size_t first = 0, rows = 0, n = 0;
+    std::vector<double> values;
+    std::vector<double> errors;
+};
+
 // The matrix a method computes, before the scene's meaning is applied.
 struct MethodMatrix {
     Matrix f;                            // dense; 0×0 when sparse holds the result
@@ -69,12 +77,35 @@ public:
     MethodMatrix computeRaw(const Scene& scene);
     // After run or computeRaw: what it did.
     const MethodReport& report() const { return report_; }
+    // Rows per block for the methods that compute block by block (0: defaultRowBlock of the scene).
+    void setRowBlock(size_t rows) { rowBlock_ = rows; }
+    size_t rowBlock(size_t patches) const { return rowBlock_ > 0 ? rowBlock_ : defaultRowBlock(patches); }
+    // About 4 Mi entries (32 MiB) per block, 1 to 1024 rows, a multiple of 64 from 64 rows.
+    static size_t defaultRowBlock(size_t patches);
+    // Whether a run on this scene computes block by block: memory for one block of rows, not N².
+    bool streams(const Scene& scene) const { return computesBlocks() && scene.coincidence.subsurfaces == 0; }
 
 protected:
     // The whole matrix, in the method's own meaning of base columns; fills report_ (not its method
     // name or the warnings that finish adds).
     virtual MethodMatrix compute(const Scene& scene) = 0;
     virtual std::string name() const = 0;
+    // The point methods' rows are independent given the scene: they may compute rows block by block
+    // (beginBlocks, computeBlock per block, endBlocks), which run does where the scene's meaning is
+    // row-local (no subsurfaces: only obstruction-only zeros). A block's rows must be bit for bit
+    // those of compute.
+    virtual bool computesBlocks() const { return false; }
+    virtual bool blockErrors() const { return false; }  // whether computeBlock fills errors
+    // Before the first block of a run (rows [first, last), blocks of `rowsPerBlock` aligned to it).
+    virtual void beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) {
+        static_cast<void>(scene), static_cast<void>(first), static_cast<void>(last), static_cast<void>(rowsPerBlock);
+    }
+    // block.first, rows and n are set, values (and errors, with blockErrors) zeroed.
+    virtual void computeBlock(const Scene& scene, RowBlock& block) {
+        static_cast<void>(scene), static_cast<void>(block);
+    }
+    // After the last block: the report.
+    virtual void endBlocks(const Scene& scene) { static_cast<void>(scene); }
     // What prepare() builds; the default needs nothing.
     virtual void prepareFor(const Scene& scene) { static_cast<void>(scene); }
     // How the matrix counts a base's column before separation (core/coincidence.h).
@@ -87,6 +118,8 @@ protected:
     MethodReport report_;
 
 private:
+    void runBlocks(const Scene& scene, RowSink& sink, size_t first, size_t last);
+    size_t rowBlock_ = 0;
     const Scene* prepared_ = nullptr;
     uint64_t preparedHash_ = 0;
 };

@@ -1,16 +1,26 @@
 #include "core/row_estimator.h"
 
+#include "core/error.h"
+
 namespace ff {
 
-Matrix assembleFromReceivers(const Scene& scene, const std::vector<Receiver>& receivers, RowEstimator& estimator,
-                             const std::function<void(size_t, size_t)>& progress) {
+void assembleRowBlock(const Scene& scene, const std::vector<Receiver>& receivers, std::span<const size_t> selected,
+                      RowEstimator& estimator, size_t firstRow, size_t rowCount, std::span<double> out,
+                      const std::function<void(size_t, size_t)>& progress) {
     const size_t n = scene.patches.size();
-    Matrix f(n);
+    FF_CHECK(out.size(), ==, rowCount * n);
+    // Batches are those of one pass over all receivers (batch b: receivers [b·batch, (b+1)·batch)),
+    // rendered whole wherever one of them is selected: a receiver's row may depend on its place in the
+    // batch (a rasteriser's snapping depends on the tile's offset), so it must keep that place.
     const size_t batch = std::max<size_t>(1, estimator.batchSize());
     std::vector<double> rows(batch * n);
     std::vector<Vec3> points(batch), normals(batch);
-    for (size_t first = 0; first < receivers.size(); first += batch) {
+    size_t done = 0;
+    for (size_t k = 0; k < selected.size();) {
+        const size_t b = selected[k] / batch;
+        const size_t first = b * batch;
         const size_t count = std::min(batch, receivers.size() - first);
+        while (k < selected.size() && selected[k] / batch == b) ++k, ++done;
         for (size_t r = 0; r < count; ++r) {
             points[r] = receivers[first + r].point;
             normals[r] = receivers[first + r].normal;
@@ -20,14 +30,38 @@ Matrix assembleFromReceivers(const Scene& scene, const std::vector<Receiver>& re
         for (size_t r = 0; r < count; ++r) {
             const double* row = rows.data() + r * n;
             for (const auto& [patch, weight] : receivers[first + r].uses) {
-                const double w = weight / scene.patches[size_t(patch)].area;
-                double* out = f.values.data() + size_t(patch) * n;
-                for (size_t j = 0; j < n; ++j) out[j] += w * row[j];
+                const size_t i = size_t(patch);
+                if (i < firstRow || i >= firstRow + rowCount) continue;
+                const double w = weight / scene.patches[i].area;
+                double* o = out.data() + (i - firstRow) * n;
+                for (size_t j = 0; j < n; ++j) o[j] += w * row[j];
             }
         }
-        if (progress) progress(first + count, receivers.size());
+        if (progress) progress(done, selected.size());
     }
+}
+
+Matrix assembleFromReceivers(const Scene& scene, const std::vector<Receiver>& receivers, RowEstimator& estimator,
+                             const std::function<void(size_t, size_t)>& progress) {
+    const size_t n = scene.patches.size();
+    Matrix f(n);
+    std::vector<size_t> all(receivers.size());
+    for (size_t r = 0; r < all.size(); ++r) all[r] = r;
+    assembleRowBlock(scene, receivers, all, estimator, 0, n, f.values, progress);
     return f;
+}
+
+std::vector<std::vector<size_t>> receiversByRowBlock(const std::vector<Receiver>& receivers, size_t patches,
+                                                     size_t rows) {
+    FF_CHECK(rows, >, size_t(0));
+    std::vector<std::vector<size_t>> blocks((patches + rows - 1) / rows);
+    for (size_t r = 0; r < receivers.size(); ++r) {
+        for (const auto& use : receivers[r].uses) {
+            std::vector<size_t>& b = blocks[size_t(use.first) / rows];
+            if (b.empty() || b.back() != r) b.push_back(r);  // a receiver serving two patches of one block
+        }
+    }
+    return blocks;
 }
 
 }  // namespace ff

@@ -38,4 +38,19 @@ public:
 Matrix assembleFromReceivers(const Scene& scene, const std::vector<Receiver>& receivers, RowEstimator& estimator,
                              const std::function<void(size_t, size_t)>& progress = {});
 
+// Rows [firstRow, firstRow + rowCount) of the same sums from the receivers `selected` (indices into
+// receivers, increasing; those serving a patch of the block): `out` holds rowCount rows of one entry per
+// patch, zeroed by the caller. Each row gets its receivers' terms in receiver order, as
+// assembleFromReceivers adds them, and each receiver is estimated in the batch of one pass over all
+// receivers (the whole batch is estimated where one of it is selected), so a row is the same bit for
+// bit whichever block computes it.
+void assembleRowBlock(const Scene& scene, const std::vector<Receiver>& receivers, std::span<const size_t> selected,
+                      RowEstimator& estimator, size_t firstRow, size_t rowCount, std::span<double> out,
+                      const std::function<void(size_t, size_t)>& progress = {});
+
+// For each block of `rows` rows (block k: patches [k·rows, (k+1)·rows)), the receivers serving one of
+// its patches, in increasing order.
+std::vector<std::vector<size_t>> receiversByRowBlock(const std::vector<Receiver>& receivers, size_t patches,
+                                                     size_t rows);
+
 }  // namespace ff

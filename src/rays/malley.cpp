@@ -150,49 +150,69 @@ EyeStats MalleyRowEstimator::eyeStats() const {
     return eyeStats_;
 }
 
-MonteCarloMatrix assembleMonteCarlo(const Scene& scene, const std::vector<Receiver>& receivers,
-                                    const MalleyRowEstimator& estimator, int threads,
-                                    const std::function<void(size_t, size_t)>& progress) {
+void assembleMonteCarloBlock(const Scene& scene, const std::vector<Receiver>& receivers,
+                             std::span<const size_t> selected, const MalleyRowEstimator& estimator, int threads,
+                             size_t firstRow, size_t rowCount, std::span<double> f, std::span<double> variance,
+                             MonteCarloCounts& counts, const std::function<void(size_t, size_t)>& progress) {
     const size_t n = scene.patches.size();
-    MonteCarloMatrix result{Matrix(n), Matrix(n)};
+    FF_CHECK(f.size(), ==, rowCount * n);
+    FF_CHECK(variance.size(), ==, rowCount * n);
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const size_t workers = std::max<size_t>(1, std::min<size_t>(threads > 0 ? size_t(threads) : hw, receivers.size()));
+    const size_t workers = std::max<size_t>(1, std::min<size_t>(threads > 0 ? size_t(threads) : hw, selected.size()));
     // Blocks bound the memory held by finished rows; rows are added in receiver order.
     const size_t block = std::max<size_t>(256, 64 * workers);
-    std::vector<MalleyRow> rows(std::min(block, receivers.size()));
+    std::vector<MalleyRow> rows(std::min(block, selected.size()));
     std::vector<MalleyRowEstimator::Scratch> scratch(workers);
-    for (size_t begin = 0; begin < receivers.size(); begin += block) {
-        const size_t end = std::min(receivers.size(), begin + block);
+    for (size_t begin = 0; begin < selected.size(); begin += block) {
+        const size_t end = std::min(selected.size(), begin + block);
         std::atomic<size_t> next{begin};
         auto work = [&](size_t w) {
             for (;;) {
-                const size_t r = next.fetch_add(1);
-                if (r >= end) return;
-                estimator.estimate(receivers[r].point, receivers[r].normal, uint64_t(r), scratch[w], rows[r - begin]);
+                const size_t k = next.fetch_add(1);
+                if (k >= end) return;
+                const size_t r = selected[k];  // its stream is its index among all receivers
+                estimator.estimate(receivers[r].point, receivers[r].normal, uint64_t(r), scratch[w], rows[k - begin]);
             }
         };
         std::vector<std::thread> pool;
         for (size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
         work(0);
         for (auto& th : pool) th.join();
-        for (size_t r = begin; r < end; ++r) {
-            const MalleyRow& row = rows[r - begin];
+        for (size_t k = begin; k < end; ++k) {
+            const MalleyRow& row = rows[k - begin];
             const double nd = double(row.rays);
-            result.rays += row.rays;
-            result.missed += row.missed;
-            result.backFaces += row.backFaces;
-            for (const auto& [patch, weight] : receivers[r].uses) {
-                const double w = weight / scene.patches[size_t(patch)].area;
-                double* out = result.f.values.data() + size_t(patch) * n;
-                double* var = result.sigma.values.data() + size_t(patch) * n;
-                for (size_t k = 0; k < row.patches.size(); ++k) {
-                    out[row.patches[k]] += w * (double(row.hits[k]) / nd);
-                    var[row.patches[k]] += w * w * row.variance[k];
+            counts.rays += row.rays;
+            counts.missed += row.missed;
+            counts.backFaces += row.backFaces;
+            for (const auto& [patch, weight] : receivers[selected[k]].uses) {
+                const size_t i = size_t(patch);
+                if (i < firstRow || i >= firstRow + rowCount) continue;
+                const double w = weight / scene.patches[i].area;
+                double* out = f.data() + (i - firstRow) * n;
+                double* var = variance.data() + (i - firstRow) * n;
+                for (size_t m = 0; m < row.patches.size(); ++m) {
+                    out[row.patches[m]] += w * (double(row.hits[m]) / nd);
+                    var[row.patches[m]] += w * w * row.variance[m];
                 }
             }
         }
-        if (progress) progress(end, receivers.size());
+        if (progress) progress(end, selected.size());
     }
+}
+
+MonteCarloMatrix assembleMonteCarlo(const Scene& scene, const std::vector<Receiver>& receivers,
+                                    const MalleyRowEstimator& estimator, int threads,
+                                    const std::function<void(size_t, size_t)>& progress) {
+    const size_t n = scene.patches.size();
+    MonteCarloMatrix result{Matrix(n), Matrix(n)};
+    std::vector<size_t> all(receivers.size());
+    for (size_t r = 0; r < all.size(); ++r) all[r] = r;
+    MonteCarloCounts counts;
+    assembleMonteCarloBlock(scene, receivers, all, estimator, threads, 0, n, result.f.values, result.sigma.values,
+                            counts, progress);
+    result.rays = counts.rays;
+    result.missed = counts.missed;
+    result.backFaces = counts.backFaces;
     for (double& v : result.sigma.values) v = std::sqrt(v);
     return result;
 }

@@ -113,4 +113,17 @@ MonteCarloMatrix assembleMonteCarlo(const Scene& scene, const std::vector<Receiv
                                     const MalleyRowEstimator& estimator, int threads,
                                     const std::function<void(size_t, size_t)>& progress = {});
 
+struct MonteCarloCounts {
+    uint64_t rays = 0, missed = 0, backFaces = 0;
+};
+// Rows [firstRow, firstRow + rowCount) of the same sums from the receivers `selected` (indices into
+// receivers, increasing; each seeded by its index among all of them): f and variance hold rowCount
+// rows of one entry per patch (zeroed by the caller; variance is σ², not σ). Each row gets its
+// receivers' terms in receiver order, as assembleMonteCarlo adds them, so it is the same bit for bit
+// whichever block computes it. counts adds what the selected receivers cast.
+void assembleMonteCarloBlock(const Scene& scene, const std::vector<Receiver>& receivers,
+                             std::span<const size_t> selected, const MalleyRowEstimator& estimator, int threads,
+                             size_t firstRow, size_t rowCount, std::span<double> f, std::span<double> variance,
+                             MonteCarloCounts& counts, const std::function<void(size_t, size_t)>& progress = {});
+
 }  // namespace ff

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 #include <vector>
@@ -20,6 +21,35 @@ void MonteCarloMethod::prepareFor(const Scene& scene) {
     rays_ = std::make_unique<RayScene>(scene, options_.threads);
 }
 
+void MonteCarloMethod::fillReport(const MalleyRowEstimator& estimator, size_t receiverCount,
+                                  const MonteCarloCounts& counts, double seconds, const nlohmann::json& sigma) {
+    nlohmann::json report = estimator.report();
+    report["rays_cast"] = counts.rays;
+    report["rays_per_second"] = double(counts.rays) / std::max(seconds, 1e-9);
+    report["rays_missed"] = counts.missed;
+    report["rays_back_face"] = counts.backFaces;
+    report["sigma"] = sigma;
+    report["sigma_covers"] = "ray sampling only, receivers independent; not the receiver rule's own error";
+    for (const auto& w : report["warnings"]) report_.warnings.push_back(w.get<std::string>());
+    const MalleyOptions& o = options_.malley;
+    report_.parameters = {{"rays", o.rays},
+                          {"seed", o.seed},
+                          {"sampling", options_.samplingName},
+                          {"receivers", options_.receivers.describe()},
+                          {"threads", threadsUsed(options_.threads)}};
+    report_.fragment["receiver_count"] = receiverCount;
+    report_.fragment["rays"] = report;
+    report_.visibility = "ray-cast";
+    report_.errorKind = "standard errors";
+    char buffer[256];
+    std::snprintf(buffer, sizeof buffer,
+                  " (N=%d rays, seed %llu, %s, receivers %s, %zu receivers; %.3g rays at %.3g rays/s; sigma max %.3g)",
+                  o.rays, static_cast<unsigned long long>(o.seed), options_.samplingName.c_str(),
+                  options_.receivers.describe().c_str(), receiverCount, report.value("rays_cast", 0.0),
+                  report.value("rays_per_second", 0.0), report["sigma"].value("max", 0.0));
+    report_.detail = buffer;
+}
+
 MethodMatrix MonteCarloMethod::compute(const Scene& scene) {
     const std::vector<Receiver> receivers = makeReceivers(scene, options_.receivers);
     const MalleyRowEstimator estimator(*rays_, options_.malley);
@@ -29,32 +59,48 @@ MethodMatrix MonteCarloMethod::compute(const Scene& scene) {
     MethodMatrix m;
     m.f = std::move(mc.f);
     m.errors = std::move(mc.sigma);
-    nlohmann::json report = estimator.report();
-    report["rays_cast"] = mc.rays;
-    report["rays_per_second"] = double(mc.rays) / std::max(seconds, 1e-9);
-    report["rays_missed"] = mc.missed;
-    report["rays_back_face"] = mc.backFaces;
-    report["sigma"] = errorSummaryJson(m.errors);
-    report["sigma_covers"] = "ray sampling only, receivers independent; not the receiver rule's own error";
-    for (const auto& w : report["warnings"]) report_.warnings.push_back(w.get<std::string>());
-    const MalleyOptions& o = options_.malley;
-    report_.parameters = {{"rays", o.rays},
-                          {"seed", o.seed},
-                          {"sampling", options_.samplingName},
-                          {"receivers", options_.receivers.describe()},
-                          {"threads", threadsUsed(options_.threads)}};
-    report_.fragment["receiver_count"] = receivers.size();
-    report_.fragment["rays"] = report;
-    report_.visibility = "ray-cast";
-    report_.errorKind = "standard errors";
-    char buffer[256];
-    std::snprintf(buffer, sizeof buffer,
-                  " (N=%d rays, seed %llu, %s, receivers %s, %zu receivers; %.3g rays at %.3g rays/s; sigma max %.3g)",
-                  o.rays, static_cast<unsigned long long>(o.seed), options_.samplingName.c_str(),
-                  options_.receivers.describe().c_str(), receivers.size(), report.value("rays_cast", 0.0),
-                  report.value("rays_per_second", 0.0), report["sigma"].value("max", 0.0));
-    report_.detail = buffer;
+    fillReport(estimator, receivers.size(), MonteCarloCounts{mc.rays, mc.missed, mc.backFaces}, seconds,
+               errorSummaryJson(m.errors));
     return m;
+}
+
+void MonteCarloMethod::beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) {
+    receivers_ = makeReceivers(scene, options_.receivers);
+    byBlock_ = receiversByRowBlock(receivers_, scene.patches.size(), rowsPerBlock);
+    rowsPerBlock_ = rowsPerBlock;
+    estimator_ = std::make_unique<MalleyRowEstimator>(*rays_, options_.malley);
+    counts_ = MonteCarloCounts{};
+    seconds_ = sigmaMax_ = sigmaSum_ = 0.0;
+    sigmaCount_ = 0;
+    done_ = total_ = 0;
+    for (size_t b = first; b < last; b = (b / rowsPerBlock + 1) * rowsPerBlock) total_ += byBlock_[b / rowsPerBlock].size();
+}
+
+void MonteCarloMethod::computeBlock(const Scene& scene, RowBlock& block) {
+    const std::vector<size_t>& selected = byBlock_[block.first / rowsPerBlock_];
+    const auto progress = [&](size_t done, size_t) {
+        if (options_.progress) options_.progress(done_ + done, total_);
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    assembleMonteCarloBlock(scene, receivers_, selected, *estimator_, options_.threads, block.first, block.rows,
+                            block.values, block.errors, counts_, progress);
+    seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    done_ += selected.size();
+    // σ from σ², and its summary in the order errorSummaryJson takes the whole matrix (row-major).
+    for (double& v : block.errors) {
+        v = std::sqrt(v);
+        sigmaMax_ = std::max(sigmaMax_, v);
+        sigmaSum_ += v;
+    }
+    sigmaCount_ += block.errors.size();
+}
+
+void MonteCarloMethod::endBlocks(const Scene& scene) {
+    static_cast<void>(scene);
+    const nlohmann::json sigma = {{"max", sigmaMax_}, {"mean", sigmaCount_ ? sigmaSum_ / double(sigmaCount_) : 0.0}};
+    fillReport(*estimator_, receivers_.size(), counts_, seconds_, sigma);
+    receivers_.clear();
+    byBlock_.clear();
 }
 
 MethodMatrix ContourVisibilityMethod::compute(const Scene& scene) {

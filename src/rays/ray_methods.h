@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/matrix_method.h"
 #include "core/receivers.h"
@@ -33,10 +34,25 @@ protected:
     void prepareFor(const Scene& scene) override;
     // Rays end on the net parts of bases: a subsurface wins its ties.
     BaseColumns baseColumns() const override { return BaseColumns::Net; }
+    // Block by block, each block casting from the receivers that serve its patches (each seeded by its
+    // index among all receivers, so its rays are the same in any block).
+    bool computesBlocks() const override { return true; }
+    bool blockErrors() const override { return true; }
+    void beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) override;
+    void computeBlock(const Scene& scene, RowBlock& block) override;
+    void endBlocks(const Scene& scene) override;
 
 private:
+    void fillReport(const MalleyRowEstimator& estimator, size_t receiverCount, const MonteCarloCounts& counts,
+                    double seconds, const nlohmann::json& sigma);
     MonteCarloMethodOptions options_;
     std::unique_ptr<RayScene> rays_;
+    std::vector<Receiver> receivers_;
+    std::vector<std::vector<size_t>> byBlock_;
+    std::unique_ptr<MalleyRowEstimator> estimator_;
+    MonteCarloCounts counts_;
+    double seconds_ = 0.0, sigmaMax_ = 0.0, sigmaSum_ = 0.0;
+    size_t sigmaCount_ = 0, rowsPerBlock_ = 1, done_ = 0, total_ = 0;
 };
 
 class ContourVisibilityMethod final : public MatrixMethod {

@@ -11,9 +11,11 @@
 #include "analytic/pair_matrix.h"
 #include "auto/auto_method.h"
 #include "core/error.h"
+#include "core/coincidence.h"
 #include "core/receivers.h"
 #include "core/row_sink.h"
 #include "io/scene_loader.h"
+#include "io/vs3_reader.h"
 #include "methods/method_factory.h"
 #include "support/test_support.h"
 #ifdef FF_WITH_GL
@@ -151,6 +153,77 @@ TEST(MethodFactory, ProjectionMethodsAreTheirLibraryCalls) {
     }
 }
 #endif
+
+// The point methods compute block by block where no subsurface couples rows: any block size gives the
+// whole-matrix computation's rows bit for bit, obstruction-only zeros included.
+Matrix wholeWithMeaning(MatrixMethod& m, const Scene& scene, BaseColumns columns, Matrix* errors = nullptr) {
+    MethodMatrix raw = m.computeRaw(scene);
+    applySceneMeaning(raw.f, scene, columns);
+    if (errors) {
+        zeroObstructionOnly(raw.errors, scene);
+        *errors = raw.errors;
+    }
+    return raw.f;
+}
+
+TEST(MethodBlocks, AnyRowBlockGivesTheWholeMatrixBitForBit) {
+    const Scene obstruction = readVs3(std::string(FF_TEST_DATA_DIR) + "/vs3/obstruction.vs3").scene;
+    ASSERT_TRUE(std::any_of(obstruction.patches.begin(), obstruction.patches.end(),
+                            [](const Patch& p) { return p.obstruction; }));
+    std::vector<MethodSpec> specs;
+    for (const std::string rule : {"gauss:2", "vertices"}) {
+        MethodSpec mc = spec("montecarlo");
+        mc.rays = 64;
+        mc.receivers = rule;
+        if (std::find(builtMethods().begin(), builtMethods().end(), "montecarlo") != builtMethods().end())
+            specs.push_back(mc);
+        MethodSpec h = spec("hemicube");
+        h.resolution = 16;
+        h.receivers = rule;
+        if (std::find(builtMethods().begin(), builtMethods().end(), "hemicube") != builtMethods().end())
+            specs.push_back(h);
+    }
+    for (const Scene* scene : {&blocker(), &obstruction}) {
+        for (const MethodSpec& s : specs) {
+            Matrix expected, expectedErrors;
+            try {  // one GL context at a time: this method's goes before the next is made
+                const std::unique_ptr<MatrixMethod> whole = makeMethod(s);
+                expected = wholeWithMeaning(*whole, *scene, BaseColumns::Net, &expectedErrors);
+            } catch (const InputError& e) {
+                FF_GL_SKIP(e.what());
+            }
+            for (size_t rows : {size_t(1), size_t(3), size_t(16), size_t(1000)}) {
+                const auto m = makeMethod(s);
+                ASSERT_TRUE(m->streams(*scene)) << s.method;
+                m->setRowBlock(rows);
+                DenseSink sink;
+                m->run(*scene, sink);
+                EXPECT_EQ(sink.f.values, expected.values) << s.method << " " << s.receivers << " rows " << rows;
+                if (s.method == "montecarlo") {
+                    EXPECT_EQ(sink.errors.values, expectedErrors.values) << s.receivers << " rows " << rows;
+                }
+            }
+        }
+    }
+}
+
+TEST(MethodBlocks, SubsurfacesComputeTheWholeMatrix) {
+    const Scene window = readVs3(std::string(FF_TEST_DATA_DIR) + "/vs3/window.vs3").scene;
+    ASSERT_GT(window.coincidence.subsurfaces, 0u);
+    MethodSpec mc = spec("montecarlo");
+    if (std::find(builtMethods().begin(), builtMethods().end(), "montecarlo") == builtMethods().end())
+        GTEST_SKIP() << "built without Embree";
+    EXPECT_FALSE(makeMethod(mc)->streams(window));
+    EXPECT_TRUE(makeMethod(mc)->streams(blocker()));
+    EXPECT_FALSE(makeMethod(spec("exact"))->streams(blocker()));
+}
+
+TEST(MethodBlocks, DefaultRowBlockBoundsABlocksEntries) {
+    EXPECT_EQ(MatrixMethod::defaultRowBlock(10), 1024u);
+    EXPECT_EQ(MatrixMethod::defaultRowBlock(22176), 128u);  // 189 rows of 4 Mi entries, down to 64s
+    EXPECT_LE(MatrixMethod::defaultRowBlock(100000) * 100000, size_t(1) << 22);
+    EXPECT_EQ(MatrixMethod::defaultRowBlock(size_t(1) << 23), 1u);
+}
 
 TEST(MethodFactory, BuiltMethodsAreKnownAndExactAndAutoAlwaysBuilt) {
     const std::vector<std::string> built = builtMethods();

@@ -14,13 +14,8 @@ void ProjectionMatrixMethod::prepareFor(const Scene& scene) {
     if (options_.dumpSelect && options_.dumpSink) estimator_->setDumpSink(options_.dumpSelect, options_.dumpSink);
 }
 
-MethodMatrix ProjectionMatrixMethod::compute(const Scene& scene) {
-    const std::vector<Receiver> receivers = makeReceivers(scene, options_.receivers);
-    ProjectionRowEstimator& estimator = *estimator_;
-    estimator.restart();
-    MethodMatrix m;
-    m.f = assembleFromReceivers(scene, receivers, estimator, options_.progress);
-    const nlohmann::json raster = estimator.report();
+void ProjectionMatrixMethod::fillReport(size_t receiverCount) {
+    const nlohmann::json raster = estimator_->report();
     for (const auto& w : raster["warnings"]) report_.warnings.push_back(w.get<std::string>());
     report_.parameters = {{"resolution", options_.projection.resolution},
                           {"receivers", options_.receivers.describe()},
@@ -28,13 +23,46 @@ MethodMatrix ProjectionMatrixMethod::compute(const Scene& scene) {
                           {"delta", options_.deltaName}};
     if (options_.projection.method == ProjectionMethod::Plane)
         report_.parameters["plane_extent"] = options_.projection.planeHalfWidth;
-    report_.fragment["receiver_count"] = receivers.size();
+    report_.fragment["receiver_count"] = receiverCount;
     report_.fragment["raster"] = raster;
     report_.visibility = "item-buffer";
     report_.detail = " (N=" + std::to_string(options_.projection.resolution) + ", receivers " +
-                     options_.receivers.describe() + ", " + std::to_string(receivers.size()) + " rendered, " +
+                     options_.receivers.describe() + ", " + std::to_string(receiverCount) + " rendered, " +
                      raster.value("backend", "?") + ")";
+}
+
+MethodMatrix ProjectionMatrixMethod::compute(const Scene& scene) {
+    const std::vector<Receiver> receivers = makeReceivers(scene, options_.receivers);
+    estimator_->restart();
+    MethodMatrix m;
+    m.f = assembleFromReceivers(scene, receivers, *estimator_, options_.progress);
+    fillReport(receivers.size());
     return m;
+}
+
+void ProjectionMatrixMethod::beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) {
+    receivers_ = makeReceivers(scene, options_.receivers);
+    byBlock_ = receiversByRowBlock(receivers_, scene.patches.size(), rowsPerBlock);
+    rowsPerBlock_ = rowsPerBlock;
+    estimator_->restart();
+    done_ = total_ = 0;
+    for (size_t b = first; b < last; b = (b / rowsPerBlock + 1) * rowsPerBlock) total_ += byBlock_[b / rowsPerBlock].size();
+}
+
+void ProjectionMatrixMethod::computeBlock(const Scene& scene, RowBlock& block) {
+    const std::vector<size_t>& selected = byBlock_[block.first / rowsPerBlock_];
+    const auto progress = [&](size_t done, size_t) {
+        if (options_.progress) options_.progress(done_ + done, total_);
+    };
+    assembleRowBlock(scene, receivers_, selected, *estimator_, block.first, block.rows, block.values, progress);
+    done_ += selected.size();
+}
+
+void ProjectionMatrixMethod::endBlocks(const Scene& scene) {
+    static_cast<void>(scene);
+    fillReport(receivers_.size());
+    receivers_.clear();
+    byBlock_.clear();
 }
 
 }  // namespace ff

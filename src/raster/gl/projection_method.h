@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/matrix_method.h"
 #include "core/receivers.h"
@@ -34,10 +35,21 @@ protected:
     void prepareFor(const Scene& scene) override;
     // The receivers see the net parts of bases: a subsurface wins its depth ties.
     BaseColumns baseColumns() const override { return BaseColumns::Net; }
+    // Block by block, each block rendering the receivers that serve its patches (a vertex receiver
+    // serving patches of two blocks is rendered in both); not with item-buffer dumps, which count
+    // receivers in the order of one pass.
+    bool computesBlocks() const override { return !(options_.dumpSelect && options_.dumpSink); }
+    void beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) override;
+    void computeBlock(const Scene& scene, RowBlock& block) override;
+    void endBlocks(const Scene& scene) override;
 
 private:
+    void fillReport(size_t receiverCount);
     ProjectionMethodOptions options_;
     std::unique_ptr<ProjectionRowEstimator> estimator_;
+    std::vector<Receiver> receivers_;
+    std::vector<std::vector<size_t>> byBlock_;
+    size_t rowsPerBlock_ = 1, done_ = 0, total_ = 0;
 };
 
 }  // namespace ff
