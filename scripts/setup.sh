@@ -11,6 +11,7 @@ packages=(
   libegl-mesa0 libgl1-mesa-dri libosmesa6        # Mesa llvmpipe: headless GL for the hemicube and CI
   libopenexr-dev openexr                         # EXR item-buffer dumps (and exrheader for people)
   libembree-dev                                  # Embree 3 ray casting (Monte Carlo, visibility)
+  libhdf5-dev hdf5-tools python3-h5py            # streamed .h5 output; h5dump and h5py read it in tests
   gnuplot-nox                                    # accuracy study plots (pngcairo, svg terminals)
   clang libclang-rt-dev                          # fuzz build (scripts/fuzz.sh): libFuzzer, ASan, UBSan runtimes
 )

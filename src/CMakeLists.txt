@@ -52,6 +52,24 @@ ff_add_layer(raster raster ff::core)
 # io: scene readers (OBJ, STL, .vs3, builtin) and matrix writers. Calls no method.
 ff_add_layer(io io ff::core)
 
+# h5: streamed matrices as HDF5 (compressed sparse rows). The only target that includes HDF5; built
+# when Debian's libhdf5-dev is present (scripts/setup.sh installs it).
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(FF_HDF5 QUIET IMPORTED_TARGET hdf5)
+endif()
+if(FF_HDF5_FOUND)
+  set(FF_WITH_HDF5 ON CACHE BOOL "Build the HDF5 matrix output")
+else()
+  set(FF_WITH_HDF5 OFF CACHE BOOL "Build the HDF5 matrix output")
+  message(WARNING "HDF5 not found: building without the .h5 output (libhdf5-dev)")
+endif()
+if(FF_WITH_HDF5)
+  ff_add_layer(h5 h5 ff::io)
+  target_link_libraries(ff_h5 PRIVATE PkgConfig::FF_HDF5)
+  target_compile_definitions(ff_h5 PUBLIC FF_WITH_HDF5=1)
+endif()
+
 # raster_gl: headless GL (EGL, OSMesa, both opened at run time) and the item-buffer renderer. The only
 # target that includes GL headers; built when the headers are present (scripts/setup.sh installs them).
 include(EmbedShaders)
@@ -138,5 +156,8 @@ add_executable(formfactor ${FF_CLI_SOURCES})
 target_link_libraries(formfactor PRIVATE ff::study ff::view3d ff::io CLI11::CLI11 ff_warnings)
 if(FF_WITH_EXR)
   target_link_libraries(formfactor PRIVATE ff::exr)
+endif()
+if(FF_WITH_HDF5)
+  target_link_libraries(formfactor PRIVATE ff::h5)
 endif()
 add_dependencies(formfactor ff_layer_check)

@@ -84,7 +84,12 @@ int run(int argc, char** argv) {
                   "auto: the max error |F_ij - F_ij,true| asked of every entry (default 1e-3); adaptive: absolute "
                   "bound on every entry's error (default 1e-4, 1e-13..0.1)")
         ->check(CLI::PositiveNumber);
-    c->add_option("--output", compute.output, "Write the matrix: F.csv (17 digits), F.mtx (Matrix Market), F.npy");
+    c->add_option("--output", compute.output,
+                  "Write the matrix: F.csv (17 digits), F.npy (dense), F.mtx (Matrix Market) or F.h5 (HDF5, "
+                  "compressed sparse rows); .mtx and .h5 are streamed to disk row block by row block");
+    c->add_flag("--resume", compute.resume,
+                "Continue the streamed output (.mtx, .h5) of a run that was stopped, after its last complete row "
+                "block, with the same command; the result is the same as an uninterrupted run's");
     c->add_option("--output-format", compute.outputFormat,
                   "Format of --output and --error-output instead of their extension: csv, mtx, npy, or view3d "
                   "(View3D's text output: header, areas, F, emissivities; shortest round-trip digits)")

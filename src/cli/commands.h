@@ -31,6 +31,7 @@ struct ComputeArgs {
     bool sparse = false;  // --sparse: adaptive keeps only the nonzeros
     int threads = 0;
     size_t rowBlock = 0;  // --row-block; 0: the method's default for the scene
+    bool resume = false;  // --resume: continue a killed run's streamed output
     bool quiet = false;
     bool strictPlanarity = false;  // --strict-planarity
     std::string dumpDir;        // --dump-item-buffers

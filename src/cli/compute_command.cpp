@@ -3,8 +3,11 @@
 // write the matrix, the stated errors and the report.
 #include "cli/commands.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -15,8 +18,13 @@
 #include "core/receivers.h"
 #include "core/row_sink.h"
 #include "io/matrix_writer.h"
+#include "core/scene_hash.h"
 #include "io/scene_loader.h"
+#include "io/stream_writer.h"
 #include "io/vs3_reader.h"
+#ifdef FF_WITH_HDF5
+#include "h5/h5_matrix.h"
+#endif
 #ifdef FF_WITH_EXR
 #include "exr/item_buffer_exr.h"
 #endif
@@ -32,6 +40,41 @@ MatrixFormat formatOfPath(const std::string& path) {
     } catch (const InputError& e) {
         throw InputError(e.file(), e.line(), e.message() + " with --output-format");
     }
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// What a resumed run must share with the run it continues (io/stream_writer.h).
+nlohmann::json runIdentity(const ComputeArgs& a, const Scene& scene, bool withErrors) {
+    return {{"method", a.method},
+            {"options",
+             {{"order", a.order},
+              {"tolerance", a.tolerance},
+              {"receivers", a.receivers},
+              {"receivers_given", a.receiversGiven},
+              {"resolution", a.projection.resolution},
+              {"backend", a.projection.backend},
+              {"plane_extent", a.projection.planeExtent},
+              {"delta", a.projection.delta},
+              {"rays", a.rays.rays},
+              {"seed", a.rays.seed},
+              {"sampling", a.rays.sampling},
+              {"visibility_samples", a.rays.visibilitySamples},
+              {"sparse", a.sparse},
+              {"strict_planarity", a.strictPlanarity}}},
+            {"scene_source", a.scene},
+            {"scene_hash", sceneHashString(scene)},
+            {"patches", scene.patches.size()},
+            {"errors", withErrors},
+            {"formfactor_version", FF_VERSION}};
+}
+
+double peakRssBytes() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) * 1024.0;  // kilobytes on Linux
 }
 
 MethodSpec methodSpec(const ComputeArgs& a) {
@@ -63,13 +106,24 @@ int runCompute(const ComputeArgs& a) {
     // Formats and flags are settled before the work, so a bad path or combination fails at once.
     if (!a.outputFormat.empty() && a.output.empty() && a.rays.errorOutput.empty())
         throw InputError("--output-format", 0, "needs --output (or --error-output)");
-    const std::optional<MatrixFormat> namedFormat =
-        a.outputFormat.empty() ? std::nullopt
-                               : std::optional<MatrixFormat>(matrixFormatFromName(a.outputFormat, "--output-format"));
-    const MatrixFormat outputFormat =
-        namedFormat ? *namedFormat : a.output.empty() ? MatrixFormat::Csv : formatOfPath(a.output);
+    const bool named = !a.outputFormat.empty();
+    const MatrixFormat namedFormat = named ? matrixFormatFromName(a.outputFormat, "--output-format") : MatrixFormat::Csv;
+    // .mtx and .h5 are streamed to disk (io/stream_writer.h), except per surface (a K×K matrix).
+    const bool hdf5 = endsWith(a.output, ".h5") && !named;
+#ifndef FF_WITH_HDF5
+    if (hdf5)
+        throw InputError(a.output, 0, "this formfactor was built without HDF5, so .h5 output is not available "
+                                      "(install libhdf5-dev: scripts/setup.sh)");
+#endif
+    if (hdf5 && a.bySurface) throw InputError(a.output, 0, "per surface the matrix is written dense: use .csv, .mtx or .npy");
+    const MatrixFormat outputFormat = named ? namedFormat
+                                      : a.output.empty() || hdf5 ? MatrixFormat::Csv
+                                                                 : formatOfPath(a.output);
+    const bool streamed = hdf5 || (!a.output.empty() && outputFormat == MatrixFormat::MatrixMarket && !a.bySurface);
+    if (a.resume && !streamed)
+        throw InputError("--resume", 0, "needs a streamed --output: F.mtx or F.h5 (and no --by-surface)");
     checkErrorOutput(a.method, a.rays);
-    const MatrixFormat errorFormat = namedFormat                 ? *namedFormat
+    const MatrixFormat errorFormat = named                       ? namedFormat
                                      : a.rays.errorOutput.empty() ? MatrixFormat::Csv
                                                                   : formatOfPath(a.rays.errorOutput);
     const bool projection = isProjectionMethod(a.method);
@@ -142,28 +196,57 @@ int runCompute(const ComputeArgs& a) {
     bool occlusionChecked = false;
     const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
 
-    // The sinks: the matrix dense or sparse, and per surface label with --by-surface.
+    // The sinks: the matrix streamed to disk, or kept dense or sparse; per surface label with
+    // --by-surface; the stated errors dense for --error-output.
     const auto t1 = Clock::now();
+    const std::vector<double> areas = separatedAreas(scene);
+    const bool withErrors = statesErrors(a.method) && !a.sparse;
+    std::unique_ptr<StreamWriter> stream;
+    if (streamed) {
+        std::function<void(const StreamParts&)> finishHdf5;
+#ifdef FF_WITH_HDF5
+        finishHdf5 = writeHdf5Matrix;
+#endif
+        stream = std::make_unique<StreamWriter>(a.output, hdf5 ? StreamFormat::Hdf5 : StreamFormat::MatrixMarket,
+                                                runIdentity(a, scene, withErrors), method->rowBlock(scene.patches.size()),
+                                                a.resume, areas, finishHdf5);
+        if (stream->resumed() && !a.quiet)
+            std::printf("resume     %s after row %zu of %zu\n", streamPartialDirectory(a.output).c_str(),
+                        stream->resumeRow(), scene.patches.size());
+    }
     DenseSink dense;
     SparseSink sparse;
     SurfaceSink surfaces;
-    std::vector<RowSink*> sinks{a.sparse ? static_cast<RowSink*>(&sparse) : &dense};
+    std::vector<RowSink*> sinks;
+    if (stream) sinks.push_back(stream.get());
+    else if (a.sparse) sinks.push_back(&sparse);
+    if (!stream ? !a.sparse : !a.rays.errorOutput.empty()) sinks.push_back(&dense);
     if (a.bySurface) sinks.push_back(&surfaces);
     TeeSink sink(sinks);
-    method->run(scene, sink);
+    method->run(scene, sink, RowRange{stream ? stream->resumeRow() : 0});
     const MethodReport& m = method->report();
     for (const std::string& w : m.warnings) warnings.push_back(w);
     const double tCompute = secondsSince(t1);
 
-    const std::vector<double> areas = separatedAreas(scene);
-    const MatrixStats stats = a.sparse ? matrixStats(sparse.f, areas) : matrixStats(dense.f, areas);
+    MatrixStats stats;
+    bool reciprocityChecked = true;
+    if (stream) {
+        const StreamParts& p = stream->parts();
+        stats.minRowSum = p.minRowSum;
+        stats.maxRowSum = p.maxRowSum;
+        stats.minEntry = p.minEntry;
+        stats.nonzeros = p.nonzeros;
+        reciprocityChecked = false;  // it needs the transposed entries, which were not kept
+    } else {
+        stats = a.sparse ? matrixStats(sparse.f, areas) : matrixStats(dense.f, areas);
+    }
     const auto t2 = Clock::now();
     std::vector<double> writtenAreas = areas;
     if (a.bySurface) {
         writtenAreas = surfaces.areas;
         emissivities.clear();  // per surface label there is no one emissivity: the View3D file gets the default
         if (!a.output.empty()) writeMatrix(a.output, surfaces.f, outputFormat, writtenAreas, emissivities);
-    } else if (!a.output.empty()) {
+    } else if (!a.output.empty() && !stream) {
         if (a.sparse)
             writeMatrix(a.output, sparse.f, outputFormat);
         else
@@ -192,7 +275,14 @@ int runCompute(const ComputeArgs& a) {
         report["patch_count"] = scene.patches.size();
         report["timings_s"] = {{"load", tLoad}, {"compute", tCompute}, {"write", tWrite}, {"total", secondsSince(t0)}};
         report["row_sum"] = {{"min", stats.minRowSum}, {"max", stats.maxRowSum}};
-        report["reciprocity_error"] = stats.reciprocityError;
+        report["reciprocity_error"] = reciprocityChecked ? nlohmann::json(stats.reciprocityError) : nlohmann::json(nullptr);
+        report["peak_rss_bytes"] = peakRssBytes();
+        if (stream)
+            report["stream"] = {{"format", hdf5 ? "hdf5" : "mtx"},
+                                {"rows_per_block", method->rowBlock(scene.patches.size())},
+                                {"resumed_at_row", stream->resumeRow()},
+                                {"rows_computed_by_blocks", method->streams(scene)},
+                                {"file_bytes", double(std::filesystem::file_size(a.output))}};
         report["min_entry"] = stats.minEntry;
         report["nonzeros"] = stats.nonzeros;
         report["by_surface"] = a.bySurface;
@@ -207,10 +297,15 @@ int runCompute(const ComputeArgs& a) {
         std::printf("method     %s%s\n", a.method.c_str(), m.detail.c_str());
         std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
         std::printf("row sums   min %.17g  max %.17g\n", stats.minRowSum, stats.maxRowSum);
-        std::printf("reciprocity max |A_i F_ij - A_j F_ji| / max A_i F_ij = %.3g\n", stats.reciprocityError);
+        if (reciprocityChecked)
+            std::printf("reciprocity max |A_i F_ij - A_j F_ji| / max A_i F_ij = %.3g\n", stats.reciprocityError);
+        else
+            std::printf("reciprocity not checked (the rows were streamed to disk)\n");
+        std::printf("memory     peak %.1f MiB\n", peakRssBytes() / 1048576.0);
         if (!a.output.empty())
             std::printf("matrix     %s (%zux%zu%s)\n", a.output.c_str(), writtenAreas.size(), writtenAreas.size(),
-                        a.bySurface ? ", per surface" : a.sparse ? ", sparse" : "");
+                        a.bySurface ? ", per surface" : stream ? (hdf5 ? ", HDF5 CSR, streamed" : ", streamed")
+                                    : a.sparse ? ", sparse" : "");
         if (!a.rays.errorOutput.empty())
             std::printf("errors     %s (%s%s)\n", a.rays.errorOutput.c_str(), m.errorKind.c_str(),
                         a.bySurface ? ", per surface: bound by the triangle inequality" : "");
