@@ -38,7 +38,7 @@ void check(bool ok, const std::string& path, const std::string& what) {
 
 void stringAttribute(hid_t on, const char* name, const std::string& value, const std::string& path) {
     Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type, std::max<size_t>(value.size(), 1));
+    H5Tset_size(type, value.size() + 1);  // with its terminating null
     H5Tset_cset(type, H5T_CSET_UTF8);
     Id space(H5Screate(H5S_SCALAR), H5Sclose);
     Id a(H5Acreate2(on, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
@@ -160,13 +160,16 @@ Hdf5Matrix readHdf5Matrix(const std::string& path) {
           "indices and data must hold indptr[N] entries");
     for (size_t i = 0; i < m.f.n; ++i) check(indptr[i] <= indptr[i + 1], path, "indptr must not decrease");
     for (uint32_t j : m.f.column) check(j < m.f.n, path, "a column index is out of range");
-    if (H5Aexists(file, "identity") > 0) {
-        Id a(H5Aopen(file, "identity", H5P_DEFAULT), H5Aclose);
+    Id root(H5Gopen2(file, "/", H5P_DEFAULT), H5Gclose);
+    if (H5Aexists(root, "identity") > 0) {
+        Id a(H5Aopen(root, "identity", H5P_DEFAULT), H5Aclose);
         Id type(H5Aget_type(a), H5Tclose);
-        std::string text(H5Tget_size(type), '\0');
+        std::vector<char> text(H5Tget_size(type) + 1, '\0');
         Id memType(H5Tcopy(H5T_C_S1), H5Tclose);
         H5Tset_size(memType, text.size());
-        if (H5Aread(a, memType, text.data()) >= 0) m.identity = text.c_str();
+        H5Tset_cset(memType, H5Tget_cset(type));
+        check(H5Aread(a, memType, text.data()) >= 0, path, "cannot read the identity attribute");
+        m.identity = text.data();
     }
     return m;
 }
