@@ -33,7 +33,7 @@ struct ParamSpec {
     std::string rangeText() const {
         std::ostringstream s;
         if (integer) {
-            s << "an integer from " << lo << " to " << hi;
+            s << "an integer from " << static_cast<long long>(lo) << " to " << static_cast<long long>(hi);
         } else if (lo > -kInf && hi < kInf) {
             s << (loOpen ? "> " : ">= ") << lo << " and " << (hiOpen ? "< " : "<= ") << hi;
         } else if (lo > -kInf) {
