@@ -28,6 +28,9 @@ endfunction()
 
 # core: no GL, no Embree, no files, no other layer.
 ff_add_layer(core core glm::glm nlohmann_json::nlohmann_json Threads::Threads)
+# The city is the same scene bit for bit on every machine: no fused multiply-adds in its coordinates
+# (GCC contracts a*b+c by default where the target has FMA, as aarch64 does).
+set_source_files_properties(core/city_scenes.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(ff_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(ff_core PUBLIC FF_VERSION="${PROJECT_VERSION}")
 

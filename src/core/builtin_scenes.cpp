@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/city_scenes.h"
 #include "core/error.h"
 #include "core/polygon.h"
 
@@ -81,6 +82,9 @@ public:
     Geometry(SceneBuilder& builder, double scale) : builder_(builder), scale_(scale) {}
 
     int surface(const std::string& name) { return builder_.surface(name); }
+    // For scenes that share their vertices themselves (core/city_scenes.h).
+    SceneBuilder& builder() { return builder_; }
+    double scale() const { return scale_; }
 
     int vertex(const Vec3& p) {
         const std::array<double, 3> key{p.x, p.y, p.z};
@@ -316,6 +320,22 @@ void buildBlocker(const Params& p, Geometry& g) {
     g.polygon({{-f, -f, 0}, {f, -f, 0}, {f, f, 0}, {-f, f, 0}}, g.surface("floor"));
 }
 
+void buildCity(const Params& p, Geometry& g) {
+    CityOptions o;
+    o.facets = p.integer("facets");
+    o.blocks = p.integer("blocks");
+    o.seed = static_cast<uint64_t>(p.integer("seed"));
+    o.street = p.real("street");
+    o.block = p.real("block");
+    o.height = p.real("height");
+    o.spread = p.real("spread");
+    addCity(g.builder(), g.scale(), o);
+}
+
+void buildCanyon(const Params& p, Geometry& g) {
+    addCanyon(g.builder(), g.scale(), {p.real("h"), p.real("w"), p.real("l"), p.integer("n")});
+}
+
 struct SceneDef {
     std::string name;
     std::string description;
@@ -455,6 +475,49 @@ const std::vector<SceneDef>& sceneDefs() {
                           positiveParam("h", 0.25, "half-width of the blocker"), z},
                          buildBlocker});
         }
+        {
+            ParamSpec spread{"spread", 0.5, "0.5",
+                             "heights are uniform in [height (1 - spread), height (1 + spread)]"};
+            spread.lo = 0.0;
+            spread.hi = 1.0;
+            spread.hiOpen = true;
+            d.push_back(
+                {"city",
+                 "A procedural city, x east, y north, z up: the ground [0,X]x[0,Y] at z=0 facing up, a grid of "
+                 "blocks with street canyons of width street between them (and a street of that width around "
+                 "the city), on each block a box building of footprint block x block whose height is drawn, "
+                 "building by building, from splitmix64 seeded by seed, uniform in [height (1-spread), height "
+                 "(1+spread)]. Walls face out, flat roofs face up, no bottom faces, no ground under a building. "
+                 "Every face is cut into near-square quads of one size s (a length L gets max(1, round(L/s))), "
+                 "s chosen so that the patch count comes as close to facets as it can (within a few percent "
+                 "from 1000 facets up). blocks=0 makes the city grow with facets: b0 = round(sqrt(facets)/8) "
+                 "blocks a side (some 64 facets a block), or the nearest b within 30% of b0 (b x b, then b x "
+                 "(b+1) blocks) whose count comes within 1% of facets; blocks=B keeps a B x B city and only "
+                 "refines it. Ground, roofs and walls share cut lines and vertices: every wall edge meets the ground, "
+                 "the roof or the next wall facet. Patches: the ground row by row (surface ground), then "
+                 "building by building, row by row, its roof (surface roofs) and its walls facing south, east, "
+                 "north and west (walls_south, walls_east, walls_north, walls_west), each row by row from the "
+                 "ground up. The same spec gives the same scene bit for bit on every machine.",
+                 {integerParam("facets", 1000, 100, 2000000, "patch count aimed at (ground, roofs and walls)"),
+                  integerParam("blocks", 0, 0, 1000, "blocks along each side; 0: chosen from facets"),
+                  integerParam("seed", 1, 0, 2147483647, "seed of the building heights (splitmix64)"),
+                  positiveParam("street", 12.0, "width of the street canyons and of the street around the city"),
+                  positiveParam("block", 24.0, "side of each building's square footprint"),
+                  positiveParam("height", 20.0, "mean building height"), spread},
+                 buildCity});
+        }
+        d.push_back({"canyon",
+                     "One street canyon along x, open at the top and at both ends: patches of the floor "
+                     "(surface floor) [0,l]x[0,w] at z=0 facing up, then of the walls wall_y0 (y=0, facing +y) "
+                     "and wall_y1 (y=w, facing -y), of height h, facing each other; n facets along the length, "
+                     "max(1, round(n w/l)) across the floor and max(1, round(n h/l)) up each wall (at most "
+                     "1000), row by row with x inner; the walls' lower edges share the floor's vertices. The "
+                     "floor's view factor to the sky, 1 - (its factors to the walls), exceeds the infinitely "
+                     "long canyon's sqrt(1 + (h/w)^2) - h/w (2D crossed strings) by at most h/l.",
+                     {positiveParam("h", 1.0, "wall height"), positiveParam("w", 1.0, "floor width between the walls"),
+                      positiveParam("l", 20.0, "length along x"),
+                      integerParam("n", 20, 1, 10000, "facets along the length")},
+                     buildCanyon});
         for (SceneDef& def : d)
             for (ParamSpec& c : commonParams()) def.params.push_back(std::move(c));
         return d;

@@ -85,6 +85,7 @@ public:
     // The patch `sub` (0-based, in addPatch order) lies on `base`, as a file states it (.vs3 base).
     void setBase(size_t sub, size_t base);
 
+    const std::string& source() const { return source_; }
     size_t vertexCount() const { return vertices_.size(); }
     size_t patchCount() const { return faces_.size(); }
 

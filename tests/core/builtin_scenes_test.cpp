@@ -72,7 +72,7 @@ TEST(BuiltinScenes, ListingNamesEveryScene) {
     }
     EXPECT_EQ(names, (std::vector<std::string>{"cube", "cornell", "parallel-squares", "perpendicular-squares",
                                                "coaxial-disks", "tetrahedron", "prism", "hinge",
-                                               "furnished-room", "blocker"}));
+                                               "furnished-room", "blocker", "city", "canyon"}));
 }
 
 class EveryBuiltin : public testing::TestWithParam<BuiltinSceneInfo> {};
@@ -433,7 +433,7 @@ TEST_P(BuiltinSpecError, NamesTheSpecAndTheProblem) {
 
 const std::string kAllNames =
     "valid names: cube, cornell, parallel-squares, perpendicular-squares, coaxial-disks, tetrahedron, prism, "
-    "hinge, furnished-room, blocker";
+    "hinge, furnished-room, blocker, city, canyon";
 
 INSTANTIATE_TEST_SUITE_P(
     Builtin, BuiltinSpecError,
