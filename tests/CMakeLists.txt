@@ -15,7 +15,7 @@ function(ff_add_test_suite name dir)  # extra arguments: more libraries to link
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})  # ctest -L ff_io_tests
 endfunction()
 
-ff_add_test_suite(ff_core_tests core ff::analytic)
+ff_add_test_suite(ff_core_tests core ff::analytic ff::io)
 ff_add_test_suite(ff_analytic_tests analytic ff::analytic ff::io)
 ff_add_test_suite(ff_io_tests io ff::io ff::view3d)
 ff_add_test_suite(ff_raster_tests raster ff::raster ff::analytic ff::io)

@@ -87,6 +87,11 @@ int run(int argc, char** argv) {
     c->add_option("--output", compute.output,
                   "Write the matrix: F.csv (17 digits), F.npy (dense), F.mtx (Matrix Market) or F.h5 (HDF5, "
                   "compressed sparse rows); .mtx and .h5 are streamed to disk row block by row block");
+    c->add_option("--drop-below", compute.dropBelow,
+                  "Drop the entries below EPS, both directions of a pair at once, and rescale the rest "
+                  "symmetrically so that reciprocity stays exact and rows keep their sums (closed rows 1); the "
+                  "report says how much each row lost (core/truncation.h)")
+        ->check(CLI::Range(1e-15, 0.5));
     c->add_flag("--resume", compute.resume,
                 "Continue the streamed output (.mtx, .h5) of a run that was stopped, after its last complete row "
                 "block, with the same command; the result is the same as an uninterrupted run's");

@@ -32,6 +32,7 @@ struct ComputeArgs {
     int threads = 0;
     size_t rowBlock = 0;  // --row-block; 0: the method's default for the scene
     bool resume = false;  // --resume: continue a killed run's streamed output
+    double dropBelow = 0.0;  // --drop-below EPS (core/truncation.h); 0: keep every entry
     bool quiet = false;
     bool strictPlanarity = false;  // --strict-planarity
     std::string dumpDir;        // --dump-item-buffers

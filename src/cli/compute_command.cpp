@@ -19,6 +19,7 @@
 #include "core/row_sink.h"
 #include "io/matrix_writer.h"
 #include "core/scene_hash.h"
+#include "core/truncation.h"
 #include "io/scene_loader.h"
 #include "io/stream_writer.h"
 #include "io/vs3_reader.h"
@@ -120,6 +121,10 @@ int runCompute(const ComputeArgs& a) {
                                       : a.output.empty() || hdf5 ? MatrixFormat::Csv
                                                                  : formatOfPath(a.output);
     const bool streamed = hdf5 || (!a.output.empty() && outputFormat == MatrixFormat::MatrixMarket && !a.bySurface);
+    const bool truncate = a.dropBelow > 0.0;
+    if (truncate && (a.bySurface || !a.rays.errorOutput.empty() || a.resume))
+        throw InputError("--drop-below", 0, "works on the patch matrix alone: leave out --by-surface, --error-output "
+                                            "and --resume");
     if (a.resume && !streamed)
         throw InputError("--resume", 0, "needs a streamed --output: F.mtx or F.h5 (and no --by-surface)");
     checkErrorOutput(a.method, a.rays);
@@ -202,7 +207,7 @@ int runCompute(const ComputeArgs& a) {
     const std::vector<double> areas = separatedAreas(scene);
     const bool withErrors = statesErrors(a.method) && !a.sparse;
     std::unique_ptr<StreamWriter> stream;
-    if (streamed) {
+    const auto makeStream = [&] {
         std::function<void(const StreamParts&)> finishHdf5;
 #ifdef FF_WITH_HDF5
         finishHdf5 = writeHdf5Matrix;
@@ -213,24 +218,54 @@ int runCompute(const ComputeArgs& a) {
         if (stream->resumed() && !a.quiet)
             std::printf("resume     %s after row %zu of %zu\n", streamPartialDirectory(a.output).c_str(),
                         stream->resumeRow(), scene.patches.size());
-    }
+    };
+    if (streamed && !truncate) makeStream();
     DenseSink dense;
     SparseSink sparse;
     SurfaceSink surfaces;
     std::vector<RowSink*> sinks;
     if (stream) sinks.push_back(stream.get());
-    else if (a.sparse) sinks.push_back(&sparse);
-    if (!stream ? !a.sparse : !a.rays.errorOutput.empty()) sinks.push_back(&dense);
+    else if (a.sparse || truncate) sinks.push_back(&sparse);
+    if (!stream ? !(a.sparse || truncate) : !a.rays.errorOutput.empty()) sinks.push_back(&dense);
     if (a.bySurface) sinks.push_back(&surfaces);
     TeeSink sink(sinks);
     method->run(scene, sink, RowRange{stream ? stream->resumeRow() : 0});
     const MethodReport& m = method->report();
     for (const std::string& w : m.warnings) warnings.push_back(w);
+    nlohmann::json truncation;
+    if (truncate) {
+        TruncationResult t;
+        sparse.f = dropBelow(sparse.f, areas, a.dropBelow, t);
+        truncation = {{"eps", a.dropBelow},
+                      {"kept_entries", t.keptEntries},
+                      {"dropped_entries", t.droppedEntries},
+                      {"max_dropped_per_row", t.maxDroppedRow},
+                      {"dropped_per_row", t.droppedPerRow},
+                      {"max_row_change_after_rescaling", t.maxRowError},
+                      {"emptied_rows", t.emptiedRows},
+                      {"scale_range", {t.minScale, t.maxScale}},
+                      {"sweeps", t.sweeps},
+                      {"rounds", t.rounds},
+                      {"algorithm", "pairs with an entry below eps dropped both ways; the rest scaled "
+                                    "symmetrically (Sinkhorn) to the rows' sums before the drop"}};
+        if (t.emptiedRows > 0)
+            warnings.push_back(std::to_string(t.emptiedRows) + " rows lost every entry to --drop-below");
+        if (streamed) {  // the truncated rows to the streamed file, as a method would push them
+            makeStream();
+            stream->begin(scene, false);
+            for (size_t i = 0; i < sparse.f.n; ++i) {
+                const size_t b = sparse.f.rowStart[i], e = sparse.f.rowStart[i + 1];
+                stream->put(RowView{i, std::span<const uint32_t>(sparse.f.column.data() + b, e - b),
+                                    std::span<const double>(sparse.f.value.data() + b, e - b), {}});
+            }
+            stream->end();
+        }
+    }
     const double tCompute = secondsSince(t1);
 
     MatrixStats stats;
     bool reciprocityChecked = true;
-    if (stream) {
+    if (stream && !truncate) {
         const StreamParts& p = stream->parts();
         stats.minRowSum = p.minRowSum;
         stats.maxRowSum = p.maxRowSum;
@@ -238,7 +273,7 @@ int runCompute(const ComputeArgs& a) {
         stats.nonzeros = p.nonzeros;
         reciprocityChecked = false;  // it needs the transposed entries, which were not kept
     } else {
-        stats = a.sparse ? matrixStats(sparse.f, areas) : matrixStats(dense.f, areas);
+        stats = a.sparse || truncate ? matrixStats(sparse.f, areas) : matrixStats(dense.f, areas);
     }
     const auto t2 = Clock::now();
     std::vector<double> writtenAreas = areas;
@@ -247,7 +282,7 @@ int runCompute(const ComputeArgs& a) {
         emissivities.clear();  // per surface label there is no one emissivity: the View3D file gets the default
         if (!a.output.empty()) writeMatrix(a.output, surfaces.f, outputFormat, writtenAreas, emissivities);
     } else if (!a.output.empty() && !stream) {
-        if (a.sparse)
+        if (a.sparse || truncate)
             writeMatrix(a.output, sparse.f, outputFormat);
         else
             writeMatrix(a.output, dense.f, outputFormat, writtenAreas, emissivities);
@@ -277,6 +312,7 @@ int runCompute(const ComputeArgs& a) {
         report["row_sum"] = {{"min", stats.minRowSum}, {"max", stats.maxRowSum}};
         report["reciprocity_error"] = reciprocityChecked ? nlohmann::json(stats.reciprocityError) : nlohmann::json(nullptr);
         report["peak_rss_bytes"] = peakRssBytes();
+        if (truncate) report["truncation"] = truncation;
         if (stream)
             report["stream"] = {{"format", hdf5 ? "hdf5" : "mtx"},
                                 {"rows_per_block", method->rowBlock(scene.patches.size())},

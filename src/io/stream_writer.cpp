@@ -1,6 +1,7 @@
 #include "io/stream_writer.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -71,6 +72,12 @@ StreamWriter::StreamWriter(std::string path, StreamFormat format, nlohmann::json
     parts_.identity["rows_per_block"] = rowsPerBlock_;
     parts_.identity["stream_format"] = format_ == StreamFormat::Hdf5 ? "hdf5" : "mtx";
     parts_.areas = std::move(areas);
+    // One run at a time per output: a lock beside the partial directory, held until the run ends.
+    lockPath_ = parts_.directory + ".lock";
+    lockFd_ = ::open(lockPath_.c_str(), O_RDWR | O_CREAT, 0644);
+    if (lockFd_ < 0) ioError(lockPath_, "cannot create the lock of the output");
+    if (::flock(lockFd_, LOCK_EX | LOCK_NB) != 0)
+        throw InputError(parts_.path, 0, "another run is writing this output now (" + lockPath_ + " is locked)");
     const fs::path journal = fs::path(parts_.directory) / "journal.json";
     std::error_code ec;
     if (resume && fs::exists(journal, ec)) {
@@ -100,7 +107,10 @@ StreamWriter::StreamWriter(std::string path, StreamFormat format, nlohmann::json
         throw InputError(parts_.directory, 0, "cannot create the directory of the output in progress: " + ec.message());
 }
 
-StreamWriter::~StreamWriter() { closeFiles(); }
+StreamWriter::~StreamWriter() {
+    closeFiles();
+    if (lockFd_ >= 0) ::close(lockFd_);
+}
 
 void StreamWriter::closeFiles() {
     for (File& f : files_)
@@ -264,6 +274,7 @@ void StreamWriter::end() {
     }
     std::error_code ec;
     std::filesystem::remove_all(parts_.directory, ec);
+    std::filesystem::remove(lockPath_, ec);
     ended_ = true;
 }
 

@@ -8,7 +8,8 @@
 // scene and its hash, rows per block, format), the rows done and each file's size at that point. A
 // resumed run checks the identity, cuts every file back to the journal's sizes and goes on from its
 // row. At the end the file is assembled at PATH (.mtx: header, size line, the lines; .h5: by
-// `finishH5`, h5/h5_matrix.h) and PATH.partial/ is removed.
+// `finishH5`, h5/h5_matrix.h) and PATH.partial/ is removed. PATH.partial.lock is held (flock) while a
+// run writes, so a second run on the same output is refused instead of mixing its rows in.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -85,6 +86,8 @@ private:
     std::vector<double> data_, errors_;
     std::vector<uint64_t> indptr_;
     bool ended_ = false;
+    std::string lockPath_;  // PATH.partial.lock, flocked while the run goes
+    int lockFd_ = -1;
 };
 
 // The path of a stream's partial directory.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -113,6 +114,33 @@ TEST_F(Stream, ResumeNeedsAStreamedOutput) {
     const auto r = ff("compute builtin:cornell --quiet --resume --output " + path("F.csv"));
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+}
+
+// The check: --drop-below 1e-3 on a closed cube n=6 leaves it symmetric to 1e-15, rows 1 to
+// 1e-12 and nothing below 1e-3.
+TEST_F(Stream, DropBelowKeepsReciprocityAndClosure) {
+    const auto r = ff("compute 'builtin:cube?n=6' --method exact --drop-below 1e-3 --quiet --output " + path("F.mtx") +
+                      " --report " + path("r.json"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const Matrix f = readMatrix(path("F.mtx"));
+    ASSERT_EQ(f.n, 216u);
+    const double area = 1.0 / 36.0;  // every patch: a unit face in 6×6
+    for (size_t i = 0; i < f.n; ++i) {
+        double sum = 0.0;
+        for (size_t j = 0; j < f.n; ++j) {
+            sum += f(i, j);
+            if (f(i, j) != 0.0) {
+                EXPECT_GE(f(i, j), 1e-3);
+            }
+            EXPECT_LE(std::abs(area * f(i, j) - area * f(j, i)), 1e-15 * area);
+        }
+        EXPECT_NEAR(sum, 1.0, 1e-12);
+    }
+    const auto report = nlohmann::json::parse(slurp(path("r.json")));
+    EXPECT_GT(report["truncation"]["dropped_entries"].get<size_t>(), 0u);
+    EXPECT_EQ(report["truncation"]["dropped_per_row"].size(), 216u);
+    EXPECT_LE(report["truncation"]["max_row_change_after_rescaling"].get<double>(), 1e-12);
+    EXPECT_EQ(ff("compute builtin:cornell --drop-below 1e-3 --by-surface --quiet --output " + path("S.csv")).exitCode, 2);
 }
 
 #ifdef FF_WITH_HDF5
