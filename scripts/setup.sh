@@ -12,6 +12,7 @@ packages=(
   libopenexr-dev openexr                         # EXR item-buffer dumps (and exrheader for people)
   libembree-dev                                  # Embree 3 ray casting (Monte Carlo, visibility)
   libhdf5-dev hdf5-tools python3-h5py            # streamed .h5 output; h5dump and h5py read it in tests
+  libopenmpi-dev openmpi-bin                     # mpirun -np K formfactor compute (row blocks over ranks)
   gnuplot-nox                                    # accuracy study plots (pngcairo, svg terminals)
   clang libclang-rt-dev                          # fuzz build (scripts/fuzz.sh): libFuzzer, ASan, UBSan runtimes
 )

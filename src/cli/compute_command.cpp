@@ -26,6 +26,9 @@
 #ifdef FF_WITH_HDF5
 #include "h5/h5_matrix.h"
 #endif
+#ifdef FF_WITH_MPI
+#include "mpi/mpi_rows.h"
+#endif
 #ifdef FF_WITH_EXR
 #include "exr/item_buffer_exr.h"
 #endif
@@ -99,9 +102,37 @@ MethodSpec methodSpec(const ComputeArgs& a) {
     return s;
 }
 
+// A sink that keeps nothing: the rows of ranks other than 0 go to rank 0.
+class NoSink final : public RowSink {
+public:
+    void begin(const Scene&, bool) override {}
+    void put(const RowView&) override {}
+};
+
 }  // namespace
 
-int runCompute(const ComputeArgs& a) {
+int runCompute(const ComputeArgs& args) {
+#ifdef FF_WITH_MPI
+    const int rank = MpiSession::rank(), ranks = MpiSession::size();
+#else
+    const int rank = 0, ranks = 1;
+#endif
+    // Under MPI every rank computes and rank 0 alone writes, reports and shows progress; the ranks
+    // share the cores.
+    ComputeArgs a = args;
+    if (ranks > 1 && a.threads == 0) a.threads = std::max(1, int(std::thread::hardware_concurrency()) / ranks);
+    if (rank != 0) {
+        a.quiet = true;
+        a.output.clear();
+        a.report.clear();
+        a.rays.errorOutput.clear();
+        a.outputFormat.clear();
+        a.resume = false;
+    }
+    if (ranks > 1 && !a.dumpDir.empty())
+        throw InputError("--dump-item-buffers", 0, "item buffers are dumped by one process: run without mpirun");
+    if (ranks > 1 && a.dropBelow > 0.0)
+        throw InputError("--drop-below", 0, "needs the whole matrix in one process: run without mpirun");
     const auto t0 = Clock::now();
     std::vector<std::string> warnings;
     // Formats and flags are settled before the work, so a bad path or combination fails at once.
@@ -161,7 +192,9 @@ int runCompute(const ComputeArgs& a) {
     Progress progress(!a.quiet, isPointMethod(a.method) ? "receivers"
                                 : adaptive                 ? "adaptive (rows, obstructed pairs, repairs)"
                                                            : "rows");
-    spec.progress = [&](size_t done, size_t total) { progress(done, total); };
+    const std::function<void(size_t, size_t)> showProgress = [&](size_t done, size_t total) { progress(done, total); };
+    // Under MPI, rank 0 shows the rows written (runDistributed), not one block's receivers.
+    if (ranks == 1) spec.progress = showProgress;
 #ifdef FF_WITH_EXR
     if (!dumpList.empty()) {
         spec.dumpSelect = [&](size_t r) { return std::binary_search(dumpList.begin(), dumpList.end(), r); };
@@ -229,7 +262,25 @@ int runCompute(const ComputeArgs& a) {
     if (!stream ? !(a.sparse || truncate) : !a.rays.errorOutput.empty()) sinks.push_back(&dense);
     if (a.bySurface) sinks.push_back(&surfaces);
     TeeSink sink(sinks);
-    method->run(scene, sink, RowRange{stream ? stream->resumeRow() : 0});
+    NoSink none;
+    const RowRange range{stream ? stream->resumeRow() : 0};
+#ifdef FF_WITH_MPI
+    nlohmann::json mpiReport;
+    if (ranks > 1) {
+        // The resume row is rank 0's to know: every rank starts there.
+        const uint64_t from = MpiSession::fromRank0(range.first);
+        const DistributedStats d = runDistributed(*method, scene, rank == 0 ? static_cast<RowSink&>(sink) : none,
+                                                  RowRange{size_t(from)}, showProgress);
+        if (rank != 0) return 0;
+        mpiReport = {{"ranks", ranks}, {"blocks", d.blocks}, {"blocks_per_rank", d.blocksPerRank},
+                     {"method_report", "rank 0's last block"}};
+    } else {
+        method->run(scene, sink, range);
+    }
+#else
+    static_cast<void>(none);
+    method->run(scene, sink, range);
+#endif
     const MethodReport& m = method->report();
     for (const std::string& w : m.warnings) warnings.push_back(w);
     nlohmann::json truncation;
@@ -313,6 +364,9 @@ int runCompute(const ComputeArgs& a) {
         report["reciprocity_error"] = reciprocityChecked ? nlohmann::json(stats.reciprocityError) : nlohmann::json(nullptr);
         report["peak_rss_bytes"] = peakRssBytes();
         if (truncate) report["truncation"] = truncation;
+#ifdef FF_WITH_MPI
+        if (ranks > 1) report["mpi"] = mpiReport;
+#endif
         if (stream)
             report["stream"] = {{"format", hdf5 ? "hdf5" : "mtx"},
                                 {"rows_per_block", method->rowBlock(scene.patches.size())},

@@ -72,6 +72,11 @@ public:
     // an Embree BVH), so that a driver that times runs can leave it out; run() calls it when this
     // scene (the same object with the same geometry) was not prepared.
     void prepare(const Scene& scene);
+    // Drops what prepare built (a GL context must go in the thread that made it current).
+    void release() {
+        releasePrepared();
+        prepared_ = nullptr;
+    }
     // The whole matrix before the scene's meaning, for a method made of others (auto): the parts are
     // computed raw and the composite's own run applies the meaning once. report() says what it did.
     MethodMatrix computeRaw(const Scene& scene);
@@ -106,8 +111,9 @@ protected:
     }
     // After the last block: the report.
     virtual void endBlocks(const Scene& scene) { static_cast<void>(scene); }
-    // What prepare() builds; the default needs nothing.
+    // What prepare() builds, and drops; the default needs nothing.
     virtual void prepareFor(const Scene& scene) { static_cast<void>(scene); }
+    virtual void releasePrepared() {}
     // How the matrix counts a base's column before separation (core/coincidence.h).
     virtual BaseColumns baseColumns() const { return BaseColumns::Whole; }
     // After the scene's meaning is applied, before the rows are pushed (checks on the final rows).

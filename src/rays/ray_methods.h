@@ -32,6 +32,7 @@ protected:
     MethodMatrix compute(const Scene& scene) override;
     // The Embree scene.
     void prepareFor(const Scene& scene) override;
+    void releasePrepared() override { rays_.reset(); }
     // Rays end on the net parts of bases: a subsurface wins its ties.
     BaseColumns baseColumns() const override { return BaseColumns::Net; }
     // Block by block, each block casting from the receivers that serve its patches (each seeded by its

@@ -33,6 +33,7 @@ protected:
     MethodMatrix compute(const Scene& scene) override;
     // The GL context and the scene uploaded (ProjectionRowEstimator).
     void prepareFor(const Scene& scene) override;
+    void releasePrepared() override { estimator_.reset(); }
     // The receivers see the net parts of bases: a subsurface wins its depth ties.
     BaseColumns baseColumns() const override { return BaseColumns::Net; }
     // Block by block, each block rendering the receivers that serve its patches (a vertex receiver
