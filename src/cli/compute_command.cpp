@@ -256,8 +256,13 @@ int runCompute(const ComputeArgs& args) {
     DenseSink dense;
     SparseSink sparse;
     SurfaceSink surfaces;
+    // A method that computes its whole matrix before its rows has it in memory anyway: its nonzeros
+    // are kept beside the stream for the statistics (reciprocity needs the transposes).
+    SparseSink statsRows;
+    const bool statsFromRows = stream && !method->streams(scene);
     std::vector<RowSink*> sinks;
     if (stream) sinks.push_back(stream.get());
+    if (statsFromRows) sinks.push_back(&statsRows);
     else if (a.sparse || truncate) sinks.push_back(&sparse);
     if (!stream ? !(a.sparse || truncate) : !a.rays.errorOutput.empty()) sinks.push_back(&dense);
     if (a.bySurface) sinks.push_back(&surfaces);
@@ -316,7 +321,9 @@ int runCompute(const ComputeArgs& args) {
 
     MatrixStats stats;
     bool reciprocityChecked = true;
-    if (stream && !truncate) {
+    if (statsFromRows && !truncate && (stream->resumeRow() == 0)) {
+        stats = matrixStats(statsRows.f, areas);
+    } else if (stream && !truncate) {
         const StreamParts& p = stream->parts();
         stats.minRowSum = p.minRowSum;
         stats.maxRowSum = p.maxRowSum;

@@ -70,14 +70,22 @@ size_t killPartWay(const std::string& args, const std::string& output, size_t ro
 }
 
 TEST_F(Stream, MtxHoldsTheDenseMatrixAndStreamsWithoutTheDenseWriter) {
-    ASSERT_EQ(ff("compute 'builtin:cornell?blocks=1' --method exact --quiet --output " + path("F.csv")).exitCode, 0);
-    const auto r = ff("compute 'builtin:cornell?blocks=1' --method exact --quiet --output " + path("F.mtx") +
-                      " --report " + path("r.json"));
+    ASSERT_EQ(ff("compute 'builtin:cornell?blocks=1' --method exact --quiet --output " + path("E.csv")).exitCode, 0);
+    const auto e = ff("compute 'builtin:cornell?blocks=1' --method exact --quiet --output " + path("E.mtx") +
+                      " --report " + path("e.json"));
+    ASSERT_EQ(e.exitCode, 0) << e.err;
+    EXPECT_EQ(readMatrix(path("E.mtx")).values, readMatrix(path("E.csv")).values);
+    // exact computes its whole matrix first: its statistics are those of a dense run.
+    EXPECT_FALSE(nlohmann::json::parse(slurp(path("e.json")))["reciprocity_error"].is_null());
+    const std::string mc = "'builtin:cornell?blocks=1' --method montecarlo --rays 256 --quiet";
+    ASSERT_EQ(ff("compute " + mc + " --output " + path("F.csv")).exitCode, 0);
+    const auto r = ff("compute " + mc + " --output " + path("F.mtx") + " --report " + path("r.json"));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(readMatrix(path("F.mtx")).values, readMatrix(path("F.csv")).values);
     const auto report = nlohmann::json::parse(slurp(path("r.json")));
     EXPECT_EQ(report["stream"]["format"], "mtx");
-    EXPECT_TRUE(report["reciprocity_error"].is_null());  // not kept: the transposes are gone
+    EXPECT_TRUE(report["stream"]["rows_computed_by_blocks"].get<bool>());
+    EXPECT_TRUE(report["reciprocity_error"].is_null());  // rows computed block by block: transposes not kept
     EXPECT_GT(report["peak_rss_bytes"].get<double>(), 0.0);
     EXPECT_FALSE(std::filesystem::exists(path("F.mtx.partial")));
 }
@@ -188,6 +196,42 @@ TEST_F(Stream, AdaptiveSparseStreamsToH5) {
     ASSERT_EQ(ff("compute 'builtin:cube?n=4&box=0.3' --method adaptive --sparse --quiet --output " + path("F.mtx")).exitCode, 0);
     ASSERT_EQ(ff("compute 'builtin:cube?n=4&box=0.3' --method adaptive --sparse --quiet --output " + path("F.h5")).exitCode, 0);
     EXPECT_EQ(toDense(readHdf5Matrix(path("F.h5")).f).values, readMatrix(path("F.mtx")).values);
+}
+#endif
+
+#ifdef FF_TEST_MPI
+// mpirun -np 2 (Open MPI runs as root only with --allow-run-as-root; --oversubscribe lets two ranks
+// share a machine of fewer slots): the same bytes as one process, for a method computed block by
+// block over the ranks and one computed whole on rank 0.
+test::CommandResult mpi2(const std::string& args) {
+    return test::runCommand("timeout 120 mpirun --allow-run-as-root --oversubscribe -np 2 " + kExe + " compute " + args);
+}
+
+TEST_F(Stream, TwoMpiRanksWriteTheOneProcessBytes) {
+    for (const std::string& m : {std::string("--method montecarlo --rays 500 --receivers gauss:2"),
+                                 std::string("--method exact"), std::string("--method hemicube --resolution 16")}) {
+        const std::string args = "'builtin:cube?n=6&box=0.4' " + m + " --row-block 16 --quiet --output ";
+        const auto one = ff("compute " + args + path("one.mtx"));
+        if (m.find("hemicube") != std::string::npos) FF_SKIP_WITHOUT_GL(one);
+        ASSERT_EQ(one.exitCode, 0) << one.err;
+        const auto two = mpi2(args + path("two.mtx") + " --report " + path("r.json"));
+        ASSERT_EQ(two.exitCode, 0) << m << ": " << two.err;
+        EXPECT_EQ(slurp(path("two.mtx")), slurp(path("one.mtx"))) << m;
+        const auto report = nlohmann::json::parse(slurp(path("r.json")));
+        EXPECT_EQ(report["mpi"]["ranks"], 2) << m;
+        if (m.find("exact") == std::string::npos) {
+            // every block of 16 rows (222 patches: 14 blocks) handed out to one rank or the other
+            const auto& per = report["mpi"]["blocks_per_rank"];
+            EXPECT_EQ(per[0].get<size_t>() + per[1].get<size_t>(), report["mpi"]["blocks"].get<size_t>()) << m;
+        }
+    }
+}
+
+TEST_F(Stream, AFailingMpiRunEndsEveryRank) {
+    const auto r = mpi2("no-such-scene.obj --quiet --output " + path("x.mtx"));
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.exitCode, 124) << "mpirun hung";  // timeout's code
+    EXPECT_NE(r.err.find("no-such-scene.obj"), std::string::npos) << r.err;
 }
 #endif
 
