@@ -16,6 +16,9 @@
 #ifdef FF_WITH_EMBREE
 #include "rays/ray_scene.h"
 #endif
+#ifdef FF_WITH_HDF5
+#include "h5/h5_matrix.h"
+#endif
 
 namespace ff::cli {
 
@@ -37,6 +40,13 @@ int run(int argc, char** argv) {
 #ifdef FF_WITH_EXR
     layers += ", exr: OpenEXR ";
     layers += openExrVersion();
+#endif
+#ifdef FF_WITH_HDF5
+    layers += ", h5: HDF5 ";
+    layers += hdf5Version();
+#endif
+#ifdef FF_WITH_MPI
+    layers += ", mpi";
 #endif
 #ifdef FF_WITH_EMBREE
     layers += ", rays: Embree ";
