@@ -101,6 +101,20 @@ double SparseMatrix::at(size_t i, size_t j) const {
     return it != last && *it == j ? value[size_t(it - column.begin())] : 0.0;
 }
 
+SparseMatrix toSparse(const Matrix& f) {
+    SparseMatrix s;
+    s.n = f.n;
+    for (size_t i = 0; i < f.n; ++i) {
+        for (size_t j = 0; j < f.n; ++j)
+            if (f(i, j) != 0.0) {
+                s.column.push_back(uint32_t(j));
+                s.value.push_back(f(i, j));
+            }
+        s.rowStart.push_back(s.value.size());
+    }
+    return s;
+}
+
 Matrix toDense(const SparseMatrix& f) {
     Matrix m(f.n);
     for (size_t i = 0; i < f.n; ++i)

@@ -30,6 +30,8 @@ struct SparseMatrix {
 };
 
 Matrix toDense(const SparseMatrix& f);
+// The nonzeros of a dense matrix (entries equal to 0 are left out).
+SparseMatrix toSparse(const Matrix& f);
 
 struct MatrixStats {
     double minRowSum = 0.0;

@@ -160,17 +160,8 @@ TEST(Coincidence, SeparationEqualsTheNetPartCutByHand) {
     EXPECT_NEAR(separatedAreas(s)[0] * f(0, 2), s.patches[2].area * f(2, 0), 1e-14);
 
     // The same from the nonzeros, and from net columns (what the raster and the rays count).
-    SparseMatrix sparse;
     const Matrix whole = exact(s);
-    sparse.n = whole.n;
-    for (size_t i = 0; i < whole.n; ++i) {
-        for (size_t j = 0; j < whole.n; ++j)
-            if (whole(i, j) != 0.0) {
-                sparse.column.push_back(uint32_t(j));
-                sparse.value.push_back(whole(i, j));
-            }
-        sparse.rowStart.push_back(sparse.value.size());
-    }
+    SparseMatrix sparse = toSparse(whole);
     separateSubsurfaces(sparse, s, BaseColumns::Whole);
     const Matrix dense = toDense(sparse);
     for (size_t i = 0; i < f.n; ++i)

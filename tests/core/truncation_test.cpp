@@ -14,20 +14,6 @@
 namespace ff {
 namespace {
 
-SparseMatrix sparseOf(const Matrix& f) {
-    SparseMatrix s;
-    s.n = f.n;
-    for (size_t i = 0; i < f.n; ++i) {
-        for (size_t j = 0; j < f.n; ++j)
-            if (f(i, j) != 0.0) {
-                s.column.push_back(uint32_t(j));
-                s.value.push_back(f(i, j));
-            }
-        s.rowStart.push_back(s.value.size());
-    }
-    return s;
-}
-
 std::vector<double> areasOf(const Scene& s) {
     std::vector<double> a;
     for (const Patch& p : s.patches) a.push_back(p.area);
@@ -65,7 +51,7 @@ TEST(Truncation, ClosedCubeKeepsRowsOfOneAndExactReciprocity) {
     const Scene cube = loadScene("builtin:cube?n=6");
     PairOptions o;
     o.method = PairMethod::Exact;
-    const SparseMatrix f = sparseOf(computePairMatrix(cube, o));
+    const SparseMatrix f = toSparse(computePairMatrix(cube, o));
     const std::vector<double> a = areasOf(cube);
     TruncationResult r;
     const SparseMatrix t = dropBelow(f, a, 1e-3, r);
@@ -87,7 +73,7 @@ TEST(Truncation, OpenSceneKeepsEachRowsOwnSum) {
     const Scene canyon = loadScene("builtin:canyon?h=1&w=1&l=10&n=10");
     PairOptions o;
     o.method = PairMethod::Exact;
-    const SparseMatrix f = sparseOf(computePairMatrix(canyon, o));
+    const SparseMatrix f = toSparse(computePairMatrix(canyon, o));
     const std::vector<double> a = areasOf(canyon);
     TruncationResult r;
     const SparseMatrix t = dropBelow(f, a, 1e-3, r);
@@ -116,7 +102,7 @@ TEST(Truncation, RandomReciprocalMatricesKeepTheirRows) {
         Matrix f(n);
         for (size_t i = 0; i < n; ++i)
             for (size_t j = 0; j < n; ++j) f(i, j) = g(i, j) / a[i] / (worst > 0 ? worst : 1.0);
-        const SparseMatrix s = sparseOf(f);
+        const SparseMatrix s = toSparse(f);
         TruncationResult r;
         const double eps = 1e-3 * (1 + trial % 4);
         const SparseMatrix t = dropBelow(s, a, eps, r);
