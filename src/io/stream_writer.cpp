@@ -92,7 +92,7 @@ StreamWriter::StreamWriter(std::string path, StreamFormat format, nlohmann::json
         if (!d.empty())
             throw InputError(parts_.directory, 0,
                              "was started by another run (" + d +
-                                 "): run the same command to resume it, or leave out --resume to start again");
+                                 "): resume it with the same command, or start again without resuming");
         resumeRow_ = j.at("rows_done").get<size_t>();
         parts_.nonzeros = j.at("nonzeros").get<uint64_t>();
         parts_.minRowSum = j.at("min_row_sum").get<double>();
@@ -133,7 +133,7 @@ void StreamWriter::openFiles(bool keep) {
     for (File& f : files_) {
         if (keep) {
             if (!journalSizes_.contains(f.name))
-                throw InputError(parts_.directory, 0, "its journal does not list " + f.name + ": start again without --resume");
+                throw InputError(parts_.directory, 0, "its journal does not list " + f.name + ": start again without resuming");
             f.size = journalSizes_.at(f.name).get<uint64_t>();
         }
         const std::string p = parts_.directory + "/" + f.name;
