@@ -61,6 +61,32 @@ Matrix computePairMatrix(const Scene& scene, const PairOptions& options) {
     return f;
 }
 
+void computePairRows(const Scene& scene, const PairOptions& options, size_t first, size_t rows, std::span<double> out) {
+    const size_t n = scene.patches.size();
+    FF_CHECK(out.size(), ==, rows * n);
+    const auto& p = scene.patches;
+    forEachRowParallel(rows, options.threads, options.progress, [&](size_t r) {
+        const size_t i = first + r;
+        double* row = out.data() + r * n;
+        for (size_t j = 0; j < n; ++j) {
+            if (j == i || patchEntirelyBehind(p[i], p[j]) || patchEntirelyBehind(p[j], p[i])) continue;
+            if (options.method == PairMethod::Exact) {
+                const size_t a = std::min(i, j), b = std::max(i, j);
+                double g = exactAreaFormFactor(p[a].vertices, p[a].normal, p[b].vertices, p[b].normal);
+                if (options.adjustExact) g = options.adjustExact(a, b, g);
+                row[j] = g / p[i].area;
+            } else {
+                const double g =
+                    options.method == PairMethod::Contour
+                        ? contourAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal, options.order)
+                        : quadratureAreaFormFactor(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal,
+                                                   options.order);
+                row[j] = g / p[i].area;
+            }
+        }
+    });
+}
+
 ClosePairs closePairs(const Scene& scene, int order) {
     ClosePairs c;
     const auto& p = scene.patches;

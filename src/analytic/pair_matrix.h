@@ -4,6 +4,7 @@
 #pragma once
 #include <cstddef>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,12 @@ struct PairOptions {
 // Exact computes each unordered pair once, so A_i F_ij == A_j F_ji to the last bit; contour and
 // quadrature compute both directions (their reciprocity error is part of what they show).
 Matrix computePairMatrix(const Scene& scene, const PairOptions& options);
+
+// Rows [first, first + rows) of computePairMatrix's matrix, bit for bit (exact computes each pair's
+// interchange with the lower index first, as the whole matrix does, so a pair whose rows fall in two
+// blocks is computed in both: twice the work of the whole matrix). `out` holds rows × N entries,
+// zeroed by the caller; progress(rows done, rows).
+void computePairRows(const Scene& scene, const PairOptions& options, size_t first, size_t rows, std::span<double> out);
 
 // Pairs that exchange energy and (nearly) touch, where the Gauss rules of contour and quadrature lose
 // their spectral convergence. Sizes are the smaller patch's bounding diameter.

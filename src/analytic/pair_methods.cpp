@@ -18,7 +18,7 @@ std::string formatShort(double v) {
 
 }  // namespace
 
-MethodMatrix PairMatrixMethod::compute(const Scene& scene) {
+void PairMatrixMethod::warn(const Scene& scene) {
     bool checked = false;
     if (sceneMayOcclude(scene, &checked)) {
         report_.warnings.push_back(checked ? "some patches may block others; " + name() +
@@ -26,6 +26,10 @@ MethodMatrix PairMatrixMethod::compute(const Scene& scene) {
                                            : "scene too large for the occlusion check; " + name() +
                                                  " ignores visibility");
     }
+}
+
+MethodMatrix PairMatrixMethod::compute(const Scene& scene) {
+    warn(scene);
     MethodMatrix m;
     m.f = computePairMatrix(scene, options_);
     for (const std::string& w : pairMethodWarnings(scene, options_)) report_.warnings.push_back(w);
@@ -36,6 +40,32 @@ MethodMatrix PairMatrixMethod::compute(const Scene& scene) {
     }
     report_.visibility = "none";
     return m;
+}
+
+void PairMatrixMethod::beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) {
+    static_cast<void>(rowsPerBlock);
+    warn(scene);
+    done_ = 0;
+    total_ = last - first;
+}
+
+void PairMatrixMethod::computeBlock(const Scene& scene, RowBlock& block) {
+    PairOptions o = options_;
+    o.progress = [&](size_t done, size_t) {
+        if (options_.progress) options_.progress(done_ + done, total_);
+    };
+    computePairRows(scene, o, block.first, block.rows, block.values);
+    done_ += block.rows;
+}
+
+void PairMatrixMethod::endBlocks(const Scene& scene) {
+    for (const std::string& w : pairMethodWarnings(scene, options_)) report_.warnings.push_back(w);
+    report_.parameters = {{"threads", threadsUsed(options_.threads)}};
+    if (options_.method != PairMethod::Exact) {
+        report_.parameters["order"] = options_.order;
+        report_.detail = " (order " + std::to_string(options_.order) + ")";
+    }
+    report_.visibility = "none";
 }
 
 MethodMatrix AdaptiveMethod::compute(const Scene& scene) {

@@ -18,9 +18,18 @@ public:
 protected:
     std::string name() const override { return pairMethodName(options_.method); }
     MethodMatrix compute(const Scene& scene) override;
+    // contour and quadrature compute each row on its own: block by block at no cost. exact computes
+    // each pair once for the whole matrix, so block by block (each pair in both its rows' blocks) only
+    // where blocks are preferred (streamed output, MPI).
+    bool computesBlocks() const override { return options_.method != PairMethod::Exact || blocksPreferred_; }
+    void beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) override;
+    void computeBlock(const Scene& scene, RowBlock& block) override;
+    void endBlocks(const Scene& scene) override;
 
 private:
+    void warn(const Scene& scene);
     PairOptions options_;
+    size_t done_ = 0, total_ = 0;
 };
 
 // adaptive to a tolerance per entry, with exact shadow clipping; keeps the nonzeros alone with

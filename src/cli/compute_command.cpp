@@ -205,6 +205,7 @@ int runCompute(const ComputeArgs& args) {
 #endif
     const std::unique_ptr<MatrixMethod> method = makeMethod(spec);
     method->setRowBlock(a.rowBlock);
+    method->preferBlocks(streamed || ranks > 1);  // memory for one block of rows; rows over the ranks
 
     // A .vs3 scene brings its emissivities for the View3D output format (its geometry is all the rest uses).
     std::vector<double> emissivities;

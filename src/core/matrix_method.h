@@ -82,6 +82,9 @@ public:
     MethodMatrix computeRaw(const Scene& scene);
     // After run or computeRaw: what it did.
     const MethodReport& report() const { return report_; }
+    // Whether a method that could compute its whole matrix faster should compute block by block
+    // anyway (exact: twice the kernel work, memory for one block): for streamed output and MPI.
+    void preferBlocks(bool on) { blocksPreferred_ = on; }
     // Rows per block for the methods that compute block by block (0: defaultRowBlock of the scene).
     void setRowBlock(size_t rows) { rowBlock_ = rows; }
     size_t rowBlock(size_t patches) const { return rowBlock_ > 0 ? rowBlock_ : defaultRowBlock(patches); }
@@ -122,6 +125,7 @@ protected:
         static_cast<void>(m);
     }
     MethodReport report_;
+    bool blocksPreferred_ = false;  // preferBlocks
 
 private:
     void runBlocks(const Scene& scene, RowSink& sink, size_t first, size_t last);
