@@ -207,6 +207,31 @@ TEST(MethodBlocks, AnyRowBlockGivesTheWholeMatrixBitForBit) {
     }
 }
 
+// The pair methods by row blocks: contour and quadrature always, exact where blocks are preferred
+// (each pair with the lower index first, so both its entries keep their bits).
+TEST(MethodBlocks, PairMethodsByRowBlocksAreTheWholeMatrix) {
+    for (const std::string name : {"exact", "contour", "quadrature"}) {
+        MethodSpec s = spec(name);
+        s.order = 3;
+        Matrix expected;
+        {
+            const auto whole = makeMethod(s);
+            expected = wholeWithMeaning(*whole, blocker(), BaseColumns::Whole);
+        }
+        EXPECT_EQ(makeMethod(s)->streams(blocker()), name != "exact") << name;
+        for (size_t rows : {size_t(1), size_t(2), size_t(7)}) {
+            const auto m = makeMethod(s);
+            m->preferBlocks(true);
+            m->setRowBlock(rows);
+            ASSERT_TRUE(m->streams(blocker()));
+            DenseSink sink;
+            m->run(blocker(), sink);
+            EXPECT_EQ(sink.f.values, expected.values) << name << " rows " << rows;
+            EXPECT_FALSE(m->report().warnings.empty()) << name;  // it still says it ignores visibility
+        }
+    }
+}
+
 TEST(MethodBlocks, SubsurfacesComputeTheWholeMatrix) {
     const Scene window = readVs3(std::string(FF_TEST_DATA_DIR) + "/vs3/window.vs3").scene;
     ASSERT_GT(window.coincidence.subsurfaces, 0u);
