@@ -75,8 +75,12 @@ TEST_F(Stream, MtxHoldsTheDenseMatrixAndStreamsWithoutTheDenseWriter) {
                       " --report " + path("e.json"));
     ASSERT_EQ(e.exitCode, 0) << e.err;
     EXPECT_EQ(readMatrix(path("E.mtx")).values, readMatrix(path("E.csv")).values);
-    // exact computes its whole matrix first: its statistics are those of a dense run.
-    EXPECT_FALSE(nlohmann::json::parse(slurp(path("e.json")))["reciprocity_error"].is_null());
+    // exact streams by row blocks here: its transposes are not kept.
+    EXPECT_TRUE(nlohmann::json::parse(slurp(path("e.json")))["reciprocity_error"].is_null());
+    // adaptive computes its whole matrix first: its statistics are those of a dense run.
+    const std::string ad = "'builtin:cornell?blocks=1' --method adaptive --tolerance 1e-3 --quiet";
+    ASSERT_EQ(ff("compute " + ad + " --output " + path("A.mtx") + " --report " + path("a.json")).exitCode, 0);
+    EXPECT_FALSE(nlohmann::json::parse(slurp(path("a.json")))["reciprocity_error"].is_null());
     const std::string mc = "'builtin:cornell?blocks=1' --method montecarlo --rays 256 --quiet";
     ASSERT_EQ(ff("compute " + mc + " --output " + path("F.csv")).exitCode, 0);
     const auto r = ff("compute " + mc + " --output " + path("F.mtx") + " --report " + path("r.json"));
