@@ -28,10 +28,8 @@ void PairMatrixMethod::warn(const Scene& scene) {
     }
 }
 
-MethodMatrix PairMatrixMethod::compute(const Scene& scene) {
-    warn(scene);
-    MethodMatrix m;
-    m.f = computePairMatrix(scene, options_);
+// After the rows: the rules' warnings (pairMethodWarnings), parameters and the console line.
+void PairMatrixMethod::finishReport(const Scene& scene) {
     for (const std::string& w : pairMethodWarnings(scene, options_)) report_.warnings.push_back(w);
     report_.parameters = {{"threads", threadsUsed(options_.threads)}};
     if (options_.method != PairMethod::Exact) {
@@ -39,6 +37,13 @@ MethodMatrix PairMatrixMethod::compute(const Scene& scene) {
         report_.detail = " (order " + std::to_string(options_.order) + ")";
     }
     report_.visibility = "none";
+}
+
+MethodMatrix PairMatrixMethod::compute(const Scene& scene) {
+    warn(scene);
+    MethodMatrix m;
+    m.f = computePairMatrix(scene, options_);
+    finishReport(scene);
     return m;
 }
 
@@ -58,15 +63,7 @@ void PairMatrixMethod::computeBlock(const Scene& scene, RowBlock& block) {
     done_ += block.rows;
 }
 
-void PairMatrixMethod::endBlocks(const Scene& scene) {
-    for (const std::string& w : pairMethodWarnings(scene, options_)) report_.warnings.push_back(w);
-    report_.parameters = {{"threads", threadsUsed(options_.threads)}};
-    if (options_.method != PairMethod::Exact) {
-        report_.parameters["order"] = options_.order;
-        report_.detail = " (order " + std::to_string(options_.order) + ")";
-    }
-    report_.visibility = "none";
-}
+void PairMatrixMethod::endBlocks(const Scene& scene) { finishReport(scene); }
 
 MethodMatrix AdaptiveMethod::compute(const Scene& scene) {
     AdaptiveResult r = computeAdaptiveMatrix(scene, options_);

@@ -28,6 +28,7 @@ protected:
 
 private:
     void warn(const Scene& scene);
+    void finishReport(const Scene& scene);
     PairOptions options_;
     size_t done_ = 0, total_ = 0;
 };
