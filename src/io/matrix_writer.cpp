@@ -62,6 +62,21 @@ MatrixFormat matrixFormatFromName(const std::string& name, const std::string& op
     throw InputError(option, 0, "unknown matrix format '" + name + "' (expected csv, mtx, npy or view3d)");
 }
 
+std::string matrixMarketHeader(size_t n, uint64_t nonzeros) {
+    return "%%MatrixMarket matrix coordinate real general\n"
+           "% form factors F[i][j], heat-transfer convention, written by formfactor\n" +
+           std::to_string(n) + ' ' + std::to_string(n) + ' ' + std::to_string(nonzeros) + '\n';
+}
+
+void appendMatrixMarketEntry(std::string& out, size_t i, size_t j, double value) {
+    out += std::to_string(i + 1);
+    out += ' ';
+    out += std::to_string(j + 1);
+    out += ' ';
+    appendNumber(out, value);
+    out += '\n';
+}
+
 std::string csvLine(const double* values, size_t count) {
     std::string line;
     line.reserve(count * 24);
@@ -98,17 +113,14 @@ void writeMatrix(const std::string& path, const Matrix& m, MatrixFormat format, 
         } else if (format == MatrixFormat::MatrixMarket) {
             size_t nnz = 0;
             for (double v : m.values) nnz += v != 0.0;
-            out << "%%MatrixMarket matrix coordinate real general\n";
-            out << "% form factors F[i][j], heat-transfer convention, written by formfactor\n";
-            out << m.n << ' ' << m.n << ' ' << nnz << '\n';
+            out << matrixMarketHeader(m.n, nnz);
             std::string line;
             for (size_t i = 0; i < m.n; ++i) {
                 for (size_t j = 0; j < m.n; ++j) {
                     const double v = m(i, j);
                     if (v == 0.0) continue;
-                    line = std::to_string(i + 1) + ' ' + std::to_string(j + 1) + ' ';
-                    appendNumber(line, v);
-                    line.push_back('\n');
+                    line.clear();
+                    appendMatrixMarketEntry(line, i, j, v);
                     out.write(line.data(), std::streamsize(line.size()));
                 }
             }
@@ -126,15 +138,12 @@ void writeMatrix(const std::string& path, const SparseMatrix& m, MatrixFormat fo
         throw InputError(path, 0, "the View3D output format needs the dense matrix, not its nonzeros alone");
     writeFileAtomically(path, [&](std::ostream& out) {
         if (format == MatrixFormat::MatrixMarket) {
-            out << "%%MatrixMarket matrix coordinate real general\n";
-            out << "% form factors F[i][j], heat-transfer convention, written by formfactor\n";
-            out << m.n << ' ' << m.n << ' ' << m.nonzeros() << '\n';
+            out << matrixMarketHeader(m.n, m.nonzeros());
             std::string line;
             for (size_t i = 0; i < m.n; ++i) {
                 for (size_t k = m.rowStart[i]; k < m.rowStart[i + 1]; ++k) {
-                    line = std::to_string(i + 1) + ' ' + std::to_string(m.column[k] + 1) + ' ';
-                    appendNumber(line, m.value[k]);
-                    line.push_back('\n');
+                    line.clear();
+                    appendMatrixMarketEntry(line, i, m.column[k], m.value[k]);
                     out.write(line.data(), std::streamsize(line.size()));
                 }
             }

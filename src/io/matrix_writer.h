@@ -7,6 +7,7 @@
 // Each writes to a temporary file beside the target and renames it into place, so a failed run
 // leaves no output file. Throws InputError naming the path on an unknown extension or an I/O error.
 #pragma once
+#include <cstdint>
 #include <span>
 #include <string>
 
@@ -40,5 +41,11 @@ Matrix readMatrix(const std::string& path, MatrixFormat format);
 
 // One CSV line, 17 significant digits, no trailing newline.
 std::string csvLine(const double* values, size_t count);
+
+// Matrix Market as every writer of it here writes it (the dense and sparse writers and the streamed
+// output of io/stream_writer.h, so that they give the same bytes): the header with its size line,
+// and one entry line "i j value" (0-based in, 1-based out, 17 significant digits).
+std::string matrixMarketHeader(size_t n, uint64_t nonzeros);
+void appendMatrixMarketEntry(std::string& out, size_t i, size_t j, double value);
 
 }  // namespace ff

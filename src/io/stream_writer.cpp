@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "io/matrix_writer.h"
 
 namespace ff {
 
@@ -20,12 +21,6 @@ namespace {
 
 [[noreturn]] void ioError(const std::string& path, const std::string& what) {
     throw InputError(path, 0, what + ": " + std::strerror(errno));
-}
-
-void appendNumber(std::string& out, double v) {
-    char buf[32];
-    const int len = std::snprintf(buf, sizeof buf, "%.17g", v);
-    out.append(buf, size_t(len));
 }
 
 void writeAll(int fd, const std::string& path, const void* data, size_t bytes) {
@@ -177,12 +172,7 @@ void StreamWriter::put(const RowView& row) {
         ++stored;
         parts_.minEntry = std::min(parts_.minEntry, v);
         if (format_ == StreamFormat::MatrixMarket) {
-            buffer_ += std::to_string(row.row + 1);
-            buffer_ += ' ';
-            buffer_ += std::to_string(size_t(j) + 1);
-            buffer_ += ' ';
-            appendNumber(buffer_, v);
-            buffer_ += '\n';
+            appendMatrixMarketEntry(buffer_, row.row, j, v);
         } else {
             indices_.push_back(j);
             data_.push_back(v);
@@ -247,9 +237,7 @@ void StreamWriter::end() {
     if (format_ == StreamFormat::MatrixMarket) {
         const int out = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         if (out < 0) ioError(tmp, "cannot write file");
-        std::string head = "%%MatrixMarket matrix coordinate real general\n"
-                           "% form factors F[i][j], heat-transfer convention, written by formfactor\n";
-        head += std::to_string(parts_.n) + ' ' + std::to_string(parts_.n) + ' ' + std::to_string(parts_.nonzeros) + '\n';
+        const std::string head = matrixMarketHeader(parts_.n, parts_.nonzeros);
         writeAll(out, tmp, head.data(), head.size());
         const std::string body = parts_.directory + "/body.mtx";
         const int in = ::open(body.c_str(), O_RDONLY);
