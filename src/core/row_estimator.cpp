@@ -64,4 +64,23 @@ std::vector<std::vector<size_t>> receiversByRowBlock(const std::vector<Receiver>
     return blocks;
 }
 
+void ReceiverBlocks::begin(const Scene& scene, const ReceiverRule& rule, size_t first, size_t last,
+                           size_t rowsPerBlock) {
+    receivers_ = makeReceivers(scene, rule);
+    byBlock_ = receiversByRowBlock(receivers_, scene.patches.size(), rowsPerBlock);
+    rowsPerBlock_ = rowsPerBlock;
+    done_ = total_ = 0;
+    for (size_t b = first; b < last; b = (b / rowsPerBlock + 1) * rowsPerBlock) total_ += byBlock_[b / rowsPerBlock].size();
+}
+
+std::function<void(size_t, size_t)> ReceiverBlocks::progress(const std::function<void(size_t, size_t)>& to) const {
+    if (!to) return {};
+    return [this, to](size_t done, size_t) { to(done_ + done, total_); };
+}
+
+void ReceiverBlocks::clear() {
+    receivers_.clear();
+    byBlock_.clear();
+}
+
 }  // namespace ff

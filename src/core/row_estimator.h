@@ -53,4 +53,24 @@ void assembleRowBlock(const Scene& scene, const std::vector<Receiver>& receivers
 std::vector<std::vector<size_t>> receiversByRowBlock(const std::vector<Receiver>& receivers, size_t patches,
                                                      size_t rows);
 
+// A point method's run by row blocks (core/matrix_method.h): the rule's receivers, those serving each
+// block, and progress counted over the receivers of all the run's blocks.
+class ReceiverBlocks {
+public:
+    // Rows [first, last) in blocks of rowsPerBlock aligned to multiples of it.
+    void begin(const Scene& scene, const ReceiverRule& rule, size_t first, size_t last, size_t rowsPerBlock);
+    const std::vector<Receiver>& receivers() const { return receivers_; }
+    // The receivers serving a patch of the block that starts at firstRow.
+    const std::vector<size_t>& serving(size_t firstRow) const { return byBlock_[firstRow / rowsPerBlock_]; }
+    // A block's own progress (done of its receivers) as the run's: to(done before + done, all).
+    std::function<void(size_t, size_t)> progress(const std::function<void(size_t, size_t)>& to) const;
+    void blockDone(size_t firstRow) { done_ += serving(firstRow).size(); }
+    void clear();
+
+private:
+    std::vector<Receiver> receivers_;
+    std::vector<std::vector<size_t>> byBlock_;
+    size_t rowsPerBlock_ = 1, done_ = 0, total_ = 0;
+};
+
 }  // namespace ff

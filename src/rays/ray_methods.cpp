@@ -65,27 +65,20 @@ MethodMatrix MonteCarloMethod::compute(const Scene& scene) {
 }
 
 void MonteCarloMethod::beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) {
-    receivers_ = makeReceivers(scene, options_.receivers);
-    byBlock_ = receiversByRowBlock(receivers_, scene.patches.size(), rowsPerBlock);
-    rowsPerBlock_ = rowsPerBlock;
+    blocks_.begin(scene, options_.receivers, first, last, rowsPerBlock);
     estimator_ = std::make_unique<MalleyRowEstimator>(*rays_, options_.malley);
     counts_ = MonteCarloCounts{};
     seconds_ = sigmaMax_ = sigmaSum_ = 0.0;
     sigmaCount_ = 0;
-    done_ = total_ = 0;
-    for (size_t b = first; b < last; b = (b / rowsPerBlock + 1) * rowsPerBlock) total_ += byBlock_[b / rowsPerBlock].size();
 }
 
 void MonteCarloMethod::computeBlock(const Scene& scene, RowBlock& block) {
-    const std::vector<size_t>& selected = byBlock_[block.first / rowsPerBlock_];
-    const auto progress = [&](size_t done, size_t) {
-        if (options_.progress) options_.progress(done_ + done, total_);
-    };
     const auto t0 = std::chrono::steady_clock::now();
-    assembleMonteCarloBlock(scene, receivers_, selected, *estimator_, options_.threads, block.first, block.rows,
-                            block.values, block.errors, counts_, progress);
+    assembleMonteCarloBlock(scene, blocks_.receivers(), blocks_.serving(block.first), *estimator_, options_.threads,
+                            block.first, block.rows, block.values, block.errors, counts_,
+                            blocks_.progress(options_.progress));
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    done_ += selected.size();
+    blocks_.blockDone(block.first);
     // σ from σ², and its summary in the order errorSummaryJson takes the whole matrix (row-major).
     for (double& v : block.errors) {
         v = std::sqrt(v);
@@ -98,9 +91,8 @@ void MonteCarloMethod::computeBlock(const Scene& scene, RowBlock& block) {
 void MonteCarloMethod::endBlocks(const Scene& scene) {
     static_cast<void>(scene);
     const nlohmann::json sigma = {{"max", sigmaMax_}, {"mean", sigmaCount_ ? sigmaSum_ / double(sigmaCount_) : 0.0}};
-    fillReport(*estimator_, receivers_.size(), counts_, seconds_, sigma);
-    receivers_.clear();
-    byBlock_.clear();
+    fillReport(*estimator_, blocks_.receivers().size(), counts_, seconds_, sigma);
+    blocks_.clear();
 }
 
 MethodMatrix ContourVisibilityMethod::compute(const Scene& scene) {

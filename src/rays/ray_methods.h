@@ -9,6 +9,7 @@
 
 #include "core/matrix_method.h"
 #include "core/receivers.h"
+#include "core/row_estimator.h"
 #include "rays/malley.h"
 #include "rays/ray_scene.h"
 #include "rays/visibility.h"
@@ -48,12 +49,11 @@ private:
                     double seconds, const nlohmann::json& sigma);
     MonteCarloMethodOptions options_;
     std::unique_ptr<RayScene> rays_;
-    std::vector<Receiver> receivers_;
-    std::vector<std::vector<size_t>> byBlock_;
+    ReceiverBlocks blocks_;
     std::unique_ptr<MalleyRowEstimator> estimator_;
     MonteCarloCounts counts_;
     double seconds_ = 0.0, sigmaMax_ = 0.0, sigmaSum_ = 0.0;
-    size_t sigmaCount_ = 0, rowsPerBlock_ = 1, done_ = 0, total_ = 0;
+    size_t sigmaCount_ = 0;
 };
 
 class ContourVisibilityMethod final : public MatrixMethod {

@@ -41,28 +41,20 @@ MethodMatrix ProjectionMatrixMethod::compute(const Scene& scene) {
 }
 
 void ProjectionMatrixMethod::beginBlocks(const Scene& scene, size_t first, size_t last, size_t rowsPerBlock) {
-    receivers_ = makeReceivers(scene, options_.receivers);
-    byBlock_ = receiversByRowBlock(receivers_, scene.patches.size(), rowsPerBlock);
-    rowsPerBlock_ = rowsPerBlock;
+    blocks_.begin(scene, options_.receivers, first, last, rowsPerBlock);
     estimator_->restart();
-    done_ = total_ = 0;
-    for (size_t b = first; b < last; b = (b / rowsPerBlock + 1) * rowsPerBlock) total_ += byBlock_[b / rowsPerBlock].size();
 }
 
 void ProjectionMatrixMethod::computeBlock(const Scene& scene, RowBlock& block) {
-    const std::vector<size_t>& selected = byBlock_[block.first / rowsPerBlock_];
-    const auto progress = [&](size_t done, size_t) {
-        if (options_.progress) options_.progress(done_ + done, total_);
-    };
-    assembleRowBlock(scene, receivers_, selected, *estimator_, block.first, block.rows, block.values, progress);
-    done_ += selected.size();
+    assembleRowBlock(scene, blocks_.receivers(), blocks_.serving(block.first), *estimator_, block.first, block.rows,
+                     block.values, blocks_.progress(options_.progress));
+    blocks_.blockDone(block.first);
 }
 
 void ProjectionMatrixMethod::endBlocks(const Scene& scene) {
     static_cast<void>(scene);
-    fillReport(receivers_.size());
-    receivers_.clear();
-    byBlock_.clear();
+    fillReport(blocks_.receivers().size());
+    blocks_.clear();
 }
 
 }  // namespace ff

@@ -48,9 +48,7 @@ private:
     void fillReport(size_t receiverCount);
     ProjectionMethodOptions options_;
     std::unique_ptr<ProjectionRowEstimator> estimator_;
-    std::vector<Receiver> receivers_;
-    std::vector<std::vector<size_t>> byBlock_;
-    size_t rowsPerBlock_ = 1, done_ = 0, total_ = 0;
+    ReceiverBlocks blocks_;
 };
 
 }  // namespace ff
