@@ -2,13 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <thread>
 
 namespace ff {
 
 namespace {
-
-int threadsUsed(int threads) { return threads > 0 ? threads : int(std::thread::hardware_concurrency()); }
 
 std::string formatShort(double v) {
     char buffer[32];

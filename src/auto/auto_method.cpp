@@ -307,8 +307,7 @@ MethodMatrix AutoMatrixMethod::compute(const Scene& scene) {
     for (const std::string& w : r.warnings) report_.warnings.push_back("auto: " + w);
     if (!report["layers"].value("note", std::string()).empty())
         report_.warnings.push_back("auto: " + report["layers"].value("note", std::string()));
-    const int threads = options_.threads > 0 ? options_.threads : int(std::thread::hardware_concurrency());
-    report_.parameters = {{"tolerance", options_.tolerance}, {"threads", threads}};
+    report_.parameters = {{"tolerance", options_.tolerance}, {"threads", threadsUsed(options_.threads)}};
     report_.fragment["auto"] = report;
     report_.visibility = report["chosen"]["occluded_pairs"].is_null() ? "none" : "by auto's choice";
     char buffer[64];

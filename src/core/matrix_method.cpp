@@ -1,6 +1,7 @@
 #include "core/matrix_method.h"
 
 #include <algorithm>
+#include <thread>
 
 #include "core/scene_hash.h"
 
@@ -21,6 +22,10 @@ MethodMatrix MatrixMethod::computeRaw(const Scene& scene) {
     MethodMatrix m = compute(scene);
     report_.method = name();
     return m;
+}
+
+int MatrixMethod::threadsUsed(int threads) {
+    return threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 size_t MatrixMethod::defaultRowBlock(size_t patches) {

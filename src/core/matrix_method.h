@@ -124,6 +124,8 @@ protected:
         static_cast<void>(scene);
         static_cast<void>(m);
     }
+    // The thread count a run with `threads` uses (0: all hardware threads), for its report.
+    static int threadsUsed(int threads);
     MethodReport report_;
     bool blocksPreferred_ = false;  // preferBlocks
 

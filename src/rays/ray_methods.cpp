@@ -4,17 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 #include <vector>
 
-
 namespace ff {
-
-namespace {
-
-int threadsUsed(int threads) { return threads > 0 ? threads : int(std::thread::hardware_concurrency()); }
-
-}  // namespace
 
 void MonteCarloMethod::prepareFor(const Scene& scene) {
     rays_.reset();
