@@ -132,6 +132,17 @@ EyePlacement EyePlacer::place(const Vec3& point, const Vec3& normal) const {
     return e;
 }
 
+namespace {
+
+bool worseTie(double clearance, const Vec3& point, double than, const Vec3& thanPoint) {
+    if (clearance != than) return clearance < than;
+    return point.x != thanPoint.x ? point.x < thanPoint.x
+           : point.y != thanPoint.y ? point.y < thanPoint.y
+                                    : point.z < thanPoint.z;
+}
+
+}  // namespace
+
 void EyeStats::add(const EyePlacement& e) {
     ++receivers;
     nudged += e.touched > 0;
@@ -139,9 +150,10 @@ void EyeStats::add(const EyePlacement& e) {
     minOffset = std::min(minOffset, e.offset);
     maxOffset = std::max(maxOffset, e.offset);
     minClearance = std::min(minClearance, e.clearance);
-    // Smallest clearance / floor; ties to the smaller clearance, so the choice is independent of order.
+    // Smallest clearance / floor; ties to the smaller clearance, then the smaller position, so the
+    // choice is independent of the order receivers come in (and of how EstimatorPool shares them).
     const double ratio = e.clearance / e.floor, worst = worstClearance / worstFloor;
-    if (worstFloor == 0.0 || ratio < worst || (ratio == worst && e.clearance < worstClearance)) {
+    if (worstFloor == 0.0 || ratio < worst || (ratio == worst && worseTie(e.clearance, e.point, worstClearance, worstPoint))) {
         worstClearance = e.clearance;
         worstFloor = e.floor;
         worstPoint = e.point;
@@ -157,7 +169,8 @@ void EyeStats::merge(const EyeStats& o) {
     maxOffset = std::max(maxOffset, o.maxOffset);
     minClearance = std::min(minClearance, o.minClearance);
     const double ratio = o.worstClearance / o.worstFloor, worst = worstClearance / worstFloor;
-    if (worstFloor == 0.0 || ratio < worst || (ratio == worst && o.worstClearance < worstClearance)) {
+    if (worstFloor == 0.0 || ratio < worst ||
+        (ratio == worst && worseTie(o.worstClearance, o.worstPoint, worstClearance, worstPoint))) {
         worstClearance = o.worstClearance;
         worstFloor = o.worstFloor;
         worstPoint = o.worstPoint;

@@ -4,39 +4,63 @@
 
 namespace ff {
 
+namespace detail {
+
+std::vector<BatchPlan> planBatches(const std::vector<Receiver>& receivers, std::span<const size_t> selected,
+                                   size_t batch) {
+    // Batches are those of one pass over all receivers (batch b: receivers [b·batch, (b+1)·batch)),
+    // estimated whole wherever one of them is selected: a receiver's row may depend on its place in the
+    // batch (a rasteriser's snapping depends on the tile's offset), so it must keep that place.
+    std::vector<BatchPlan> plans;
+    for (size_t k = 0; k < selected.size();) {
+        const size_t b = selected[k] / batch;
+        BatchPlan p{b * batch, std::min(batch, receivers.size() - b * batch), 0};
+        while (k < selected.size() && selected[k] / batch == b) ++k, ++p.selected;
+        plans.push_back(p);
+    }
+    return plans;
+}
+
+void estimateBatch(const std::vector<Receiver>& receivers, const BatchPlan& plan, RowEstimator& estimator, size_t n,
+                   std::vector<double>& rows) {
+    std::vector<Vec3> points(plan.count), normals(plan.count);
+    for (size_t r = 0; r < plan.count; ++r) {
+        points[r] = receivers[plan.first + r].point;
+        normals[r] = receivers[plan.first + r].normal;
+    }
+    rows.assign(plan.count * n, 0.0);
+    estimator.addRows(points.data(), normals.data(), plan.count, std::span<double>(rows.data(), rows.size()));
+}
+
+void addBatch(const Scene& scene, const std::vector<Receiver>& receivers, const BatchPlan& plan,
+              const std::vector<double>& rows, size_t firstRow, size_t rowCount, std::span<double> out) {
+    const size_t n = scene.patches.size();
+    for (size_t r = 0; r < plan.count; ++r) {
+        const double* row = rows.data() + r * n;
+        for (const auto& [patch, weight] : receivers[plan.first + r].uses) {
+            const size_t i = size_t(patch);
+            if (i < firstRow || i >= firstRow + rowCount) continue;
+            const double w = weight / scene.patches[i].area;
+            double* o = out.data() + (i - firstRow) * n;
+            for (size_t j = 0; j < n; ++j) o[j] += w * row[j];
+        }
+    }
+}
+
+}  // namespace detail
+
 void assembleRowBlock(const Scene& scene, const std::vector<Receiver>& receivers, std::span<const size_t> selected,
                       RowEstimator& estimator, size_t firstRow, size_t rowCount, std::span<double> out,
                       const std::function<void(size_t, size_t)>& progress) {
     const size_t n = scene.patches.size();
     FF_CHECK(out.size(), ==, rowCount * n);
-    // Batches are those of one pass over all receivers (batch b: receivers [b·batch, (b+1)·batch)),
-    // rendered whole wherever one of them is selected: a receiver's row may depend on its place in the
-    // batch (a rasteriser's snapping depends on the tile's offset), so it must keep that place.
-    const size_t batch = std::max<size_t>(1, estimator.batchSize());
-    std::vector<double> rows(batch * n);
-    std::vector<Vec3> points(batch), normals(batch);
+    std::vector<double> rows;
     size_t done = 0;
-    for (size_t k = 0; k < selected.size();) {
-        const size_t b = selected[k] / batch;
-        const size_t first = b * batch;
-        const size_t count = std::min(batch, receivers.size() - first);
-        while (k < selected.size() && selected[k] / batch == b) ++k, ++done;
-        for (size_t r = 0; r < count; ++r) {
-            points[r] = receivers[first + r].point;
-            normals[r] = receivers[first + r].normal;
-        }
-        std::fill(rows.begin(), rows.end(), 0.0);
-        estimator.addRows(points.data(), normals.data(), count, std::span<double>(rows.data(), count * n));
-        for (size_t r = 0; r < count; ++r) {
-            const double* row = rows.data() + r * n;
-            for (const auto& [patch, weight] : receivers[first + r].uses) {
-                const size_t i = size_t(patch);
-                if (i < firstRow || i >= firstRow + rowCount) continue;
-                const double w = weight / scene.patches[i].area;
-                double* o = out.data() + (i - firstRow) * n;
-                for (size_t j = 0; j < n; ++j) o[j] += w * row[j];
-            }
-        }
+    for (const detail::BatchPlan& plan :
+         detail::planBatches(receivers, selected, std::max<size_t>(1, estimator.batchSize()))) {
+        detail::estimateBatch(receivers, plan, estimator, n, rows);
+        detail::addBatch(scene, receivers, plan, rows, firstRow, rowCount, out);
+        done += plan.selected;
         if (progress) progress(done, selected.size());
     }
 }

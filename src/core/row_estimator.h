@@ -48,6 +48,21 @@ void assembleRowBlock(const Scene& scene, const std::vector<Receiver>& receivers
                       RowEstimator& estimator, size_t firstRow, size_t rowCount, std::span<double> out,
                       const std::function<void(size_t, size_t)>& progress = {});
 
+namespace detail {  // assembleRowBlock's steps, shared with EstimatorPool (core/estimator_pool.h)
+struct BatchPlan {
+    size_t first = 0, count = 0;  // receivers [first, first + count): one batch of the pass over all
+    size_t selected = 0;          // of them selected (progress)
+};
+std::vector<BatchPlan> planBatches(const std::vector<Receiver>& receivers, std::span<const size_t> selected,
+                                   size_t batch);
+// The batch's rows (count rows of n entries) into `rows`, resized and zeroed here.
+void estimateBatch(const std::vector<Receiver>& receivers, const BatchPlan& plan, RowEstimator& estimator, size_t n,
+                   std::vector<double>& rows);
+// Adds the batch's weighted terms into the block's rows [firstRow, firstRow + rowCount).
+void addBatch(const Scene& scene, const std::vector<Receiver>& receivers, const BatchPlan& plan,
+              const std::vector<double>& rows, size_t firstRow, size_t rowCount, std::span<double> out);
+}  // namespace detail
+
 // For each block of `rows` rows (block k: patches [k·rows, (k+1)·rows)), the receivers serving one of
 // its patches, in increasing order.
 std::vector<std::vector<size_t>> receiversByRowBlock(const std::vector<Receiver>& receivers, size_t patches,

@@ -94,6 +94,8 @@ std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& s) {
         o.backendName = s.backend;
         o.deltaName = s.delta;
         o.progress = s.progress;
+        o.threads = s.threads;
+        o.contexts = s.glContexts;
         o.dumpSelect = s.dumpSelect;
         o.dumpSink = s.dumpSink;
         return std::make_unique<ProjectionMatrixMethod>(std::move(o));

@@ -17,6 +17,7 @@ struct MethodSpec {
     // exact, contour, quadrature, adaptive, hemicube, plane, montecarlo, contour+visibility, auto
     std::string method = "exact";
     int threads = 0;  // 0: all hardware threads; no method's result depends on it
+    int glContexts = 0;  // hemicube/plane: exactly this many GL contexts (tests); 0: chosen by the run's size
     std::function<void(size_t, size_t)> progress;  // rows, receivers or pairs done (from worker threads, serialised)
     // contour, quadrature: Gauss points per direction.
     int order = 8;

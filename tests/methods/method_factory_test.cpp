@@ -207,6 +207,46 @@ TEST(MethodBlocks, AnyRowBlockGivesTheWholeMatrixBitForBit) {
     }
 }
 
+// Item buffers drawn by several GL contexts on threads of their own (core/estimator_pool.h) give the
+// rows of one context bit for bit, whichever context draws which batch, and the report counts them all.
+TEST(MethodBlocks, SeveralGlContextsGiveOneContextsRows) {
+    if (std::find(builtMethods().begin(), builtMethods().end(), "hemicube") == builtMethods().end())
+        GTEST_SKIP() << "built without GL";
+    const Scene obstruction = readVs3(std::string(FF_TEST_DATA_DIR) + "/vs3/obstruction.vs3").scene;
+    for (const std::string rule : {"gauss:2", "vertices", "centroid"}) {
+        MethodSpec s = spec("hemicube");
+        s.resolution = 16;
+        s.receivers = rule;
+        s.glContexts = 1;
+        Matrix one;
+        size_t rendered = 0;
+        try {
+            const auto m = makeMethod(s);
+            DenseSink sink;
+            m->run(obstruction, sink);
+            one = sink.f;
+            rendered = m->report().fragment["raster"]["hemicubes_rendered"].get<size_t>();
+        } catch (const InputError& e) {
+            FF_GL_SKIP(e.what());
+        }
+        for (int contexts : {2, 3}) {
+            for (size_t rows : {size_t(1), size_t(5), size_t(1000)}) {
+                s.glContexts = contexts;
+                const auto m = makeMethod(s);
+                m->setRowBlock(rows);
+                DenseSink sink;
+                m->run(obstruction, sink);
+                EXPECT_EQ(sink.f.values, one.values) << rule << " contexts " << contexts << " rows " << rows;
+                const nlohmann::json& raster = m->report().fragment["raster"];
+                EXPECT_EQ(raster["gl_contexts"], contexts) << m->report().warnings.size();
+                if (rows == 1000) {  // one block: each receiver drawn once, by one of the contexts
+                    EXPECT_EQ(raster["hemicubes_rendered"].get<size_t>(), rendered) << rule;
+                }
+            }
+        }
+    }
+}
+
 // The pair methods by row blocks: contour and quadrature always, exact where blocks are preferred
 // (each pair with the lower index first, so both its entries keep their bits).
 TEST(MethodBlocks, PairMethodsByRowBlocksAreTheWholeMatrix) {

@@ -1,7 +1,9 @@
 // EGL headless context. libEGL is opened at run time (dlopen), so formfactor runs where it is absent
 // and says why. Display: eglGetPlatformDisplayEXT on the device platform when a device other than
 // Mesa's software one is offered (a GPU), else the Mesa surfaceless platform; never a bare
-// eglGetDisplay (which fails headless). FF_EGL_LIBRARY overrides the library's name. Context: OpenGL 3.3 core, no config and no surface where
+// eglGetDisplay (which fails headless). Without a GPU, odd instances (createOffscreenContext) take
+// Mesa's software device on the device platform: another EGLDisplay, so another llvmpipe screen with
+// rasterizer threads of its own (one screen's contexts share its rasterizer). FF_EGL_LIBRARY overrides the library's name. Context: OpenGL 3.3 core, no config and no surface where
 // EGL_KHR_no_config_context / EGL_KHR_surfaceless_context allow, a 16×16 pbuffer otherwise.
 #include <dlfcn.h>
 #include <EGL/egl.h>
@@ -9,6 +11,8 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +23,26 @@
 namespace ff::detail {
 
 namespace {
+
+// Contexts on one EGLDisplay (EstimatorPool's threads): eglTerminate only when the last one closes,
+// since terminating a display ends every context on it.
+std::mutex displaysMutex;
+std::map<EGLDisplay, int> displayUsers;
+
+void retain(EGLDisplay d) {
+    std::lock_guard lock(displaysMutex);
+    ++displayUsers[d];
+}
+
+// Whether d is unused now (a display never retained counts as unused).
+bool release(EGLDisplay d) {
+    std::lock_guard lock(displaysMutex);
+    auto it = displayUsers.find(d);
+    if (it == displayUsers.end()) return true;
+    if (--it->second > 0) return false;
+    displayUsers.erase(it);
+    return true;
+}
 
 struct EglApi {
     void* lib = nullptr;
@@ -97,9 +121,9 @@ EglApi loadEgl() {
 
 class EglContext final : public OffscreenContext {
 public:
-    EglContext() : api_(loadEgl()) {
+    explicit EglContext(int instance) : api_(loadEgl()) {
         try {
-            open();
+            open(instance);
         } catch (...) {
             close();
             throw;
@@ -114,8 +138,9 @@ public:
     }
 
 private:
-    void open() {
+    void open(int instance) {
         std::string platformNote;
+        EGLDeviceEXT software = nullptr;
         // A hardware device if the driver offers one; Mesa's software device is the surfaceless path.
         if (api_.queryDevices) {
             EGLint count = 0;
@@ -124,7 +149,10 @@ private:
                 api_.queryDevices(count, devices.data(), &count);
                 for (EGLDeviceEXT d : devices) {
                     const char* ext = api_.queryDeviceString ? api_.queryDeviceString(d, EGL_EXTENSIONS) : nullptr;
-                    if (hasExtension(ext, "EGL_MESA_device_software")) continue;
+                    if (hasExtension(ext, "EGL_MESA_device_software")) {
+                        software = d;
+                        continue;
+                    }
                     EGLDisplay dpy = api_.getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, d, nullptr);
                     EGLint major = 0, minor = 0;
                     if (dpy != EGL_NO_DISPLAY && api_.initialize(dpy, &major, &minor)) {
@@ -136,6 +164,14 @@ private:
                 }
             }
         }
+        if (display_ == EGL_NO_DISPLAY && software && instance % 2 == 1) {
+            EGLDisplay dpy = api_.getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, software, nullptr);
+            EGLint major = 0, minor = 0;
+            if (dpy != EGL_NO_DISPLAY && api_.initialize(dpy, &major, &minor)) {
+                display_ = dpy;
+                backend_ = "egl-software-device";
+            }
+        }
         if (display_ == EGL_NO_DISPLAY) {
             EGLDisplay dpy = api_.getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
             EGLint major = 0, minor = 0;
@@ -144,6 +180,7 @@ private:
             display_ = dpy;
             backend_ = "egl-surfaceless";
         }
+        retain(display_);
         const char* vendor = api_.queryString(display_, EGL_VENDOR);
         const char* version = api_.queryString(display_, EGL_VERSION);
         const char* ext = api_.queryString(display_, EGL_EXTENSIONS);
@@ -180,7 +217,7 @@ private:
             api_.makeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
             if (surface_ != EGL_NO_SURFACE) api_.destroySurface(display_, surface_);
             if (context_ != EGL_NO_CONTEXT) api_.destroyContext(display_, context_);
-            api_.terminate(display_);
+            if (release(display_)) api_.terminate(display_);
         }
         display_ = EGL_NO_DISPLAY;
         surface_ = EGL_NO_SURFACE;
@@ -197,6 +234,6 @@ private:
 
 }  // namespace
 
-std::unique_ptr<OffscreenContext> createEglContext() { return std::make_unique<EglContext>(); }
+std::unique_ptr<OffscreenContext> createEglContext(int instance) { return std::make_unique<EglContext>(instance); }
 
 }  // namespace ff::detail

@@ -29,9 +29,9 @@ int batchFor(const ProjectionOptions& o, const Scene& scene) {
 
 }  // namespace
 
-ProjectionRowEstimator::ProjectionRowEstimator(const Scene& scene, const ProjectionOptions& options)
+ProjectionRowEstimator::ProjectionRowEstimator(const Scene& scene, const ProjectionOptions& options, int instance)
     : options_(options),
-      context_(createOffscreenContext(options.backend)),
+      context_(createOffscreenContext(options.backend, instance)),
       renderer_(std::make_unique<ItemBufferRenderer>(*context_, scene, layoutFor(options), batchFor(options, scene))),
       table_(cachedTable(renderer_->layout(), options.rule)),
       sceneOrigin_(scene.origin),
@@ -96,36 +96,54 @@ void ProjectionRowEstimator::restart() {
 }
 
 nlohmann::json ProjectionRowEstimator::report() const {
-    const RenderStats& s = renderer_->stats();
-    nlohmann::json j;
-    j["backend"] = context_->backend();
-    j["gl_renderer"] = context_->renderer();
-    j["gl_version"] = context_->version();
-    j["platform"] = context_->platformInfo();
-    j["layout"] = renderer_->layout().describe();
-    j["receivers_per_framebuffer"] = renderer_->batchCapacity();
-    j["resolution"] = options_.resolution;
-    j["delta_form_factors"] = options_.rule == DeltaRule::Exact ? "exact" : "centre-point";
-    j["table_total"] = table_.total;
-    if (options_.method == ProjectionMethod::Plane) {
-        j["plane_half_width"] = options_.planeHalfWidth;
-        // Cosine-weighted fraction of the hemisphere outside the plane's view.
-        j["plane_missed_fraction"] = 1.0 - table_.total;
+    const ProjectionRowEstimator* self = this;
+    return report(std::span<const ProjectionRowEstimator* const>(&self, 1));
+}
+
+nlohmann::json ProjectionRowEstimator::report(std::span<const ProjectionRowEstimator* const> parts) {
+    FF_CHECK(parts.size(), >, size_t(0));
+    const ProjectionRowEstimator& first = *parts.front();
+    const ProjectionOptions& options = first.options_;
+    const OffscreenContext& context = *first.context_;
+    const ItemBufferRenderer& renderer = *first.renderer_;
+    RenderStats s;
+    EyeStats eyes;
+    double reduceSeconds = 0.0, coveredSum = 0.0;
+    for (const ProjectionRowEstimator* p : parts) {
+        s.merge(p->renderer_->stats());
+        eyes.merge(p->renderer_->eyeStats());
+        reduceSeconds += p->reduceSeconds_;
+        coveredSum += p->coveredSum_;
     }
-    j[options_.method == ProjectionMethod::Hemicube ? "hemicubes_rendered" : "planes_rendered"] = s.receivers;
+    nlohmann::json j;
+    j["backend"] = context.backend();
+    j["gl_renderer"] = context.renderer();
+    j["gl_version"] = context.version();
+    j["platform"] = context.platformInfo();
+    j["layout"] = renderer.layout().describe();
+    j["receivers_per_framebuffer"] = renderer.batchCapacity();
+    j["gl_contexts"] = parts.size();  // each on a thread of its own
+    j["resolution"] = options.resolution;
+    j["delta_form_factors"] = options.rule == DeltaRule::Exact ? "exact" : "centre-point";
+    j["table_total"] = first.table_.total;
+    if (options.method == ProjectionMethod::Plane) {
+        j["plane_half_width"] = options.planeHalfWidth;
+        // Cosine-weighted fraction of the hemisphere outside the plane's view.
+        j["plane_missed_fraction"] = 1.0 - first.table_.total;
+    }
+    j[options.method == ProjectionMethod::Hemicube ? "hemicubes_rendered" : "planes_rendered"] = s.receivers;
     j["triangles_submitted"] = s.trianglesSubmitted;
     j["triangles_culled"] = s.trianglesCulled;
     j["faces_drawn"] = s.facesDrawn;
     j["faces_skipped_empty"] = s.facesSkipped;
-    const EyeStats& eyes = renderer_->eyeStats();
     j["eye_offset"] = eyes.maxOffset;  // the largest; per receiver: "eye"
-    j["near_plane"] = (renderer_->reversedDepth() ? 1e-3 : 0.5) * (eyes.receivers ? eyes.minOffset : 0.0);
-    j["eye"] = eyes.json(sceneOrigin_);
-    const std::string w = eyes.warning(options_.method == ProjectionMethod::Hemicube ? "hemicube" : "plane", sceneOrigin_);
+    j["near_plane"] = (renderer.reversedDepth() ? 1e-3 : 0.5) * (eyes.receivers ? eyes.minOffset : 0.0);
+    j["eye"] = eyes.json(first.sceneOrigin_);
+    const std::string w = eyes.warning(options.method == ProjectionMethod::Hemicube ? "hemicube" : "plane", first.sceneOrigin_);
     j["warnings"] = w.empty() ? std::vector<std::string>{} : std::vector<std::string>{w};
-    j["reversed_depth"] = renderer_->reversedDepth();
-    j["timings_s"] = {{"draw", s.drawSeconds}, {"readback", s.readSeconds}, {"reduce", reduceSeconds_}};
-    j["mean_covered_fraction"] = s.receivers ? coveredSum_ / double(s.receivers) : 0.0;
+    j["reversed_depth"] = renderer.reversedDepth();
+    j["timings_s"] = {{"draw", s.drawSeconds}, {"readback", s.readSeconds}, {"reduce", reduceSeconds}};
+    j["mean_covered_fraction"] = s.receivers ? coveredSum / double(s.receivers) : 0.0;
     return j;
 }
 

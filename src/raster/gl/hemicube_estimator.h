@@ -26,12 +26,16 @@ struct ProjectionOptions {
 
 class ProjectionRowEstimator final : public RowEstimator {
 public:
-    // Creates the context (throws InputError when none can be had) and uploads the scene.
-    ProjectionRowEstimator(const Scene& scene, const ProjectionOptions& options);
+    // Creates the context (throws InputError when none can be had) and uploads the scene; `instance`
+    // as createOffscreenContext's.
+    ProjectionRowEstimator(const Scene& scene, const ProjectionOptions& options, int instance = 0);
     void addRow(const Vec3& point, const Vec3& normal, std::span<double> row) override;
     size_t batchSize() const override { return size_t(renderer_->batchCapacity()); }
     void addRows(const Vec3* points, const Vec3* normals, size_t count, std::span<double> rows) override;
     nlohmann::json report() const override;
+    // One report for estimators of the same scene and options that shared a run (EstimatorPool):
+    // counts and timings summed (timings are then CPU seconds over their threads), the first's GL facts.
+    static nlohmann::json report(std::span<const ProjectionRowEstimator* const> parts);
 
     // Item-buffer dumps: addRow counts receivers from 0; for each receiver that `select` accepts, the
     // item buffer is rendered with depth (a second readback) and, after its row is reduced, handed to

@@ -26,6 +26,15 @@ struct RenderStats {
     size_t trianglesCulled = 0;      // triangles the CPU culling kept from GL, all faces
     size_t facesDrawn = 0, facesSkipped = 0;
     double drawSeconds = 0, readSeconds = 0;  // CPU wall time in draw calls and in glReadPixels
+    void merge(const RenderStats& o) {
+        receivers += o.receivers;
+        trianglesSubmitted += o.trianglesSubmitted;
+        trianglesCulled += o.trianglesCulled;
+        facesDrawn += o.facesDrawn;
+        facesSkipped += o.facesSkipped;
+        drawSeconds += o.drawSeconds;
+        readSeconds += o.readSeconds;
+    }
 };
 
 class ItemBufferRenderer {

@@ -47,11 +47,11 @@ void OffscreenContext::initGl(gl::ProcLoader loader, void* user) {
                                  " is too old (3.3 core is needed): " + version_);
 }
 
-std::unique_ptr<OffscreenContext> createOffscreenContext(GlBackend backend) {
+std::unique_ptr<OffscreenContext> createOffscreenContext(GlBackend backend, int instance) {
     std::string why;
     if (backend == GlBackend::Egl || backend == GlBackend::Auto) {
         try {
-            return detail::createEglContext();
+            return detail::createEglContext(instance);
         } catch (const std::exception& e) {
             why += std::string("EGL: ") + e.what();
         }

@@ -17,7 +17,7 @@ GlBackend parseGlBackend(const std::string& name);  // "auto", "egl", "osmesa"; 
 class OffscreenContext {
 public:
     virtual ~OffscreenContext() = default;
-    // "egl-device", "egl-surfaceless" or "osmesa".
+    // "egl-device", "egl-surfaceless", "egl-software-device" or "osmesa".
     virtual std::string backend() const = 0;
     virtual void makeCurrent() = 0;
 
@@ -33,14 +33,16 @@ protected:
     std::string renderer_, version_, platformInfo_;
 };
 
-// Auto tries EGL, then OSMesa. Throws InputError naming every failure.
-std::unique_ptr<OffscreenContext> createOffscreenContext(GlBackend backend);
+// Auto tries EGL, then OSMesa. Throws InputError naming every failure. `instance` numbers the
+// contexts of one run that draw on threads of their own: without a GPU, EGL gives odd instances
+// another display (another llvmpipe rasterizer); the same renderer either way.
+std::unique_ptr<OffscreenContext> createOffscreenContext(GlBackend backend, int instance = 0);
 
 // Whether a context of this kind can be created here, with the reason when not (for test skips).
 bool offscreenContextAvailable(GlBackend backend, std::string* reason);
 
 namespace detail {
-std::unique_ptr<OffscreenContext> createEglContext();     // throws std::runtime_error with the reason
+std::unique_ptr<OffscreenContext> createEglContext(int instance);  // throws std::runtime_error with the reason
 std::unique_ptr<OffscreenContext> createOsMesaContext();  // throws std::runtime_error with the reason
 }  // namespace detail
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/estimator_pool.h"
 #include "core/matrix_method.h"
 #include "core/receivers.h"
 #include "raster/gl/hemicube_estimator.h"
@@ -19,6 +20,10 @@ struct ProjectionMethodOptions {
     std::string backendName = "auto";
     std::string deltaName = "exact";
     std::function<void(size_t, size_t)> progress;  // receivers done
+    // GL contexts, each drawing on a thread of its own (0: one per hardware thread), used where the
+    // run is long enough to repay a context's start (contextsFor); rows do not depend on it.
+    int threads = 0;
+    int contexts = 0;  // exactly this many contexts instead (tests); 0: contextsFor decides
     // Item-buffer dumps (ProjectionRowEstimator::setDumpSink); empty: none.
     ProjectionRowEstimator::DumpSelect dumpSelect;
     ProjectionRowEstimator::DumpSink dumpSink;
@@ -27,13 +32,21 @@ struct ProjectionMethodOptions {
 class ProjectionMatrixMethod final : public MatrixMethod {
 public:
     explicit ProjectionMatrixMethod(ProjectionMethodOptions options) : options_(std::move(options)) {}
+    // GL contexts for a run of `receivers` item buffers of a scene of `triangles`: `threads` (0: the
+    // hardware threads) where the run is long enough that another context's start (~0.1 s with llvmpipe)
+    // is repaid, else 1. One llvmpipe context transforms and bins on the thread that draws, so each
+    // context adds that thread's throughput (measured in the README).
+    static int contextsFor(int threads, size_t receivers, size_t triangles, int resolution);
 
 protected:
     std::string name() const override;
     MethodMatrix compute(const Scene& scene) override;
     // The GL context and the scene uploaded (ProjectionRowEstimator).
     void prepareFor(const Scene& scene) override;
-    void releasePrepared() override { estimator_.reset(); }
+    void releasePrepared() override {
+        pool_.reset();
+        estimator_.reset();
+    }
     // The receivers see the net parts of bases: a subsurface wins its depth ties.
     BaseColumns baseColumns() const override { return BaseColumns::Net; }
     // Block by block, each block rendering the receivers that serve its patches (a vertex receiver
@@ -46,8 +59,14 @@ protected:
 
 private:
     void fillReport(size_t receiverCount);
+    void restartEstimators();
+    void assemble(const Scene& scene, const std::vector<Receiver>& receivers, std::span<const size_t> selected,
+                  size_t firstRow, size_t rowCount, std::span<double> out,
+                  const std::function<void(size_t, size_t)>& progress);
     ProjectionMethodOptions options_;
     std::unique_ptr<ProjectionRowEstimator> estimator_;
+    std::unique_ptr<EstimatorPool> pool_;  // the other contexts' estimators, when there are any
+    std::string poolWarning_;               // why there is no pool where one was wanted
     ReceiverBlocks blocks_;
 };
 
