@@ -4,7 +4,8 @@
 #   bench/city_stream.sh OUT.csv [FORMFACTOR] [METHOD ARGS...]
 #   e.g. bench/city_stream.sh bench/results/city_stream.csv ./build/src/formfactor
 #        FACETS="1000 22176" bench/city_stream.sh out.csv ./build/src/formfactor --method montecarlo --rays 1024
-# Defaults: FACETS="1000 4000 22176", the hemicube at N = 128 with centroid receivers.
+# Defaults: FACETS="1000 4000 22176", the hemicube at N = 128 with centroid receivers. PROGRESS=1 shows
+# each run's progress on stderr.
 set -euo pipefail
 out=${1:?usage: bench/city_stream.sh OUT.csv [FORMFACTOR] [METHOD ARGS...]}
 ff=${2:-./build/src/formfactor}
@@ -17,7 +18,7 @@ trap 'rm -rf "$dir"' EXIT
 echo "facets,patches,method,args,wall_s,compute_s,peak_rss_mib,nonzeros,nonzeros_per_row,file_bytes,bytes_per_nonzero,min_row_sum,max_row_sum" > "$out"
 for f in $facets; do
   start=$(date +%s.%N)
-  "$ff" compute "builtin:city?facets=$f" "${method[@]}" --output "$dir/F.h5" --report "$dir/r.json" --quiet
+  "$ff" compute "builtin:city?facets=$f" "${method[@]}" --output "$dir/F.h5" --report "$dir/r.json" $([[ -n "${PROGRESS:-}" ]] || echo --quiet)
   end=$(date +%s.%N)
   python3 - "$dir/r.json" "$f" "$start" "$end" "${method[*]}" >> "$out" <<'PY'
 import json, sys

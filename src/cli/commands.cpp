@@ -123,6 +123,9 @@ int run(int argc, char** argv) {
                   "on scenes without subsurfaces: memory for one block, not N²); 0: about 4 Mi entries per block")
         ->check(CLI::Range(0, 1 << 30))
         ->capture_default_str();
+    c->add_option("--rows", compute.rows,
+                  "Compute rows A:B only (0-based, B excluded, A: or :B for an open end); the other rows are "
+                  "written empty, so runs of parts of one scene add up to its matrix");
     c->add_flag("--quiet", compute.quiet, "No summary and no progress");
     c->add_flag("--strict-planarity", compute.strictPlanarity,
                 "Refuse non-planar polygons (by default each is projected onto its best-fit plane, with a warning)");

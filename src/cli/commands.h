@@ -31,6 +31,7 @@ struct ComputeArgs {
     bool sparse = false;  // --sparse: adaptive keeps only the nonzeros
     int threads = 0;
     size_t rowBlock = 0;  // --row-block; 0: the method's default for the scene
+    std::string rows;     // --rows A:B: compute rows [A, B) only; empty: all
     bool resume = false;  // --resume: continue a killed run's streamed output
     double dropBelow = 0.0;  // --drop-below EPS (core/truncation.h); 0: keep every entry
     bool quiet = false;

@@ -67,12 +67,39 @@ nlohmann::json runIdentity(const ComputeArgs& a, const Scene& scene, bool withEr
               {"sampling", a.rays.sampling},
               {"visibility_samples", a.rays.visibilitySamples},
               {"sparse", a.sparse},
-              {"strict_planarity", a.strictPlanarity}}},
+              {"strict_planarity", a.strictPlanarity},
+              {"rows", a.rows}}},
             {"scene_source", a.scene},
             {"scene_hash", sceneHashString(scene)},
             {"patches", scene.patches.size()},
             {"errors", withErrors},
             {"formfactor_version", FF_VERSION}};
+}
+
+// --rows A:B over a scene of n patches: [A, B), either end open.
+RowRange parseRows(const std::string& text, size_t n) {
+    RowRange r{0, n};
+    if (text.empty()) return r;
+    const size_t colon = text.find(':');
+    const auto number = [&](const std::string& s, size_t fallback) {
+        if (s.empty()) return fallback;
+        size_t used = 0;
+        unsigned long long v = 0;
+        try {
+            v = std::stoull(s, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != s.size() || s[0] == '-' || s[0] == '+')
+            throw InputError("--rows", 0, "expected A:B with row numbers, got '" + text + "'");
+        return size_t(v);
+    };
+    if (colon == std::string::npos) throw InputError("--rows", 0, "expected A:B (rows A to B-1), got '" + text + "'");
+    r.first = number(text.substr(0, colon), 0);
+    r.last = number(text.substr(colon + 1), n);
+    if (r.first >= r.last || r.last > n)
+        throw InputError("--rows", 0, "rows " + text + " are not a nonempty part of the scene's 0:" + std::to_string(n));
+    return r;
 }
 
 double peakRssBytes() {
@@ -156,6 +183,8 @@ int runCompute(const ComputeArgs& args) {
     if (truncate && (a.bySurface || !a.rays.errorOutput.empty() || a.resume))
         throw InputError("--drop-below", 0, "works on the patch matrix alone: leave out --by-surface, --error-output "
                                             "and --resume");
+    if (truncate && !a.rows.empty())
+        throw InputError("--drop-below", 0, "needs every row (its redistribution keeps A_i F_ij = A_j F_ji): leave out --rows");
     if (a.resume && !streamed)
         throw InputError("--resume", 0, "needs a streamed --output: F.mtx or F.h5 (and no --by-surface)");
     checkErrorOutput(a.method, a.rays);
@@ -269,23 +298,27 @@ int runCompute(const ComputeArgs& args) {
     if (a.bySurface) sinks.push_back(&surfaces);
     TeeSink sink(sinks);
     NoSink none;
-    const RowRange range{stream ? stream->resumeRow() : 0};
+    const RowRange wanted = parseRows(a.rows, scene.patches.size());
+    const size_t from = stream ? stream->resumeRow() : 0;
+    const RowRange range{std::max(from, wanted.first), wanted.last};
+    PaddedRangeSink padded(sink, from, wanted.first, wanted.last);  // the rows outside --rows, empty
+    RowSink& rowsSink = a.rows.empty() ? static_cast<RowSink&>(sink) : padded;
 #ifdef FF_WITH_MPI
     nlohmann::json mpiReport;
     if (ranks > 1) {
         // The resume row is rank 0's to know: every rank starts there.
-        const uint64_t from = MpiSession::fromRank0(range.first);
-        const DistributedStats d = runDistributed(*method, scene, rank == 0 ? static_cast<RowSink&>(sink) : none,
-                                                  RowRange{size_t(from)}, showProgress);
+        const uint64_t start = MpiSession::fromRank0(range.first);
+        const DistributedStats d = runDistributed(*method, scene, rank == 0 ? rowsSink : none,
+                                                  RowRange{size_t(start), range.last}, showProgress);
         if (rank != 0) return 0;
         mpiReport = {{"ranks", ranks}, {"blocks", d.blocks}, {"blocks_per_rank", d.blocksPerRank},
                      {"method_report", "rank 0's last block"}};
     } else {
-        method->run(scene, sink, range);
+        method->run(scene, rowsSink, range);
     }
 #else
     static_cast<void>(none);
-    method->run(scene, sink, range);
+    method->run(scene, rowsSink, range);
 #endif
     const MethodReport& m = method->report();
     for (const std::string& w : m.warnings) warnings.push_back(w);
@@ -367,6 +400,7 @@ int runCompute(const ComputeArgs& args) {
         report["occlusion_check"] = {{"checked", occlusionChecked}, {"may_occlude", mayOcclude}};
         report["coincidence"] = coincidenceJson(scene);
         report["patch_count"] = scene.patches.size();
+        if (!a.rows.empty()) report["rows"] = {wanted.first, wanted.last};
         report["timings_s"] = {{"load", tLoad}, {"compute", tCompute}, {"write", tWrite}, {"total", secondsSince(t0)}};
         report["row_sum"] = {{"min", stats.minRowSum}, {"max", stats.maxRowSum}};
         report["reciprocity_error"] = reciprocityChecked ? nlohmann::json(stats.reciprocityError) : nlohmann::json(nullptr);

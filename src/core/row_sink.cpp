@@ -100,4 +100,23 @@ void TeeSink::end() {
     for (RowSink* s : sinks_) s->end();
 }
 
+void PaddedRangeSink::begin(const Scene& scene, bool withErrors) {
+    to_.begin(scene, withErrors);
+    n_ = scene.patches.size();
+    pad(from_, std::min(first_, n_));
+}
+
+void PaddedRangeSink::end() {
+    pad(std::max(last_, from_), n_);
+    to_.end();
+}
+
+void PaddedRangeSink::pad(size_t begin, size_t end) {
+    for (size_t r = begin; r < end; ++r) {
+        RowView empty;  // no columns and no values: a sparse row without entries
+        empty.row = r;
+        to_.put(empty);
+    }
+}
+
 }  // namespace ff

@@ -90,4 +90,21 @@ private:
     std::vector<RowSink*> sinks_;
 };
 
+// A run of rows [first, last) for a sink that expects every row of the scene in order from `from`
+// (a stream, resumed at `from`): the rows outside the range are pushed empty, those before it after
+// begin and those after it before end.
+class PaddedRangeSink final : public RowSink {
+public:
+    PaddedRangeSink(RowSink& to, size_t from, size_t first, size_t last)
+        : to_(to), from_(from), first_(first), last_(last) {}
+    void begin(const Scene& scene, bool withErrors) override;
+    void put(const RowView& row) override { to_.put(row); }
+    void end() override;
+
+private:
+    void pad(size_t begin, size_t end);
+    RowSink& to_;
+    size_t from_, first_, last_, n_ = 0;
+};
+
 }  // namespace ff

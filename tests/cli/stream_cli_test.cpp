@@ -203,6 +203,51 @@ TEST_F(Stream, AdaptiveSparseStreamsToH5) {
 }
 #endif
 
+// --rows A:B computes those rows only, bit for bit the whole run's, and writes the others empty: parts
+// of one scene run apart add up to its matrix. A resume with other rows is another run.
+TEST_F(Stream, RowsComputeAPartThatAddsUpToTheWhole) {
+    const std::string scene = "'builtin:cube?n=4&box=0.3' --row-block 8 --quiet";
+    for (const std::string m : {"--method exact", "--method montecarlo --rays 300", "--method adaptive"}) {
+        ASSERT_EQ(ff("compute " + scene + " " + m + " --output " + path("all.mtx")).exitCode, 0) << m;
+        const Matrix all = readMatrix(path("all.mtx"));
+        const size_t n = all.n;
+        ASSERT_GT(n, size_t(40));
+        Matrix sum(n);
+        for (const std::string part : {":13", "13:40", "40:"}) {
+            const auto r = ff("compute " + scene + " " + m + " --rows " + part + " --output " + path("part.mtx") +
+                              " --report " + path("r.json"));
+            ASSERT_EQ(r.exitCode, 0) << m << " " << part << ": " << r.err;
+            const Matrix p = readMatrix(path("part.mtx"));
+            ASSERT_EQ(p.n, n);
+            const auto rows = nlohmann::json::parse(slurp(path("r.json")))["rows"];
+            const size_t first = rows[0].get<size_t>(), last = rows[1].get<size_t>();
+            for (size_t i = 0; i < n; ++i)
+                for (size_t j = 0; j < n; ++j) {
+                    const bool inside = i >= first && i < last;
+                    if (!inside) {
+                        ASSERT_EQ(p(i, j), 0.0) << m << " " << part << " row " << i;
+                    } else {
+                        ASSERT_EQ(p(i, j), all(i, j)) << m << " " << part << " row " << i;
+                    }
+                    sum(i, j) += p(i, j);
+                }
+        }
+        EXPECT_EQ(sum.values, all.values) << m;
+    }
+    // A killed run of some rows resumes only with the same rows.
+    const size_t done = killPartWay(kSlow + " --rows 0:800", path("p.mtx"), 32);
+    if (done > 0 && done < 864) {
+        const auto other = ff("compute " + kSlow + " --rows 0:700 --resume --output " + path("p.mtx"));
+        EXPECT_EQ(other.exitCode, 2) << other.err;
+        EXPECT_NE(other.err.find("options.rows"), std::string::npos) << other.err;
+    }
+    for (const std::string bad : {"5", "7:3", "3:3", "0:9999", "a:b", "-1:4", "1:2:3"}) {
+        const auto r = ff("compute 'builtin:cube?n=4' --method exact --quiet --rows " + bad + " --output " + path("x.mtx"));
+        EXPECT_EQ(r.exitCode, 2) << bad;
+        EXPECT_NE(r.err.find("--rows"), std::string::npos) << bad << ": " << r.err;
+    }
+}
+
 #ifdef FF_TEST_MPI
 // mpirun -np 2 (Open MPI runs as root only with --allow-run-as-root; --oversubscribe lets two ranks
 // share a machine of fewer slots): the same bytes as one process, for a method computed block by
