@@ -312,7 +312,14 @@ int runCompute(const ComputeArgs& args) {
                                                   RowRange{size_t(start), range.last}, showProgress);
         if (rank != 0) return 0;
         mpiReport = {{"ranks", ranks}, {"blocks", d.blocks}, {"blocks_per_rank", d.blocksPerRank},
-                     {"method_report", "rank 0's last block"}};
+                     {"method_report", d.rankReports.empty() ? "rank 0 computed every row"
+                                                             : "rank 0's blocks; each rank's in rank_reports"},
+                     {"rank_reports", d.rankReports}};
+        for (size_t r = 1; r < d.rankReports.size(); ++r)
+            for (const auto& w : d.rankReports[r]["warnings"]) {
+                const std::string text = "rank " + std::to_string(r) + ": " + w.get<std::string>();
+                if (std::find(warnings.begin(), warnings.end(), text) == warnings.end()) warnings.push_back(text);
+            }
     } else {
         method->run(scene, rowsSink, range);
     }

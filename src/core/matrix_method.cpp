@@ -35,48 +35,68 @@ size_t MatrixMethod::defaultRowBlock(size_t patches) {
     return rows >= 64 ? rows / 64 * 64 : rows;
 }
 
-void MatrixMethod::runBlocks(const Scene& scene, RowSink& sink, size_t first, size_t last) {
+void MatrixMethod::beginBlockRun(const Scene& scene, RowRange rows) {
     prepare(scene);
     report_ = MethodReport{};
     const size_t n = scene.patches.size();
-    const size_t per = rowBlock(n);
-    std::vector<size_t> obstructions;
+    obstructions_.clear();
     for (size_t j = 0; j < n; ++j)
-        if (scene.patches[j].obstruction) obstructions.push_back(j);
-    beginBlocks(scene, first, last, per);
+        if (scene.patches[j].obstruction) obstructions_.push_back(j);
+    beginBlocks(scene, std::min(rows.first, n), std::min(rows.last, n), rowBlock(n));
+}
+
+void MatrixMethod::pushBlock(const Scene& scene, RowSink& sink, size_t first, size_t last, RowBlock& block) {
+    const size_t n = scene.patches.size();
     const bool withErrors = blockErrors();
-    sink.begin(scene, withErrors);
-    RowBlock block;
     block.n = n;
-    for (size_t b = first; b < last;) {
-        const size_t end = std::min(last, (b / per + 1) * per);  // blocks aligned to multiples of `per`
-        block.first = b;
-        block.rows = end - b;
-        block.values.assign(block.rows * n, 0.0);
-        block.errors.assign(withErrors ? block.rows * n : 0, 0.0);
-        computeBlock(scene, block);
-        // The scene's meaning, row by row: obstruction-only patches have no rows or columns.
-        for (size_t r = 0; r < block.rows; ++r) {
-            double* v = block.values.data() + r * n;
-            double* e = withErrors ? block.errors.data() + r * n : nullptr;
-            if (scene.patches[b + r].obstruction) {
-                std::fill(v, v + n, 0.0);
-                if (e) std::fill(e, e + n, 0.0);
-            }
-            for (const size_t j : obstructions) {
-                v[j] = 0.0;
-                if (e) e[j] = 0.0;
-            }
-            RowView row;
-            row.row = b + r;
-            row.values = std::span<const double>(v, n);
-            if (e) row.errors = std::span<const double>(e, n);
-            sink.put(row);
+    block.first = first;
+    block.rows = last - first;
+    block.values.assign(block.rows * n, 0.0);
+    block.errors.assign(withErrors ? block.rows * n : 0, 0.0);
+    computeBlock(scene, block);
+    // The scene's meaning, row by row: obstruction-only patches have no rows or columns.
+    for (size_t r = 0; r < block.rows; ++r) {
+        double* v = block.values.data() + r * n;
+        double* e = withErrors ? block.errors.data() + r * n : nullptr;
+        if (scene.patches[first + r].obstruction) {
+            std::fill(v, v + n, 0.0);
+            if (e) std::fill(e, e + n, 0.0);
         }
-        b = end;
+        for (const size_t j : obstructions_) {
+            v[j] = 0.0;
+            if (e) e[j] = 0.0;
+        }
+        RowView row;
+        row.row = first + r;
+        row.values = std::span<const double>(v, n);
+        if (e) row.errors = std::span<const double>(e, n);
+        sink.put(row);
     }
+}
+
+void MatrixMethod::runBlock(const Scene& scene, RowSink& sink, size_t first, size_t last) {
+    RowBlock block;
+    sink.begin(scene, blockErrors());
+    pushBlock(scene, sink, first, last, block);
+    sink.end();
+}
+
+void MatrixMethod::endBlockRun(const Scene& scene) {
     endBlocks(scene);
     report_.method = name();
+}
+
+void MatrixMethod::runBlocks(const Scene& scene, RowSink& sink, size_t first, size_t last) {
+    beginBlockRun(scene, RowRange{first, last});
+    const size_t per = rowBlock(scene.patches.size());
+    sink.begin(scene, blockErrors());
+    RowBlock block;
+    for (size_t b = first; b < last;) {
+        const size_t end = std::min(last, (b / per + 1) * per);  // blocks aligned to multiples of `per`
+        pushBlock(scene, sink, b, end, block);
+        b = end;
+    }
+    endBlockRun(scene);
     sink.end();
 }
 

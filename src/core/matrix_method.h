@@ -68,6 +68,12 @@ public:
     // error bounds through the same combination). Throws InputError for options the scene cannot
     // meet (no GL context, a receiver rule it cannot use).
     void run(const Scene& scene, RowSink& sink, RowRange rows = {});
+    // A run whose row blocks are handed out one at a time (MPI): begun once with the run's rows, then
+    // any of its blocks (aligned to rowBlock) in any order, each pushed to a sink of its own (begin,
+    // put, end), then ended once; the report covers every block computed. Only where streams(scene).
+    void beginBlockRun(const Scene& scene, RowRange rows);
+    void runBlock(const Scene& scene, RowSink& sink, size_t first, size_t last);
+    void endBlockRun(const Scene& scene);
     // Builds what runs on `scene` need before their first row (a GL context with the scene uploaded,
     // an Embree BVH), so that a driver that times runs can leave it out; run() calls it when this
     // scene (the same object with the same geometry) was not prepared.
@@ -131,6 +137,8 @@ protected:
 
 private:
     void runBlocks(const Scene& scene, RowSink& sink, size_t first, size_t last);
+    void pushBlock(const Scene& scene, RowSink& sink, size_t first, size_t last, RowBlock& block);
+    std::vector<size_t> obstructions_;  // of the block run
     size_t rowBlock_ = 0;
     const Scene* prepared_ = nullptr;
     uint64_t preparedHash_ = 0;

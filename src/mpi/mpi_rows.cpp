@@ -22,7 +22,7 @@ namespace {
 bool gActive = false;
 int gRank = 0, gSize = 1;
 
-enum Tag : int { kRequest = 1, kAssign = 2, kResult = 3, kStop = 4 };
+enum Tag : int { kRequest = 1, kAssign = 2, kResult = 3, kStop = 4, kReport = 5 };
 
 // One block's rows as their stored entries (a value or an error whose bits are not +0), which give
 // back the dense rows bit for bit.
@@ -103,12 +103,34 @@ void emit(const BlockRows& b, size_t n, RowSink& sink) {
     }
 }
 
+// One block of a run begun with beginBlockRun.
 BlockRows computeBlock(MatrixMethod& method, const Scene& scene, size_t first, size_t last) {
     BlockRows b;
     BlockCollector collector(b);
-    method.run(scene, collector, RowRange{first, last});
+    method.runBlock(scene, collector, first, last);
     b.first = first;
     return b;
+}
+
+// What a rank's method said about the blocks it computed, for rank 0's report.
+nlohmann::json rankReport(const MatrixMethod& method, size_t blocks) {
+    const MethodReport& r = method.report();
+    return {{"rank", gRank}, {"blocks", blocks}, {"fragment", r.fragment}, {"warnings", r.warnings}};
+}
+
+void sendReport(const nlohmann::json& report) {
+    const std::string text = report.dump();
+    MPI_Send(text.data(), int(text.size()), MPI_CHAR, 0, kReport, MPI_COMM_WORLD);
+}
+
+nlohmann::json receiveReport(int from) {
+    MPI_Status status;
+    MPI_Probe(from, kReport, MPI_COMM_WORLD, &status);
+    int count = 0;
+    MPI_Get_count(&status, MPI_CHAR, &count);
+    std::string text(size_t(count), '\0');
+    MPI_Recv(text.data(), count, MPI_CHAR, from, kReport, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return nlohmann::json::parse(text);
 }
 
 }  // namespace
@@ -164,6 +186,8 @@ DistributedStats runDistributed(MatrixMethod& method, const Scene& scene, RowSin
     }
     stats.blocks = blocks.size();
     if (gRank != 0) {
+        method.beginBlockRun(scene, RowRange{first, last});
+        size_t mine = 0;
         for (;;) {
             const int ask = 1;
             MPI_Send(&ask, 1, MPI_INT, 0, kRequest, MPI_COMM_WORLD);
@@ -171,7 +195,10 @@ DistributedStats runDistributed(MatrixMethod& method, const Scene& scene, RowSin
             MPI_Recv(&k, 1, MPI_INT64_T, 0, kAssign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
             if (k < 0) break;
             sendBlock(computeBlock(method, scene, blocks[size_t(k)].first, blocks[size_t(k)].second), 0);
+            ++mine;
         }
+        method.endBlockRun(scene);
+        sendReport(rankReport(method, mine));
         return stats;
     }
     // Rank 0: a thread computes blocks (it owns the method, and its GL context, for the run) while
@@ -183,6 +210,7 @@ DistributedStats runDistributed(MatrixMethod& method, const Scene& scene, RowSin
     std::exception_ptr failure;
     std::thread computer([&] {
         try {
+            method.beginBlockRun(scene, RowRange{first, last});
             for (;;) {
                 size_t k;
                 {
@@ -195,6 +223,7 @@ DistributedStats runDistributed(MatrixMethod& method, const Scene& scene, RowSin
                 const std::lock_guard<std::mutex> lock(mutex);
                 done.emplace(k, std::move(b));
             }
+            method.endBlockRun(scene);
             method.release();  // its GL context, in the thread that made it current
         } catch (...) {
             const std::lock_guard<std::mutex> lock(mutex);
@@ -252,8 +281,12 @@ DistributedStats runDistributed(MatrixMethod& method, const Scene& scene, RowSin
     }
     computer.join();
     if (failure) std::rethrow_exception(failure);  // main's abort then ends the other ranks
+    stats.rankReports.push_back(rankReport(method, stats.blocksPerRank[0]));
+    for (int r = 1; r < gSize; ++r) stats.rankReports.push_back(receiveReport(r));
     if (!begun) {  // no rows to compute (a finished run resumed): the sink still learns about errors
-        BlockRows none = computeBlock(method, scene, last, last);
+        BlockRows none;
+        BlockCollector collector(none);
+        method.run(scene, collector, RowRange{last, last});
         sink.begin(scene, none.withErrors);
     }
     sink.end();

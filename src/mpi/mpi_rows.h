@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "core/matrix_method.h"
@@ -35,6 +36,9 @@ public:
 struct DistributedStats {
     size_t blocks = 0;
     std::vector<size_t> blocksPerRank;  // rank 0 only
+    // Rank 0 only, one per rank: {"rank", "blocks", "fragment" (the method's report over the blocks
+    // that rank computed), "warnings"}.
+    std::vector<nlohmann::json> rankReports;
 };
 
 // Collective: every rank calls it with the same method options, scene and rows. `sink` receives the

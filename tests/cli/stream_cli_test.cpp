@@ -272,6 +272,14 @@ TEST_F(Stream, TwoMpiRanksWriteTheOneProcessBytes) {
             // every block of 16 rows (222 patches: 14 blocks) handed out to one rank or the other
             const auto& per = report["mpi"]["blocks_per_rank"];
             EXPECT_EQ(per[0].get<size_t>() + per[1].get<size_t>(), report["mpi"]["blocks"].get<size_t>()) << m;
+            // each rank's method report covers the blocks it computed: together, every receiver once
+            const auto& ranks = report["mpi"]["rank_reports"];
+            ASSERT_EQ(ranks.size(), 2u) << m;
+            if (m.find("hemicube") != std::string::npos) {
+                EXPECT_EQ(ranks[0]["fragment"]["raster"]["hemicubes_rendered"].get<size_t>() +
+                              ranks[1]["fragment"]["raster"]["hemicubes_rendered"].get<size_t>(),
+                          222u);
+            }
         }
     }
 }
