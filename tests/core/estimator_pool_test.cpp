@@ -81,10 +81,11 @@ TEST(EstimatorPool, AFailingEstimatorEndsTheBlockWithItsError) {
     std::vector<size_t> all(receivers.size());
     for (size_t r = 0; r < all.size(); ++r) all[r] = r;
     for (bool ownFails : {false, true}) {
-        // The failing estimator is slow to fail and the others slower: whichever fails, the others are
-        // still working when it does (the failure must end them, not wait for the whole block).
+        // Every estimator is slow (1 ms a batch, 128 batches), so whichever fails, the others are still
+        // working when it does (the failure must end them, not wait for the whole block); a failing
+        // worker fails on its first receiver, so it fails as soon as it gets any batch.
         FakeEstimator own(2, ownFails ? 5 : -1, true);
-        EstimatorPool pool(own, 2, [&](int) { return std::make_unique<FakeEstimator>(2, ownFails ? -1 : 3, true); });
+        EstimatorPool pool(own, 2, [&](int) { return std::make_unique<FakeEstimator>(2, ownFails ? -1 : 0, true); });
         std::vector<double> out(n * n, 0.0);
         EXPECT_THROW(pool.assembleRowBlock(s, receivers, all, 0, n, out), std::runtime_error) << ownFails;
     }
