@@ -6,12 +6,14 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config   # toolchain (g++ 12, CMake 3.25)
   libglm-dev libcli11-dev nlohmann-json3-dev     # core and CLI
+  libeigen3-dev                                  # the radiosity solve (dense LU, BiCGSTAB)
   googletest libgtest-dev libbenchmark-dev       # tests and benchmarks
   libegl-dev libgl-dev libosmesa6-dev            # GL headers (EGL, glcorearb.h, OSMesa)
   libegl-mesa0 libgl1-mesa-dri libosmesa6        # Mesa llvmpipe: headless GL for the hemicube and CI
   libopenexr-dev openexr                         # EXR item-buffer dumps (and exrheader for people)
   libembree-dev                                  # Embree 3 ray casting (Monte Carlo, visibility)
   libhdf5-dev hdf5-tools python3-h5py            # streamed .h5 output; h5dump and h5py read it in tests
+  python3-vtk9                                   # VTK's own reader checks the .vtu output in tests
   libopenmpi-dev openmpi-bin                     # mpirun -np K formfactor compute (row blocks over ranks)
   gnuplot-nox                                    # accuracy study plots (pngcairo, svg terminals)
   clang libclang-rt-dev                          # fuzz build (scripts/fuzz.sh): libFuzzer, ASan, UBSan runtimes

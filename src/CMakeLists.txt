@@ -6,6 +6,7 @@
 #   io · exr                              scene readers and matrix writers; item-buffer dumps (OpenEXR)
 #   analytic · raster · raster_gl · rays  the methods' kernels: pair integrals; item buffers without GL
 #                                         and their GL renderer; Embree ray casting (on analytic)
+#   solve                                 the gray diffuse radiosity system (Eigen), on core alone
 #   core                                  geometry, scene, receivers, quadrature, matrices, sinks
 # cmake/FFCheckLayers.cmake fails the build when a file includes a header across a forbidden seam.
 file(GLOB_RECURSE FF_ALL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -47,6 +48,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   endif()
   target_compile_options(ff_analytic PUBLIC -idirafter ${FF_GCC_INCLUDE})
 endif()
+
+# solve: the radiosity system over a matrix (boundary conditions, dense LU or BiCGSTAB). No GL, no
+# method: it reads a matrix whoever computed it.
+ff_add_layer(solve solve ff::core)
+target_link_libraries(ff_solve PRIVATE Eigen3::Eigen)
 
 # raster: item-buffer layouts, delta form-factor tables, reduction and the CPU reference rasterizer.
 # No GL: the GL renderer fills its buffers, everything else reads them.
@@ -170,7 +176,7 @@ target_compile_definitions(ff_study PRIVATE FF_DATA_DIR="${PROJECT_SOURCE_DIR}/d
 
 file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(formfactor ${FF_CLI_SOURCES})
-target_link_libraries(formfactor PRIVATE ff::study ff::view3d ff::io CLI11::CLI11 ff_warnings)
+target_link_libraries(formfactor PRIVATE ff::study ff::view3d ff::solve ff::io CLI11::CLI11 ff_warnings)
 if(FF_WITH_EXR)
   target_link_libraries(formfactor PRIVATE ff::exr)
 endif()
