@@ -1,7 +1,7 @@
 #include "solve/boundary_conditions.h"
 
-#include <charconv>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -108,13 +108,15 @@ constexpr const char* kColumnNames[kColumns] = {"surface", "emissivity", "temper
 // The header's column positions (-1 where absent).
 std::vector<int> parseHeader(const std::vector<std::string>& fields, const std::string& source, int number) {
     std::vector<int> at(kColumns, -1);
-    const std::string expected = "expected surface,emissivity,temperature or surface,emissivity,flux (or both "
-                                 "temperature and flux)";
+    const std::string expected =
+        "expected surface,emissivity,temperature or surface,emissivity,flux (or both "
+        "temperature and flux)";
     for (size_t k = 0; k < fields.size(); ++k) {
         int column = -1;
         for (int c = 0; c < kColumns; ++c)
             if (fields[k] == kColumnNames[c]) column = c;
-        if (column < 0) throw InputError(source, number, "unknown column " + inQuotes(fields[k]) + " in the header: " + expected);
+        if (column < 0)
+            throw InputError(source, number, "unknown column " + inQuotes(fields[k]) + " in the header: " + expected);
         if (at[size_t(column)] >= 0)
             throw InputError(source, number, "column " + inQuotes(fields[k]) + " appears twice in the header");
         at[size_t(column)] = int(k);
@@ -161,8 +163,9 @@ BoundaryConditions parseBoundaryConditions(std::string_view text, const std::str
         }
         const size_t width = std::count_if(at.begin(), at.end(), [](int k) { return k >= 0; });
         if (fields.size() != width)
-            throw InputError(source, number, "expected " + std::to_string(width) + " fields as in the header, got " +
-                                                 std::to_string(fields.size()));
+            throw InputError(
+                source, number,
+                "expected " + std::to_string(width) + " fields as in the header, got " + std::to_string(fields.size()));
         const auto field = [&](Column c) -> const std::string& {
             static const std::string kEmpty;
             return at[c] >= 0 ? fields[size_t(at[c])] : kEmpty;
@@ -170,12 +173,14 @@ BoundaryConditions parseBoundaryConditions(std::string_view text, const std::str
         const std::string& name = field(kSurface);
         const auto found = surfaceIndex.find(name);
         if (found == surfaceIndex.end())
-            throw InputError(source, number, "unknown surface " + inQuotes(name) + " (the scene's surfaces: " +
-                                                 surfaceList(scene) + ")");
+            throw InputError(
+                source, number,
+                "unknown surface " + inQuotes(name) + " (the scene's surfaces: " + surfaceList(scene) + ")");
         SurfaceCondition& c = bc.surfaces[found->second];
         if (c.line > 0)
-            throw InputError(source, number, "surface " + inQuotes(name) + " is given twice (first on line " +
-                                                 std::to_string(c.line) + ")");
+            throw InputError(
+                source, number,
+                "surface " + inQuotes(name) + " is given twice (first on line " + std::to_string(c.line) + ")");
         c.line = number;
         if (field(kEmissivity).empty()) throw InputError(source, number, "the emissivity is missing");
         c.emissivity = parseNumber(field(kEmissivity), "emissivity", source, number);
@@ -183,8 +188,8 @@ BoundaryConditions parseBoundaryConditions(std::string_view text, const std::str
             throw InputError(source, number, "emissivity " + formatNumber(c.emissivity) + " is outside (0, 1]");
         const bool hasTemperature = !field(kTemperature).empty(), hasFlux = !field(kFlux).empty();
         if (hasTemperature && hasFlux)
-            throw InputError(source, number, "both a temperature and a flux for surface " + inQuotes(name) +
-                                                 ": give one of them");
+            throw InputError(source, number,
+                             "both a temperature and a flux for surface " + inQuotes(name) + ": give one of them");
         if (!hasTemperature && !hasFlux)
             throw InputError(source, number, "neither a temperature nor a flux for surface " + inQuotes(name));
         c.temperatureGiven = hasTemperature;
@@ -207,15 +212,16 @@ BoundaryConditions parseBoundaryConditions(std::string_view text, const std::str
     }
     if (missingCount > 0) {
         if (missingCount > 20) missing += ", ... (" + std::to_string(missingCount) + " in all)";
-        throw InputError(source, 0, std::string(missingCount == 1 ? "surface " : "surfaces ") + missing +
-                                        " of " + scene.source + (missingCount == 1 ? " is" : " are") +
-                                        " missing: every surface needs a row");
+        throw InputError(source, 0,
+                         std::string(missingCount == 1 ? "surface " : "surfaces ") + missing + " of " + scene.source +
+                             (missingCount == 1 ? " is" : " are") + " missing: every surface needs a row");
     }
     return bc;
 }
 
 BoundaryConditions readBoundaryConditions(const std::string& path, const Scene& scene) {
-    if (std::filesystem::is_directory(path)) throw InputError(path, 0, "is a directory, not a boundary conditions file");
+    if (std::filesystem::is_directory(path))
+        throw InputError(path, 0, "is a directory, not a boundary conditions file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path, 0, "cannot open the boundary conditions file");
     std::stringstream s;

@@ -25,7 +25,7 @@ struct SurfaceCondition {
 };
 
 struct BoundaryConditions {
-    std::string source;                    // the file, for messages
+    std::string source;                      // the file, for messages
     std::vector<SurfaceCondition> surfaces;  // per Scene::surfaces index
 };
 

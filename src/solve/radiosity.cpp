@@ -131,7 +131,8 @@ void checkEveryPartIsFixed(const Rows& rows, const RadiosityProblem& p, const Sy
         if (count > 8) names += ", ...";
         throw InputError(p.source, 0,
                          "the part of the scene made of surfaces " + names + " is closed (open by " +
-                             number(opening[k] / area[k]) + " of its area) and has fluxes only: its temperatures "
+                             number(opening[k] / area[k]) +
+                             " of its area) and has fluxes only: its temperatures "
                              "are fixed only up to a constant, and its fluxes must add to zero; give one of its "
                              "surfaces a temperature");
     }
@@ -180,8 +181,8 @@ std::vector<double> iterative(const System& s, const auto& rows, RadiositySoluti
         if (lu.info() != Eigen::Success)
             throw InputError(out.solver + " did not converge and SparseLU failed: " + lu.lastErrorMessage());
         j = lu.solve(b);
-        out.solver = "SparseLU (Eigen, COLAMD ordering), after BiCGSTAB stalled at relative residual " +
-                     number(solver.error());
+        out.solver =
+            "SparseLU (Eigen, COLAMD ordering), after BiCGSTAB stalled at relative residual " + number(solver.error());
         out.warnings.push_back("BiCGSTAB did not converge (" + std::to_string(out.iterations) +
                                " iterations); solved with SparseLU");
     }
@@ -260,7 +261,9 @@ RadiositySolution solve(const Rows& rows, const RadiosityProblem& p, LinearSolve
     if (out.maxRowSum > 1.0 + kRowExcess)
         out.warnings.push_back("rows of F sum to up to " + number(out.maxRowSum) +
                                ", more than 1: those patches send out more than leaves them, so the energy does not "
-                               "balance (imbalance " + number(out.energy.imbalance) + " W); unoccluded factors of a "
+                               "balance (imbalance " +
+                               number(out.energy.imbalance) +
+                               " W); unoccluded factors of a "
                                "scene whose patches hide one another do this: use a method with visibility (adaptive)");
     return out;
 }
@@ -270,8 +273,8 @@ RadiositySolution solve(const Rows& rows, const RadiosityProblem& p, LinearSolve
 RadiosityProblem radiosityProblem(const Scene& scene, const BoundaryConditions& bc, double ambientTemperature) {
     FF_CHECK(bc.surfaces.size(), ==, scene.surfaces.size());
     if (!(ambientTemperature >= 0.0) || !std::isfinite(ambientTemperature))
-        throw InputError::ofParameter("ambient temperature", "must be a finite temperature >= 0 K, got " +
-                                                                 number(ambientTemperature));
+        throw InputError::ofParameter("ambient temperature",
+                                      "must be a finite temperature >= 0 K, got " + number(ambientTemperature));
     RadiosityProblem p;
     p.areas = separatedAreas(scene);
     p.source = bc.source;

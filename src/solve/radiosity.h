@@ -25,12 +25,12 @@ namespace ff {
 inline constexpr double kStefanBoltzmann = 5.670374419e-8;
 
 struct RadiosityProblem {
-    std::vector<double> areas;           // m² per patch (core/coincidence.h separatedAreas)
-    std::vector<bool> exchanges;         // per patch: takes part (not obstruction-only, area > 0)
+    std::vector<double> areas;                 // m² per patch (core/coincidence.h separatedAreas)
+    std::vector<bool> exchanges;               // per patch: takes part (not obstruction-only, area > 0)
     std::vector<SurfaceCondition> conditions;  // per patch: its surface's
     std::vector<std::string> surfaceNames;     // per patch, for messages
-    std::string source;                  // where the conditions came from, for messages
-    double ambientTemperature = 0.0;     // K: the surroundings that the rows' openings see
+    std::string source;                        // where the conditions came from, for messages
+    double ambientTemperature = 0.0;           // K: the surroundings that the rows' openings see
 };
 
 // The problem of `scene` under `bc` (per surface), with subsurface bases at their net areas.
@@ -54,12 +54,12 @@ struct EnergyBalance {
 struct RadiositySolution {
     // Per patch, in W/m², W/m², W/m² and K; NaN for patches that take no part.
     std::vector<double> radiosity, irradiation, flux, temperature;
-    std::string solver;     // what solved the system
-    size_t unknowns = 0;    // patches that take part
-    size_t iterations = 0;  // BiCGSTAB's iterations (0 for a direct solve)
-    double residual = 0.0;  // max_i |b − M J|_i / max_i |b_i| of the system M J = b
+    std::string solver;                       // what solved the system
+    size_t unknowns = 0;                      // patches that take part
+    size_t iterations = 0;                    // BiCGSTAB's iterations (0 for a direct solve)
+    double residual = 0.0;                    // max_i |b − M J|_i / max_i |b_i| of the system M J = b
     double minRowSum = 0.0, maxRowSum = 0.0;  // Σ_j F_ij over the patches that take part
-    double opening = 0.0;   // Σ A_i o_i, m²: how open the scene is
+    double opening = 0.0;                     // Σ A_i o_i, m²: how open the scene is
     EnergyBalance energy;
     std::vector<std::string> warnings;
 };
@@ -69,7 +69,8 @@ struct RadiositySolution {
 // closed within kClosedOpening that has fluxes only (its temperatures are fixed only up to a constant),
 // or a flux that asks for T⁴ < 0. Rows summing above 1 + kRowExcess get a warning (their energy does
 // not balance: unoccluded factors of a scene whose patches hide one another).
-RadiositySolution solveRadiosity(const Matrix& f, const RadiosityProblem& problem, LinearSolver solver = LinearSolver::Auto);
+RadiositySolution solveRadiosity(const Matrix& f, const RadiosityProblem& problem,
+                                 LinearSolver solver = LinearSolver::Auto);
 RadiositySolution solveRadiosity(const SparseMatrix& f, const RadiosityProblem& problem,
                                  LinearSolver solver = LinearSolver::Auto);
 

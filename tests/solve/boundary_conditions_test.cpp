@@ -1,12 +1,13 @@
 // The boundary conditions file (solve/boundary_conditions.h): what it accepts, and a negative test for
 // every malformed input, asserting the line and the problem named.
+#include "solve/boundary_conditions.h"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "core/builtin_scenes.h"
 #include "core/error.h"
-#include "solve/boundary_conditions.h"
 
 namespace ff {
 namespace {
@@ -37,9 +38,10 @@ TEST(BoundaryConditions, FluxesAndBothColumnsInAnyOrder) {
     EXPECT_FALSE(flux.surfaces[6].temperatureGiven);
     EXPECT_EQ(flux.surfaces[6].flux, -12.5);
     // Both columns, reordered, spaces, a quoted name, comments, blank lines and CRLF line ends.
-    const std::string text = "# walls hot, box adiabatic\r\n flux , surface, temperature ,emissivity\r\n\r\n"
-                             ",x0,300,1\r\n,x1,+300,1\r\n,y0,300,1\r\n,y1,300,1\r\n,z0,300,1\r\n,z1,3e2,1\r\n"
-                             "0, \"box\" ,,0.5\r\n";
+    const std::string text =
+        "# walls hot, box adiabatic\r\n flux , surface, temperature ,emissivity\r\n\r\n"
+        ",x0,300,1\r\n,x1,+300,1\r\n,y0,300,1\r\n,y1,300,1\r\n,z0,300,1\r\n,z1,3e2,1\r\n"
+        "0, \"box\" ,,0.5\r\n";
     const BoundaryConditions both = parseBoundaryConditions(text, "bc.csv", cube());
     EXPECT_FALSE(both.surfaces[6].temperatureGiven);
     EXPECT_EQ(both.surfaces[6].flux, 0.0);
@@ -47,8 +49,8 @@ TEST(BoundaryConditions, FluxesAndBothColumnsInAnyOrder) {
     EXPECT_EQ(both.surfaces[5].temperature, 300.0);
     EXPECT_EQ(both.surfaces[6].line, 10);
     // A byte-order mark and CR line ends.
-    const BoundaryConditions bom = parseBoundaryConditions(
-        "\xEF\xBB\xBFsurface,emissivity,temperature\rbox,1,1\r" + kWalls, "bc.csv", cube());
+    const BoundaryConditions bom =
+        parseBoundaryConditions("\xEF\xBB\xBFsurface,emissivity,temperature\rbox,1,1\r" + kWalls, "bc.csv", cube());
     EXPECT_EQ(bom.surfaces[6].temperature, 1.0);
 }
 
@@ -57,8 +59,8 @@ TEST(BoundaryConditions, QuotedNamesKeepTheirCommasAndQuotes) {
     const int s = b.surface("wall, \"north\"");
     b.addPatch({b.addVertex({0, 0, 0}), b.addVertex({1, 0, 0}), b.addVertex({1, 1, 0})}, s);
     const Scene scene = b.build();
-    const BoundaryConditions bc =
-        parseBoundaryConditions("surface,emissivity,temperature\n\"wall, \"\"north\"\"\",0.9,273.15\n", "bc.csv", scene);
+    const BoundaryConditions bc = parseBoundaryConditions(
+        "surface,emissivity,temperature\n\"wall, \"\"north\"\"\",0.9,273.15\n", "bc.csv", scene);
     EXPECT_EQ(bc.surfaces[0].temperature, 273.15);
 }
 

@@ -3,6 +3,8 @@
 // convex body in a black enclosure, two-surface enclosures where symmetry makes each surface's
 // radiosity uniform, isothermal enclosures; and its invariants: energy balance, dense against
 // iterative, a flux given back for a temperature. Factors are the exact method's (unoccluded, 2e-14).
+#include "solve/radiosity.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,14 +15,15 @@
 #include "analytic/pair_matrix.h"
 #include "core/builtin_scenes.h"
 #include "core/error.h"
-#include "solve/radiosity.h"
 
 namespace ff {
 namespace {
 
 constexpr double kSigma = kStefanBoltzmann;
 
-Matrix exactFactors(const Scene& scene) { return computePairMatrix(scene, PairOptions{}); }
+Matrix exactFactors(const Scene& scene) {
+    return computePairMatrix(scene, PairOptions{});
+}
 
 SurfaceCondition temperature(double emissivity, double kelvin) {
     SurfaceCondition c;
@@ -156,7 +159,8 @@ TEST(Radiosity, IsothermalEnclosuresHaveNoFlux) {
         const Scene scene = makeBuiltinScene(spec);
         const Matrix f = exactFactors(scene);
         std::vector<SurfaceCondition> bc;
-        for (size_t k = 0; k < scene.surfaces.size(); ++k) bc.push_back(temperature(0.05 + 0.9 * double(k % 4) / 3.0, 500.0));
+        for (size_t k = 0; k < scene.surfaces.size(); ++k)
+            bc.push_back(temperature(0.05 + 0.9 * double(k % 4) / 3.0, 500.0));
         const RadiosityProblem p = problemOf(scene, bc);
         const RadiositySolution s = solveRadiosity(f, p);
         const double e = kSigma * std::pow(500.0, 4);
@@ -190,7 +194,8 @@ TEST(Radiosity, TwoSurfaceEnclosuresExchangeTheClosedForm) {
         double f12;
     };
     const double fParallel = catalogue::parallelAlignedRectangles(1.0, 1.0, 1.0);
-    for (const Case& c : {Case{"builtin:tetrahedron", {"face0"}, 1.0}, Case{"builtin:cube", {"z0", "z1"}, 1.0 - fParallel}}) {
+    for (const Case& c :
+         {Case{"builtin:tetrahedron", {"face0"}, 1.0}, Case{"builtin:cube", {"z0", "z1"}, 1.0 - fParallel}}) {
         const Scene scene = makeBuiltinScene(c.spec);
         const Matrix f = exactFactors(scene);
         const double e1 = 0.35, e2 = 0.8, t1 = 700.0, t2 = 320.0;
@@ -224,7 +229,9 @@ TEST(Radiosity, EnergyBalancesInClosedAndOpenScenes) {
         const Matrix f = exactFactors(scene);
         std::vector<SurfaceCondition> bc;
         for (size_t k = 0; k < scene.surfaces.size(); ++k)
-            bc.push_back(k == 0 ? temperature(0.9, 1200.0) : k % 2 ? flux(0.5, 40.0 * double(k)) : temperature(0.2, 300.0));
+            bc.push_back(k == 0  ? temperature(0.9, 1200.0)
+                         : k % 2 ? flux(0.5, 40.0 * double(k))
+                                 : temperature(0.2, 300.0));
         for (const double ambient : {0.0, 290.0}) {
             const RadiositySolution s = solveRadiosity(f, problemOf(scene, bc, ambient));
             // Exact reciprocity and rows within 1e-15 of their sums: rounding of N sums of N terms.
@@ -239,7 +246,8 @@ TEST(Radiosity, IterativeAgreesWithDenseLu) {
     const Scene scene = makeBuiltinScene("builtin:cornell?n=4");
     const Matrix f = exactFactors(scene);
     std::vector<SurfaceCondition> bc;
-    for (size_t k = 0; k < scene.surfaces.size(); ++k) bc.push_back(k == 1 ? flux(0.6, 500.0) : temperature(0.3 + 0.1 * double(k), 300.0 + 50.0 * double(k)));
+    for (size_t k = 0; k < scene.surfaces.size(); ++k)
+        bc.push_back(k == 1 ? flux(0.6, 500.0) : temperature(0.3 + 0.1 * double(k), 300.0 + 50.0 * double(k)));
     const RadiosityProblem p = problemOf(scene, bc, 280.0);
     const RadiositySolution dense = solveRadiosity(f, p, LinearSolver::DenseLu);
     const RadiositySolution sparse = solveRadiosity(toSparse(f), p, LinearSolver::Iterative);
@@ -258,7 +266,8 @@ TEST(Radiosity, AFluxGivenBackGivesItsTemperature) {
     const Scene scene = makeBuiltinScene("builtin:cube?n=2");
     const Matrix f = exactFactors(scene);
     std::vector<SurfaceCondition> bc;
-    for (size_t k = 0; k < scene.surfaces.size(); ++k) bc.push_back(temperature(0.25 + 0.125 * double(k), 300.0 + 100.0 * double(k)));
+    for (size_t k = 0; k < scene.surfaces.size(); ++k)
+        bc.push_back(temperature(0.25 + 0.125 * double(k), 300.0 + 100.0 * double(k)));
     const RadiosityProblem p = problemOf(scene, bc);
     const RadiositySolution s = solveRadiosity(f, p);
     for (const size_t patch : {size_t(0), size_t(13), size_t(23)}) {
@@ -298,7 +307,8 @@ TEST(Radiosity, AClosedPartWithFluxesOnlyIsRefused) {
     // Open (the Cornell box has no front wall): fluxes alone fix it.
     const Scene cornell = makeBuiltinScene("builtin:cornell?n=2");
     const RadiositySolution s =
-        solveRadiosity(exactFactors(cornell), problemOf(cornell, std::vector<SurfaceCondition>(cornell.surfaces.size(), flux(0.5, 100.0))));
+        solveRadiosity(exactFactors(cornell),
+                       problemOf(cornell, std::vector<SurfaceCondition>(cornell.surfaces.size(), flux(0.5, 100.0))));
     EXPECT_NEAR(s.energy.net, s.energy.toSurroundings, 1e-12 * s.energy.leaving);
 }
 
