@@ -69,31 +69,6 @@ int run(int argc, char** argv) {
     CLI::App* c = app.add_subcommand("compute", "Compute the N×N form-factor matrix of a scene");
     c->add_option("scene", compute.scene, "OBJ file or builtin:NAME[?k=v&...] (see `formfactor scenes`)")
         ->capture_default_str();
-    c->add_option("--method", compute.method,
-                  "exact: closed-form double contour integral (near pairs) / exact area rule (far pairs); "
-                  "contour: Gauss rule over patch i of the analytic point-to-polygon factor; "
-                  "quadrature: Gauss rules over both patches of the point-to-point kernel; "
-                  "hemicube / plane: item buffers rendered with headless OpenGL at receiving points (visibility "
-                  "included), reduced on the CPU; "
-                  "montecarlo: Malley's method, --rays cosine-distributed rays from each receiving point (Embree), "
-                  "with a standard error per entry; "
-                  "contour+visibility: exact factors times the visible fraction of K×K point pairs per patch, "
-                  "ray cast only for pairs some patch may block; "
-                  "adaptive: per pair the cheapest analytic rule whose error bound meets --tolerance, obstruction "
-                  "by exact shadow clipping (View3D-class); "
-                  "auto: per pair the cheapest method the study's error model expects to meet --tolerance "
-                  "(exact or contour where nothing can block, else hemicube, plane, montecarlo or "
-                  "contour+visibility); the report says what was chosen and why")
-        ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
-                               "contour+visibility", "adaptive", "auto"}))
-        ->capture_default_str();
-    c->add_option("--order", compute.order, "Gauss points per direction for contour and quadrature")
-        ->check(CLI::Range(1, 64))
-        ->capture_default_str();
-    c->add_option("--tolerance", compute.tolerance,
-                  "auto: the max error |F_ij - F_ij,true| asked of every entry (default 1e-3); adaptive: absolute "
-                  "bound on every entry's error (default 1e-4, 1e-13..0.1)")
-        ->check(CLI::PositiveNumber);
     c->add_option("--output", compute.output,
                   "Write the matrix: F.csv (17 digits), F.npy (dense), F.mtx (Matrix Market) or F.h5 (HDF5, "
                   "compressed sparse rows); .mtx and .h5 are streamed to disk row block by row block");
@@ -112,24 +87,12 @@ int run(int argc, char** argv) {
     c->add_option("--report", compute.report, "Write a JSON report (method, timings, row sums, reciprocity)");
     c->add_flag("--by-surface", compute.bySurface,
                 "Sum the matrix per surface label (OBJ o/g names): area-weighted rows, K×K output");
-    c->add_flag("--sparse", compute.sparse,
-                "--method adaptive: keep only the nonzeros (memory grows with the pairs that see each other, "
-                "not N²); best written as .mtx (the nonzeros), .csv and .npy are written row by row");
-    c->add_option("--threads", compute.threads, "Worker threads (0: all cores); results do not depend on it")
-        ->check(CLI::Range(0, 1024))
-        ->capture_default_str();
     c->add_option("--row-block", compute.rowBlock,
                   "Rows per block for the methods that compute rows block by block (hemicube, plane, montecarlo "
                   "on scenes without subsurfaces: memory for one block, not N²); 0: about 4 Mi entries per block")
         ->check(CLI::Range(0, 1 << 30))
         ->capture_default_str();
     c->add_flag("--quiet", compute.quiet, "No summary and no progress");
-    c->add_flag("--strict-planarity", compute.strictPlanarity,
-                "Refuse non-planar polygons (by default each is projected onto its best-fit plane, with a warning)");
-    c->add_option("--receivers", compute.receivers,
-                  "Receiving points of hemicube/plane/montecarlo: vertices (shared vertices render once), centroid, "
-                  "or gauss:K (K×K Gauss points per patch); rows are area-weighted")
-        ->capture_default_str();
     const auto addProjectionOptions = [](CLI::App* cmd, ProjectionArgs& pa) {
         cmd->add_option("--resolution", pa.resolution,
                         "N: hemicube top face N×N and four N×N/2 half sides, or the single plane N×N (even)")
@@ -149,7 +112,6 @@ int run(int argc, char** argv) {
             ->check(CLI::IsMember({"exact", "centre"}))
             ->capture_default_str();
     };
-    addProjectionOptions(c, compute.projection);
     c->add_option("--dump-item-buffers", compute.dumpDir,
                   "hemicube/plane: write the item buffers of the receivers chosen by --dump-receivers as OpenEXR to "
                   "DIR/receiver-NNNNNN.exr (DIR is created if missing; see `formfactor dump`)");
@@ -184,15 +146,66 @@ int run(int argc, char** argv) {
                             "contour+visibility: K, the K×K points per patch between which visibility is ray cast")
                 ->check(CLI::Range(1, 32))
                 ->capture_default_str();
-            cmd->add_option("--error-output", ra.errorOutput,
-                            "montecarlo, contour+visibility: write each entry's standard error (stated error) as a "
-                            "matrix in the format of --output (.csv, .mtx, .npy)");
-        } else {
-            cmd->add_option("--error-output", ra.errorOutput,
-                            "montecarlo: write each entry's standard error as one CSV line");
         }
     };
-    addRayOptions(c, compute.rays, true);
+    // The options that build a method (methods/method_factory.h: MethodSpec).
+    const auto addMethodOptions = [&](CLI::App* cmd, ComputeArgs& m) {
+        cmd->add_option("--method", m.method,
+                        "exact: closed-form double contour integral (near pairs) / exact area rule (far pairs); "
+                        "contour: Gauss rule over patch i of the analytic point-to-polygon factor; "
+                        "quadrature: Gauss rules over both patches of the point-to-point kernel; "
+                        "hemicube / plane: item buffers rendered with headless OpenGL at receiving points (visibility "
+                        "included), reduced on the CPU; "
+                        "montecarlo: Malley's method, --rays cosine-distributed rays from each receiving point (Embree), "
+                        "with a standard error per entry; "
+                        "contour+visibility: exact factors times the visible fraction of K×K point pairs per patch, "
+                        "ray cast only for pairs some patch may block; "
+                        "adaptive: per pair the cheapest analytic rule whose error bound meets --tolerance, obstruction "
+                        "by exact shadow clipping (View3D-class); "
+                        "auto: per pair the cheapest method the study's error model expects to meet --tolerance "
+                        "(exact or contour where nothing can block, else hemicube, plane, montecarlo or "
+                        "contour+visibility); the report says what was chosen and why")
+            ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
+                                   "contour+visibility", "adaptive", "auto"}))
+            ->capture_default_str();
+        cmd->add_option("--order", m.order, "Gauss points per direction for contour and quadrature")
+            ->check(CLI::Range(1, 64))
+            ->capture_default_str();
+        cmd->add_option("--tolerance", m.tolerance,
+                        "auto: the max error |F_ij - F_ij,true| asked of every entry (default 1e-3); adaptive: absolute "
+                        "bound on every entry's error (default 1e-4, 1e-13..0.1)")
+            ->check(CLI::PositiveNumber);
+        cmd->add_flag("--sparse", m.sparse,
+                      "--method adaptive: keep only the nonzeros (memory grows with the pairs that see each other, "
+                      "not N²); best written as .mtx (the nonzeros), .csv and .npy are written row by row");
+        cmd->add_option("--threads", m.threads, "Worker threads (0: all cores); results do not depend on it")
+            ->check(CLI::Range(0, 1024))
+            ->capture_default_str();
+        cmd->add_flag("--strict-planarity", m.strictPlanarity,
+                      "Refuse non-planar polygons (by default each is projected onto its best-fit plane, with a warning)");
+        cmd->add_option("--receivers", m.receivers,
+                        "Receiving points of hemicube/plane/montecarlo: vertices (shared vertices render once), centroid, "
+                        "or gauss:K (K×K Gauss points per patch); rows are area-weighted")
+            ->capture_default_str();
+        addProjectionOptions(cmd, m.projection);
+        addRayOptions(cmd, m.rays, true);
+    };
+    addMethodOptions(c, compute);
+    c->add_option("--error-output", compute.rays.errorOutput,
+                  "montecarlo, contour+visibility: write each entry's standard error (stated error) as a "
+                  "matrix in the format of --output (.csv, .mtx, .npy)");
+    const auto addVtuFormat = [](CLI::App* cmd, std::string& format) {
+        cmd->add_option("--vtu-format", format,
+                        "Encoding of the .vtu arrays: binary (base64 inline, exact) or ascii (17 significant digits)")
+            ->check(CLI::IsMember({"binary", "ascii"}))
+            ->capture_default_str();
+    };
+    c->add_option("--vtu", compute.vtu,
+                  "Write the scene as a VTK XML UnstructuredGrid for ParaView: one polygon per patch with cell "
+                  "fields patch, surface (index; field data surface_names), area, row_sum and, with --vtu-row K, "
+                  "F_row_K (F[K][j] on each patch j)");
+    c->add_option("--vtu-row", compute.vtuRow, "The patch K whose row of F the .vtu holds as the field F_row_K");
+    addVtuFormat(c, compute.vtuFormat);
 
     PointArgs point;
     CLI::App* p = app.add_subcommand("point", "Form factors from a differential area to every patch (one CSV line)");
@@ -210,6 +223,7 @@ int run(int argc, char** argv) {
         ->capture_default_str();
     addProjectionOptions(p, point.projection);
     addRayOptions(p, point.rays, false);
+    p->add_option("--error-output", point.rays.errorOutput, "montecarlo: write each entry's standard error as one CSV line");
 
     DumpArgs dump;
     CLI::App* d = app.add_subcommand(

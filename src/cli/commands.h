@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cli/cli_support.h"
 
@@ -37,6 +38,9 @@ struct ComputeArgs {
     bool strictPlanarity = false;  // --strict-planarity
     std::string dumpDir;        // --dump-item-buffers
     std::string dumpReceivers;  // --dump-receivers; empty: receiver 0
+    std::string vtu;            // --vtu: the scene with per-patch fields (io/vtu_writer.h)
+    std::optional<int64_t> vtuRow;     // --vtu-row K: F[K][·] as a field (signed: -1 is refused, not wrapped)
+    std::string vtuFormat = "binary";  // --vtu-format: binary (base64) or ascii
 };
 
 struct PointArgs {

@@ -23,6 +23,7 @@
 #include "io/scene_loader.h"
 #include "io/stream_writer.h"
 #include "io/vs3_reader.h"
+#include "io/vtu_writer.h"
 #ifdef FF_WITH_HDF5
 #include "h5/h5_matrix.h"
 #endif
@@ -128,6 +129,8 @@ int runCompute(const ComputeArgs& args) {
         a.rays.errorOutput.clear();
         a.outputFormat.clear();
         a.resume = false;
+        a.vtu.clear();
+        a.vtuRow.reset();
     }
     if (ranks > 1 && !a.dumpDir.empty())
         throw InputError("--dump-item-buffers", 0, "item buffers are dumped by one process: run without mpirun");
@@ -159,6 +162,11 @@ int runCompute(const ComputeArgs& args) {
     if (a.resume && !streamed)
         throw InputError("--resume", 0, "needs a streamed --output: F.mtx or F.h5 (and no --by-surface)");
     checkErrorOutput(a.method, a.rays);
+    if (a.vtuRow && a.vtu.empty()) throw InputError("--vtu-row", 0, "needs --vtu FILE.vtu");
+    if (!a.vtu.empty() && !endsWith(a.vtu, ".vtu")) throw InputError(a.vtu, 0, "--vtu writes VTK XML: name it *.vtu");
+    if (!a.vtu.empty() && a.resume)
+        throw InputError("--vtu", 0, "needs every row, which a resumed run does not compute: leave out --resume");
+    const VtuEncoding vtuEncoding = vtuEncodingFromName(a.vtuFormat, "--vtu-format");
     const MatrixFormat errorFormat = named                       ? namedFormat
                                      : a.rays.errorOutput.empty() ? MatrixFormat::Csv
                                                                   : formatOfPath(a.rays.errorOutput);
@@ -232,6 +240,10 @@ int runCompute(const ComputeArgs& args) {
                                  std::to_string(receiverCount) + " (0 to " + std::to_string(receiverCount - 1) + ")");
         }
     }
+    if (a.vtuRow && (*a.vtuRow < 0 || size_t(*a.vtuRow) >= scene.patches.size()))
+        throw InputError("--vtu-row", 0, "there is no patch " + std::to_string(*a.vtuRow) + ": " + a.scene + " has " +
+                                             std::to_string(scene.patches.size()) + " (0 to " +
+                                             std::to_string(scene.patches.size() - 1) + ")");
     bool occlusionChecked = false;
     const bool mayOcclude = sceneMayOcclude(scene, &occlusionChecked);
 
@@ -267,6 +279,9 @@ int runCompute(const ComputeArgs& args) {
     else if (a.sparse || truncate) sinks.push_back(&sparse);
     if (!stream ? !(a.sparse || truncate) : !a.rays.errorOutput.empty()) sinks.push_back(&dense);
     if (a.bySurface) sinks.push_back(&surfaces);
+    // The .vtu's row sums and chosen row, whatever keeps the matrix (a stream keeps none of it).
+    RowSumSink rowSums(a.vtuRow ? size_t(*a.vtuRow) : RowSumSink::kNoRow);
+    if (!a.vtu.empty()) sinks.push_back(&rowSums);
     TeeSink sink(sinks);
     NoSink none;
     const RowRange range{stream ? stream->resumeRow() : 0};
@@ -307,6 +322,14 @@ int runCompute(const ComputeArgs& args) {
                                     "symmetrically (Sinkhorn) to the rows' sums before the drop"}};
         if (t.emptiedRows > 0)
             warnings.push_back(std::to_string(t.emptiedRows) + " rows lost every entry to --drop-below");
+        if (!a.vtu.empty()) {  // the .vtu shows the matrix as written: the truncated one
+            rowSums.begin(scene, false);
+            for (size_t i = 0; i < sparse.f.n; ++i) {
+                const size_t b = sparse.f.rowStart[i], e = sparse.f.rowStart[i + 1];
+                rowSums.put(RowView{i, std::span<const uint32_t>(sparse.f.column.data() + b, e - b),
+                                    std::span<const double>(sparse.f.value.data() + b, e - b), {}});
+            }
+        }
         if (streamed) {  // the truncated rows to the streamed file, as a method would push them
             makeStream();
             stream->begin(scene, false);
@@ -351,6 +374,15 @@ int runCompute(const ComputeArgs& args) {
     if (!a.rays.errorOutput.empty())
         writeMatrix(a.rays.errorOutput, a.bySurface ? surfaces.errors : dense.errors, errorFormat, writtenAreas,
                     emissivities);
+    if (!a.vtu.empty()) {
+        std::vector<VtuField> fields{{"area", areas}, {"row_sum", rowSums.sums}};
+        std::vector<VtuFieldInteger> fieldData;
+        if (a.vtuRow) {
+            fields.push_back({"F_row_" + std::to_string(*a.vtuRow), rowSums.kept});
+            fieldData.push_back({"F_row_patch", *a.vtuRow});
+        }
+        writeVtu(a.vtu, scene, fields, vtuEncoding, fieldData);
+    }
     const double tWrite = secondsSince(t2);
 
     for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -385,6 +417,9 @@ int runCompute(const ComputeArgs& args) {
         report["nonzeros"] = stats.nonzeros;
         report["by_surface"] = a.bySurface;
         report["output"] = a.output;
+        if (!a.vtu.empty())
+            report["vtu"] = {{"path", a.vtu}, {"format", a.vtuFormat},
+                             {"row", a.vtuRow ? nlohmann::json(*a.vtuRow) : nlohmann::json(nullptr)}};
         report["warnings"] = warnings;
         writeFileAtomically(a.report, report.dump(2) + "\n");
     }
@@ -407,6 +442,9 @@ int runCompute(const ComputeArgs& args) {
         if (!a.rays.errorOutput.empty())
             std::printf("errors     %s (%s%s)\n", a.rays.errorOutput.c_str(), m.errorKind.c_str(),
                         a.bySurface ? ", per surface: bound by the triangle inequality" : "");
+        if (!a.vtu.empty())
+            std::printf("vtu        %s (%zu cells%s)\n", a.vtu.c_str(), scene.patches.size(),
+                        a.vtuRow ? (", the row of patch " + std::to_string(*a.vtuRow)).c_str() : "");
         if (!a.report.empty()) std::printf("report     %s\n", a.report.c_str());
         if (!a.dumpDir.empty())
             std::printf("dumps      %zu item buffers in %s\n", dumpList.size(), a.dumpDir.c_str());

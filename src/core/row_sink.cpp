@@ -57,6 +57,26 @@ void SparseSink::end() {
     for (; next_ < f.n; ++next_) f.rowStart.push_back(f.value.size());
 }
 
+void RowSumSink::begin(const Scene& scene, bool withErrors) {
+    static_cast<void>(withErrors);
+    sums.assign(scene.patches.size(), 0.0);
+    kept.clear();
+    if (keptRow_ != kNoRow) {
+        FF_CHECK(keptRow_, <, scene.patches.size());
+        kept.assign(scene.patches.size(), 0.0);
+    }
+}
+
+void RowSumSink::put(const RowView& r) {
+    FF_CHECK(r.row, <, sums.size());
+    double sum = 0.0;
+    forEntries(r, [&](size_t j, double v, double) {
+        sum += v;
+        if (r.row == keptRow_) kept[j] = v;
+    });
+    sums[r.row] = sum;
+}
+
 void SurfaceSink::begin(const Scene& scene, bool withErrors) {
     const size_t groups = scene.surfaces.size();
     f = Matrix(groups);

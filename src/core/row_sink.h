@@ -78,6 +78,21 @@ private:
     bool withErrors_ = false;
 };
 
+// Each row's sum and, when asked, one row in full (the .vtu output's row_sum and F_row fields, next to
+// any other sink): memory for N values, not N². Rows not pushed sum to 0.
+class RowSumSink final : public RowSink {
+public:
+    static constexpr size_t kNoRow = static_cast<size_t>(-1);
+    explicit RowSumSink(size_t keptRow = kNoRow) : keptRow_(keptRow) {}
+    void begin(const Scene& scene, bool withErrors) override;
+    void put(const RowView& row) override;
+    std::vector<double> sums;  // per patch: Σ_j F_ij
+    std::vector<double> kept;  // F of the kept row, per patch; empty without one
+
+private:
+    size_t keptRow_;
+};
+
 // Every row to each of several sinks, in the order given.
 class TeeSink final : public RowSink {
 public:

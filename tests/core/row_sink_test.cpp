@@ -3,6 +3,7 @@
 // once and pushes the rows asked for.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -115,6 +116,30 @@ TEST(RowSinks, PerSurfaceIsGroupMatrixWithSeparatedAreas) {
     // The floor's area is its net part: 1 - 1/16.
     EXPECT_DOUBLE_EQ(surfaces.areas[0], 1.0 - 0.0625);
     EXPECT_DOUBLE_EQ(surfaces.areas[2], 1.0);
+}
+
+TEST(RowSinks, RowSumsAndTheKeptRowAsMatrixStatsSeesThem) {
+    const Scene s = plates();
+    const Matrix f = exactMatrix(s);
+    RowSumSink sums(2);
+    putAll(sums, s, f);
+    const MatrixStats stats = matrixStats(f, separatedAreas(s));
+    ASSERT_EQ(sums.sums.size(), f.n);
+    for (size_t i = 0; i < f.n; ++i) {
+        double sum = 0.0;
+        for (size_t j = 0; j < f.n; ++j) sum += f(i, j);
+        EXPECT_EQ(sums.sums[i], sum) << "row " << i;  // the same terms in the same order
+    }
+    EXPECT_EQ(*std::min_element(sums.sums.begin(), sums.sums.end()), stats.minRowSum);
+    EXPECT_EQ(sums.kept, std::vector<double>(f.row(2).begin(), f.row(2).end()));
+    // Sparse rows, and no kept row.
+    RowSumSink sparseSums;
+    sparseSums.begin(s, false);
+    const std::vector<uint32_t> cols{0, 3};
+    const std::vector<double> vals{0.25, 0.5};
+    sparseSums.put(RowView{1, cols, vals, {}});
+    EXPECT_EQ(sparseSums.sums, (std::vector<double>{0.0, 0.75, 0.0, 0.0}));
+    EXPECT_TRUE(sparseSums.kept.empty());
 }
 
 TEST(MatrixMethodRun, AppliesTheSceneMeaningOnceAndPushesTheRowsAsked) {
