@@ -48,7 +48,8 @@ std::string withFlag(const InputError& e) {
     static const std::pair<const char*, const char*> kFlags[] = {
         {"tolerance", "--tolerance"},       {"resolution", "--resolution"},   {"plane half-width", "--plane-extent"},
         {"GL backend", "--backend"},        {"receiver rule", "--receivers"}, {"dump directory", "--dump-item-buffers"},
-        {"suite", "--suite"},               {"output directory", "--output"}, {"method", "--method"}};
+        {"suite", "--suite"},               {"output directory", "--output"}, {"method", "--method"},
+        {"ambient temperature", "--ambient"}};
     if (e.parameter().empty()) return e.what();
     for (const auto& [meaning, flag] : kFlags)
         if (e.parameter() == meaning) return std::string(flag) + ": " + e.message();

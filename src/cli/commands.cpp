@@ -148,7 +148,7 @@ int run(int argc, char** argv) {
                 ->capture_default_str();
         }
     };
-    // The options that build a method (methods/method_factory.h: MethodSpec).
+    // The options that build a method (methods/method_factory.h: MethodSpec), shared by compute and solve.
     const auto addMethodOptions = [&](CLI::App* cmd, ComputeArgs& m) {
         cmd->add_option("--method", m.method,
                         "exact: closed-form double contour integral (near pairs) / exact area rule (far pairs); "
@@ -206,6 +206,44 @@ int run(int argc, char** argv) {
                   "F_row_K (F[K][j] on each patch j)");
     c->add_option("--vtu-row", compute.vtuRow, "The patch K whose row of F the .vtu holds as the field F_row_K");
     addVtuFormat(c, compute.vtuFormat);
+
+    SolveArgs solve;
+    CLI::App* so = app.add_subcommand(
+        "solve", "Solve the gray diffuse radiosity system per patch: per surface an emissivity and a temperature or a "
+                 "net flux (--boundary BC.csv), per patch the radiosity J, the net flux q and the temperature T "
+                 "(--output R.csv); rows of F that sum below 1 see surroundings at --ambient");
+    so->add_option("scene", solve.factors.scene, "OBJ file or builtin:NAME[?k=v&...] (see `formfactor scenes`)")
+        ->capture_default_str();
+    addMethodOptions(so, solve.factors);
+    CLI::Option* solveMethod = so->get_option("--method");
+    solveMethod->description(solveMethod->get_description() +
+                             ". Without --method, solve takes exact factors: exact where no patch can hide another, "
+                             "else adaptive at --tolerance 1e-10");
+    so->add_option("--matrix", solve.matrix,
+                   "F.h5 written by `formfactor compute SCENE --output F.h5` (the same scene: its hash and patch "
+                   "count are checked) instead of computing the factors");
+    so->add_option("--boundary", solve.boundary,
+                   "BC.csv: header surface,emissivity,temperature or surface,emissivity,flux (or both, one filled per "
+                   "row); one row per surface label, temperatures in K, fluxes in W/m² leaving positive")
+        ->required();
+    so->add_option("--output", solve.output,
+                   "R.csv: patch,surface,area,emissivity,temperature,radiosity,flux per patch (K, W/m², 17 digits)");
+    so->add_option("--report", solve.report,
+                   "Write a JSON report (factors, solver, residual, energy balance, power per surface)");
+    so->add_option("--vtu", solve.vtu,
+                   "Write the scene as a VTK XML UnstructuredGrid for ParaView with cell fields patch, surface, area, "
+                   "emissivity, temperature, radiosity, flux, irradiation");
+    addVtuFormat(so, solve.vtuFormat);
+    so->add_option("--ambient", solve.ambient,
+                   "Temperature (K) of the surroundings that each row's missing part 1 - sum_j F_ij sees (open "
+                   "scenes); 0 K: what leaves the scene is lost")
+        ->capture_default_str();
+    so->add_option("--solver", solve.solver,
+                   "auto (dense LU up to 4096 patches, BiCGSTAB beyond), lu, or bicgstab (on the nonzeros; SparseLU "
+                   "if it stalls)")
+        ->check(CLI::IsMember({"auto", "lu", "bicgstab"}))
+        ->capture_default_str();
+    so->add_flag("--quiet", solve.quiet, "No summary and no progress");
 
     PointArgs point;
     CLI::App* p = app.add_subcommand("point", "Form factors from a differential area to every patch (one CSV line)");
@@ -291,10 +329,10 @@ int run(int argc, char** argv) {
         const std::string command = argv[1];
         if (command != "compute" && command != "point" && command != "dump" && command != "reduce" &&
             command != "study" && command != "scenes" && command != "convert" &&
-            command != "view3d") {
+            command != "view3d" && command != "solve") {
             std::fprintf(stderr,
-                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce, study, scenes, "
-                         "convert or view3d; see --help)\n",
+                         "formfactor: error: unknown command '%s' (expected compute, solve, point, dump, reduce, study, "
+                         "scenes, convert or view3d; see --help)\n",
                          command.c_str());
             return 2;
         }
@@ -316,6 +354,16 @@ int run(int argc, char** argv) {
             compute.toleranceGiven = c->get_option("--tolerance")->count() > 0;
             compute.receiversGiven = c->get_option("--receivers")->count() > 0;
             return runCompute(compute);
+        }
+        if (so->parsed()) {
+            solve.methodGiven = so->get_option("--method")->count() > 0;
+            solve.factors.toleranceGiven = so->get_option("--tolerance")->count() > 0;
+            solve.factors.receiversGiven = so->get_option("--receivers")->count() > 0;
+            for (const char* name : {"--method", "--order", "--tolerance", "--receivers", "--resolution", "--backend",
+                                     "--plane-extent", "--delta", "--rays", "--seed", "--sampling",
+                                     "--visibility-samples", "--sparse", "--threads"})
+                if (so->get_option(name)->count() > 0) solve.methodOptionsGiven.push_back(name);
+            return runSolve(solve);
         }
         if (p->parsed()) return runPoint(point);
         if (d->parsed()) return runDump(dump);

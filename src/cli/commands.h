@@ -43,6 +43,25 @@ struct ComputeArgs {
     std::string vtuFormat = "binary";  // --vtu-format: binary (base64) or ascii
 };
 
+// The MethodSpec of compute's method options (solve builds its method the same way).
+MethodSpec methodSpec(const ComputeArgs& a);
+
+struct SolveArgs {
+    // The scene and the method options, as compute takes them; its outputs are not used.
+    ComputeArgs factors;
+    bool methodGiven = false;  // --method on the command line; else exact, adaptive where patches may hide
+    std::vector<std::string> methodOptionsGiven;  // every method option given, to refuse them with --matrix
+    std::string matrix;        // --matrix F.h5: the factors of `compute --output F.h5` instead of a method
+    std::string boundary;      // --boundary BC.csv (solve/boundary_conditions.h)
+    std::string output;        // --output R.csv
+    std::string report;        // --report R.json
+    std::string vtu;           // --vtu R.vtu
+    std::string vtuFormat = "binary";
+    double ambient = 0.0;      // --ambient T: the surroundings' temperature in K
+    std::string solver = "auto";  // --solver auto|lu|bicgstab
+    bool quiet = false;
+};
+
 struct PointArgs {
     std::string scene = "builtin:cornell";
     std::string at, normal;
@@ -94,6 +113,7 @@ int runReduce(const ReduceArgs& a);      // point_command.cpp
 int runStudyCommand(const StudyArgs& a); // study_command.cpp
 int runConvert(const ConvertArgs& a);    // view3d_command.cpp
 int runView3D(const View3DArgs& a);      // view3d_command.cpp
+int runSolve(const SolveArgs& a);        // solve_command.cpp
 int runScenes();                         // commands.cpp
 
 }  // namespace ff::cli

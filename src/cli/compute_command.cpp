@@ -82,6 +82,15 @@ double peakRssBytes() {
     return double(u.ru_maxrss) * 1024.0;  // kilobytes on Linux
 }
 
+// A sink that keeps nothing: the rows of ranks other than 0 go to rank 0.
+class NoSink final : public RowSink {
+public:
+    void begin(const Scene&, bool) override {}
+    void put(const RowView&) override {}
+};
+
+}  // namespace
+
 MethodSpec methodSpec(const ComputeArgs& a) {
     MethodSpec s;
     s.method = a.method;
@@ -102,15 +111,6 @@ MethodSpec methodSpec(const ComputeArgs& a) {
     s.keepErrors = !a.rays.errorOutput.empty();
     return s;
 }
-
-// A sink that keeps nothing: the rows of ranks other than 0 go to rank 0.
-class NoSink final : public RowSink {
-public:
-    void begin(const Scene&, bool) override {}
-    void put(const RowView&) override {}
-};
-
-}  // namespace
 
 int runCompute(const ComputeArgs& args) {
 #ifdef FF_WITH_MPI

@@ -1,12 +1,13 @@
 // The .vtu outputs (io/vtu_writer.h) read back by VTK's own reader (vtkXMLUnstructuredGridReader from
 // python3-vtk9, through tests/cli/read_vtu.py), in both encodings: compute's geometry, areas, surface
-// table, row sums and chosen row against the scene and F.csv.
+// table, row sums and chosen row against the scene and F.csv; solve's fields against R.csv.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,38 @@ TEST_F(Vtu, ComputeWritesTheSceneAreasRowSumsAndARowThatVtkReads) {
         }
         EXPECT_EQ(v["field_data"]["surface_names"], nlohmann::json(scene.surfaces));
         EXPECT_EQ(v["field_data"]["F_row_patch"], nlohmann::json::array({7}));
+    }
+}
+
+TEST_F(Vtu, SolveWritesRadiosityFluxTemperatureAndEmissivityThatVtkReads) {
+    std::ofstream(path("bc.csv")) << "surface,emissivity,temperature,flux\nfloor,0.5,300,\nceiling,0.9,,200\n"
+                                     "back,0.8,350,\nleft,0.2,300,\nright,1,,0\n\"short_block\",0.6,400,\n"
+                                     "tall_block,0.3,,-5\n";
+    for (const std::string format : {"binary", "ascii"}) {
+        const auto r = ff("solve 'builtin:cornell?blocks=1&n=2' --method exact --quiet --boundary " + path("bc.csv") +
+                          " --output " + path("R.csv") + " --vtu " + path("R.vtu") + " --vtu-format " + format);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const nlohmann::json v = readWithVtk(path("R.vtu"));
+        if (v.is_null()) GTEST_SKIP() << "no python3-vtk9 (scripts/setup.sh installs it)";
+        std::ifstream in(path("R.csv"));
+        std::string line;
+        std::getline(in, line);
+        const auto& cells = v["cell_data"];
+        size_t i = 0;
+        for (; std::getline(in, line); ++i) {
+            std::stringstream s(line);
+            std::string field[7];
+            for (std::string& x : field) std::getline(s, x, ',');
+            // Both print 17 significant digits or store the bits: the same doubles.
+            EXPECT_EQ(value(cells["area"][i]), std::stod(field[2])) << i;
+            EXPECT_EQ(value(cells["emissivity"][i]), std::stod(field[3])) << i;
+            EXPECT_EQ(value(cells["temperature"][i]), std::stod(field[4])) << i;
+            EXPECT_EQ(value(cells["radiosity"][i]), std::stod(field[5])) << i;
+            EXPECT_EQ(value(cells["flux"][i]), std::stod(field[6])) << i;
+            EXPECT_EQ(v["field_data"]["surface_names"][cells["surface"][i].get<size_t>()], field[1]) << i;
+        }
+        EXPECT_EQ(i, v["cells"].get<size_t>());
+        EXPECT_TRUE(cells.contains("irradiation"));
     }
 }
 
