@@ -170,7 +170,8 @@ std::vector<double> iterative(const System& s, const auto& rows, RadiositySoluti
     Eigen::BiCGSTAB<decltype(a), Eigen::DiagonalPreconditioner<double>> solver;
     solver.setTolerance(kIterativeTolerance);
     solver.compute(a);
-    Eigen::VectorXd j = solver.solveWithGuess(b, b);  // J = E is the black-body guess
+    // First guess J = b: what each patch emits (a flux patch: its flux), the answer for black patches.
+    Eigen::VectorXd j = solver.solveWithGuess(b, b);
     out.iterations = size_t(solver.iterations());
     out.solver = "BiCGSTAB (Eigen, diagonal preconditioner, relative residual 1e-14)";
     if (solver.info() != Eigen::Success) {
