@@ -182,33 +182,113 @@ nlohmann::json surfaceTable(const Scene& scene, const RadiosityProblem& p, const
     return table;
 }
 
+// What can be refused before any work: the output names, the ambient, --matrix and its company.
+void checkOptions(const SolveArgs& a) {
+    if (!a.vtu.empty() && !endsWith(a.vtu, ".vtu")) throw InputError(a.vtu, 0, "--vtu writes VTK XML: name it *.vtu");
+    if (!(a.ambient >= 0.0) || !std::isfinite(a.ambient))
+        throw InputError("--ambient", 0, "the surroundings' temperature must be finite and >= 0 K");
+    if (a.matrix.empty()) return;
+    if (!a.methodOptionsGiven.empty()) {
+        std::string given;
+        for (const std::string& o : a.methodOptionsGiven) given += (given.empty() ? "" : ", ") + o;
+        throw InputError("--matrix", 0,
+                         "takes the factors from " + a.matrix + ", so no method is run: leave out " + given);
+    }
+    if (!endsWith(a.matrix, ".h5"))
+        throw InputError(a.matrix, 0,
+                         "--matrix reads the .h5 of `formfactor compute --output F.h5`, the one "
+                         "matrix file that records the scene it belongs to");
+#ifndef FF_WITH_HDF5
+    throw InputError(a.matrix, 0,
+                     "this formfactor was built without HDF5, so --matrix F.h5 is not available "
+                     "(install libhdf5-dev: scripts/setup.sh)");
+#endif
+}
+
+void writeResultVtu(const std::string& path, VtuEncoding encoding, const Scene& scene, const RadiosityProblem& p,
+                    const RadiositySolution& s) {
+    std::vector<double> emissivity(scene.patches.size(), std::numeric_limits<double>::quiet_NaN());
+    for (size_t i = 0; i < scene.patches.size(); ++i)
+        if (p.exchanges[i]) emissivity[i] = p.conditions[i].emissivity;
+    const std::vector<VtuField> fields{
+        {"area", p.areas},          {"emissivity", emissivity}, {"temperature", s.temperature},
+        {"radiosity", s.radiosity}, {"flux", s.flux},           {"irradiation", s.irradiation}};
+    writeVtu(path, scene, fields, encoding);
+}
+
+double relativeImbalance(const EnergyBalance& e) {
+    return e.leaving > 0.0 ? e.imbalance / e.leaving : 0.0;
+}
+
+nlohmann::json solveReport(const SolveArgs& a, const Scene& scene, const Factors& factors, const RadiositySolution& s,
+                           const nlohmann::json& surfaces) {
+    nlohmann::json report;
+    report["formfactor_version"] = FF_VERSION;
+    report["command"] = "solve";
+    report["scene"] = sceneJson(scene);
+    report["factors"] = factors.report;
+    report["boundary"] = a.boundary;
+    report["ambient_temperature_k"] = a.ambient;
+    report["stefan_boltzmann"] = kStefanBoltzmann;
+    report["solver"] = {{"name", s.solver},
+                        {"unknowns", s.unknowns},
+                        {"iterations", s.iterations},
+                        {"residual", s.residual},
+                        {"residual_definition", "max_i |b - M J|_i / max_i |b_i|, M = I - diag(c) F"}};
+    report["row_sum"] = {{"min", s.minRowSum}, {"max", s.maxRowSum}};
+    report["opening_m2"] = s.opening;
+    report["energy_balance_w"] = {
+        {"leaving", s.energy.leaving},
+        {"net", s.energy.net},
+        {"to_surroundings", s.energy.toSurroundings},
+        {"imbalance", s.energy.imbalance},
+        {"imbalance_relative", relativeImbalance(s.energy)},
+        {"definition",
+         "net = sum A_i q_i; to_surroundings = sum A_i max(0, 1 - row sum_i) (J_i - sigma T_amb^4); "
+         "imbalance = net - to_surroundings; relative to leaving = sum A_i J_i"}};
+    report["surfaces"] = surfaces;
+    report["output"] = a.output;
+    report["vtu"] = a.vtu;
+    return report;
+}
+
+void printSummary(const SolveArgs& a, const Scene& scene, const Factors& factors, const RadiositySolution& s,
+                  const nlohmann::json& surfaces) {
+    std::printf("scene      %s (%zu patches, %zu surfaces)\n", scene.source.c_str(), scene.patches.size(),
+                scene.surfaces.size());
+    std::printf("factors    %s\n", factors.line.c_str());
+    std::printf("solver     %s, %zu unknowns%s, residual %.3g\n", s.solver.c_str(), s.unknowns,
+                s.iterations ? (", " + std::to_string(s.iterations) + " iterations").c_str() : "", s.residual);
+    std::printf("row sums   min %.17g  max %.17g (opening %.3g m², surroundings at %g K)\n", s.minRowSum, s.maxRowSum,
+                s.opening, a.ambient);
+    std::printf("energy     net %.10g W, to surroundings %.10g W, imbalance %.3g W (%.3g of %.6g W leaving)\n",
+                s.energy.net, s.energy.toSurroundings, s.energy.imbalance, relativeImbalance(s.energy),
+                s.energy.leaving);
+    // The first surfaces on the console; all of them in the report.
+    constexpr size_t kShown = 20;
+    for (size_t k = 0; k < std::min(surfaces.size(), kShown); ++k) {
+        const nlohmann::json& row = surfaces[k];
+        const double tMin = row["temperature_k"]["min"], tMax = row["temperature_k"]["max"];
+        char range[64] = "";
+        if (tMax != tMin) std::snprintf(range, sizeof range, "..%.6g", tMax);
+        std::printf("surface    %-12s %-11s eps %-6g T %.6g%s K, %.10g W (%.6g W/m²)\n",
+                    row["surface"].get<std::string>().c_str(), row["given"].get<std::string>().c_str(),
+                    row["emissivity"].get<double>(), tMin, range, row["power_w"].get<double>(),
+                    row["mean_flux_w_m2"].get<double>());
+    }
+    if (surfaces.size() > kShown) std::printf("surface    ... %zu more in the report\n", surfaces.size() - kShown);
+    if (!a.output.empty()) std::printf("results    %s\n", a.output.c_str());
+    if (!a.vtu.empty()) std::printf("vtu        %s\n", a.vtu.c_str());
+    if (!a.report.empty()) std::printf("report     %s\n", a.report.c_str());
+}
+
 }  // namespace
 
 int runSolve(const SolveArgs& args) {
     const auto t0 = Clock::now();
     SolveArgs a = args;
-    // Files and flags are settled before the work.
-    if (!a.vtu.empty() && !endsWith(a.vtu, ".vtu")) throw InputError(a.vtu, 0, "--vtu writes VTK XML: name it *.vtu");
+    checkOptions(a);
     const VtuEncoding vtuEncoding = vtuEncodingFromName(a.vtuFormat, "--vtu-format");
-    if (!(a.ambient >= 0.0) || !std::isfinite(a.ambient))
-        throw InputError("--ambient", 0, "the surroundings' temperature must be finite and >= 0 K");
-    if (!a.matrix.empty()) {
-        if (!a.methodOptionsGiven.empty()) {
-            std::string given;
-            for (const std::string& o : a.methodOptionsGiven) given += (given.empty() ? "" : ", ") + o;
-            throw InputError("--matrix", 0,
-                             "takes the factors from " + a.matrix + ", so no method is run: leave out " + given);
-        }
-        if (!endsWith(a.matrix, ".h5"))
-            throw InputError(a.matrix, 0,
-                             "--matrix reads the .h5 of `formfactor compute --output F.h5`, the one "
-                             "matrix file that records the scene it belongs to");
-#ifndef FF_WITH_HDF5
-        throw InputError(a.matrix, 0,
-                         "this formfactor was built without HDF5, so --matrix F.h5 is not available "
-                         "(install libhdf5-dev: scripts/setup.sh)");
-#endif
-    }
     ReadOptions readOptions;
     readOptions.strictPlanarity = a.factors.strictPlanarity;
     const Scene scene = loadScene(a.factors.scene, readOptions);
@@ -235,80 +315,19 @@ int runSolve(const SolveArgs& args) {
 
     const auto t3 = Clock::now();
     if (!a.output.empty()) writeResults(a.output, scene, problem, s);
-    if (!a.vtu.empty()) {
-        std::vector<double> emissivity(scene.patches.size(), std::numeric_limits<double>::quiet_NaN());
-        for (size_t i = 0; i < scene.patches.size(); ++i)
-            if (problem.exchanges[i]) emissivity[i] = problem.conditions[i].emissivity;
-        const std::vector<VtuField> fields{
-            {"area", problem.areas},    {"emissivity", emissivity}, {"temperature", s.temperature},
-            {"radiosity", s.radiosity}, {"flux", s.flux},           {"irradiation", s.irradiation}};
-        writeVtu(a.vtu, scene, fields, vtuEncoding);
-    }
+    if (!a.vtu.empty()) writeResultVtu(a.vtu, vtuEncoding, scene, problem, s);
     const double tWrite = secondsSince(t3);
 
     const nlohmann::json surfaces = surfaceTable(scene, problem, s);
     for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     if (!a.report.empty()) {
-        nlohmann::json report;
-        report["formfactor_version"] = FF_VERSION;
-        report["command"] = "solve";
-        report["scene"] = sceneJson(scene);
-        report["factors"] = factors.report;
-        report["boundary"] = a.boundary;
-        report["ambient_temperature_k"] = a.ambient;
-        report["stefan_boltzmann"] = kStefanBoltzmann;
-        report["solver"] = {{"name", s.solver},
-                            {"unknowns", s.unknowns},
-                            {"iterations", s.iterations},
-                            {"residual", s.residual},
-                            {"residual_definition", "max_i |b - M J|_i / max_i |b_i|, M = I - diag(c) F"}};
-        report["row_sum"] = {{"min", s.minRowSum}, {"max", s.maxRowSum}};
-        report["opening_m2"] = s.opening;
-        report["energy_balance_w"] = {
-            {"leaving", s.energy.leaving},
-            {"net", s.energy.net},
-            {"to_surroundings", s.energy.toSurroundings},
-            {"imbalance", s.energy.imbalance},
-            {"imbalance_relative", s.energy.leaving > 0.0 ? s.energy.imbalance / s.energy.leaving : 0.0},
-            {"definition",
-             "net = sum A_i q_i; to_surroundings = sum A_i max(0, 1 - row sum_i) (J_i - sigma T_amb^4); "
-             "imbalance = net - to_surroundings; relative to leaving = sum A_i J_i"}};
-        report["surfaces"] = surfaces;
+        nlohmann::json report = solveReport(a, scene, factors, s, surfaces);
         report["timings_s"] = {
             {"load", tLoad}, {"factors", tFactors}, {"solve", tSolve}, {"write", tWrite}, {"total", secondsSince(t0)}};
-        report["output"] = a.output;
-        report["vtu"] = a.vtu;
         report["warnings"] = warnings;
         writeFileAtomically(a.report, report.dump(2) + "\n");
     }
-    if (!a.quiet) {
-        std::printf("scene      %s (%zu patches, %zu surfaces)\n", scene.source.c_str(), scene.patches.size(),
-                    scene.surfaces.size());
-        std::printf("factors    %s\n", factors.line.c_str());
-        std::printf("solver     %s, %zu unknowns%s, residual %.3g\n", s.solver.c_str(), s.unknowns,
-                    s.iterations ? (", " + std::to_string(s.iterations) + " iterations").c_str() : "", s.residual);
-        std::printf("row sums   min %.17g  max %.17g (opening %.3g m², surroundings at %g K)\n", s.minRowSum,
-                    s.maxRowSum, s.opening, a.ambient);
-        std::printf("energy     net %.10g W, to surroundings %.10g W, imbalance %.3g W (%.3g of %.6g W leaving)\n",
-                    s.energy.net, s.energy.toSurroundings, s.energy.imbalance,
-                    s.energy.leaving > 0.0 ? s.energy.imbalance / s.energy.leaving : 0.0, s.energy.leaving);
-        // The first surfaces on the console; all of them in the report.
-        constexpr size_t kShown = 20;
-        for (size_t k = 0; k < std::min(surfaces.size(), kShown); ++k) {
-            const nlohmann::json& row = surfaces[k];
-            const double tMin = row["temperature_k"]["min"], tMax = row["temperature_k"]["max"];
-            char range[64] = "";
-            if (tMax != tMin) std::snprintf(range, sizeof range, "..%.6g", tMax);
-            std::printf("surface    %-12s %-11s eps %-6g T %.6g%s K, %.10g W (%.6g W/m²)\n",
-                        row["surface"].get<std::string>().c_str(), row["given"].get<std::string>().c_str(),
-                        row["emissivity"].get<double>(), tMin, range, row["power_w"].get<double>(),
-                        row["mean_flux_w_m2"].get<double>());
-        }
-        if (surfaces.size() > kShown) std::printf("surface    ... %zu more in the report\n", surfaces.size() - kShown);
-        if (!a.output.empty()) std::printf("results    %s\n", a.output.c_str());
-        if (!a.vtu.empty()) std::printf("vtu        %s\n", a.vtu.c_str());
-        if (!a.report.empty()) std::printf("report     %s\n", a.report.c_str());
-    }
+    if (!a.quiet) printSummary(a, scene, factors, s, surfaces);
     return 0;
 }
 

@@ -190,6 +190,64 @@ std::vector<double> iterative(const System& s, const auto& rows, RadiositySoluti
     return {j.data(), j.data() + m};
 }
 
+// Patch i's flux and temperature from its irradiation h: the one given, and the other from it.
+void fluxAndTemperature(const RadiosityProblem& p, size_t i, double h, RadiositySolution& out) {
+    const SurfaceCondition& bc = p.conditions[i];
+    if (bc.temperatureGiven) {
+        out.temperature[i] = bc.temperature;
+        // ε(σT⁴ − H) rather than J − H: no cancellation where ε is small and J ≈ H.
+        out.flux[i] = bc.emissivity * (kStefanBoltzmann * std::pow(bc.temperature, 4) - h);
+        return;
+    }
+    out.flux[i] = bc.flux;
+    double emitted = h + bc.flux / bc.emissivity;  // σT⁴
+    // A flux that leaves exactly what a patch at 0 K would comes out a rounding below zero.
+    const double scale = std::abs(h) + std::abs(bc.flux / bc.emissivity);
+    if (emitted < 0.0 && emitted >= -1e-12 * scale) emitted = 0.0;
+    if (emitted < 0.0)
+        throw InputError(p.source, bc.line,
+                         "the flux " + number(bc.flux) + " W/m² of surface '" + p.surfaceNames[i] +
+                             "' asks for a negative T^4 at patch " + std::to_string(i) +
+                             ": σT^4 = H + q/ε = " + number(emitted) + " W/m² with the irradiation H = " + number(h) +
+                             " W/m² it receives (a surface at 0 K loses only εH)");
+    out.temperature[i] = std::pow(emitted / kStefanBoltzmann, 0.25);
+}
+
+// Everything but the solver's own fields from J: per patch H, q, T; the residual, row sums, energy.
+template <class Rows>
+void fillSolution(const Rows& rows, const RadiosityProblem& p, const System& s, const std::vector<double>& j,
+                  RadiositySolution& out) {
+    const size_t n = rows.size(), m = s.patchOf.size();
+    const double ambient = kStefanBoltzmann * std::pow(p.ambientTemperature, 4);
+    out.radiosity.assign(n, kNaN), out.irradiation.assign(n, kNaN), out.flux.assign(n, kNaN);
+    out.temperature.assign(n, kNaN);
+    out.minRowSum = std::numeric_limits<double>::infinity();
+    out.maxRowSum = -out.minRowSum;
+    double maxResidual = 0.0, maxB = 0.0;
+    for (size_t k = 0; k < m; ++k) {
+        const size_t i = s.patchOf[k];
+        double received = 0.0;
+        rows.forEach(i, [&](size_t col, double v) {
+            if (s.unknownOf[col] != kNone) received += v * j[s.unknownOf[col]];
+        });
+        maxResidual = std::max(maxResidual, std::abs(s.b[k] - (j[k] - s.c[k] * received)));
+        maxB = std::max(maxB, std::abs(s.b[k]));
+        const double h = received + s.opening[k] * ambient;
+        out.radiosity[i] = j[k];
+        out.irradiation[i] = h;
+        fluxAndTemperature(p, i, h, out);
+        out.minRowSum = std::min(out.minRowSum, s.rowSum[k]);
+        out.maxRowSum = std::max(out.maxRowSum, s.rowSum[k]);
+        const double a = p.areas[i];
+        out.opening += a * s.opening[k];
+        out.energy.leaving += a * j[k];
+        out.energy.net += a * out.flux[i];
+        out.energy.toSurroundings += a * s.opening[k] * (j[k] - ambient);
+    }
+    out.energy.imbalance = out.energy.net - out.energy.toSurroundings;
+    out.residual = maxB > 0.0 ? maxResidual / maxB : maxResidual;
+}
+
 template <class Rows>
 RadiositySolution solve(const Rows& rows, const RadiosityProblem& p, LinearSolver solver) {
     const size_t n = rows.size();
@@ -212,53 +270,7 @@ RadiositySolution solve(const Rows& rows, const RadiosityProblem& p, LinearSolve
     } else {
         j = iterative(s, rows, out);
     }
-
-    const double ambient = kStefanBoltzmann * std::pow(p.ambientTemperature, 4);
-    out.radiosity.assign(n, kNaN), out.irradiation.assign(n, kNaN), out.flux.assign(n, kNaN);
-    out.temperature.assign(n, kNaN);
-    out.minRowSum = std::numeric_limits<double>::infinity();
-    out.maxRowSum = -out.minRowSum;
-    double maxResidual = 0.0, maxB = 0.0;
-    for (size_t k = 0; k < m; ++k) {
-        const size_t i = s.patchOf[k];
-        double received = 0.0;
-        rows.forEach(i, [&](size_t col, double v) {
-            if (s.unknownOf[col] != kNone) received += v * j[s.unknownOf[col]];
-        });
-        maxResidual = std::max(maxResidual, std::abs(s.b[k] - (j[k] - s.c[k] * received)));
-        maxB = std::max(maxB, std::abs(s.b[k]));
-        const SurfaceCondition& bc = p.conditions[i];
-        const double h = received + s.opening[k] * ambient;
-        out.radiosity[i] = j[k];
-        out.irradiation[i] = h;
-        if (bc.temperatureGiven) {
-            out.temperature[i] = bc.temperature;
-            // ε(σT⁴ − H) rather than J − H: no cancellation where ε is small and J ≈ H.
-            out.flux[i] = bc.emissivity * (kStefanBoltzmann * std::pow(bc.temperature, 4) - h);
-        } else {
-            out.flux[i] = bc.flux;
-            double emitted = h + bc.flux / bc.emissivity;  // σT⁴
-            // A flux that leaves exactly what a patch at 0 K would comes out a rounding below zero.
-            const double scale = std::abs(h) + std::abs(bc.flux / bc.emissivity);
-            if (emitted < 0.0 && emitted >= -1e-12 * scale) emitted = 0.0;
-            if (emitted < 0.0)
-                throw InputError(p.source, bc.line,
-                                 "the flux " + number(bc.flux) + " W/m² of surface '" + p.surfaceNames[i] +
-                                     "' asks for a negative T^4 at patch " + std::to_string(i) + ": σT^4 = H + q/ε = " +
-                                     number(emitted) + " W/m² with the irradiation H = " + number(h) +
-                                     " W/m² it receives (a surface at 0 K loses only εH)");
-            out.temperature[i] = std::pow(emitted / kStefanBoltzmann, 0.25);
-        }
-        out.minRowSum = std::min(out.minRowSum, s.rowSum[k]);
-        out.maxRowSum = std::max(out.maxRowSum, s.rowSum[k]);
-        const double a = p.areas[i];
-        out.opening += a * s.opening[k];
-        out.energy.leaving += a * j[k];
-        out.energy.net += a * out.flux[i];
-        out.energy.toSurroundings += a * s.opening[k] * (j[k] - ambient);
-    }
-    out.energy.imbalance = out.energy.net - out.energy.toSurroundings;
-    out.residual = maxB > 0.0 ? maxResidual / maxB : maxResidual;
+    fillSolution(rows, p, s, j, out);
     if (out.maxRowSum > 1.0 + kRowExcess)
         out.warnings.push_back("rows of F sum to up to " + number(out.maxRowSum) +
                                ", more than 1: those patches send out more than leaves them, so the energy does not "
