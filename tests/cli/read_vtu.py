@@ -1,8 +1,9 @@
-"""Reads a .vtu with VTK's own reader (python3-vtk9) and prints what it holds as JSON, for the tests in
-tests/cli/vtu_cli_test.cpp: the cell count, the cell types, every cell's points, the cell data and the
-field data. Floats go out by repr (shortest round-trip digits), NaN as null.
+"""Reads .vtu files with VTK's own reader (python3-vtk9) and prints what they hold as JSON, for the tests
+in tests/cli/vtu_cli_test.cpp: per file its cell count, cell types, every cell's points, the cell data
+and the field data. Floats go out by repr (shortest round-trip digits), NaN as null. One process for
+several files: importing vtk takes most of a run.
 
-    /usr/bin/python3 tests/cli/read_vtu.py FILE.vtu
+    /usr/bin/python3 tests/cli/read_vtu.py FILE.vtu...     # {"FILE.vtu": {...}, ...}
 """
 import json
 import math
@@ -24,7 +25,7 @@ def values(array):
     return [plain(array.GetComponent(t, k)) for t in range(n) for k in range(c)]
 
 
-def main(path):
+def read(path):
     reader = vtk.vtkXMLUnstructuredGridReader()
     reader.SetFileName(path)
     reader.Update()
@@ -46,8 +47,8 @@ def main(path):
         "field_data": {field_data.GetArrayName(k): values(field_data.GetAbstractArray(k))
                        for k in range(field_data.GetNumberOfArrays())},
     }
-    print(json.dumps(out))
+    return out
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    print(json.dumps({path: read(path) for path in sys.argv[1:]}))

@@ -32,11 +32,13 @@ protected:
     void TearDown() override { std::filesystem::remove_all(dir_); }
     std::string path(const std::string& name) const { return dir_ + "/" + name; }
 
-    // What VTK reads from `file`, or null (the test is then skipped) without python3-vtk9.
-    nlohmann::json readWithVtk(const std::string& file) {
+    // What VTK reads from each file ({path: contents}, one python for all: importing vtk is most of a
+    // run), or null (the test is then skipped) without python3-vtk9.
+    nlohmann::json readWithVtk(const std::vector<std::string>& files) {
         if (!std::filesystem::exists("/usr/bin/python3")) return nullptr;
-        const auto r =
-            test::runCommand("/usr/bin/python3 " + std::string(FF_SOURCE_DIR) + "/tests/cli/read_vtu.py " + file);
+        std::string command = "/usr/bin/python3 " + std::string(FF_SOURCE_DIR) + "/tests/cli/read_vtu.py";
+        for (const std::string& f : files) command += " " + f;
+        const auto r = test::runCommand(command);
         if (r.exitCode != 0 && r.err.find("No module named") != std::string::npos) return nullptr;
         EXPECT_EQ(r.exitCode, 0) << r.err;
         EXPECT_EQ(r.err.find("ERROR"), std::string::npos) << r.err;  // VTK reports parse errors on stderr
@@ -56,15 +58,20 @@ TEST_F(Vtu, ComputeWritesTheSceneAreasRowSumsAndARowThatVtkReads) {
     const Scene scene = makeBuiltinScene(spec);
     const std::vector<double> areas = separatedAreas(scene);
     const size_t k = 7;
+    std::vector<std::string> files;
     for (const std::string format : {"binary", "ascii"}) {
+        files.push_back(path("S_" + format + ".vtu"));
         const auto r = ff("compute '" + spec + "' --method exact --quiet --output " + path("F.csv") + " --vtu " +
-                          path("S.vtu") + " --vtu-row 7 --vtu-format " + format);
+                          files.back() + " --vtu-row 7 --vtu-format " + format);
         ASSERT_EQ(r.exitCode, 0) << r.err;
-        const nlohmann::json v = readWithVtk(path("S.vtu"));
-        if (v.is_null()) GTEST_SKIP() << "no python3-vtk9 (scripts/setup.sh installs it)";
-        const Matrix f = readMatrix(path("F.csv"));
+    }
+    const nlohmann::json read = readWithVtk(files);
+    if (read.is_null()) GTEST_SKIP() << "no python3-vtk9 (scripts/setup.sh installs it)";
+    const Matrix f = readMatrix(path("F.csv"));
+    for (const std::string& file : files) {
+        const nlohmann::json& v = read[file];
         const size_t n = scene.patches.size();
-        ASSERT_EQ(v["cells"], n) << format;
+        ASSERT_EQ(v["cells"], n) << file;
         const auto& cells = v["cell_data"];
         for (size_t i = 0; i < n; ++i) {
             EXPECT_EQ(v["types"][i], 7) << "VTK_POLYGON";
@@ -90,12 +97,17 @@ TEST_F(Vtu, SolveWritesRadiosityFluxTemperatureAndEmissivityThatVtkReads) {
     std::ofstream(path("bc.csv")) << "surface,emissivity,temperature,flux\nfloor,0.5,300,\nceiling,0.9,,200\n"
                                      "back,0.8,350,\nleft,0.2,300,\nright,1,,0\n\"short_block\",0.6,400,\n"
                                      "tall_block,0.3,,-5\n";
+    std::vector<std::string> files;
     for (const std::string format : {"binary", "ascii"}) {
+        files.push_back(path("R_" + format + ".vtu"));
         const auto r = ff("solve 'builtin:cornell?blocks=1&n=2' --method exact --quiet --boundary " + path("bc.csv") +
-                          " --output " + path("R.csv") + " --vtu " + path("R.vtu") + " --vtu-format " + format);
+                          " --output " + path("R.csv") + " --vtu " + files.back() + " --vtu-format " + format);
         ASSERT_EQ(r.exitCode, 0) << r.err;
-        const nlohmann::json v = readWithVtk(path("R.vtu"));
-        if (v.is_null()) GTEST_SKIP() << "no python3-vtk9 (scripts/setup.sh installs it)";
+    }
+    const nlohmann::json read = readWithVtk(files);
+    if (read.is_null()) GTEST_SKIP() << "no python3-vtk9 (scripts/setup.sh installs it)";
+    for (const std::string& file : files) {
+        const nlohmann::json& v = read[file];
         std::ifstream in(path("R.csv"));
         std::string line;
         std::getline(in, line);
