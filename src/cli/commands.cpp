@@ -69,31 +69,6 @@ int run(int argc, char** argv) {
     CLI::App* c = app.add_subcommand("compute", "Compute the N×N form-factor matrix of a scene");
     c->add_option("scene", compute.scene, "OBJ file or builtin:NAME[?k=v&...] (see `formfactor scenes`)")
         ->capture_default_str();
-    c->add_option("--method", compute.method,
-                  "exact: closed-form double contour integral (near pairs) / exact area rule (far pairs); "
-                  "contour: Gauss rule over patch i of the analytic point-to-polygon factor; "
-                  "quadrature: Gauss rules over both patches of the point-to-point kernel; "
-                  "hemicube / plane: item buffers rendered with headless OpenGL at receiving points (visibility "
-                  "included), reduced on the CPU; "
-                  "montecarlo: Malley's method, --rays cosine-distributed rays from each receiving point (Embree), "
-                  "with a standard error per entry; "
-                  "contour+visibility: exact factors times the visible fraction of K×K point pairs per patch, "
-                  "ray cast only for pairs some patch may block; "
-                  "adaptive: per pair the cheapest analytic rule whose error bound meets --tolerance, obstruction "
-                  "by exact shadow clipping (View3D-class); "
-                  "auto: per pair the cheapest method the study's error model expects to meet --tolerance "
-                  "(exact or contour where nothing can block, else hemicube, plane, montecarlo or "
-                  "contour+visibility); the report says what was chosen and why")
-        ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
-                               "contour+visibility", "adaptive", "auto"}))
-        ->capture_default_str();
-    c->add_option("--order", compute.order, "Gauss points per direction for contour and quadrature")
-        ->check(CLI::Range(1, 64))
-        ->capture_default_str();
-    c->add_option("--tolerance", compute.tolerance,
-                  "auto: the max error |F_ij - F_ij,true| asked of every entry (default 1e-3); adaptive: absolute "
-                  "bound on every entry's error (default 1e-4, 1e-13..0.1)")
-        ->check(CLI::PositiveNumber);
     c->add_option("--output", compute.output,
                   "Write the matrix: F.csv (17 digits), F.npy (dense), F.mtx (Matrix Market) or F.h5 (HDF5, "
                   "compressed sparse rows); .mtx and .h5 are streamed to disk row block by row block");
@@ -112,12 +87,6 @@ int run(int argc, char** argv) {
     c->add_option("--report", compute.report, "Write a JSON report (method, timings, row sums, reciprocity)");
     c->add_flag("--by-surface", compute.bySurface,
                 "Sum the matrix per surface label (OBJ o/g names): area-weighted rows, K×K output");
-    c->add_flag("--sparse", compute.sparse,
-                "--method adaptive: keep only the nonzeros (memory grows with the pairs that see each other, "
-                "not N²); best written as .mtx (the nonzeros), .csv and .npy are written row by row");
-    c->add_option("--threads", compute.threads, "Worker threads (0: all cores); results do not depend on it")
-        ->check(CLI::Range(0, 1024))
-        ->capture_default_str();
     c->add_option("--row-block", compute.rowBlock,
                   "Rows per block for the methods that compute rows block by block (hemicube, plane, montecarlo "
                   "on scenes without subsurfaces: memory for one block, not N²); 0: about 4 Mi entries per block")
@@ -127,12 +96,6 @@ int run(int argc, char** argv) {
                   "Compute rows A:B only (0-based, B excluded, A: or :B for an open end); the other rows are "
                   "written empty, so runs of parts of one scene add up to its matrix");
     c->add_flag("--quiet", compute.quiet, "No summary and no progress");
-    c->add_flag("--strict-planarity", compute.strictPlanarity,
-                "Refuse non-planar polygons (by default each is projected onto its best-fit plane, with a warning)");
-    c->add_option("--receivers", compute.receivers,
-                  "Receiving points of hemicube/plane/montecarlo: vertices (shared vertices render once), centroid, "
-                  "or gauss:K (K×K Gauss points per patch); rows are area-weighted")
-        ->capture_default_str();
     const auto addProjectionOptions = [](CLI::App* cmd, ProjectionArgs& pa) {
         cmd->add_option("--resolution", pa.resolution,
                         "N: hemicube top face N×N and four N×N/2 half sides, or the single plane N×N (even)")
@@ -152,7 +115,6 @@ int run(int argc, char** argv) {
             ->check(CLI::IsMember({"exact", "centre"}))
             ->capture_default_str();
     };
-    addProjectionOptions(c, compute.projection);
     c->add_option("--dump-item-buffers", compute.dumpDir,
                   "hemicube/plane: write the item buffers of the receivers chosen by --dump-receivers as OpenEXR to "
                   "DIR/receiver-NNNNNN.exr (DIR is created if missing; see `formfactor dump`)");
@@ -187,15 +149,104 @@ int run(int argc, char** argv) {
                             "contour+visibility: K, the K×K points per patch between which visibility is ray cast")
                 ->check(CLI::Range(1, 32))
                 ->capture_default_str();
-            cmd->add_option("--error-output", ra.errorOutput,
-                            "montecarlo, contour+visibility: write each entry's standard error (stated error) as a "
-                            "matrix in the format of --output (.csv, .mtx, .npy)");
-        } else {
-            cmd->add_option("--error-output", ra.errorOutput,
-                            "montecarlo: write each entry's standard error as one CSV line");
         }
     };
-    addRayOptions(c, compute.rays, true);
+    // The options that build a method (methods/method_factory.h: MethodSpec), shared by compute and solve.
+    const auto addMethodOptions = [&](CLI::App* cmd, ComputeArgs& m) {
+        cmd->add_option("--method", m.method,
+                        "exact: closed-form double contour integral (near pairs) / exact area rule (far pairs); "
+                        "contour: Gauss rule over patch i of the analytic point-to-polygon factor; "
+                        "quadrature: Gauss rules over both patches of the point-to-point kernel; "
+                        "hemicube / plane: item buffers rendered with headless OpenGL at receiving points (visibility "
+                        "included), reduced on the CPU; "
+                        "montecarlo: Malley's method, --rays cosine-distributed rays from each receiving point (Embree), "
+                        "with a standard error per entry; "
+                        "contour+visibility: exact factors times the visible fraction of K×K point pairs per patch, "
+                        "ray cast only for pairs some patch may block; "
+                        "adaptive: per pair the cheapest analytic rule whose error bound meets --tolerance, obstruction "
+                        "by exact shadow clipping (View3D-class); "
+                        "auto: per pair the cheapest method the study's error model expects to meet --tolerance "
+                        "(exact or contour where nothing can block, else hemicube, plane, montecarlo or "
+                        "contour+visibility); the report says what was chosen and why")
+            ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
+                                   "contour+visibility", "adaptive", "auto"}))
+            ->capture_default_str();
+        cmd->add_option("--order", m.order, "Gauss points per direction for contour and quadrature")
+            ->check(CLI::Range(1, 64))
+            ->capture_default_str();
+        cmd->add_option("--tolerance", m.tolerance,
+                        "auto: the max error |F_ij - F_ij,true| asked of every entry (default 1e-3); adaptive: absolute "
+                        "bound on every entry's error (default 1e-4, 1e-13..0.1)")
+            ->check(CLI::PositiveNumber);
+        cmd->add_flag("--sparse", m.sparse,
+                      "--method adaptive: keep only the nonzeros (memory grows with the pairs that see each other, "
+                      "not N²); best written as .mtx (the nonzeros), .csv and .npy are written row by row");
+        cmd->add_option("--threads", m.threads, "Worker threads (0: all cores); results do not depend on it")
+            ->check(CLI::Range(0, 1024))
+            ->capture_default_str();
+        cmd->add_flag("--strict-planarity", m.strictPlanarity,
+                      "Refuse non-planar polygons (by default each is projected onto its best-fit plane, with a warning)");
+        cmd->add_option("--receivers", m.receivers,
+                        "Receiving points of hemicube/plane/montecarlo: vertices (shared vertices render once), centroid, "
+                        "or gauss:K (K×K Gauss points per patch); rows are area-weighted")
+            ->capture_default_str();
+        addProjectionOptions(cmd, m.projection);
+        addRayOptions(cmd, m.rays, true);
+    };
+    addMethodOptions(c, compute);
+    c->add_option("--error-output", compute.rays.errorOutput,
+                  "montecarlo, contour+visibility: write each entry's standard error (stated error) as a "
+                  "matrix in the format of --output (.csv, .mtx, .npy)");
+    const auto addVtuFormat = [](CLI::App* cmd, std::string& format) {
+        cmd->add_option("--vtu-format", format,
+                        "Encoding of the .vtu arrays: binary (base64 inline, exact) or ascii (17 significant digits)")
+            ->check(CLI::IsMember({"binary", "ascii"}))
+            ->capture_default_str();
+    };
+    c->add_option("--vtu", compute.vtu,
+                  "Write the scene as a VTK XML UnstructuredGrid for ParaView: one polygon per patch with cell "
+                  "fields patch, surface (index; field data surface_names), area, row_sum and, with --vtu-row K, "
+                  "F_row_K (F[K][j] on each patch j)");
+    c->add_option("--vtu-row", compute.vtuRow, "The patch K whose row of F the .vtu holds as the field F_row_K");
+    addVtuFormat(c, compute.vtuFormat);
+
+    SolveArgs solve;
+    CLI::App* so = app.add_subcommand(
+        "solve", "Solve the gray diffuse radiosity system per patch: per surface an emissivity and a temperature or a "
+                 "net flux (--boundary BC.csv), per patch the radiosity J, the net flux q and the temperature T "
+                 "(--output R.csv); rows of F that sum below 1 see surroundings at --ambient");
+    so->add_option("scene", solve.factors.scene, "OBJ file or builtin:NAME[?k=v&...] (see `formfactor scenes`)")
+        ->capture_default_str();
+    addMethodOptions(so, solve.factors);
+    CLI::Option* solveMethod = so->get_option("--method");
+    solveMethod->description(solveMethod->get_description() +
+                             ". Without --method, solve takes exact factors: exact where no patch can hide another, "
+                             "else adaptive at --tolerance 1e-10");
+    so->add_option("--matrix", solve.matrix,
+                   "F.h5 written by `formfactor compute SCENE --output F.h5` (the same scene: its hash and patch "
+                   "count are checked) instead of computing the factors");
+    so->add_option("--boundary", solve.boundary,
+                   "BC.csv: header surface,emissivity,temperature or surface,emissivity,flux (or both, one filled per "
+                   "row); one row per surface label, temperatures in K, fluxes in W/m² leaving positive")
+        ->required();
+    so->add_option("--output", solve.output,
+                   "R.csv: patch,surface,area,emissivity,temperature,radiosity,flux per patch (K, W/m², 17 digits)");
+    so->add_option("--report", solve.report,
+                   "Write a JSON report (factors, solver, residual, energy balance, power per surface)");
+    so->add_option("--vtu", solve.vtu,
+                   "Write the scene as a VTK XML UnstructuredGrid for ParaView with cell fields patch, surface, area, "
+                   "emissivity, temperature, radiosity, flux, irradiation");
+    addVtuFormat(so, solve.vtuFormat);
+    so->add_option("--ambient", solve.ambient,
+                   "Temperature (K) of the surroundings that each row's missing part 1 - sum_j F_ij sees (open "
+                   "scenes); 0 K: what leaves the scene is lost")
+        ->capture_default_str();
+    so->add_option("--solver", solve.solver,
+                   "auto (dense LU up to 4096 patches, BiCGSTAB beyond), lu, or bicgstab (on the nonzeros; SparseLU "
+                   "if it stalls)")
+        ->check(CLI::IsMember({"auto", "lu", "bicgstab"}))
+        ->capture_default_str();
+    so->add_flag("--quiet", solve.quiet, "No summary and no progress");
 
     PointArgs point;
     CLI::App* p = app.add_subcommand("point", "Form factors from a differential area to every patch (one CSV line)");
@@ -213,6 +264,7 @@ int run(int argc, char** argv) {
         ->capture_default_str();
     addProjectionOptions(p, point.projection);
     addRayOptions(p, point.rays, false);
+    p->add_option("--error-output", point.rays.errorOutput, "montecarlo: write each entry's standard error as one CSV line");
 
     DumpArgs dump;
     CLI::App* d = app.add_subcommand(
@@ -280,10 +332,10 @@ int run(int argc, char** argv) {
         const std::string command = argv[1];
         if (command != "compute" && command != "point" && command != "dump" && command != "reduce" &&
             command != "study" && command != "scenes" && command != "convert" &&
-            command != "view3d") {
+            command != "view3d" && command != "solve") {
             std::fprintf(stderr,
-                         "formfactor: error: unknown command '%s' (expected compute, point, dump, reduce, study, scenes, "
-                         "convert or view3d; see --help)\n",
+                         "formfactor: error: unknown command '%s' (expected compute, solve, point, dump, reduce, study, "
+                         "scenes, convert or view3d; see --help)\n",
                          command.c_str());
             return 2;
         }
@@ -305,6 +357,16 @@ int run(int argc, char** argv) {
             compute.toleranceGiven = c->get_option("--tolerance")->count() > 0;
             compute.receiversGiven = c->get_option("--receivers")->count() > 0;
             return runCompute(compute);
+        }
+        if (so->parsed()) {
+            solve.methodGiven = so->get_option("--method")->count() > 0;
+            solve.factors.toleranceGiven = so->get_option("--tolerance")->count() > 0;
+            solve.factors.receiversGiven = so->get_option("--receivers")->count() > 0;
+            for (const char* name : {"--method", "--order", "--tolerance", "--receivers", "--resolution", "--backend",
+                                     "--plane-extent", "--delta", "--rays", "--seed", "--sampling",
+                                     "--visibility-samples", "--sparse", "--threads"})
+                if (so->get_option(name)->count() > 0) solve.methodOptionsGiven.push_back(name);
+            return runSolve(solve);
         }
         if (p->parsed()) return runPoint(point);
         if (d->parsed()) return runDump(dump);
