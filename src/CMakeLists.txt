@@ -175,15 +175,35 @@ ff_add_layer(study study ff::methods ff::io)
 target_compile_definitions(ff_study PRIVATE FF_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(formfactor ${FF_CLI_SOURCES})
-target_link_libraries(formfactor PRIVATE ff::study ff::view3d ff::solve ff::io CLI11::CLI11 ff_warnings)
+# The full CLI, every built layer: a module (libformfactor_full.so) that the executable loads with
+# dlopen for the commands that need Embree, OpenEXR, HDF5, MPI or the study (cli/main.cpp).
+add_library(formfactor_full MODULE ${FF_CLI_SOURCES})
+target_compile_definitions(formfactor_full PRIVATE FF_FULL_MODULE=1)
+target_link_libraries(formfactor_full PRIVATE ff::study ff::view3d ff::solve ff::io CLI11::CLI11 ff_warnings)
 if(FF_WITH_EXR)
-  target_link_libraries(formfactor PRIVATE ff::exr)
+  target_link_libraries(formfactor_full PRIVATE ff::exr)
 endif()
 if(FF_WITH_HDF5)
-  target_link_libraries(formfactor PRIVATE ff::h5)
+  target_link_libraries(formfactor_full PRIVATE ff::h5)
 endif()
 if(FF_WITH_MPI)
-  target_link_libraries(formfactor PRIVATE ff::mpi)
+  target_link_libraries(formfactor_full PRIVATE ff::mpi)
 endif()
-add_dependencies(formfactor ff_layer_check)
+add_dependencies(formfactor_full ff_layer_check)
+
+# The executable: the light build (FF_LIGHT_BUILD), the layers whose libraries load in no time (GL
+# is opened at run time), so a small run starts in a few milliseconds; the methods layer without the
+# ray methods and auto.
+file(GLOB FF_METHODS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/methods/*.cpp)
+set(FF_LIGHT_METHOD_LAYERS ff::analytic)
+if(FF_WITH_GL)
+  list(APPEND FF_LIGHT_METHOD_LAYERS ff::raster_gl)
+endif()
+add_library(ff_methods_light STATIC ${FF_METHODS_SOURCES})
+target_compile_definitions(ff_methods_light PUBLIC FF_LIGHT_BUILD=1)
+target_link_libraries(ff_methods_light PUBLIC ${FF_LIGHT_METHOD_LAYERS} PRIVATE ff_warnings)
+add_dependencies(ff_methods_light ff_layer_check)
+add_executable(formfactor ${FF_CLI_SOURCES})
+target_link_libraries(formfactor PRIVATE ff_methods_light ff::view3d ff::solve ff::io CLI11::CLI11 ${CMAKE_DL_LIBS}
+                                         ff_warnings)
+add_dependencies(formfactor ff_layer_check formfactor_full)

@@ -103,6 +103,9 @@ void noGl(const std::string& method) {
 }
 
 void noExr(const std::string& what) {
+#ifdef FF_LIGHT_BUILD
+    throw NeedsFullBuild{"OpenEXR"};
+#endif
     throw InputError(what, 0, "this formfactor was built without OpenEXR, so item-buffer dumps are not available "
                               "(install libopenexr-dev: scripts/setup.sh)");
 }
@@ -119,6 +122,9 @@ PointReceiver parsePointReceiver(const std::string& at, const std::string& norma
 
 
 void noEmbree(const std::string& method) {
+#ifdef FF_LIGHT_BUILD
+    throw NeedsFullBuild{"Embree"};
+#endif
     throw InputError("--method", 0, "this formfactor was built without Embree, so --method " + method +
                                         " is not available (install libembree-dev: scripts/setup.sh)");
 }

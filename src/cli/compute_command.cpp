@@ -172,6 +172,9 @@ int runCompute(const ComputeArgs& args) {
     const MatrixFormat namedFormat = named ? matrixFormatFromName(a.outputFormat, "--output-format") : MatrixFormat::Csv;
     // .mtx and .h5 are streamed to disk (io/stream_writer.h), except per surface (a K×K matrix).
     const bool hdf5 = endsWith(a.output, ".h5") && !named;
+#ifdef FF_LIGHT_BUILD
+    if (hdf5) throw NeedsFullBuild{"HDF5"};
+#endif
 #ifndef FF_WITH_HDF5
     if (hdf5)
         throw InputError(a.output, 0, "this formfactor was built without HDF5, so .h5 output is not available "

@@ -1,11 +1,27 @@
+// formfactor's entry points. The executable is the light build (FF_LIGHT_BUILD: no Embree, OpenEXR,
+// HDF5, MPI or study, whose shared libraries take ~30 ms to load and relocate on every start); a
+// command that needs one of them goes on, with the same arguments, in the full CLI, a module next to
+// the executable (libformfactor_full.so, FF_FULL_MODULE) loaded with dlopen. Commands whose flags
+// show they need the full build go there at once; any other that finds it needs it (NeedsFullBuild,
+// core/error.h) before doing anything is handed over then.
+#include <dlfcn.h>
 #include <malloc.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
 
 #include "cli/commands.h"
+#include "core/error.h"
 #ifdef FF_WITH_MPI
 #include "mpi/mpi_rows.h"
 #endif
 
-int main(int argc, char** argv) {
+namespace {
+
+void tuneMalloc() {
 #ifdef __GLIBC__
     // llvmpipe churns large bin allocations per frame; without these glibc maps and trims them every
     // time (measured: up to 3.4x slower item buffers for 100k-triangle scenes under Mesa llvmpipe).
@@ -13,6 +29,14 @@ int main(int argc, char** argv) {
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     mallopt(M_TOP_PAD, 64 << 20);
 #endif
+}
+
+}  // namespace
+
+#ifdef FF_FULL_MODULE
+
+extern "C" __attribute__((visibility("default"))) int ff_full_main(int argc, char** argv) {
+    tuneMalloc();
 #ifdef FF_WITH_MPI
     // Under mpirun with several ranks (else MPI is not touched); a rank that fails ends them all.
     ff::MpiSession mpi(&argc, &argv);
@@ -23,3 +47,82 @@ int main(int argc, char** argv) {
     return ff::cli::run(argc, argv);
 #endif
 }
+
+#else
+
+namespace {
+
+bool endsWith(const std::string& s, const char* suffix) {
+    const size_t n = std::strlen(suffix);
+    return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
+}
+
+// Whether the light build can run this command line: a command it has, no help or version text (they
+// list the full build's layers), no .h5 or .exr file, no method of the full build, not under mpirun.
+bool fitsLight(int argc, char** argv) {
+    for (const char* size : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+        const char* v = std::getenv(size);
+        if (v && std::atoi(v) > 1) return false;
+    }
+    if (argc < 2) return false;
+    static const char* const commands[] = {"compute", "point", "view3d", "convert", "scenes", "solve"};
+    bool known = false;
+    for (const char* c : commands) known = known || std::strcmp(argv[1], c) == 0;
+    if (!known) return false;
+    for (int k = 2; k < argc; ++k) {
+        const std::string arg = argv[k];
+        if (arg == "--help" || arg == "-h" || arg == "--version" || arg.rfind("--dump-item-buffers", 0) == 0)
+            return false;
+        if (endsWith(arg, ".h5") || endsWith(arg, ".exr")) return false;
+        std::string method;
+        if (arg == "--method" && k + 1 < argc) method = argv[k + 1];
+        if (arg.rfind("--method=", 0) == 0) method = arg.substr(9);
+        if (method == "montecarlo" || method == "contour+visibility" || method == "auto") return false;
+    }
+    return true;
+}
+
+// The full CLI module beside this executable (FF_FULL_CLI names another).
+int runFull(int argc, char** argv) {
+    std::string path;
+    if (const char* override = std::getenv("FF_FULL_CLI")) {
+        path = override;
+    } else {
+        char self[4096];
+        const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+        if (n > 0) {
+            self[n] = '\0';
+            path = self;
+            path = path.substr(0, path.rfind('/') + 1);
+        }
+        path += "libformfactor_full.so";
+    }
+    void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!module) {
+        std::fprintf(stderr, "error: this command needs formfactor's full build (%s), which could not be loaded: %s\n",
+                     path.c_str(), dlerror());
+        return 2;
+    }
+    using Main = int (*)(int, char**);
+    const auto full = reinterpret_cast<Main>(dlsym(module, "ff_full_main"));
+    if (!full) {
+        std::fprintf(stderr, "error: %s has no ff_full_main\n", path.c_str());
+        return 2;
+    }
+    // Left loaded: its libraries' threads and exit handlers outlive this call.
+    return full(argc, argv);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    tuneMalloc();
+    if (!fitsLight(argc, argv)) return runFull(argc, argv);
+    try {
+        return ff::cli::run(argc, argv);
+    } catch (const ff::NeedsFullBuild&) {
+        return runFull(argc, argv);
+    }
+}
+
+#endif

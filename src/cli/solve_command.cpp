@@ -198,6 +198,9 @@ void checkOptions(const SolveArgs& a) {
         throw InputError(a.matrix, 0,
                          "--matrix reads the .h5 of `formfactor compute --output F.h5`, the one "
                          "matrix file that records the scene it belongs to");
+#ifdef FF_LIGHT_BUILD
+    throw NeedsFullBuild{"HDF5"};
+#endif
 #ifndef FF_WITH_HDF5
     throw InputError(a.matrix, 0,
                      "this formfactor was built without HDF5, so --matrix F.h5 is not available "

@@ -1,10 +1,17 @@
 // study: the accuracy study (study/study.h) and its summary.
 #include "cli/commands.h"
 
+#ifdef FF_LIGHT_BUILD
+#include "core/error.h"
+#else
 #include "study/study.h"
+#endif
 
 namespace ff::cli {
 
+#ifdef FF_LIGHT_BUILD
+int runStudyCommand(const StudyArgs&) { throw NeedsFullBuild{"the study runs every method"}; }
+#else
 int runStudyCommand(const StudyArgs& a) {
     StudyOptions o;
     o.suite = a.suite;
@@ -33,5 +40,7 @@ int runStudyCommand(const StudyArgs& a) {
     if (!r.plotNote.empty()) std::printf("plots: %s\n", r.plotNote.c_str());
     return 0;
 }
+
+#endif
 
 }  // namespace ff::cli

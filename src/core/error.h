@@ -9,6 +9,13 @@
 
 namespace ff {
 
+// Thrown by the light formfactor executable (src/CMakeLists.txt: FF_LIGHT_BUILD) where a run needs
+// a layer it leaves out (Embree, OpenEXR, HDF5, MPI, the study): its main() then hands the same
+// command to the full CLI module. Not a std::exception, so no handler on the way reports it.
+struct NeedsFullBuild {
+    const char* what;
+};
+
 class InputError : public std::runtime_error {
 public:
     // line <= 0 means "no line" (a command-line value, a whole file).

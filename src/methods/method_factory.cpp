@@ -3,7 +3,9 @@
 #include <algorithm>
 
 #include "analytic/pair_methods.h"
+#ifndef FF_LIGHT_BUILD
 #include "auto/auto_method.h"
+#endif
 #include "core/error.h"
 #ifdef FF_WITH_GL
 #include "raster/gl/projection_method.h"
@@ -23,6 +25,11 @@ const std::vector<std::string>& allMethods() {
 }
 
 [[maybe_unused]] [[noreturn]] void notBuilt(const std::string& method, const std::string& what) {
+#ifdef FF_LIGHT_BUILD
+    static_cast<void>(method);
+    static_cast<void>(what);
+    throw NeedsFullBuild{"a method of the full build"};
+#endif
     throw InputError::ofParameter("method", "this formfactor was built without " + what + ", so the method " +
                                                 method + " is not available (scripts/setup.sh installs it)");
 }
@@ -73,6 +80,9 @@ std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& s) {
         return std::make_unique<AdaptiveMethod>(std::move(o));
     }
     if (m == "auto") {
+#ifdef FF_LIGHT_BUILD
+        throw NeedsFullBuild{"auto plans over every method of the full build"};
+#else
         AutoOptions o;
         o.tolerance = s.tolerance > 0.0 ? s.tolerance : 1e-3;
         o.threads = s.threads;
@@ -81,6 +91,7 @@ std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& s) {
         if (s.receiversGiven) o.receivers = s.receivers;
         o.progress = s.progress;
         return std::make_unique<AutoMatrixMethod>(std::move(o));
+#endif
     }
     if (isProjectionMethod(m)) {
 #ifdef FF_WITH_GL
