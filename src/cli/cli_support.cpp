@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/coincidence.h"
+#include "methods/point_row.h"
 
 namespace ff::cli {
 
@@ -32,46 +33,9 @@ Vec3 parseVector(const std::string& text, const std::string& option) {
     return {v[0], v[1], v[2]};
 }
 
-
-nlohmann::json sceneJson(const Scene& scene) {
-    double area = 0.0;
-    for (const Patch& p : scene.patches) area += p.area;
-    return {{"source", scene.source},
-            {"patches", scene.patches.size()},
-            {"surfaces", scene.surfaces},
-            {"origin", {scene.origin.x, scene.origin.y, scene.origin.z}},
-            {"total_area", area}};
-}
-
-// A library error about a value names its meaning; the message names the flag that set it.
-std::string withFlag(const InputError& e) {
-    static const std::pair<const char*, const char*> kFlags[] = {
-        {"tolerance", "--tolerance"},       {"resolution", "--resolution"},   {"plane half-width", "--plane-extent"},
-        {"GL backend", "--backend"},        {"receiver rule", "--receivers"}, {"dump directory", "--dump-item-buffers"},
-        {"suite", "--suite"},               {"output directory", "--output"}, {"method", "--method"}};
-    if (e.parameter().empty()) return e.what();
-    for (const auto& [meaning, flag] : kFlags)
-        if (e.parameter() == meaning) return std::string(flag) + ": " + e.message();
-    return e.what();
-}
-
 // What the reader changed or dropped, and what coincident geometry it found, on stderr.
 void printReaderWarnings(const Scene& scene) {
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-}
-
-// What core/coincidence.h found and did, for the report.
-nlohmann::json coincidenceJson(const Scene& scene) {
-    const CoincidenceSummary& c = scene.coincidence;
-    return {{"twin_pairs", c.twinPairs},
-            {"subsurfaces", c.subsurfaces},
-            {"explicit_bases", c.explicitBases},
-            {"duplicates", c.duplicates},
-            {"partial_overlaps", c.partialOverlaps},
-            {"meaning",
-             "twins (coplanar, facing opposite ways, overlapping) are one opaque sheet, each face exchanging with its "
-             "own side; a subsurface (coplanar, same facing, inside its base) replaces its base where they overlap: "
-             "the base's row and column are its net part's, and its area the net area"}};
 }
 
 std::string coincidenceLine(const Scene& scene) {
@@ -82,17 +46,23 @@ std::string coincidenceLine(const Scene& scene) {
     return s;
 }
 
-
+MethodSpec methodSpec(const std::string& method, const ProjectionArgs& projection, const RayArgs& rays) {
+    MethodSpec s;
+    s.method = method;
+    s.resolution = projection.resolution;
+    s.backend = projection.backend;
+    s.planeExtent = projection.planeExtent;
+    s.delta = projection.delta;
+    s.rays = rays.rays;
+    s.seed = rays.seed;
+    s.sampling = rays.sampling;
+    s.visibilitySamples = rays.visibilitySamples;
+    return s;
+}
 
 #ifdef FF_WITH_GL
 ProjectionOptions projectionOptions(const std::string& method, const ProjectionArgs& a) {
-    ProjectionOptions o;
-    o.method = method == "plane" ? ProjectionMethod::Plane : ProjectionMethod::Hemicube;
-    o.resolution = a.resolution;
-    o.planeHalfWidth = a.planeExtent;
-    o.rule = a.delta == "exact" ? DeltaRule::Exact : DeltaRule::CentrePoint;
-    o.backend = parseGlBackend(a.backend);
-    return o;
+    return ff::projectionOptions(methodSpec(method, a, RayArgs{}));
 }
 #endif
 
@@ -106,32 +76,15 @@ void noExr(const std::string& what) {
                               "(install libopenexr-dev: scripts/setup.sh)");
 }
 
-
 PointReceiver parsePointReceiver(const std::string& at, const std::string& normal) {
-    PointReceiver r{parseVector(at, "--at"), parseVector(normal, "--normal")};
-    const double len = length(r.normal);
-    if (!(len > 0.0)) throw InputError("--normal", 0, "the normal must not be the zero vector");
-    r.normal /= len;
-    return r;
+    const Vec3 point = parseVector(at, "--at");
+    return {point, unitNormal(parseVector(normal, "--normal"))};
 }
-
-
 
 void noEmbree(const std::string& method) {
     throw InputError("--method", 0, "this formfactor was built without Embree, so --method " + method +
                                         " is not available (install libembree-dev: scripts/setup.sh)");
 }
-
-#ifdef FF_WITH_EMBREE
-MalleyOptions malleyOptions(const RayArgs& a) {
-    MalleyOptions o;
-    o.rays = a.rays;
-    o.seed = a.seed;
-    o.stratification = a.sampling == "independent" ? Stratification::Independent : Stratification::Jittered;
-    return o;
-}
-
-#endif
 
 // --error-output: only the ray-cast methods state an error per entry; the path is checked before the work.
 void checkErrorOutput(const std::string& method, const RayArgs& a) {

@@ -16,9 +16,6 @@
 #ifdef FF_WITH_GL
 #include "raster/gl/hemicube_estimator.h"
 #endif
-#ifdef FF_WITH_EMBREE
-#include "rays/malley.h"
-#endif
 
 namespace ff::cli {
 
@@ -62,14 +59,9 @@ private:
     size_t lastDone_ = 0, lastTotal_ = 0;
 };
 
-// The report's "scene" object.
-nlohmann::json sceneJson(const Scene& scene);
-// A library error about a value names its meaning; the message names the flag that set it.
-std::string withFlag(const InputError& e);
 // What the reader changed or dropped, and what coincident geometry it found, on stderr.
 void printReaderWarnings(const Scene& scene);
-// What core/coincidence.h found and did: the report's object and the summary's line.
-nlohmann::json coincidenceJson(const Scene& scene);
+// What core/coincidence.h found and did: the summary's line (the report's object: methods/run_report.h).
 std::string coincidenceLine(const Scene& scene);
 
 // Options of the item-buffer methods, shared by compute, point and dump.
@@ -89,11 +81,10 @@ struct RayArgs {
     std::string errorOutput;
 };
 
+// The options as a MethodSpec (methods/method_factory.h) of `method`.
+MethodSpec methodSpec(const std::string& method, const ProjectionArgs& projection, const RayArgs& rays);
 #ifdef FF_WITH_GL
 ProjectionOptions projectionOptions(const std::string& method, const ProjectionArgs& a);
-#endif
-#ifdef FF_WITH_EMBREE
-MalleyOptions malleyOptions(const RayArgs& a);
 #endif
 [[noreturn]] void noGl(const std::string& method);
 [[noreturn]] void noExr(const std::string& what);

@@ -10,6 +10,7 @@
 
 #include "core/builtin_scenes.h"
 #include "io/view3d_file.h"
+#include "methods/run_options.h"
 #ifdef FF_WITH_EXR
 #include "exr/item_buffer_exr.h"
 #endif

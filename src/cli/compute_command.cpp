@@ -23,6 +23,8 @@
 #include "io/scene_loader.h"
 #include "io/stream_writer.h"
 #include "io/vs3_reader.h"
+#include "methods/run_options.h"
+#include "methods/run_report.h"
 #ifdef FF_WITH_HDF5
 #include "h5/h5_matrix.h"
 #endif
@@ -97,8 +99,7 @@ RowRange parseRows(const std::string& text, size_t n) {
     if (colon == std::string::npos) throw InputError("--rows", 0, "expected A:B (rows A to B-1), got '" + text + "'");
     r.first = number(text.substr(0, colon), 0);
     r.last = number(text.substr(colon + 1), n);
-    if (r.first >= r.last || r.last > n)
-        throw InputError("--rows", 0, "rows " + text + " are not a nonempty part of the scene's 0:" + std::to_string(n));
+    checkRows(r, n, text);
     return r;
 }
 
@@ -109,21 +110,12 @@ double peakRssBytes() {
 }
 
 MethodSpec methodSpec(const ComputeArgs& a) {
-    MethodSpec s;
-    s.method = a.method;
+    MethodSpec s = methodSpec(a.method, a.projection, a.rays);
     s.threads = a.threads;
     s.order = a.order;
     s.tolerance = a.tolerance;
     s.receivers = a.receivers;
     s.receiversGiven = a.receiversGiven;
-    s.resolution = a.projection.resolution;
-    s.backend = a.projection.backend;
-    s.planeExtent = a.projection.planeExtent;
-    s.delta = a.projection.delta;
-    s.rays = a.rays.rays;
-    s.seed = a.rays.seed;
-    s.sampling = a.rays.sampling;
-    s.visibilitySamples = a.rays.visibilitySamples;
     s.sparse = a.sparse;
     s.keepErrors = !a.rays.errorOutput.empty();
     return s;
@@ -180,11 +172,7 @@ int runCompute(const ComputeArgs& args) {
                                                                  : formatOfPath(a.output);
     const bool streamed = hdf5 || (!a.output.empty() && outputFormat == MatrixFormat::MatrixMarket && !a.bySurface);
     const bool truncate = a.dropBelow > 0.0;
-    if (truncate && (a.bySurface || !a.rays.errorOutput.empty() || a.resume))
-        throw InputError("--drop-below", 0, "works on the patch matrix alone: leave out --by-surface, --error-output "
-                                            "and --resume");
-    if (truncate && !a.rows.empty())
-        throw InputError("--drop-below", 0, "needs every row (its redistribution keeps A_i F_ij = A_j F_ji): leave out --rows");
+    checkDropBelow(a.dropBelow, a.bySurface, !a.rays.errorOutput.empty(), a.resume, !a.rows.empty());
     if (a.resume && !streamed)
         throw InputError("--resume", 0, "needs a streamed --output: F.mtx or F.h5 (and no --by-surface)");
     checkErrorOutput(a.method, a.rays);
@@ -193,12 +181,8 @@ int runCompute(const ComputeArgs& args) {
                                                                   : formatOfPath(a.rays.errorOutput);
     const bool projection = isProjectionMethod(a.method);
     const bool adaptive = a.method == "adaptive";
-    if (a.toleranceGiven && a.method != "auto" && !adaptive)
-        throw InputError("--tolerance", 0, "applies to --method auto and adaptive only (--method " + a.method +
-                                               " has its own resolution options)");
+    checkMethodOptions(methodSpec(a), a.toleranceGiven);
     if (a.sparse) {
-        if (!adaptive)
-            throw InputError("--sparse", 0, "applies to --method adaptive only (the other methods fill the dense matrix)");
         if (!a.output.empty() && outputFormat == MatrixFormat::View3D)
             throw InputError("--sparse", 0, "the View3D output format needs the dense matrix: write .mtx, .csv or .npy");
         if (!a.rays.errorOutput.empty())
@@ -326,18 +310,7 @@ int runCompute(const ComputeArgs& args) {
     if (truncate) {
         TruncationResult t;
         sparse.f = dropBelow(sparse.f, areas, a.dropBelow, t);
-        truncation = {{"eps", a.dropBelow},
-                      {"kept_entries", t.keptEntries},
-                      {"dropped_entries", t.droppedEntries},
-                      {"max_dropped_per_row", t.maxDroppedRow},
-                      {"dropped_per_row", t.droppedPerRow},
-                      {"max_row_change_after_rescaling", t.maxRowError},
-                      {"emptied_rows", t.emptiedRows},
-                      {"scale_range", {t.minScale, t.maxScale}},
-                      {"sweeps", t.sweeps},
-                      {"rounds", t.rounds},
-                      {"algorithm", "pairs with an entry below eps dropped both ways; the rest scaled "
-                                    "symmetrically (Sinkhorn) to the rows' sums before the drop"}};
+        truncation = truncationJson(t, a.dropBelow);
         if (t.emptiedRows > 0)
             warnings.push_back(std::to_string(t.emptiedRows) + " rows lost every entry to --drop-below");
         if (streamed) {  // the truncated rows to the streamed file, as a method would push them
@@ -388,22 +361,11 @@ int runCompute(const ComputeArgs& args) {
 
     for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     if (!a.report.empty()) {
-        nlohmann::json report = m.fragment;
-        report["formfactor_version"] = FF_VERSION;
-        report["command"] = "compute";
-        report["scene"] = sceneJson(scene);
-        report["method"] = a.method;
-        report["parameters"] = m.parameters;
-        report["visibility"] = m.visibility;
+        nlohmann::json report = computeReport(scene, a.method, m, {stats, reciprocityChecked, occlusionChecked, mayOcclude, warnings});
         if (!m.errorKind.empty()) report["error_output"] = a.rays.errorOutput;
         if (!a.dumpDir.empty()) report["item_buffer_dumps"] = {{"directory", a.dumpDir}, {"receivers", dumpList}};
-        report["occlusion_check"] = {{"checked", occlusionChecked}, {"may_occlude", mayOcclude}};
-        report["coincidence"] = coincidenceJson(scene);
-        report["patch_count"] = scene.patches.size();
         if (!a.rows.empty()) report["rows"] = {wanted.first, wanted.last};
         report["timings_s"] = {{"load", tLoad}, {"compute", tCompute}, {"write", tWrite}, {"total", secondsSince(t0)}};
-        report["row_sum"] = {{"min", stats.minRowSum}, {"max", stats.maxRowSum}};
-        report["reciprocity_error"] = reciprocityChecked ? nlohmann::json(stats.reciprocityError) : nlohmann::json(nullptr);
         report["peak_rss_bytes"] = peakRssBytes();
         if (truncate) report["truncation"] = truncation;
 #ifdef FF_WITH_MPI
@@ -415,11 +377,8 @@ int runCompute(const ComputeArgs& args) {
                                 {"resumed_at_row", stream->resumeRow()},
                                 {"rows_computed_by_blocks", method->streams(scene)},
                                 {"file_bytes", double(std::filesystem::file_size(a.output))}};
-        report["min_entry"] = stats.minEntry;
-        report["nonzeros"] = stats.nonzeros;
         report["by_surface"] = a.bySurface;
         report["output"] = a.output;
-        report["warnings"] = warnings;
         writeFileAtomically(a.report, report.dump(2) + "\n");
     }
     if (!a.quiet) {

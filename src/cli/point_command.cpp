@@ -5,15 +5,12 @@
 #include <cmath>
 #include <vector>
 
-#include "analytic/point_polygon.h"
 #include "core/scene_hash.h"
 #include "io/matrix_writer.h"
 #include "io/scene_loader.h"
+#include "methods/point_row.h"
 #ifdef FF_WITH_EXR
 #include "exr/item_buffer_exr.h"
-#endif
-#ifdef FF_WITH_EMBREE
-#include "rays/ray_scene.h"
 #endif
 
 namespace ff::cli {
@@ -21,43 +18,21 @@ namespace ff::cli {
 int runPoint(const PointArgs& a) {
     const auto [at, n] = parsePointReceiver(a.at, a.normal);
     checkErrorOutput(a.method, a.rays);
+#ifndef FF_WITH_EMBREE
+    if (a.method == "montecarlo") noEmbree(a.method);
+#endif
+#ifndef FF_WITH_GL
+    if (isProjectionMethod(a.method)) noGl(a.method);
+#endif
     const Scene scene = loadScene(a.scene);
     printReaderWarnings(scene);
-    const Vec3 p = at - scene.origin;
-    std::vector<double> row;
-    row.reserve(scene.patches.size());
-    std::vector<double> sigma;
-    if (a.method == "montecarlo") {
-#ifdef FF_WITH_EMBREE
-        row.assign(scene.patches.size(), 0.0);
-        const RayScene rays(scene);
-        MalleyRowEstimator estimator(rays, malleyOptions(a.rays));
-        estimator.addRow(p, n, row);
-        for (double v : estimator.lastVariance()) sigma.push_back(std::sqrt(v));
-        const nlohmann::json report = estimator.report();
-        for (const auto& w : report["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
-#else
-        noEmbree(a.method);
-#endif
-    } else if (isProjectionMethod(a.method)) {
-#ifdef FF_WITH_GL
-        row.assign(scene.patches.size(), 0.0);
-        ProjectionRowEstimator estimator(scene, projectionOptions(a.method, a.projection));
-        estimator.addRow(p, n, row);
-        const nlohmann::json report = estimator.report();
-        for (const auto& w : report["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
-#else
-        noGl(a.method);
-#endif
-    } else {
-        for (const Patch& patch : scene.patches) {
-            row.push_back(a.method == "exact"
-                              ? pointToPolygonFormFactor(p, n, patch.vertices, patch.normal)
-                              : pointToPolygonQuadrature(p, n, patch.vertices, patch.normal, a.order));
-        }
-    }
-    if (!a.rays.errorOutput.empty()) writeFileAtomically(a.rays.errorOutput, csvLine(sigma.data(), sigma.size()) + "\n");
-    std::printf("%s\n", csvLine(row.data(), row.size()).c_str());
+    MethodSpec spec = methodSpec(a.method, a.projection, a.rays);
+    spec.order = a.order;
+    const PointRow row = computePointRow(scene, at, n, spec);
+    for (const std::string& w : row.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    if (!a.rays.errorOutput.empty())
+        writeFileAtomically(a.rays.errorOutput, csvLine(row.sigma.data(), row.sigma.size()) + "\n");
+    std::printf("%s\n", csvLine(row.f.data(), row.f.size()).c_str());
     return 0;
 }
 

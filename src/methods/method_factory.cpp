@@ -1,6 +1,9 @@
 #include "methods/method_factory.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <initializer_list>
 
 #include "analytic/pair_methods.h"
 #include "auto/auto_method.h"
@@ -27,7 +30,72 @@ const std::vector<std::string>& allMethods() {
                                                 method + " is not available (scripts/setup.sh installs it)");
 }
 
+// The command line parser's wording (CLI11), so the Python module's messages read as the CLI's.
+void checkRange(const char* meaning, int value, int lo, int hi) {
+    if (value < lo || value > hi)
+        throw InputError::ofParameter(meaning, std::string("Value ") + std::to_string(value) + " not in range " + std::to_string(lo) +
+                                                   " to " + std::to_string(hi));
+}
+
+std::string shortest(double value) {
+    char text[32];
+    const auto [end, ec] = std::to_chars(text, text + sizeof text, value);
+    return ec == std::errc{} ? std::string(text, end) : std::to_string(value);
+}
+
+void checkRange(const char* meaning, double value, double lo, double hi) {
+    if (!(value >= lo && value <= hi))
+        throw InputError::ofParameter(meaning, std::string("Value ") + shortest(value) + " not in range " + std::to_string(lo) +
+                                                   " to " + std::to_string(hi));
+}
+
+void checkMember(const char* meaning, const std::string& value, std::initializer_list<const char*> names) {
+    std::string list;
+    for (const char* n : names) {
+        if (value == n) return;
+        list += list.empty() ? "" : ",";
+        list += n;
+    }
+    throw InputError::ofParameter(meaning, value + " not in {" + list + "}");
+}
+
 }  // namespace
+
+void checkMethodSpec(const MethodSpec& s) {
+    checkRange("order", s.order, 1, 64);
+    if (!(s.tolerance >= 0.0) || std::isinf(s.tolerance))
+        throw InputError::ofParameter("tolerance", std::string("expected a positive number, got ") + shortest(s.tolerance));
+    checkRange("resolution", s.resolution, 2, 4096);
+    checkMember("GL backend", s.backend, {"auto", "egl", "osmesa"});
+    checkRange("plane half-width", s.planeExtent, 1e-3, 1e3);
+    checkMember("delta rule", s.delta, {"exact", "centre"});
+    checkRange("rays", s.rays, 1, 1 << 30);
+    checkMember("sampling", s.sampling, {"jittered", "independent"});
+    checkRange("visibility samples", s.visibilitySamples, 1, 32);
+    checkRange("threads", s.threads, 0, 1024);
+}
+
+#ifdef FF_WITH_GL
+ProjectionOptions projectionOptions(const MethodSpec& s) {
+    ProjectionOptions o;
+    o.method = s.method == "plane" ? ProjectionMethod::Plane : ProjectionMethod::Hemicube;
+    o.resolution = s.resolution;
+    o.planeHalfWidth = s.planeExtent;
+    o.rule = s.delta == "exact" ? DeltaRule::Exact : DeltaRule::CentrePoint;
+    o.backend = parseGlBackend(s.backend);
+    return o;
+}
+#endif
+
+#ifdef FF_WITH_EMBREE
+MalleyOptions malleyOptions(const MethodSpec& s) {
+    MalleyOptions o;
+    o.rays = s.rays;
+    o.seed = s.seed;
+    o.stratification = s.sampling == "independent" ? Stratification::Independent : Stratification::Jittered;
+    return o;
+}
+#endif
 
 std::vector<std::string> builtMethods() {
     std::vector<std::string> out;
@@ -54,6 +122,7 @@ bool statesErrors(const std::string& name) {
 }
 
 std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& s) {
+    checkMethodSpec(s);
     const std::string& m = s.method;
     if (m == "exact" || m == "contour" || m == "quadrature") {
         PairOptions o;
@@ -85,11 +154,7 @@ std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& s) {
     if (isProjectionMethod(m)) {
 #ifdef FF_WITH_GL
         ProjectionMethodOptions o;
-        o.projection.method = m == "plane" ? ProjectionMethod::Plane : ProjectionMethod::Hemicube;
-        o.projection.resolution = s.resolution;
-        o.projection.planeHalfWidth = s.planeExtent;
-        o.projection.rule = s.delta == "exact" ? DeltaRule::Exact : DeltaRule::CentrePoint;
-        o.projection.backend = parseGlBackend(s.backend);
+        o.projection = projectionOptions(s);
         o.receivers = parseReceiverRule(s.receivers);
         o.backendName = s.backend;
         o.deltaName = s.delta;
@@ -113,9 +178,7 @@ std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& s) {
             return std::make_unique<ContourVisibilityMethod>(std::move(o));
         }
         MonteCarloMethodOptions o;
-        o.malley.rays = s.rays;
-        o.malley.seed = s.seed;
-        o.malley.stratification = s.sampling == "independent" ? Stratification::Independent : Stratification::Jittered;
+        o.malley = malleyOptions(s);
         o.receivers = parseReceiverRule(s.receivers);
         o.samplingName = s.sampling;
         o.threads = s.threads;

@@ -10,6 +10,12 @@
 
 #include "core/matrix_method.h"
 #include "raster/item_buffer_dump.h"
+#ifdef FF_WITH_GL
+#include "raster/gl/hemicube_estimator.h"
+#endif
+#ifdef FF_WITH_EMBREE
+#include "rays/malley.h"
+#endif
 
 namespace ff {
 
@@ -54,8 +60,24 @@ bool isPointMethod(const std::string& name);        // hemicube, plane, montecar
 bool isProjectionMethod(const std::string& name);   // hemicube, plane: item buffers
 bool statesErrors(const std::string& name);         // montecarlo, contour+visibility, adaptive
 
-// The method of the spec. Throws InputError (its parameter "method") for an unknown method or one
-// this build lacks, and (parameter "receiver rule") for a bad receiver rule.
+// Every value of the spec in the range the command line's parser allows (order 1..64, resolution
+// 2..4096, plane half-width 1e-3..1e3, rays 1..2^30, visibility samples 1..32, threads 0..1024, the
+// backend, delta rule and sampling by name, tolerance 0 or positive), so that a caller without that
+// parser (the Python module) is refused as the command line is. Throws InputError::ofParameter naming
+// the first value out of range.
+void checkMethodSpec(const MethodSpec& spec);
+
+// The method of the spec, after checkMethodSpec. Throws InputError (its parameter "method") for an
+// unknown method or one this build lacks, and (parameter "receiver rule") for a bad receiver rule.
 std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& spec);
+
+// The spec's options of one receiving point's item buffer and of Malley's rays (methods/point_row.h
+// and the matrix methods use the same).
+#ifdef FF_WITH_GL
+ProjectionOptions projectionOptions(const MethodSpec& spec);
+#endif
+#ifdef FF_WITH_EMBREE
+MalleyOptions malleyOptions(const MethodSpec& spec);
+#endif
 
 }  // namespace ff
