@@ -22,6 +22,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FFWarnings)
 include(FFSanitizers)
 include(FFDependencies)
+include(FFPython)
 
 add_subdirectory(src)
 if(FF_BUILD_TESTS)

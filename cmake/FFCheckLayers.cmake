@@ -16,6 +16,7 @@ set(FF_LAYER_ALLOWED_auto core analytic raster rays auto)
 set(FF_LAYER_ALLOWED_methods core analytic raster rays auto methods)
 set(FF_LAYER_ALLOWED_study core analytic raster rays io auto methods study)
 set(FF_LAYER_ALLOWED_cli core analytic raster rays io exr h5 mpi view3d auto methods study cli)
+set(FF_LAYER_ALLOWED_python core analytic raster rays io auto methods python)
 
 set(errors "")
 file(GLOB layers RELATIVE ${SRC} ${SRC}/*)

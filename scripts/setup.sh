@@ -13,6 +13,8 @@ packages=(
   libembree-dev                                  # Embree 3 ray casting (Monte Carlo, visibility)
   libhdf5-dev hdf5-tools python3-h5py            # streamed .h5 output; h5dump and h5py read it in tests
   libopenmpi-dev openmpi-bin                     # mpirun -np K formfactor compute (row blocks over ranks)
+  pybind11-dev python3-dev python3-numpy         # the Python module (import formfactor)
+  python3-scipy python3-pytest                   # its sparse results and its tests
   gnuplot-nox                                    # accuracy study plots (pngcairo, svg terminals)
   clang libclang-rt-dev                          # fuzz build (scripts/fuzz.sh): libFuzzer, ASan, UBSan runtimes
 )

@@ -1,5 +1,6 @@
 # One static library per layer, each linking only the layers below it (README "Architecture"):
-#   cli                                   formfactor: options -> method -> sinks -> writers
+#   cli · python                          formfactor: options -> method -> sinks -> writers; the
+#                                         Python module (import formfactor): the same, into NumPy
 #   study                                 the accuracy study
 #   methods                               every method by name (MethodSpec -> MatrixMethod)
 #   auto · view3d                         auto's plan and error model; View3D's pipeline on a .vs3 model
@@ -181,3 +182,18 @@ if(FF_WITH_MPI)
   target_link_libraries(formfactor PRIVATE ff::mpi)
 endif()
 add_dependencies(formfactor ff_layer_check)
+
+# python: the module `formfactor` (pybind11), options -> method -> sinks -> NumPy arrays, as the CLI's
+# compute and point; build/python/ holds it (PYTHONPATH=build/python). cmake/FFPython.cmake finds it.
+if(FF_WITH_PYTHON)
+  file(GLOB FF_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/*.cpp)
+  # NO_EXTRAS: no LTO or stripping of the module (the libraries it links are built without LTO).
+  pybind11_add_module(ff_python MODULE NO_EXTRAS ${FF_PYTHON_SOURCES})
+  target_link_libraries(ff_python PRIVATE ff::methods ff::io ff_warnings)
+  # The static libraries' symbols stay inside the module.
+  target_link_options(ff_python PRIVATE -Wl,--exclude-libs,ALL)
+  set_target_properties(ff_python PROPERTIES OUTPUT_NAME formfactor
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+  add_dependencies(ff_python ff_layer_check)
+  install(TARGETS ff_python LIBRARY DESTINATION ${FF_PYTHON_INSTALL_DIR} COMPONENT python)
+endif()

@@ -51,3 +51,13 @@ if(FF_WITH_EXR)
   target_compile_definitions(ff_exr_tests PRIVATE FF_BUILD_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(ff_exr_tests formfactor)
 endif()
+
+# The Python module (src/python) by pytest, against the CLI's outputs: build/python on PYTHONPATH, the
+# interpreter the module was built for. -rs prints why a test was skipped (no GL context).
+if(FF_WITH_PYTHON)
+  add_test(NAME ff_python_tests
+           COMMAND ${Python3_EXECUTABLE} -m pytest tests/python -q -rs -p no:cacheprovider
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ff_python_tests PROPERTIES LABELS ff_python_tests
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;FF_SOURCE_DIR=${PROJECT_SOURCE_DIR};FF_FORMFACTOR_EXE=$<TARGET_FILE:formfactor>")
+endif()
