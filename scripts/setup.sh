@@ -15,6 +15,8 @@ packages=(
   libhdf5-dev hdf5-tools python3-h5py            # streamed .h5 output; h5dump and h5py read it in tests
   python3-vtk9                                   # VTK's own reader checks the .vtu output in tests
   libopenmpi-dev openmpi-bin                     # mpirun -np K formfactor compute (row blocks over ranks)
+  pybind11-dev python3-dev python3-numpy         # the Python module (import formfactor)
+  python3-scipy python3-pytest                   # its sparse results and its tests
   gnuplot-nox                                    # accuracy study plots (pngcairo, svg terminals)
   clang libclang-rt-dev                          # fuzz build (scripts/fuzz.sh): libFuzzer, ASan, UBSan runtimes
 )

@@ -12,6 +12,7 @@
 #include "core/scene_hash.h"
 #include "io/scene_loader.h"
 #include "io/vtu_writer.h"
+#include "methods/run_report.h"
 #include "solve/boundary_conditions.h"
 #include "solve/radiosity.h"
 #ifdef FF_WITH_HDF5
