@@ -71,7 +71,7 @@ int run(int argc, char** argv) {
     c->add_option("scene", compute.scene, "OBJ file or builtin:NAME[?k=v&...] (see `formfactor scenes`)")
         ->capture_default_str();
     c->add_option("--output", compute.output,
-                  "Write the matrix: F.csv (17 digits), F.npy (dense), F.mtx (Matrix Market) or F.h5 (HDF5, "
+                  "Write the matrix: F.csv (shortest round-trip decimals), F.npy (dense), F.mtx (Matrix Market) or F.h5 (HDF5, "
                   "compressed sparse rows); .mtx and .h5 are streamed to disk row block by row block");
     c->add_option("--drop-below", compute.dropBelow,
                   "Drop the entries below EPS, both directions of a pair at once, and rescale the rest "

@@ -23,10 +23,12 @@ bool endsWith(const std::string& s, const std::string& suffix) {
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// The shortest decimal that reads back to the same double (std::to_chars without a precision): exact
+// like 17 significant digits, fewer bytes, and ~5x faster than printf's %.17g.
 void appendNumber(std::string& out, double v) {
     char buf[32];
-    const int len = std::snprintf(buf, sizeof buf, "%.17g", v);
-    out.append(buf, size_t(len));
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, size_t(r.ptr - buf));
 }
 
 std::string npyHeader(size_t n) {

@@ -1,5 +1,5 @@
 // Matrix writers, chosen by the file's extension:
-//   .csv  N lines of N comma-separated values, 17 significant digits (round-trips binary64)
+//   .csv  N lines of N comma-separated values, each the shortest decimal that reads back to the same binary64
 //   .mtx  Matrix Market "coordinate real general", 1-based, zeros omitted
 //   .npy  NumPy format 1.0, '<f8', C order, shape (N, N)
 //   view3d View3D's text output (io/view3d_file.h: header, areas, F, emissivities); no extension of its
@@ -39,12 +39,12 @@ void writeMatrix(const std::string& path, const SparseMatrix& m, MatrixFormat fo
 Matrix readMatrix(const std::string& path);
 Matrix readMatrix(const std::string& path, MatrixFormat format);
 
-// One CSV line, 17 significant digits, no trailing newline.
+// One CSV line, shortest round-trip decimals, no trailing newline.
 std::string csvLine(const double* values, size_t count);
 
 // Matrix Market as every writer of it here writes it (the dense and sparse writers and the streamed
 // output of io/stream_writer.h, so that they give the same bytes): the header with its size line,
-// and one entry line "i j value" (0-based in, 1-based out, 17 significant digits).
+// and one entry line "i j value" (0-based in, 1-based out, the shortest round-trip decimal).
 std::string matrixMarketHeader(size_t n, uint64_t nonzeros);
 void appendMatrixMarketEntry(std::string& out, size_t i, size_t j, double value);
 
