@@ -82,25 +82,30 @@ void EstimatorPool::work(RowEstimator& estimator, std::unique_lock<std::mutex>& 
             changed_.wait(lock);
             continue;
         }
-        const size_t k = job.claimed++;
-        std::vector<double> rows;
-        if (!job.spare.empty()) {
-            rows = std::move(job.spare.back());
-            job.spare.pop_back();
-        }
-        lock.unlock();
-        try {
-            detail::estimateBatch(*job.receivers, job.plans[k], estimator, job.n, rows);
-        } catch (...) {
-            lock.lock();
-            if (!job.error) job.error = std::current_exception();
-            changed_.notify_all();
-            return;
-        }
-        lock.lock();
-        job.finished.emplace(k, std::move(rows));
-        changed_.notify_all();
+        if (!estimateNext(job, estimator, lock)) return;
     }
+}
+
+bool EstimatorPool::estimateNext(Job& job, RowEstimator& estimator, std::unique_lock<std::mutex>& lock) {
+    const size_t k = job.claimed++;
+    std::vector<double> rows;
+    if (!job.spare.empty()) {
+        rows = std::move(job.spare.back());
+        job.spare.pop_back();
+    }
+    lock.unlock();
+    try {
+        detail::estimateBatch(*job.receivers, job.plans[k], estimator, job.n, rows);
+    } catch (...) {
+        lock.lock();
+        if (!job.error) job.error = std::current_exception();
+        changed_.notify_all();
+        return false;
+    }
+    lock.lock();
+    job.finished.emplace(k, std::move(rows));
+    changed_.notify_all();
+    return true;
 }
 
 void EstimatorPool::assembleRowBlock(const Scene& scene, const std::vector<Receiver>& receivers,
@@ -136,22 +141,7 @@ void EstimatorPool::assembleRowBlock(const Scene& scene, const std::vector<Recei
             continue;
         }
         if (job.claimed < job.plans.size() && job.claimed < job.added + job.window) {  // estimate one here
-            const size_t k = job.claimed++;
-            std::vector<double> rows;
-            if (!job.spare.empty()) {
-                rows = std::move(job.spare.back());
-                job.spare.pop_back();
-            }
-            lock.unlock();
-            try {
-                detail::estimateBatch(receivers, job.plans[k], own_, n, rows);
-            } catch (...) {
-                lock.lock();
-                if (!job.error) job.error = std::current_exception();
-                break;
-            }
-            lock.lock();
-            job.finished.emplace(k, std::move(rows));
+            if (!estimateNext(job, own_, lock)) break;
             continue;
         }
         changed_.wait(lock);

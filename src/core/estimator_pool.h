@@ -42,6 +42,9 @@ private:
     void workerLoop(size_t index, const Make& make);
     // Claims and estimates batches of the current job until none is left; `lock` held on entry and exit.
     void work(RowEstimator& estimator, std::unique_lock<std::mutex>& lock);
+    // Claims the job's next batch and estimates it outside the lock; false (the job's error set) when
+    // the estimator failed. `lock` held on entry and exit.
+    bool estimateNext(Job& job, RowEstimator& estimator, std::unique_lock<std::mutex>& lock);
 
     RowEstimator& own_;
     std::vector<RowEstimator*> built_;  // the workers' estimators, owned by their threads
