@@ -258,7 +258,8 @@ test::CommandResult mpi2(const std::string& args) {
 
 TEST_F(Stream, TwoMpiRanksWriteTheOneProcessBytes) {
     for (const std::string& m : {std::string("--method montecarlo --rays 500 --receivers gauss:2"),
-                                 std::string("--method exact"), std::string("--method hemicube --resolution 16")}) {
+                                 std::string("--method exact"), std::string("--method hemicube --resolution 16"),
+                                 std::string("--method montecarlo --rays 200 --rows 20:100")}) {
         const std::string args = "'builtin:cube?n=6&box=0.4' " + m + " --row-block 16 --quiet --output ";
         const auto one = ff("compute " + args + path("one.mtx"));
         if (m.find("hemicube") != std::string::npos) FF_SKIP_WITHOUT_GL(one);
