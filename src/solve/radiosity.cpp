@@ -49,6 +49,17 @@ std::string number(double v) {
     return s.str();
 }
 
+// Rows of F that exceed 1 by more than kRowExcess: the warning of both systems.
+std::string rowExcessWarning(double maxRowSum, const std::string& consequence) {
+    std::string w = "rows of F sum to up to ";
+    w += number(maxRowSum);
+    w += ", more than 1: those patches send out more than leaves them";
+    w += consequence;
+    w += "; unoccluded factors of a scene whose patches hide one another do this: use a method with visibility "
+         "(adaptive)";
+    return w;
+}
+
 size_t findRoot(std::vector<size_t>& parent, size_t k) {
     while (parent[k] != k) k = parent[k] = parent[parent[k]];
     return k;
@@ -272,12 +283,8 @@ RadiositySolution solve(const Rows& rows, const RadiosityProblem& p, LinearSolve
     }
     fillSolution(rows, p, s, j, out);
     if (out.maxRowSum > 1.0 + kRowExcess)
-        out.warnings.push_back("rows of F sum to up to " + number(out.maxRowSum) +
-                               ", more than 1: those patches send out more than leaves them, so the energy does not "
-                               "balance (imbalance " +
-                               number(out.energy.imbalance) +
-                               " W); unoccluded factors of a "
-                               "scene whose patches hide one another do this: use a method with visibility (adaptive)");
+        out.warnings.push_back(rowExcessWarning(
+            out.maxRowSum, ", so the energy does not balance (imbalance " + number(out.energy.imbalance) + " W)"));
     return out;
 }
 
@@ -307,6 +314,62 @@ RadiositySolution solveRadiosity(const Matrix& f, const RadiosityProblem& proble
 
 RadiositySolution solveRadiosity(const SparseMatrix& f, const RadiosityProblem& problem, LinearSolver solver) {
     return solve(SparseRows{f}, problem, solver);
+}
+
+LightSolution solveLight(const Matrix& f, const LightProblem& problem, LinearSolver solver) {
+    const size_t n = f.n;
+    FF_CHECK(problem.reflectance.size(), ==, n);
+    FF_CHECK(problem.emission.size(), ==, n);
+    FF_CHECK(problem.exchanges.size(), ==, n);
+    const DenseRows rows{f};
+    System s;
+    s.unknownOf.assign(n, kNone);
+    for (size_t i = 0; i < n; ++i) {
+        if (!problem.exchanges[i]) continue;
+        FF_CHECK(problem.reflectance[i] >= 0.0 && problem.reflectance[i] < 1.0, ==, true);
+        FF_CHECK(problem.emission[i] >= 0.0, ==, true);
+        s.unknownOf[i] = s.patchOf.size();
+        s.patchOf.push_back(i);
+    }
+    LightSolution out;
+    out.radiosity.assign(n, 0.0);
+    const size_t m = s.patchOf.size();
+    if (m == 0) return out;
+    for (const size_t i : s.patchOf) {
+        s.c.push_back(problem.reflectance[i]);
+        s.b.push_back(problem.emission[i]);
+        double sum = 0.0;
+        rows.forEach(i, [&](size_t j, double v) {
+            if (s.unknownOf[j] != kNone) sum += v;
+        });
+        out.maxRowSum = std::max(out.maxRowSum, sum);
+    }
+    std::vector<double> b;
+    const bool dense = solver == LinearSolver::DenseLu || (solver == LinearSolver::Auto && m <= kDenseSolveLimit);
+    if (dense) {
+        b = denseLu(s, rows);
+        out.solver = "dense LU with partial pivoting (Eigen)";
+    } else {
+        RadiositySolution iterations;
+        b = iterative(s, rows, iterations);
+        out.solver = iterations.solver;
+        out.iterations = iterations.iterations;
+        out.warnings = iterations.warnings;
+    }
+    double maxResidual = 0.0, maxE = 0.0;
+    for (size_t k = 0; k < m; ++k) {
+        double received = 0.0;
+        rows.forEach(s.patchOf[k], [&](size_t j, double v) {
+            if (s.unknownOf[j] != kNone) received += v * b[s.unknownOf[j]];
+        });
+        maxResidual = std::max(maxResidual, std::abs(s.b[k] - (b[k] - s.c[k] * received)));
+        maxE = std::max(maxE, s.b[k]);
+        out.radiosity[s.patchOf[k]] = b[k];
+    }
+    out.residual = maxE > 0.0 ? maxResidual / maxE : maxResidual;
+    if (out.maxRowSum > 1.0 + kRowExcess)
+        out.warnings.push_back(rowExcessWarning(out.maxRowSum, ", so the scene is lit brighter than it can be"));
+    return out;
 }
 
 }  // namespace ff

@@ -74,6 +74,29 @@ RadiositySolution solveRadiosity(const Matrix& f, const RadiosityProblem& proble
 RadiositySolution solveRadiosity(const SparseMatrix& f, const RadiosityProblem& problem,
                                  LinearSolver solver = LinearSolver::Auto);
 
+// Light instead of heat (render/): the same system per colour channel with c = ρ and b = E,
+//   B_i = E_i + ρ_i Σ_j F_ij B_j      (Goral, Torrance, Greenberg & Battaile 1984)
+// with B the radiosity and E the emitted radiosity of each patch (any unit: B comes in E's), ρ the
+// reflectance in [0, 1). What a row lacks of 1 leaves the scene and returns nothing (a black sky).
+struct LightProblem {
+    std::vector<double> reflectance;  // per patch, in [0, 1)
+    std::vector<double> emission;     // per patch, >= 0
+    std::vector<bool> exchanges;      // per patch: takes part (not obstruction-only, area > 0)
+};
+
+struct LightSolution {
+    std::vector<double> radiosity;  // per patch; 0 for patches that take no part
+    std::string solver;
+    size_t iterations = 0;
+    double residual = 0.0;  // max_i |E − (B − ρ F B)|_i / max_i E_i
+    double maxRowSum = 0.0;
+    std::vector<std::string> warnings;  // rows above 1 + kRowExcess, as solveRadiosity warns
+};
+
+// FF_CHECKs the sizes and ρ in [0, 1), E >= 0 (the caller's readers refuse anything else); with ρ < 1
+// the system is never singular.
+LightSolution solveLight(const Matrix& f, const LightProblem& problem, LinearSolver solver = LinearSolver::Auto);
+
 // A part whose opening Σ A_i o_i is below this fraction of its area counts as closed: rows that sum
 // to 1 within the factors' own errors (adaptive's default tolerance is 1e-4) are a closed room.
 inline constexpr double kClosedOpening = 1e-4;
