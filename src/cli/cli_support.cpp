@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "analytic/pair_matrix.h"
+#include "cli/commands.h"
 #include "core/coincidence.h"
 
 namespace ff::cli {
@@ -32,6 +34,17 @@ Vec3 parseVector(const std::string& text, const std::string& option) {
     return {v[0], v[1], v[2]};
 }
 
+std::string chooseExactFactors(ComputeArgs& m, const Scene& scene, double tolerance) {
+    if (!sceneMayOcclude(scene)) {
+        m.method = "exact";
+        return "no patch can hide another, so exact";
+    }
+    m.method = "adaptive";
+    if (!m.toleranceGiven) m.tolerance = tolerance;
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", m.tolerance);
+    return std::string("patches may hide one another, so adaptive at tolerance ") + text + " (exact ignores visibility)";
+}
 
 nlohmann::json sceneJson(const Scene& scene) {
     double area = 0.0;
@@ -49,7 +62,8 @@ std::string withFlag(const InputError& e) {
         {"tolerance", "--tolerance"},       {"resolution", "--resolution"},   {"plane half-width", "--plane-extent"},
         {"GL backend", "--backend"},        {"receiver rule", "--receivers"}, {"dump directory", "--dump-item-buffers"},
         {"suite", "--suite"},               {"output directory", "--output"}, {"method", "--method"},
-        {"ambient temperature", "--ambient"}};
+        {"ambient temperature", "--ambient"}, {"patch size", "--patch-size"},  {"camera", "--camera"},
+        {"field of view", "--fov"},         {"image size", "--width/--height"}, {"lights", "--lights"}};
     if (e.parameter().empty()) return e.what();
     for (const auto& [meaning, flag] : kFlags)
         if (e.parameter() == meaning) return std::string(flag) + ": " + e.message();

@@ -47,6 +47,11 @@ struct ComputeArgs {
 // The MethodSpec of compute's method options (solve builds its method the same way).
 MethodSpec methodSpec(const ComputeArgs& a);
 
+// Without --method (solve, render): exact factors, the closed form where no patch can hide another
+// (sceneMayOcclude), else adaptive's shadow clipping at `tolerance` unless --tolerance was given. Sets
+// m.method (and m.tolerance); returns why, for the console and the report. In cli_support.cpp.
+std::string chooseExactFactors(ComputeArgs& m, const Scene& scene, double tolerance);
+
 struct SolveArgs {
     // The scene and the method options, as compute takes them; its outputs are not used.
     ComputeArgs factors;

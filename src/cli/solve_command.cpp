@@ -6,7 +6,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "analytic/pair_matrix.h"
 #include "cli/commands.h"
 #include "core/row_sink.h"
 #include "core/scene_hash.h"
@@ -89,20 +88,7 @@ Factors readFactors(const std::string& path, const Scene& scene) {
 Factors computeFactors(SolveArgs& a, const Scene& scene, bool quiet) {
     ComputeArgs& m = a.factors;
     std::string choice = "given";
-    if (!a.methodGiven) {
-        // Exact factors: the closed form where nothing can block a pair, else shadow-clipped adaptive.
-        if (sceneMayOcclude(scene)) {
-            m.method = "adaptive";
-            if (!m.toleranceGiven) m.tolerance = kSolveTolerance;
-            char tolerance[32];
-            std::snprintf(tolerance, sizeof tolerance, "%g", m.tolerance);
-            choice = std::string("patches may hide one another, so adaptive at tolerance ") + tolerance +
-                     " (exact ignores visibility)";
-        } else {
-            m.method = "exact";
-            choice = "no patch can hide another, so exact";
-        }
-    }
+    if (!a.methodGiven) choice = chooseExactFactors(m, scene, kSolveTolerance);
     if (m.toleranceGiven && m.method != "auto" && m.method != "adaptive")
         throw InputError("--tolerance", 0,
                          "applies to --method auto and adaptive only (the factors here come from " + m.method + ")");
