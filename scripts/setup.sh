@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config   # toolchain (g++ 12, CMake 3.25)
   libglm-dev libcli11-dev nlohmann-json3-dev     # core and CLI
   libeigen3-dev                                  # the radiosity solve (dense LU, BiCGSTAB)
+  libpng-dev                                     # the PNG images of `formfactor render`
   googletest libgtest-dev libbenchmark-dev       # tests and benchmarks
   libegl-dev libgl-dev libosmesa6-dev            # GL headers (EGL, glcorearb.h, OSMesa)
   libegl-mesa0 libgl1-mesa-dri libosmesa6        # Mesa llvmpipe: headless GL for the hemicube and CI

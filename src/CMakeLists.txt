@@ -58,8 +58,10 @@ target_link_libraries(ff_solve PRIVATE Eigen3::Eigen)
 # No GL: the GL renderer fills its buffers, everything else reads them.
 ff_add_layer(raster raster ff::core)
 
-# io: scene readers (OBJ, STL, .vs3, builtin) and matrix writers. Calls no method.
+# io: scene readers (OBJ, STL, .vs3, builtin), matrix writers and the PNG writer (libpng-dev). Calls no
+# method.
 ff_add_layer(io io ff::core)
+target_link_libraries(ff_io PRIVATE PNG::PNG)
 
 # h5: streamed matrices as HDF5 (compressed sparse rows). The only target that includes HDF5; built
 # when Debian's libhdf5-dev is present (scripts/setup.sh installs it).

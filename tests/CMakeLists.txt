@@ -17,7 +17,7 @@ endfunction()
 
 ff_add_test_suite(ff_core_tests core ff::analytic ff::io)
 ff_add_test_suite(ff_analytic_tests analytic ff::analytic ff::io)
-ff_add_test_suite(ff_io_tests io ff::io ff::view3d)
+ff_add_test_suite(ff_io_tests io ff::io ff::view3d PNG::PNG)
 ff_add_test_suite(ff_solve_tests solve ff::solve ff::analytic)
 ff_add_test_suite(ff_raster_tests raster ff::raster ff::analytic ff::io)
 if(FF_WITH_GL)
