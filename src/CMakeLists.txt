@@ -6,6 +6,7 @@
 #   io · exr                              scene readers and matrix writers; item-buffer dumps (OpenEXR)
 #   analytic · raster · raster_gl · rays  the methods' kernels: pair integrals; item buffers without GL
 #                                         and their GL renderer; Embree ray casting (on analytic)
+#   render                                light per colour channel, a CPU rasterizer, PNG-ready images (on solve)
 #   solve                                 the gray diffuse radiosity system (Eigen), on core alone
 #   core                                  geometry, scene, receivers, quadrature, matrices, sinks
 # cmake/FFCheckLayers.cmake fails the build when a file includes a header across a forbidden seam.
@@ -62,6 +63,10 @@ ff_add_layer(raster raster ff::core)
 # method.
 ff_add_layer(io io ff::core)
 target_link_libraries(ff_io PRIVATE PNG::PNG)
+
+# render: materials, the render mesh, the light solve per colour channel, a CPU rasterizer, shading and
+# tone mapping. No GL and no method: it draws a solution whoever computed the factors.
+ff_add_layer(render render ff::solve)
 
 # h5: streamed matrices as HDF5 (compressed sparse rows). The only target that includes HDF5; built
 # when Debian's libhdf5-dev is present (scripts/setup.sh installs it).
