@@ -183,7 +183,7 @@ target_compile_definitions(ff_study PRIVATE FF_DATA_DIR="${PROJECT_SOURCE_DIR}/d
 
 file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(formfactor ${FF_CLI_SOURCES})
-target_link_libraries(formfactor PRIVATE ff::study ff::view3d ff::solve ff::io CLI11::CLI11 ff_warnings)
+target_link_libraries(formfactor PRIVATE ff::study ff::view3d ff::solve ff::render ff::io CLI11::CLI11 ff_warnings)
 if(FF_WITH_EXR)
   target_link_libraries(formfactor PRIVATE ff::exr)
 endif()

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/builtin_scenes.h"
+#include "io/png_writer.h"
 #include "io/view3d_file.h"
 #ifdef FF_WITH_EXR
 #include "exr/item_buffer_exr.h"
@@ -33,7 +34,8 @@ int runScenes() {
 int run(int argc, char** argv) {
     CLI::App app{"formfactor: radiosity form factors (view factors) between the polygons of a scene.\n"
                  "F[i][j] is the fraction of the energy leaving patch i that reaches patch j."};
-    std::string layers = " (layers: core, analytic, raster, io";
+    std::string layers = " (layers: core, analytic, raster, io, solve, render: libpng ";
+    layers += libpngVersion();
 #ifdef FF_WITH_GL
     layers += ", raster_gl: EGL + OSMesa";
 #endif
@@ -248,6 +250,69 @@ int run(int argc, char** argv) {
         ->capture_default_str();
     so->add_flag("--quiet", solve.quiet, "No summary and no progress");
 
+    RenderArgs render;
+    CLI::App* re = app.add_subcommand(
+        "render", "Draw the radiosity solution of a lit scene as a PNG: per surface a reflectance and an emission in "
+                  "RGB (the Cornell box in its classic colours with its ceiling light; other scenes white, lit by "
+                  "their highest downward-facing surface), B = E + rho F B per channel on a render mesh, seen by a "
+                  "camera through a CPU rasterizer (no GL)");
+    re->add_option("scene", render.factors.scene, "OBJ file or builtin:NAME[?k=v&...] (see `formfactor scenes`)")
+        ->capture_default_str();
+    addMethodOptions(re, render.factors);
+    CLI::Option* renderMethod = re->get_option("--method");
+    renderMethod->description(renderMethod->get_description() +
+                              ". Without --method, render takes exact factors: exact where no patch can hide another, "
+                              "else adaptive at --tolerance 1e-4");
+    re->add_option("--output", render.output, "IMAGE.png to write (8-bit sRGB)")->required();
+    re->add_option("--materials", render.materials,
+                   "M.csv: header surface,r,g,b,emission_r,emission_g,emission_b; one row per surface label to set "
+                   "(reflectances in [0, 1), emissions >= 0); the others keep the preset's");
+    re->add_option("--lights", render.lights,
+                   "Surfaces that emit white light (emission 1,1,1), comma-separated; no other surface emits")
+        ->delimiter(',');
+    re->add_option("--patch-size", render.patchSize,
+                   "Split the patches into pieces whose edges are at most H (scene units) before the factors; 0: the "
+                   "scene's patches as they are. Default: 1/12 of the scene's largest extent");
+    re->add_option("--camera", render.camera,
+                   "EYE:TARGET or EYE:TARGET:UP, each X,Y,Z in the scene's coordinates (up default 0,0,1). Default: "
+                   "the Cornell box through its open side, other scenes from the front, right and above, the whole "
+                   "bounding box in view");
+    re->add_option("--fov", render.fov, "Vertical field of view in degrees")->capture_default_str();
+    re->add_option("--width", render.width, "Image width in pixels")->capture_default_str();
+    re->add_option("--height", render.height, "Image height in pixels")->capture_default_str();
+    re->add_option("--samples", render.samples, "S: S×S samples a pixel (anti-aliasing)")
+        ->check(CLI::Range(1, 8))
+        ->capture_default_str();
+    re->add_flag("--smooth", render.smooth,
+                 "Smooth shading: the radiosity averaged to the vertices shared within a surface (creases above 30 "
+                 "degrees kept) and interpolated across each patch; default flat, one value a patch");
+    re->add_option("--exposure", render.exposure,
+                   "Stops above the automatic exposure (which puts the 95th percentile of the image's luminance at "
+                   "0.85)")
+        ->capture_default_str();
+    re->add_option("--tone-map", render.toneMap,
+                   "clamp: linear, clipped at white; reinhard: Reinhard's global operator, the brightest pixel white")
+        ->check(CLI::IsMember({"clamp", "reinhard"}))
+        ->capture_default_str();
+    re->add_option("--compare-method", render.compareMethod,
+                   "A second method for the same image (the method options apply to both), drawn at the first "
+                   "image's exposure")
+        ->check(CLI::IsMember({"exact", "contour", "quadrature", "hemicube", "plane", "montecarlo",
+                               "contour+visibility", "adaptive", "auto"}));
+    re->add_option("--compare-output", render.compareOutput, "B.png: the image from --compare-method's factors");
+    re->add_option("--difference", render.difference,
+                   "D.png: |image - compared| per channel at the first image's exposure, times --difference-gain");
+    re->add_option("--difference-gain", render.differenceGain,
+                   "Factor on the difference picture; 0: the 99th percentile of the difference becomes white")
+        ->capture_default_str();
+    re->add_option("--report", render.report,
+                   "Write a JSON report (mesh, factors, light solve, camera, exposure, difference)");
+    re->add_option("--solver", render.solver,
+                   "auto (dense LU up to 4096 patches, BiCGSTAB beyond), lu, or bicgstab, per colour channel")
+        ->check(CLI::IsMember({"auto", "lu", "bicgstab"}))
+        ->capture_default_str();
+    re->add_flag("--quiet", render.quiet, "No summary and no progress");
+
     PointArgs point;
     CLI::App* p = app.add_subcommand("point", "Form factors from a differential area to every patch (one CSV line)");
     p->add_option("scene", point.scene, "OBJ file or builtin:NAME[?k=v&...]")->capture_default_str();
@@ -332,10 +397,10 @@ int run(int argc, char** argv) {
         const std::string command = argv[1];
         if (command != "compute" && command != "point" && command != "dump" && command != "reduce" &&
             command != "study" && command != "scenes" && command != "convert" &&
-            command != "view3d" && command != "solve") {
+            command != "view3d" && command != "solve" && command != "render") {
             std::fprintf(stderr,
-                         "formfactor: error: unknown command '%s' (expected compute, solve, point, dump, reduce, study, "
-                         "scenes, convert or view3d; see --help)\n",
+                         "formfactor: error: unknown command '%s' (expected compute, solve, render, point, dump, reduce, "
+                         "study, scenes, convert or view3d; see --help)\n",
                          command.c_str());
             return 2;
         }
@@ -367,6 +432,12 @@ int run(int argc, char** argv) {
                                      "--visibility-samples", "--sparse", "--threads"})
                 if (so->get_option(name)->count() > 0) solve.methodOptionsGiven.push_back(name);
             return runSolve(solve);
+        }
+        if (re->parsed()) {
+            render.methodGiven = re->get_option("--method")->count() > 0;
+            render.factors.toleranceGiven = re->get_option("--tolerance")->count() > 0;
+            render.factors.receiversGiven = re->get_option("--receivers")->count() > 0;
+            return runRender(render);
         }
         if (p->parsed()) return runPoint(point);
         if (d->parsed()) return runDump(dump);

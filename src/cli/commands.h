@@ -68,6 +68,30 @@ struct SolveArgs {
     bool quiet = false;
 };
 
+struct RenderArgs {
+    // The scene and the method options, as compute takes them; its outputs are not used.
+    ComputeArgs factors;
+    bool methodGiven = false;  // --method on the command line; else exact, adaptive where patches may hide
+    std::string output;        // --output IMAGE.png
+    std::string materials;     // --materials M.csv (render/materials.h)
+    std::vector<std::string> lights;  // --lights S1,S2: these surfaces emit, no other
+    double patchSize = -1.0;   // --patch-size H; < 0: 1/12 of the scene's largest extent; 0: no split
+    std::string camera;        // --camera EYE:TARGET[:UP], absolute coordinates
+    double fov = 40.0;         // --fov: vertical, degrees
+    int width = 512, height = 512;
+    int samples = 3;           // --samples S: S×S per pixel
+    bool smooth = false;       // --smooth: radiosity averaged to the vertices and interpolated
+    double exposure = 0.0;     // --exposure EV: stops above the automatic exposure
+    std::string toneMap = "clamp";  // --tone-map clamp|reinhard
+    std::string compareMethod;      // --compare-method M: a second image from M's factors
+    std::string compareOutput;      // --compare-output B.png
+    std::string difference;         // --difference D.png: |image − compared| amplified
+    double differenceGain = 0.0;    // --difference-gain G; 0: the 99th percentile of the difference is white
+    std::string report;             // --report R.json
+    std::string solver = "auto";    // --solver auto|lu|bicgstab
+    bool quiet = false;
+};
+
 struct PointArgs {
     std::string scene = "builtin:cornell";
     std::string at, normal;
@@ -120,6 +144,7 @@ int runStudyCommand(const StudyArgs& a); // study_command.cpp
 int runConvert(const ConvertArgs& a);    // view3d_command.cpp
 int runView3D(const View3DArgs& a);      // view3d_command.cpp
 int runSolve(const SolveArgs& a);        // solve_command.cpp
+int runRender(const RenderArgs& a);      // render_command.cpp
 int runScenes();                         // commands.cpp
 
 }  // namespace ff::cli
