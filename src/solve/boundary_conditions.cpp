@@ -50,7 +50,11 @@ BoundaryConditions parseBoundaryConditions(std::string_view text, const std::str
     for (size_t s = 0; s < scene.surfaces.size(); ++s) surfaceIndex.emplace(scene.surfaces[s], s);
 
     std::vector<int> at;
-    for (const auto& [number, fields] : csvRecords(text, source)) {
+    // Not a structured binding: the lambda below uses the fields, and clang 14 (the fuzz build) cannot
+    // capture one.
+    for (const CsvRecord& record : csvRecords(text, source)) {
+        const int number = record.line;
+        const std::vector<std::string>& fields = record.fields;
         if (at.empty()) {
             at = parseHeader(fields, source, number);
             continue;
