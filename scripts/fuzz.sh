@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (build-fuzz: clang, -DFF_FUZZ=ON, ASan and UBSan) and runs each for a
 # fixed number of executions over a copy of its seed corpus, so tests/fuzz/corpus/ never changes.
-#   scripts/fuzz.sh [EXECUTIONS [READER...]]    EXECUTIONS per target (default 100000); READER: obj vs3 exr stl bc
+#   scripts/fuzz.sh [EXECUTIONS [READER...]]    EXECUTIONS per target (default 100000); READER: obj vs3 exr stl bc materials
 # Each run's corpus, log and any reproducer (crash-*, leak-*, timeout-*, oom-*) stay in
 # build-fuzz/runs/<time>/<reader>/; replay one with build-fuzz/tests/fuzz/ff_fuzz_<reader> FILE.
 # Exits 1 when a target found something, after running the others.
