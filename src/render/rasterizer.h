@@ -1,5 +1,8 @@
-// Visible surfaces on the CPU: a z-buffer rasterizer of the scene's patches (no GL), s × s samples a
-// pixel, each sample the patch whose front face is nearest along its ray. Back faces are not drawn: a
+// Visible surfaces on the CPU: a z-buffer (Catmull 1974) rasterizer of the scene's patches with edge
+// functions (Pineda 1988), no GL, s × s samples a pixel, each sample the patch whose front face is
+// nearest along its ray. How it differs from a GL pipeline: double precision throughout, depth as 1/z
+// compared with a relative tolerance for coplanar ties, and sample centres on an edge count as inside
+// both of its triangles (no top-left rule; the z-buffer keeps one). Back faces are not drawn: a
 // one-sided patch seen from behind lets the view through, so a camera outside a closed room looks in
 // through its near walls (the Cornell box's open side, in effect, on every side that faces away).
 // Coplanar patches (a subsurface on its base) go to the higher layer, as core/coincidence.h means them.

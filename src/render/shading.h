@@ -16,7 +16,7 @@ namespace ff {
 struct LinearImage {
     int width = 0, height = 0;
     std::vector<Rgb> pixels;      // row-major from the top row, linear; 0 where nothing is seen
-    std::vector<float> coverage;  // per pixel: the fraction of its samples that see a patch
+    std::vector<float> coverage;  // per pixel: the fraction of its S² <= 64 samples that see a patch (float ample)
 };
 
 // Smooth shading's corner values: for each patch, per vertex, the area-weighted mean radiosity of the
