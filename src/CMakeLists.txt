@@ -7,6 +7,7 @@
 #   io · exr                              scene readers and matrix writers; item-buffer dumps (OpenEXR)
 #   analytic · raster · raster_gl · rays  the methods' kernels: pair integrals; item buffers without GL
 #                                         and their GL renderer; Embree ray casting (on analytic)
+#   render                                light per colour channel, a CPU rasterizer, PNG-ready images (on solve)
 #   solve                                 the gray diffuse radiosity system (Eigen), on core alone
 #   core                                  geometry, scene, receivers, quadrature, matrices, sinks
 # cmake/FFCheckLayers.cmake fails the build when a file includes a header across a forbidden seam.
@@ -59,8 +60,14 @@ target_link_libraries(ff_solve PRIVATE Eigen3::Eigen)
 # No GL: the GL renderer fills its buffers, everything else reads them.
 ff_add_layer(raster raster ff::core)
 
-# io: scene readers (OBJ, STL, .vs3, builtin) and matrix writers. Calls no method.
+# io: scene readers (OBJ, STL, .vs3, builtin), matrix writers and the PNG writer (libpng-dev). Calls no
+# method.
 ff_add_layer(io io ff::core)
+target_link_libraries(ff_io PRIVATE PNG::PNG)
+
+# render: materials, the render mesh, the light solve per colour channel, a CPU rasterizer, shading and
+# tone mapping. No GL and no method: it draws a solution whoever computed the factors.
+ff_add_layer(render render ff::solve)
 
 # h5: streamed matrices as HDF5 (compressed sparse rows). The only target that includes HDF5; built
 # when Debian's libhdf5-dev is present (scripts/setup.sh installs it).
@@ -180,7 +187,7 @@ file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp
 # dlopen for the commands that need Embree, OpenEXR, HDF5, MPI or the study (cli/main.cpp).
 add_library(formfactor_full MODULE ${FF_CLI_SOURCES})
 target_compile_definitions(formfactor_full PRIVATE FF_FULL_MODULE=1)
-target_link_libraries(formfactor_full PRIVATE ff::study ff::view3d ff::solve ff::io CLI11::CLI11 ff_warnings)
+target_link_libraries(formfactor_full PRIVATE ff::study ff::view3d ff::solve ff::render ff::io CLI11::CLI11 ff_warnings)
 if(FF_WITH_EXR)
   target_link_libraries(formfactor_full PRIVATE ff::exr)
 endif()
@@ -205,7 +212,7 @@ target_compile_definitions(ff_methods_light PUBLIC FF_LIGHT_BUILD=1)
 target_link_libraries(ff_methods_light PUBLIC ${FF_LIGHT_METHOD_LAYERS} PRIVATE ff_warnings)
 add_dependencies(ff_methods_light ff_layer_check)
 add_executable(formfactor ${FF_CLI_SOURCES})
-target_link_libraries(formfactor PRIVATE ff_methods_light ff::view3d ff::solve ff::io CLI11::CLI11 ${CMAKE_DL_LIBS}
+target_link_libraries(formfactor PRIVATE ff_methods_light ff::view3d ff::solve ff::render ff::io CLI11::CLI11 ${CMAKE_DL_LIBS}
                                          ff_warnings)
 add_dependencies(formfactor ff_layer_check formfactor_full)
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "analytic/pair_matrix.h"
+#include "cli/commands.h"
 #include "core/coincidence.h"
 #include "methods/point_row.h"
 
@@ -31,6 +33,18 @@ Vec3 parseVector(const std::string& text, const std::string& option) {
         if (!std::isfinite(x)) throw InputError(option, 0, "coordinates must be finite, got '" + text + "'");
     }
     return {v[0], v[1], v[2]};
+}
+
+std::string chooseExactFactors(ComputeArgs& m, const Scene& scene, double tolerance) {
+    if (!sceneMayOcclude(scene)) {
+        m.method = "exact";
+        return "no patch can hide another, so exact";
+    }
+    m.method = "adaptive";
+    if (!m.toleranceGiven) m.tolerance = tolerance;
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", m.tolerance);
+    return std::string("patches may hide one another, so adaptive at tolerance ") + text + " (exact ignores visibility)";
 }
 
 // What the reader changed or dropped, and what coincident geometry it found, on stderr.

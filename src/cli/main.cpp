@@ -65,7 +65,7 @@ bool fitsLight(int argc, char** argv) {
         if (v && std::atoi(v) > 1) return false;
     }
     if (argc < 2) return false;
-    static const char* const commands[] = {"compute", "point", "view3d", "convert", "scenes", "solve"};
+    static const char* const commands[] = {"compute", "point", "view3d", "convert", "scenes", "solve", "render"};
     bool known = false;
     for (const char* c : commands) known = known || std::strcmp(argv[1], c) == 0;
     if (!known) return false;

@@ -42,7 +42,10 @@ std::string withFlag(const InputError& e) {
         {"visibility samples", "--visibility-samples"}, {"threads", "--threads"},
         {"sparse", "--sparse"},               {"rows", "--rows"},
         {"drop below", "--drop-below"},       {"receiving point", "--at"},
-        {"normal", "--normal"},               {"ambient temperature", "--ambient"}};
+        {"normal", "--normal"},               {"ambient temperature", "--ambient"},
+        {"patch size", "--patch-size"},       {"camera", "--camera"},
+        {"field of view", "--fov"},           {"image size", "--width/--height"},
+        {"lights", "--lights"}};
     if (e.parameter().empty()) return e.what();
     for (const auto& [meaning, flag] : kFlags)
         if (e.parameter() == meaning) return std::string(flag) + ": " + e.message();
