@@ -1,3 +1,4 @@
+#include "core/message_number.h"
 #include "render/camera.h"
 
 #include <algorithm>
@@ -20,13 +21,6 @@ std::string text(const Vec3& v) {
     return s.str();
 }
 
-std::string text(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
-
 bool finite(const Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -42,7 +36,7 @@ void checkView(double fovY, int width, int height) {
                                                         " pixels a side, got " + std::to_string(width) + "x" +
                                                         std::to_string(height));
     if (!(fovY > 0.0 && fovY < 180.0))
-        throw InputError::ofParameter("field of view", "must be in (0, 180) degrees, got " + text(fovY));
+        throw InputError::ofParameter("field of view", "must be in (0, 180) degrees, got " + messageNumber(fovY));
 }
 
 }  // namespace

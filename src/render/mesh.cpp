@@ -1,3 +1,4 @@
+#include "core/message_number.h"
 #include "render/mesh.h"
 
 #include <algorithm>
@@ -131,13 +132,6 @@ void split(const std::vector<Vec3>& p, const Vec3& normal, double patchSize, Emi
     }
 }
 
-std::string text(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
-
 double sceneExtent(const Scene& scene) {
     Vec3 lo = scene.vertices.empty() ? Vec3{0.0} : scene.vertices[0], hi = lo;
     for (const Vec3& v : scene.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
@@ -161,7 +155,7 @@ Scene refineScene(const Scene& scene, double patchSize, const std::vector<Surfac
     const auto add = [&](std::span<const Vec3> polygon, int surface, int line, bool obstruction) {
         if (builder.patchCount() >= kMaxRefinedPatches)
             throw InputError::ofParameter(
-                "patch size", "splitting " + scene.source + "'s patches to at most " + text(patchSize) +
+                "patch size", "splitting " + scene.source + "'s patches to at most " + messageNumber(patchSize) +
                                   " makes more than " + std::to_string(kMaxRefinedPatches) +
                                   " patches (a dense matrix of 3.2 GB): choose a larger patch size");
         std::vector<int> ids;

@@ -1,3 +1,4 @@
+#include "core/message_number.h"
 #include "solve/radiosity.h"
 
 #include <Eigen/Dense>
@@ -42,17 +43,10 @@ struct SparseRows {
     }
 };
 
-std::string number(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
-
 // Rows of F that exceed 1 by more than kRowExcess: the warning of both systems.
 std::string rowExcessWarning(double maxRowSum, const std::string& consequence) {
     std::string w = "rows of F sum to up to ";
-    w += number(maxRowSum);
+    w += messageNumber(maxRowSum);
     w += ", more than 1: those patches send out more than leaves them";
     w += consequence;
     w += "; unoccluded factors of a scene whose patches hide one another do this: use a method with visibility "
@@ -142,7 +136,7 @@ void checkEveryPartIsFixed(const Rows& rows, const RadiosityProblem& p, const Sy
         if (count > 8) names += ", ...";
         throw InputError(p.source, 0,
                          "the part of the scene made of surfaces " + names + " is closed (open by " +
-                             number(opening[k] / area[k]) +
+                             messageNumber(opening[k] / area[k]) +
                              " of its area) and has fluxes only: its temperatures "
                              "are fixed only up to a constant, and its fluxes must add to zero; give one of its "
                              "surfaces a temperature");
@@ -194,7 +188,7 @@ std::vector<double> iterative(const System& s, const auto& rows, RadiositySoluti
             throw InputError(out.solver + " did not converge and SparseLU failed: " + lu.lastErrorMessage());
         j = lu.solve(b);
         out.solver =
-            "SparseLU (Eigen, COLAMD ordering), after BiCGSTAB stalled at relative residual " + number(solver.error());
+            "SparseLU (Eigen, COLAMD ordering), after BiCGSTAB stalled at relative residual " + messageNumber(solver.error());
         out.warnings.push_back("BiCGSTAB did not converge (" + std::to_string(out.iterations) +
                                " iterations); solved with SparseLU");
     }
@@ -217,9 +211,9 @@ void fluxAndTemperature(const RadiosityProblem& p, size_t i, double h, Radiosity
     if (emitted < 0.0 && emitted >= -1e-12 * scale) emitted = 0.0;
     if (emitted < 0.0)
         throw InputError(p.source, bc.line,
-                         "the flux " + number(bc.flux) + " W/m² of surface '" + p.surfaceNames[i] +
+                         "the flux " + messageNumber(bc.flux) + " W/m² of surface '" + p.surfaceNames[i] +
                              "' asks for a negative T^4 at patch " + std::to_string(i) +
-                             ": σT^4 = H + q/ε = " + number(emitted) + " W/m² with the irradiation H = " + number(h) +
+                             ": σT^4 = H + q/ε = " + messageNumber(emitted) + " W/m² with the irradiation H = " + messageNumber(h) +
                              " W/m² it receives (a surface at 0 K loses only εH)");
     out.temperature[i] = std::pow(emitted / kStefanBoltzmann, 0.25);
 }
@@ -284,7 +278,7 @@ RadiositySolution solve(const Rows& rows, const RadiosityProblem& p, LinearSolve
     fillSolution(rows, p, s, j, out);
     if (out.maxRowSum > 1.0 + kRowExcess)
         out.warnings.push_back(rowExcessWarning(
-            out.maxRowSum, ", so the energy does not balance (imbalance " + number(out.energy.imbalance) + " W)"));
+            out.maxRowSum, ", so the energy does not balance (imbalance " + messageNumber(out.energy.imbalance) + " W)"));
     return out;
 }
 
@@ -294,7 +288,7 @@ RadiosityProblem radiosityProblem(const Scene& scene, const BoundaryConditions& 
     FF_CHECK(bc.surfaces.size(), ==, scene.surfaces.size());
     if (!(ambientTemperature >= 0.0) || !std::isfinite(ambientTemperature))
         throw InputError::ofParameter("ambient temperature",
-                                      "must be a finite temperature >= 0 K, got " + number(ambientTemperature));
+                                      "must be a finite temperature >= 0 K, got " + messageNumber(ambientTemperature));
     RadiosityProblem p;
     p.areas = separatedAreas(scene);
     p.source = bc.source;
