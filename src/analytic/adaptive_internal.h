@@ -135,14 +135,25 @@ struct ShadowPair {
         bool skipBackFacing = false;  // a face of a closed solid whose R+ holds the viewpoints
         int hider = -1;               // its convex solid (ClosedSolids::convexShell), else unique to it
         BoundingSphere sphere{Vec3{0.0}, 0.0};  // of `vertices`
+        bool convex = false;          // the whole patch is a convex polygon (hiddenByOne may use it)
     };
     std::vector<Prepared> prepared;
+    std::vector<uint32_t> all;  // 0 .. prepared.size() - 1: every prepared blocker
     BoundingSphere targetSphere{Vec3{0.0}, 0.0};  // of `target`
     double lengthTolerance;  // absolute, scene units
+    // What a settled element's closed form may err by rounding (A_o F_oq units; see settle).
+    double exactAllowance = 0.0;
     // Back-face skipping (core/closed_solids.h): the scene's patches and solids, with the viewpoints'
     // patch; null without them.
     const ClosedSolids* solids = nullptr;
     const Patch* scenePatches = nullptr;
+};
+
+// A supporting plane of the convex hull of an element of o and the target: the hull lies on the side
+// dot(normal, y) <= offset.
+struct HullPlane {
+    Vec3 normal;
+    double offset;
 };
 
 struct Scratch {
@@ -150,6 +161,8 @@ struct Scratch {
     std::vector<Vec3> current, spare, blocker, clipped;
     std::vector<ConePlane> cone;
     std::vector<AreaSample> samples;
+    std::vector<HullPlane> hull;      // activeBlockers' planes of one element's shaft
+    std::vector<uint32_t> parentActive;  // a copy of the parent's blockers while its children are filtered
     // Set by visiblePointFactor: the hider id of the one convex set that hid all of q from the point
     // (a blocker polygon or a convex solid: every cut was its), or kNoHider.
     int lastHider = -1;
@@ -169,9 +182,25 @@ void prepareBlockers(ShadowPair& pair);
 // What a viewpoint saw: bits of kShadowed (some of q hidden), kVisible (some of q left).
 constexpr unsigned kShadowed = 1, kVisible = 2;
 
-// F(dA_x -> visible part of q): q minus every blocker's shadow cone from x, by Lambert's contour sum
-// on each convex piece left. Adds to `seen` what x saw; sets s.lastHider.
-double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, unsigned& seen);
+// F(dA_x -> visible part of q): q minus the shadow cones from x of the blockers `active` (indices into
+// pair.prepared: every one that may hide part of q from x), by Lambert's contour sum on each convex
+// piece left. Adds to `seen` what x saw; sets s.lastHider.
+double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const uint32_t> active, Scratch& s,
+                          unsigned& seen);
+
+// Appends to `out` the blockers of `from` that may meet a segment between a point of `element` (a convex
+// polygon in o's plane) and a point of the target: those not wholly outside a supporting plane of the
+// convex hull of the two (a shaft, as OcclusionCuller's per pair; margin 1e3 length tolerances). Every
+// other blocker hides nothing of q from any point of the element.
+void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> from, Scratch& s,
+                    std::vector<uint32_t>& out);
+
+// Whether one convex blocker of `active` hides all of the target from every point of `element`: the
+// element and the target strictly on opposite sides of its plane, and every segment between their
+// vertices crossing that plane inside the polygon. The segments between two convex polygons on
+// opposite sides of a plane cross it in the convex hull of those crossings (the plane's section of
+// the hull of both), so then every segment meets the blocker: F_vis is 0 on the whole element.
+bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active);
 
 // ---- Refinement of an obstructed pair's viewpoint polygon o (adaptive_refinement.cpp)
 
@@ -198,6 +227,8 @@ struct Element {
     std::array<Corner, 4> corner;
     uint8_t corners = 0;  // 3 or 4
     uint8_t depth = 0;
+    bool settled = false;  // exact (no blocker in its shaft: the closed form) or proven hidden: never refined
+    uint32_t activeBegin = 0, activeCount = 0;  // its blockers: Refinement::active[activeBegin, +activeCount)
     double high = 0.0;       // the higher rule
     double difference = 0.0;  // |high - low|
     double indicator = 0.0;  // what the element is charged against the pair's target
@@ -208,11 +239,13 @@ struct Element {
 // indicator) and what the elements at maxDepth added.
 struct Refinement {
     std::vector<Element> heap;
+    std::vector<uint32_t> active;   // the elements' blocker lists, back to back (activeBlockers)
     double budget = 0.0;            // Σ indicators over heap
     double sum = 0.0, bound = 0.0;  // over the elements at maxDepth
     bool unconverged = false;       // one of those had an infinite indicator
     void clear() {  // keeps the heap's capacity
         heap.clear();
+        active.clear();
         budget = sum = bound = 0.0;
         unconverged = false;
     }

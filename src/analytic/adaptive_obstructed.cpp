@@ -123,6 +123,9 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     pair.viewNormal = po.normal;
     pair.inner = &pq;
     pair.lengthTolerance = lengthTolerance;
+    // Elements free of blockers take the closed form; its rounding allowance is a millionth of the
+    // pair's target, so even thousands of them leave the target to the refinement.
+    pair.exactAllowance = 1e-6 * target;
     pair.solids = ctx.solids.get();
     pair.scenePatches = p.data();
     const double tol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analytic/adaptive_internal.h"
+#include "analytic/polygon_polygon.h"
 #include "core/polygon.h"
 #include "core/quadrature.h"
 
@@ -27,6 +28,8 @@ constexpr int kUnprovenHiddenDepth = 2;
 // Weight of the corners' trapezoid rule against the higher Gauss rule (evaluateElement): on smooth
 // integrands it errs about twice as much as the one-point rule, so half the difference matches.
 constexpr double kCornerRuleWeight = 0.5;
+// Stated error of a settled element's closed form, relative (the unobstructed pairs' exact bound).
+constexpr double kSettledRelativeBound = 1e-12;
 
 // Range of the values seen over an element, and whether one convex set hid q from every point.
 struct Range {
@@ -41,8 +44,9 @@ struct Range {
 };
 
 // The order-`order` rule of F_vis over `element`; each point's value and hider go into `range`.
-double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPair& pair, Scratch& s,
-                       ObstructedTally& tally, unsigned& seen, Range& range) {
+double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPair& pair,
+                       std::span<const uint32_t> active, Scratch& s, ObstructedTally& tally, unsigned& seen,
+                       Range& range) {
     std::vector<AreaSample>& samples = s.samples;
     samples.clear();
     polygonQuadrature(element, pair.outer->normal, order, samples);
@@ -51,7 +55,7 @@ double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPai
     local.assign(samples.begin(), samples.end());
     double sum = 0.0;
     for (const AreaSample& a : local) {
-        const double f = visiblePointFactor(a.point, pair, s, seen);
+        const double f = visiblePointFactor(a.point, pair, active, s, seen);
         range.add(f, s.lastHider);
         sum += a.weight * f;
     }
@@ -60,9 +64,10 @@ double ruleOverElement(std::span<const Vec3> element, int order, const ShadowPai
 }
 
 // The visible point factor at corner v, pulled in towards `towards` (see Corner).
-Corner cornerAt(const Vec3& v, const Vec3& towards, const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
+Corner cornerAt(const Vec3& v, const Vec3& towards, const ShadowPair& pair, std::span<const uint32_t> active,
+                Scratch& s, ObstructedTally& tally) {
     Corner c;
-    c.f = visiblePointFactor(v + 1e-6 * (towards - v), pair, s, c.seen);
+    c.f = visiblePointFactor(v + 1e-6 * (towards - v), pair, active, s, c.seen);
     c.hider = s.lastHider;
     ++tally.evaluations;
     return c;
@@ -74,17 +79,51 @@ Corner cornerAt(const Vec3& v, const Vec3& towards, const ShadowPair& pair, Scra
 // the element's area times the range of the values seen where a corner sees what no rule point sees
 // (a shadow or a window the rules cannot have integrated), and for elements hidden at every point 0
 // or infinity (below).
-Element evaluateElement(const std::array<Vec3, 4>& v, const std::array<Corner, 4>& corner, size_t corners, int depth,
-                        int order, const ShadowPair& pair, Scratch& s, ObstructedTally& tally) {
-    Element e;
-    e.v = v;
-    e.corner = corner;
-    e.corners = uint8_t(corners);
-    e.depth = uint8_t(depth);
+// The element's blockers, filtered from `from` (copied first: r.active grows), into r.active.
+void filterBlockers(Element& e, std::span<const uint32_t> from, const ShadowPair& pair, Scratch& s, Refinement& r) {
+    s.parentActive.assign(from.begin(), from.end());
+    e.activeBegin = uint32_t(r.active.size());
+    activeBlockers(e.span(), pair, s.parentActive, s, r.active);
+    e.activeCount = uint32_t(r.active.size() - e.activeBegin);
+}
+
+std::span<const uint32_t> activeOf(const Element& e, const Refinement& r) {
+    return {r.active.data() + e.activeBegin, e.activeCount};
+}
+
+// Settles e where its blockers allow without rules: none in its shaft (the closed form, exact to
+// kSettledRelativeBound or the pair's exactAllowance) or one convex blocker hiding the target from all
+// of it (exactly 0).
+bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
+    const std::span<const uint32_t> active = activeOf(e, r);
+    if (active.empty()) {
+        double rounding = 0.0;
+        e.high = exactAreaFormFactorWithin(e.span(), pair.outer->normal, pair.target, pair.inner->normal,
+                                           pair.exactAllowance, rounding);
+        e.indicator = kSettledRelativeBound * std::abs(e.high) + rounding;
+    } else if (hiddenByOne(e.span(), pair, active)) {
+        e.high = 0.0;
+        e.indicator = 0.0;
+    } else {
+        return false;
+    }
+    e.difference = 0.0;
+    e.settled = true;
+    return true;
+}
+
+// e's rules and indicator (its corners and blockers set), unless it settles.
+Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s, const Refinement& r,
+                        ObstructedTally& tally) {
+    if (settle(e, pair, r)) return e;
+    const std::span<const uint32_t> active = activeOf(e, r);
+    const size_t corners = e.corners;
+    const std::array<Corner, 4>& corner = e.corner;
+    const int depth = e.depth;
     unsigned seen = 0;
     Range range;
-    const double low = ruleOverElement(e.span(), order, pair, s, tally, seen, range);
-    e.high = ruleOverElement(e.span(), order + 1, pair, s, tally, seen, range);
+    const double low = ruleOverElement(e.span(), order, pair, active, s, tally, seen, range);
+    e.high = ruleOverElement(e.span(), order + 1, pair, active, s, tally, seen, range);
     e.difference = std::abs(e.high - low);
     unsigned cornerSeen = 0;
     double cornerMean = 0.0;
@@ -129,7 +168,7 @@ bool lessIndicator(const Element& a, const Element& b) {
 }
 
 void pushElement(Refinement& r, const Element& e, int maxDepth) {
-    if (e.depth >= maxDepth) {
+    if (e.settled || e.depth >= maxDepth) {
         r.sum += e.high;
         r.bound += std::isinf(e.indicator) ? e.difference : e.indicator;
         r.unconverged = r.unconverged || std::isinf(e.indicator);
@@ -146,14 +185,22 @@ void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int
                      Scratch& s, ObstructedTally& tally, Refinement& r) {
     r.clear();
     for (const auto& root : roots) {
-        std::array<Vec3, 4> v{};
-        std::copy(root.begin(), root.end(), v.begin());
-        Vec3 centre{0.0};
-        for (const Vec3& x : root) centre += x;
-        centre /= double(root.size());
-        std::array<Corner, 4> c{};
-        for (size_t k = 0; k < root.size(); ++k) c[k] = cornerAt(v[k], centre, pair, s, tally);
-        pushElement(r, evaluateElement(v, c, root.size(), 0, order, pair, s, tally), maxDepth);
+        Element e;
+        std::copy(root.begin(), root.end(), e.v.begin());
+        e.corners = uint8_t(root.size());
+        // A root's blockers are the pair's (the culler's shaft of the two polygons is about the root's).
+        e.activeBegin = uint32_t(r.active.size());
+        r.active.insert(r.active.end(), pair.all.begin(), pair.all.end());
+        e.activeCount = uint32_t(pair.all.size());
+        if (!settle(e, pair, r)) {
+            Vec3 centre{0.0};
+            for (const Vec3& x : root) centre += x;
+            centre /= double(root.size());
+            for (size_t k = 0; k < root.size(); ++k)
+                e.corner[k] = cornerAt(e.v[k], centre, pair, activeOf(e, r), s, tally);
+            e = evaluateElement(e, order, pair, s, r, tally);
+        }
+        pushElement(r, e, maxDepth);
     }
 }
 
@@ -178,28 +225,37 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
         std::array<std::array<Vec3, 4>, 4> child{};
         std::array<std::array<Corner, 4>, 4> childCorner{};
         const std::array<Corner, 4>& pc = e.corner;
+        // The children's corners see through the parent's blockers (they are points of the parent).
+        const std::span<const uint32_t> parent = activeOf(e, r);
+        auto cornerIn = [&](const Vec3& v, const Vec3& towards) { return cornerAt(v, towards, pair, parent, s, tally); };
         if (e.corners == 4) {
             const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2], &d = e.v[3];
             const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), cd = 0.5 * (c + d), da = 0.5 * (d + a);
             const Vec3 m = 0.25 * (a + b + c + d);
-            const Corner cab = cornerAt(ab, m, pair, s, tally), cbc = cornerAt(bc, m, pair, s, tally),
-                         ccd = cornerAt(cd, m, pair, s, tally), cda = cornerAt(da, m, pair, s, tally),
-                         cm = cornerAt(m, m, pair, s, tally);
+            const Corner cab = cornerIn(ab, m), cbc = cornerIn(bc, m),
+                         ccd = cornerIn(cd, m), cda = cornerIn(da, m),
+                         cm = cornerIn(m, m);
             child = {{{a, ab, m, da}, {ab, b, bc, m}, {m, bc, c, cd}, {da, m, cd, d}}};
             childCorner = {{{pc[0], cab, cm, cda}, {cab, pc[1], cbc, cm}, {cm, cbc, pc[2], ccd}, {cda, cm, ccd, pc[3]}}};
         } else {
             const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2];
             const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
             const Vec3 m = (a + b + c) / 3.0;
-            const Corner cab = cornerAt(ab, m, pair, s, tally), cbc = cornerAt(bc, m, pair, s, tally),
-                         cca = cornerAt(ca, m, pair, s, tally);
+            const Corner cab = cornerIn(ab, m), cbc = cornerIn(bc, m),
+                         cca = cornerIn(ca, m);
             child = {{{a, ab, ca, Vec3{0.0}}, {ab, b, bc, Vec3{0.0}}, {ca, bc, c, Vec3{0.0}}, {ab, bc, ca, Vec3{0.0}}}};
             childCorner = {{{pc[0], cab, cca, Corner{}}, {cab, pc[1], cbc, Corner{}}, {cca, cbc, pc[2], Corner{}},
                             {cab, cbc, cca, Corner{}}}};
         }
-        for (size_t k = 0; k < 4; ++k)
-            pushElement(r, evaluateElement(child[k], childCorner[k], e.corners, e.depth + 1, order, pair, s, tally),
-                        maxDepth);
+        for (size_t k = 0; k < 4; ++k) {
+            Element c;
+            c.v = child[k];
+            c.corner = childCorner[k];
+            c.corners = e.corners;
+            c.depth = uint8_t(e.depth + 1);
+            filterBlockers(c, activeOf(e, r), pair, s, r);
+            pushElement(r, evaluateElement(c, order, pair, s, r, tally), maxDepth);
+        }
         // An infinite indicator subtracted from an infinite budget leaves NaN: recount then.
         if (!std::isfinite(r.budget)) {
             r.budget = 0.0;

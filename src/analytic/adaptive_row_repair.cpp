@@ -14,6 +14,7 @@
 
 #include "analytic/adaptive_internal.h"
 #include "analytic/adaptive_pair_store.h"
+#include "core/coincidence.h"
 #include "core/parallel_rows.h"
 
 namespace ff::adaptive_detail {
@@ -51,7 +52,10 @@ public:
           lastExcess_(n_, std::numeric_limits<double>::infinity()),
           wholeRow_(n_, 0),
           rowPairs_(n_),
-          rowPartners_(n_) {
+          rowPartners_(n_),
+          separatedArea_(separatedAreas(ctx.scene)) {
+        for (size_t r = 0; r < n_; ++r)
+            if (ctx.scene.patches[r].obstruction) separatedArea_[r] = 0.0;
         const std::vector<ObstructedPair>& obstructedPairs = obstructed_.pairs;
         for (size_t k = 0; k < obstructedPairs.size(); ++k) {
             rowPairs_[obstructedPairs[k].i].push_back(uint32_t(k));
@@ -87,15 +91,11 @@ public:
 private:
     // The rows to repair this round, from the matrix's row sums; updates lastExcess_ and wholeRow_.
     std::vector<uint8_t> rowsOff() {
-        const auto& p = ctx_.scene.patches;
         const double tolerance = options_.tolerance;
-        std::vector<double> sum(n_, 0.0);
-        store_.forEach([&](size_t i, size_t j, double v, double) {
-            sum[i] += v / p[i].area;
-            sum[j] += v / p[j].area;
-        });
+        const std::vector<double> sum = separatedRowSums();
         std::vector<uint8_t> off(n_, 0);
         for (size_t r = 0; r < n_; ++r) {
+            if (!(separatedArea_[r] > 0.0)) continue;  // an obstruction, or a base its subsurfaces cover
             const double excess = std::max(sum[r] - 1.0, enclosed_ ? 1.0 - sum[r] : 0.0);
             const bool over = excess > kRowSlack * tolerance;
             const bool progressed = excess <= kRepairProgress * lastExcess_[r];
@@ -105,6 +105,32 @@ private:
             if (off[r]) lastExcess_[r] = excess;
         }
         return off;
+    }
+
+    // The row sums of the matrix as it will be written: a subsurface (a window on its wall) replaces
+    // its base where they overlap (core/coincidence.h), so the store's pairs, which hold the base's
+    // whole polygon, count the window twice in every row that sees both: rows of a room with windows
+    // would sum above 1 by their windows' share however exact the pairs. By the linear steps of
+    // separateSubsurfaces on the sums alone: a base's column less its subsurfaces' (each subsurface's
+    // entry left out of the other rows' sums), then a base's row as its area-weighted difference with
+    // its direct subsurfaces' rows over its net area.
+    std::vector<double> separatedRowSums() const {
+        const auto& p = ctx_.scene.patches;
+        auto insideBase = [&](size_t k) { return p[k].base >= 0 && !p[size_t(p[k].base)].obstruction; };
+        std::vector<double> sum(n_, 0.0);
+        store_.forEach([&](size_t i, size_t j, double v, double) {
+            if (!insideBase(j)) sum[i] += v / p[i].area;
+            if (!insideBase(i)) sum[j] += v / p[j].area;
+        });
+        if (ctx_.scene.coincidence.subsurfaces == 0) return sum;
+        std::vector<double> separated = sum;
+        for (size_t b = 0; b < n_; ++b) {
+            if (p[b].subsurfaces.empty() || p[b].obstruction || !(separatedArea_[b] > 0.0)) continue;
+            double g = p[b].area * sum[b];
+            for (const int k : p[b].subsurfaces) g -= p[size_t(k)].area * sum[size_t(k)];
+            separated[b] = g / separatedArea_[b];
+        }
+        return separated;
     }
 
     // Row r's pairs by stated bound, largest first, until they hold enough of the excess to bring it
@@ -189,6 +215,7 @@ private:
     std::vector<double> lastExcess_;  // per row: its excess when last repaired (∞ before; -1: never again)
     std::vector<uint8_t> wholeRow_;   // per row: its next round takes all its pairs
     std::vector<std::vector<uint32_t>> rowPairs_, rowPartners_;  // obstructed pairs, their other patch
+    std::vector<double> separatedArea_;  // per row: its net area (0: no row to judge)
     std::unordered_map<uint64_t, double> openShare_;  // unobstructed pairs' share of T, once repaired
 };
 

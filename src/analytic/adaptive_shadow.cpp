@@ -59,6 +59,51 @@ bool conesMayOverlap(const Vec3& x, const BoundingSphere& a, const BoundingSpher
 }
 
 
+// Whether polygon v turns the same way about `normal` at every vertex (no reflex corner), up to
+// `tolerance` (length² units).
+bool isConvexPolygon(std::span<const Vec3> v, const Vec3& normal, double tolerance) {
+    const size_t m = v.size();
+    if (m < 3) return false;
+    for (size_t k = 0; k < m; ++k) {
+        const Vec3& a = v[k];
+        const Vec3& b = v[(k + 1) % m];
+        const Vec3& c = v[(k + 2) % m];
+        if (dot(cross(b - a, c - b), normal) < -tolerance) return false;
+    }
+    return true;
+}
+
+// The supporting planes of conv(a ∪ b) through an edge of `edges` and a vertex of `other` (those with
+// every vertex of both on one side), appended to out.
+void addHullPlanes(std::span<const Vec3> edges, std::span<const Vec3> other, std::span<const Vec3> both0,
+                   std::span<const Vec3> both1, std::vector<HullPlane>& out) {
+    const size_t m = edges.size();
+    for (size_t e = 0; e < m; ++e) {
+        const Vec3& a = edges[e];
+        const Vec3 d = edges[(e + 1) % m] - a;
+        for (const Vec3& v : other) {
+            Vec3 n = cross(d, v - a);
+            const double len = length(n);
+            if (!(len > 0.0)) continue;
+            n /= len;
+            double lo = 0.0, hi = 0.0;
+            for (std::span<const Vec3> poly : {both0, both1}) {
+                for (const Vec3& x : poly) {
+                    const double t = dot(n, x - a);
+                    lo = std::min(lo, t);
+                    hi = std::max(hi, t);
+                }
+            }
+            // Both polygons lie in one closed half-space (up to rounding: 1e-12 of the edge and lever).
+            const double slack = 1e-12 * len;
+            if (hi <= slack)
+                out.push_back({n, dot(n, a)});
+            else if (lo >= -slack)
+                out.push_back({-n, -dot(n, a)});
+        }
+    }
+}
+
 }  // namespace
 
 bool splitByPlane(std::span<const Vec3> poly, const Vec3& apex, const Vec3& normal, double tolerance,
@@ -139,12 +184,16 @@ void prepareBlockers(ShadowPair& pair) {
             pair.prepared.push_back({b, clipped, hi, skip, hider});
         }
         pair.prepared.back().sphere = vertexBoundingSphere(pair.prepared.back().vertices);
+        pair.prepared.back().convex = isConvexPolygon(b->vertices, b->normal, 1e-12 * b->radius * b->radius);
     }
+    pair.all.resize(pair.prepared.size());
+    for (size_t k = 0; k < pair.all.size(); ++k) pair.all[k] = uint32_t(k);
     // The target's bounding sphere, for the per-viewpoint cone test.
     if (!pair.target.empty()) pair.targetSphere = vertexBoundingSphere(pair.target);
 }
 
-double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, unsigned& seen) {
+double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const uint32_t> active, Scratch& s,
+                          unsigned& seen) {
     const Patch& q = *pair.inner;
     const Vec3 nq = q.normal;
     const double height = dot(nq, x - q.centroid);  // x above q's plane
@@ -159,7 +208,8 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
     s.pieces.clear();
     s.pieces.v.assign(pair.target.begin(), pair.target.end());
     s.pieces.close();
-    for (const ShadowPair::Prepared& prep : pair.prepared) {
+    for (uint32_t index : active) {
+        const ShadowPair::Prepared& prep = pair.prepared[index];
         if (s.pieces.size() == 0) break;
         const Patch* b = prep.patch;
         // Seen edge-on from x the blocker hides nothing of positive measure.
@@ -225,6 +275,76 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, Scratch& s, uns
     return sum;
 }
 
+void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> from, Scratch& s,
+                    std::vector<uint32_t>& out) {
+    if (from.empty()) return;
+    const std::span<const Vec3> target(pair.target);
+    s.hull.clear();
+    addHullPlanes(element, target, element, target, s.hull);
+    addHullPlanes(target, element, element, target, s.hull);
+    const double margin = 1e3 * pair.lengthTolerance;
+    for (uint32_t k : from) {
+        const std::vector<Vec3>& v = pair.prepared[k].vertices;
+        bool outside = false;
+        for (const HullPlane& plane : s.hull) {
+            outside = true;
+            for (const Vec3& w : v) {
+                if (dot(plane.normal, w) - plane.offset <= margin) {
+                    outside = false;
+                    break;
+                }
+            }
+            if (outside) break;
+        }
+        if (!outside) out.push_back(k);
+    }
+}
+
+bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active) {
+    const std::vector<Vec3>& target = pair.target;
+    const double margin = 1e3 * pair.lengthTolerance;
+    for (uint32_t k : active) {
+        const ShadowPair::Prepared& prep = pair.prepared[k];
+        if (!prep.convex) continue;
+        const Patch& b = *prep.patch;
+        const Vec3 nb = b.normal, cb = b.centroid;
+        // The element on one side of b's plane, the target on the other, both by more than the margin.
+        double sign = 0.0;
+        bool apart = true;
+        for (const Vec3& x : element) {
+            const double d = dot(nb, x - cb);
+            if (sign == 0.0) sign = d > 0.0 ? 1.0 : -1.0;
+            if (!(sign * d > margin)) apart = false;
+        }
+        for (const Vec3& y : target)
+            if (!(sign * dot(nb, y - cb) < -margin)) apart = false;
+        if (!apart) continue;
+        // Every crossing inside b by the margin (b counter-clockwise about its normal).
+        const std::vector<Vec3>& w = b.vertices;
+        const size_t m = w.size();
+        bool inside = true;
+        for (size_t e = 0; e < element.size() && inside; ++e) {
+            const Vec3& x = element[e];
+            const double dx = dot(nb, x - cb);
+            for (size_t t = 0; t < target.size() && inside; ++t) {
+                const Vec3& y = target[t];
+                const double dy = dot(nb, y - cb);
+                const Vec3 c = x + (dx / (dx - dy)) * (y - x);
+                for (size_t q = 0; q < m; ++q) {
+                    const Vec3 edge = w[(q + 1) % m] - w[q];
+                    const double len = length(edge);
+                    if (dot(cross(edge, c - w[q]), nb) <= margin * len) {
+                        inside = false;
+                        break;
+                    }
+                }
+            }
+        }
+        if (inside) return true;
+    }
+    return false;
+}
+
 }  // namespace adaptive_detail
 
 double visiblePointFactor(const Vec3& point, const Vec3& normal, const Patch& target,
@@ -238,7 +358,7 @@ double visiblePointFactor(const Vec3& point, const Vec3& normal, const Patch& ta
     adaptive_detail::prepareBlockers(pair);
     adaptive_detail::Scratch scratch;
     unsigned seen = 0;
-    return adaptive_detail::visiblePointFactor(point, pair, scratch, seen);
+    return adaptive_detail::visiblePointFactor(point, pair, pair.all, scratch, seen);
 }
 
 }  // namespace ff

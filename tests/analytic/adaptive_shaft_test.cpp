@@ -1,0 +1,150 @@
+// The adaptive integrator's per-element shortcuts (analytic/adaptive_internal.h): the shaft test that
+// drops blockers an element cannot see past, the single-blocker proof that an element sees nothing of
+// the target, and the row repair judging rows as they are written (subsurfaces separated).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "analytic/adaptive.h"
+#include "analytic/adaptive_internal.h"
+#include "core/coincidence.h"
+#include "core/matrix.h"
+#include "core/quadrature.h"
+#include "core/scene.h"
+#include "support/boxes.h"
+
+namespace ff {
+namespace {
+
+using namespace adaptive_detail;
+
+// o: the unit square at z = 0 facing +z; q: the unit square at z = 2 facing -z; then the plates given,
+// each a square [x0, x1] × [y0, y1] at z = 1 facing +z.
+struct Plate {
+    double x0, x1, y0, y1;
+};
+
+Scene twoSquaresAnd(const std::vector<Plate>& plates) {
+    SceneBuilder b("shaft test");
+    const int s = b.surface("s");
+    auto quad = [&](Vec3 a, Vec3 c, Vec3 d, Vec3 e) {
+        b.addPatch({b.addVertex(a), b.addVertex(c), b.addVertex(d), b.addVertex(e)}, s);
+    };
+    quad({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0});
+    quad({0, 0, 2}, {0, 1, 2}, {1, 1, 2}, {1, 0, 2});
+    for (const Plate& p : plates) quad({p.x0, p.y0, 1}, {p.x1, p.y0, 1}, {p.x1, p.y1, 1}, {p.x0, p.y1, 1});
+    return b.build();
+}
+
+ShadowPair pairOf(const Scene& scene) {
+    ShadowPair pair;
+    pair.outer = &scene.patches[0];
+    pair.viewNormal = scene.patches[0].normal;
+    pair.inner = &scene.patches[1];
+    pair.target = scene.patches[1].vertices;
+    pair.lengthTolerance = 1e-12 * 4.0;
+    for (size_t k = 2; k < scene.patches.size(); ++k) pair.blockers.push_back(&scene.patches[k]);
+    prepareBlockers(pair);
+    return pair;
+}
+
+// The part [u0, u1] × [v0, v1] of o (the scene may have moved its origin: taken from o's vertices).
+std::vector<Vec3> partOfO(const Scene& scene, double u0, double u1, double v0, double v1) {
+    const std::vector<Vec3>& o = scene.patches[0].vertices;
+    auto at = [&](double u, double v) { return o[0] + u * (o[1] - o[0]) + v * (o[3] - o[0]); };
+    return {at(u0, v0), at(u1, v0), at(u1, v1), at(u0, v1)};
+}
+
+std::vector<AreaSample> pointsOf(const Patch& p) {
+    std::vector<AreaSample> points;
+    polygonQuadrature(p.vertices, p.normal, 4, points);
+    return points;
+}
+
+TEST(ElementShaft, DropsABlockerBesideTheShaftAndKeepsOneInIt) {
+    // Segments between the squares stay over [0, 1]²: a plate at x in [3, 4] meets none, one at
+    // [0.4, 0.6]² meets some, one at x in [1.2, 2] (just outside the shaft's side at z = 1) none.
+    const Scene scene = twoSquaresAnd({{3, 4, 0, 1}, {0.4, 0.6, 0.4, 0.6}, {1.2, 2, 0, 1}});
+    const ShadowPair pair = pairOf(scene);
+    ASSERT_EQ(pair.prepared.size(), 3u);
+    Scratch s;
+    std::vector<uint32_t> active;
+    activeBlockers(scene.patches[0].vertices, pair, pair.all, s, active);
+    EXPECT_EQ(active, std::vector<uint32_t>{1});
+    // An element of o near x = 0 still sees past the middle plate: its shaft reaches x = 0.6.
+    const std::vector<Vec3> corner = partOfO(scene, 0.0, 0.1, 0.0, 0.1);
+    active.clear();
+    activeBlockers(corner, pair, pair.all, s, active);
+    EXPECT_EQ(active, std::vector<uint32_t>{1});
+    // Dropped blockers change no visible point factor: each point's value with the shaft's blockers
+    // equals the one with all of them (the same clipping: to the last bit).
+    for (const AreaSample& x : pointsOf(scene.patches[0])) {
+        unsigned seen = 0;
+        const double all = visiblePointFactor(x.point, pair, pair.all, s, seen);
+        const double some = visiblePointFactor(x.point, pair, std::vector<uint32_t>{1}, s, seen);
+        EXPECT_EQ(all, some);
+    }
+}
+
+TEST(ElementShaft, OneWidePlateProvesTheElementHidden) {
+    Scratch s;
+    unsigned seen = 0;
+    // A plate wider than the shaft's section ([0, 1]² at z = 1) hides q from every point of o.
+    const Scene wide = twoSquaresAnd({{-0.5, 1.5, -0.5, 1.5}});
+    const ShadowPair hidden = pairOf(wide);
+    EXPECT_TRUE(hiddenByOne(wide.patches[0].vertices, hidden, hidden.all));
+    for (const AreaSample& x : pointsOf(wide.patches[0]))
+        EXPECT_EQ(visiblePointFactor(x.point, hidden, hidden.all, s, seen), 0.0);
+    // One that covers the section only in part: no proof, and some point of o sees q past it.
+    const Scene narrow = twoSquaresAnd({{0.05, 0.95, 0.05, 0.95}});
+    const ShadowPair partial = pairOf(narrow);
+    EXPECT_FALSE(hiddenByOne(narrow.patches[0].vertices, partial, partial.all));
+    double most = 0.0;
+    for (const AreaSample& x : pointsOf(narrow.patches[0]))
+        most = std::max(most, visiblePointFactor(x.point, partial, partial.all, s, seen));
+    EXPECT_GT(most, 1e-3);
+    // But it hides q from a small element under its middle: every segment from there crosses it.
+    const std::vector<Vec3> middle = partOfO(narrow, 0.45, 0.55, 0.45, 0.55);
+    EXPECT_TRUE(hiddenByOne(middle, partial, partial.all));
+    // Two plates that together cover the section prove nothing one by one.
+    const Scene halves = twoSquaresAnd({{-0.5, 0.5, -0.5, 1.5}, {0.5, 1.5, -0.5, 1.5}});
+    const ShadowPair split = pairOf(halves);
+    EXPECT_FALSE(hiddenByOne(halves.patches[0].vertices, split, split.all));
+}
+
+// A room with a window on one wall (a subsurface) and a floating block: the pairs' store holds the wall's whole
+// polygon, so its rows counted the window twice (1 + the window's share) and the row repair recomputed
+// pairs that could not bring them down. Judged as written, the rows are within the tolerance with no
+// pair recomputed for it, and the written matrix closes.
+TEST(AdaptiveRowRepair, JudgesRowsWithSubsurfacesSeparated) {
+    SceneBuilder b("room with a window");
+    test::addBox(b, {0, 0, 0}, {1, 1, 1}, 1, test::BoxNormals::Inward, "room");
+    test::addBox(b, {0.3, 0.3, 0.2}, {0.7, 0.7, 0.6}, 1, test::BoxNormals::Outward, "block");
+    // The window on the wall x = 0 (facing +x, the room's first patch), counter-clockwise about +x.
+    const int w = b.surface("window");
+    b.addPatch({b.addVertex({0, 0.2, 0.3}), b.addVertex({0, 0.8, 0.3}), b.addVertex({0, 0.8, 0.7}),
+                b.addVertex({0, 0.2, 0.7})},
+               w);
+    b.setBase(b.patchCount() - 1, 0);
+    const Scene scene = b.build();
+    ASSERT_EQ(scene.coincidence.subsurfaces, 1u);
+    AdaptiveOptions options;
+    options.tolerance = 1e-4;
+    AdaptiveResult r = computeAdaptiveMatrix(scene, options);
+    EXPECT_EQ(r.stats.repairedPairs, 0u);
+    applySceneMeaning(r.f, scene, BaseColumns::Whole);
+    // Every row of the closed room (the block floats: each of its faces' rows closes too) within the
+    // tolerance of 1: 1e-4, the row repair's own aim.
+    const std::vector<double> area = separatedAreas(scene);
+    for (size_t i = 0; i < r.f.n; ++i) {
+        if (!(area[i] > 0.0)) continue;
+        double sum = 0.0;
+        for (size_t j = 0; j < r.f.n; ++j) sum += r.f(i, j);
+        EXPECT_NEAR(sum, 1.0, 1e-4) << "row " << i;
+    }
+}
+
+}  // namespace
+}  // namespace ff
