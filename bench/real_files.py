@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""formfactor view3d against View3D on View3D input files as users have them, side by side.
+
+  bench/real_files.py --view3d PATH [--formfactor build/src/formfactor] [--out bench/results/real_files.csv]
+                      [--ref-eps 1e-7] [--timeout 300] FILE.vs3 ...
+
+For each file, copies that differ only in the C record's eps (and out=0: the text output both tools
+write) run through `View3D copy.vs3 out.txt` and `formfactor view3d copy.vs3 out.txt` at eps 1e-4 and
+1e-6, in a scratch folder, wall time from start to exit (the median of 3 where a run takes under 1 s).
+The reference is `formfactor view3d` at --ref-eps; each run's error is max |F - R| over the entries of
+the written matrix (View3D's post-processing applied by both: combined surfaces, subsurfaces, encl).
+Writes one CSV row per run and prints a Markdown table. Needs numpy. Not a test: no asserts.
+"""
+import argparse
+import csv
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+
+def with_eps(text, eps):
+    """The file with its C record's eps set (and out=0, list=0), or a C record added after the title."""
+    lines = text.splitlines()
+    for k, line in enumerate(lines):
+        if re.match(r"\s*C\b", line):
+            rest = re.sub(r"\b(eps|out|list)\s*=\s*\S+", "", line.split(None, 1)[1] if len(line.split()) > 1 else "")
+            lines[k] = f"C eps={eps:g} out=0 list=0 {rest.strip()}"
+            return "\n".join(lines) + "\n"
+    for k, line in enumerate(lines):
+        if re.match(r"\s*T\b", line):
+            lines.insert(k + 1, f"C eps={eps:g} out=0 list=0")
+            return "\n".join(lines) + "\n"
+    raise ValueError("no T record")
+
+
+def read_output(path):
+    """View3D's text output: header (its last number: N), N areas, N x N factors."""
+    with open(path) as f:
+        header = f.readline().split()
+        n = int(header[-1])
+        values = np.array(f.read().split(), dtype=float)
+    return values[n : n + n * n].reshape(n, n)
+
+
+def timed(cmd, cwd, timeout):
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=timeout)
+    return time.perf_counter() - t0, p.returncode, p.stderr.decode(errors="replace")[-300:]
+
+
+def run(tool, exe, src, eps, work, timeout):
+    """(seconds, matrix or None, status) of one tool on src at eps."""
+    name = os.path.basename(src)
+    d = tempfile.mkdtemp(prefix=f"{tool}-{eps:g}-", dir=work)
+    vs3 = os.path.join(d, name)
+    with open(src, encoding="utf-8", errors="replace") as f:
+        text = f.read().replace("\r\n", "\n")
+    with open(vs3, "w") as f:
+        f.write(with_eps(text, eps))
+    cmd = [exe, vs3, "out.txt"] if tool == "View3D" else [exe, "view3d", vs3, "out.txt", "--quiet"]
+    times = []
+    try:
+        for _ in range(3):
+            t, rc, err = timed(cmd, d, timeout)
+            if rc != 0:
+                return t, None, f"exit {rc}: {err.strip().splitlines()[-1] if err.strip() else ''}"
+            times.append(t)
+            if t >= 1.0:
+                break
+    except subprocess.TimeoutExpired:
+        return timeout, None, f"timed out after {timeout} s"
+    return statistics.median(times), read_output(os.path.join(d, "out.txt")), "ok"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--view3d", required=True)
+    ap.add_argument("--formfactor", default="build/src/formfactor")
+    ap.add_argument("--out", default="bench/results/real_files.csv")
+    ap.add_argument("--ref-eps", type=float, default=1e-7)
+    ap.add_argument("--timeout", type=float, default=300)
+    ap.add_argument("files", nargs="+")
+    a = ap.parse_args()
+    work = tempfile.mkdtemp(prefix="ff-real-files-")
+    rows, table = [], []
+    for src in a.files:
+        name = os.path.basename(src)
+        print(f"== {name}", flush=True)
+        ref_s, ref, ref_status = run("formfactor", a.formfactor, src, a.ref_eps, work, a.timeout)
+        print(f"   reference formfactor eps {a.ref_eps:g}: {ref_s:.2f} s, {ref_status}", flush=True)
+        cells = {}
+        for tool, exe in (("View3D", a.view3d), ("formfactor", a.formfactor)):
+            for eps in (1e-4, 1e-6):
+                s, f, status = run(tool, exe, src, eps, work, a.timeout)
+                err = float(np.abs(f - ref).max()) if f is not None and ref is not None and f.shape == ref.shape else None
+                if f is not None and ref is not None and f.shape != ref.shape:
+                    status = f"shape {f.shape} vs reference {ref.shape}"
+                cells[(tool, eps)] = (s, err, status)
+                n = f.shape[0] if f is not None else ""
+                rows.append([name, n, tool, eps, f"{s:.4f}", "" if err is None else f"{err:.3e}", status,
+                             f"{a.ref_eps:g}", f"{ref_s:.2f}"])
+                print(f"   {tool:10s} eps {eps:g}: {s:.3f} s, max error {err if err is None else f'{err:.2e}'} ({status})",
+                      flush=True)
+
+        def cell(k):
+            s, err, status = cells[k]
+            return f"{s:.3g} s, {err:.1e}" if err is not None else status
+
+        table.append(f"| {name} | {cell(('View3D', 1e-4))} | {cell(('formfactor', 1e-4))} | "
+                     f"{cell(('View3D', 1e-6))} | {cell(('formfactor', 1e-6))} |")
+    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
+    with open(a.out, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["file", "surfaces_out", "tool", "eps", "seconds", "max_abs_err", "status", "reference_eps",
+                    "reference_seconds"])
+        w.writerows(rows)
+    shutil.rmtree(work, ignore_errors=True)
+    print("\n| file | View3D 1e-4 | formfactor 1e-4 | View3D 1e-6 | formfactor 1e-6 |\n|---|---|---|---|---|")
+    print("\n".join(table))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
