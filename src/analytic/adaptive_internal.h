@@ -136,8 +136,17 @@ struct ShadowPair {
         int hider = -1;               // its convex solid (ClosedSolids::convexShell), else unique to it
         BoundingSphere sphere{Vec3{0.0}, 0.0};  // of `vertices`
         bool convex = false;          // the whole patch is a convex polygon (hiddenByOne may use it)
+        int group = -1;               // its convex shell's group in `groups`, where its faces cast one cone
     };
     std::vector<Prepared> prepared;
+    // The faces of one convex shell (ClosedSolids::convexShell) among the blockers, where no segment
+    // between o and q can enter the shell through its hole (closed, or o and q on the shell's side of
+    // the hole's plane): from a viewpoint outside the shell they hide what its convex hull hides, one
+    // convex cone over the silhouette instead of a cone per face (mergedShellCone).
+    struct Group {
+        BoundingSphere sphere{Vec3{0.0}, 0.0};  // of its faces' prepared vertices
+    };
+    std::vector<Group> groups;
     std::vector<uint32_t> all;  // 0 .. prepared.size() - 1: every prepared blocker
     BoundingSphere targetSphere{Vec3{0.0}, 0.0};  // of `target`
     double lengthTolerance;  // absolute, scene units
@@ -163,6 +172,10 @@ struct Scratch {
     std::vector<AreaSample> samples;
     std::vector<HullPlane> hull;      // activeBlockers' planes of one element's shaft
     std::vector<uint32_t> parentActive;  // a copy of the parent's blockers while its children are filtered
+    std::vector<uint8_t> groupState;     // per ShadowPair::Group at one viewpoint (visiblePointFactor)
+    std::vector<Vec3> shellPoints, shellSlab;
+    std::vector<std::array<double, 3>> shellPlane;  // projected points (u, v, index) for the hull
+    std::vector<size_t> shellHull;
     // Set by visiblePointFactor: the hider id of the one convex set that hid all of q from the point
     // (a blocker polygon or a convex solid: every cut was its), or kNoHider.
     int lastHider = -1;
@@ -181,6 +194,16 @@ void prepareBlockers(ShadowPair& pair);
 
 // What a viewpoint saw: bits of kShadowed (some of q hidden), kVisible (some of q left).
 constexpr unsigned kShadowed = 1, kVisible = 2;
+
+// A group's state at one viewpoint: not met yet, its cone to cut, cut (or hiding nothing), or by faces.
+constexpr uint8_t kGroupUnseen = 0, kGroupMerged = 1, kGroupDone = 2, kGroupByFaces = 3;
+
+// The silhouette cone from x of group g's faces among `active` (each clipped to the slab below
+// `height` over q's plane) into s.cone (fewer than 3 planes: it hides nothing). False where the merge
+// does not apply at x (x not strictly in front of one of those faces, so maybe inside the shell, or
+// the directions to the points not within one half-space): then the faces go one by one.
+bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<const uint32_t> active, double height,
+                     Scratch& s);
 
 // F(dA_x -> visible part of q): q minus the shadow cones from x of the blockers `active` (indices into
 // pair.prepared: every one that may hide part of q from x), by Lambert's contour sum on each convex

@@ -164,6 +164,7 @@ void prepareBlockers(ShadowPair& pair) {
     const Patch& q = *pair.inner;
     std::vector<Vec3> tmp, clipped;
     pair.prepared.clear();
+    pair.groups.clear();
     for (const Patch* b : pair.blockers) {
         const auto [lo, hi] = heightsOver(q, *b);
         if (!(hi > pair.lengthTolerance)) continue;  // on or behind q's plane: hides nothing of q
@@ -185,6 +186,38 @@ void prepareBlockers(ShadowPair& pair) {
         }
         pair.prepared.back().sphere = vertexBoundingSphere(pair.prepared.back().vertices);
         pair.prepared.back().convex = isConvexPolygon(b->vertices, b->normal, 1e-12 * b->radius * b->radius);
+    }
+    // Convex shells with at least two faces here whose hole no segment from o to q can pass.
+    if (pair.solids && pair.outer) {
+        std::vector<std::vector<size_t>> byShell(pair.solids->shellCount());
+        for (size_t k = 0; k < pair.prepared.size(); ++k) {
+            const int shell = pair.solids->convexShell(size_t(pair.prepared[k].patch - pair.scenePatches));
+            if (shell >= 0) byShell[size_t(shell)].push_back(k);
+        }
+        const double margin = 1e3 * pair.lengthTolerance;
+        for (size_t shell = 0; shell < byShell.size(); ++shell) {
+            if (byShell[shell].size() < 2) continue;
+            const ClosedSolids::Hole& hole = pair.solids->shellHole(int(shell));
+            bool sealed = true;
+            if (hole.present) {
+                // A segment crossing the hole goes from behind its plane to the shell's side: both ends
+                // on that side (or on the plane) cannot.
+                for (std::span<const Vec3> poly : {std::span<const Vec3>(pair.outer->vertices),
+                                                   std::span<const Vec3>(pair.target)})
+                    for (const Vec3& v : poly) sealed = sealed && dot(hole.normal, v - hole.point) >= -margin;
+            }
+            // A closed solid whose faces are skipped from behind already casts only its front faces'
+            // cones (one to three for a box): the silhouette costs more than it saves there.
+            bool skipping = true;
+            for (size_t k : byShell[shell]) skipping = skipping && pair.prepared[k].skipBackFacing;
+            if (!sealed || skipping) continue;
+            std::vector<Vec3> all;
+            for (size_t k : byShell[shell]) {
+                pair.prepared[k].group = int(pair.groups.size());
+                all.insert(all.end(), pair.prepared[k].vertices.begin(), pair.prepared[k].vertices.end());
+            }
+            pair.groups.push_back({vertexBoundingSphere(all)});
+        }
     }
     pair.all.resize(pair.prepared.size());
     for (size_t k = 0; k < pair.all.size(); ++k) pair.all[k] = uint32_t(k);
@@ -208,9 +241,55 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
     s.pieces.clear();
     s.pieces.v.assign(pair.target.begin(), pair.target.end());
     s.pieces.close();
+    // Cuts every piece by the cone in s.cone: what lies outside some plane stays visible, what is
+    // inside all is shadow.
+    auto cutByCone = [&](int hider) {
+        s.next.clear();
+        bool cut = false;
+        for (size_t k = 0; k < s.pieces.size(); ++k) {
+            const std::span<const Vec3> piece = s.pieces.piece(k);
+            s.current.assign(piece.begin(), piece.end());
+            for (const ConePlane& c : s.cone) {
+                if (!splitByPlane(s.current, x, c.normal, tol, s.next, s.spare)) {
+                    s.current.clear();
+                    break;
+                }
+                std::swap(s.current, s.spare);
+            }
+            cut |= !s.current.empty();
+        }
+        if (cut) {
+            severalCutters |= cutter != kNoHider && cutter != hider;
+            cutter = hider;
+        }
+        shadowed |= cut;
+        std::swap(s.pieces, s.next);
+    };
+    // Only the part between q's plane and x can block a ray from x to q: prep clipped to that slab
+    // into s.clipped; false when nothing of it is left.
+    auto clipToView = [&](const ShadowPair::Prepared& prep) {
+        if (prep.maxHeight < height - tol) {
+            s.clipped.assign(prep.vertices.begin(), prep.vertices.end());
+            return true;
+        }
+        clipToSlab(prep.vertices, q.centroid, nq, -std::numeric_limits<double>::infinity(), height - tol, s.spare,
+                   s.clipped);
+        return s.clipped.size() >= 3;
+    };
+    s.groupState.assign(pair.groups.size(), kGroupUnseen);
     for (uint32_t index : active) {
         const ShadowPair::Prepared& prep = pair.prepared[index];
         if (s.pieces.size() == 0) break;
+        if (prep.group >= 0) {
+            uint8_t& state = s.groupState[size_t(prep.group)];
+            if (state == kGroupUnseen)
+                state = mergedShellCone(x, pair, size_t(prep.group), active, height, s) ? kGroupMerged : kGroupByFaces;
+            if (state == kGroupMerged) {
+                if (s.cone.size() >= 3) cutByCone(prep.hider);
+                state = kGroupDone;
+            }
+            if (state == kGroupDone) continue;
+        }
         const Patch* b = prep.patch;
         // Seen edge-on from x the blocker hides nothing of positive measure.
         const double side = dot(b->normal, x - b->centroid);
@@ -218,14 +297,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         // Seen from behind, a closed solid's face is never the first it meets (core/closed_solids.h).
         if (prep.skipBackFacing && side < 0.0) continue;
         if (!conesMayOverlap(x, prep.sphere, pair.targetSphere)) continue;
-        // Only the part between q's plane and x can block a ray from x to q.
-        if (prep.maxHeight < height - tol) {
-            s.clipped.assign(prep.vertices.begin(), prep.vertices.end());
-        } else {
-            clipToSlab(prep.vertices, q.centroid, nq, -std::numeric_limits<double>::infinity(), height - tol, s.spare,
-                       s.clipped);
-            if (s.clipped.size() < 3) continue;
-        }
+        if (!clipToView(prep)) continue;
         // The cone's planes through x and each edge, oriented so the blocker's interior is inside.
         s.cone.clear();
         Vec3 mid{0.0};
@@ -245,27 +317,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         if (s.cone.size() < 3 || orient == 0.0) continue;
         if (orient < 0.0)
             for (ConePlane& c : s.cone) c.normal = -c.normal;
-        // Cut every piece: what lies outside some plane stays visible, what is inside all is shadow.
-        s.next.clear();
-        bool cut = false;
-        for (size_t k = 0; k < s.pieces.size(); ++k) {
-            const std::span<const Vec3> piece = s.pieces.piece(k);
-            s.current.assign(piece.begin(), piece.end());
-            for (const ConePlane& c : s.cone) {
-                if (!splitByPlane(s.current, x, c.normal, tol, s.next, s.spare)) {
-                    s.current.clear();
-                    break;
-                }
-                std::swap(s.current, s.spare);
-            }
-            cut |= !s.current.empty();
-        }
-        if (cut) {
-            severalCutters |= cutter != kNoHider && cutter != prep.hider;
-            cutter = prep.hider;
-        }
-        shadowed |= cut;
-        std::swap(s.pieces, s.next);
+        cutByCone(prep.hider);
     }
     if (s.pieces.size() == 0 && !severalCutters) s.lastHider = cutter;
     seen |= (shadowed ? kShadowed : 0u) | (s.pieces.size() > 0 ? kVisible : 0u);
@@ -273,6 +325,86 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
     for (size_t k = 0; k < s.pieces.size(); ++k)
         sum += pointToPolygonFormFactor(x, pair.viewNormal, s.pieces.piece(k), nq);
     return sum;
+}
+
+bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<const uint32_t> active, double height,
+                     Scratch& s) {
+    const double tol = pair.lengthTolerance;
+    const Patch& q = *pair.inner;
+    s.cone.clear();
+    bool outside = false;
+    for (uint32_t k : active) {
+        const ShadowPair::Prepared& prep = pair.prepared[k];
+        if (prep.group == int(g)) outside = outside || dot(prep.patch->normal, x - prep.patch->centroid) > tol;
+    }
+    if (!outside) return false;
+    if (!conesMayOverlap(x, pair.groups[g].sphere, pair.targetSphere)) return true;
+    // The faces' parts between q's plane and x: their convex hull is the hull's part there.
+    s.shellPoints.clear();
+    for (uint32_t k : active) {
+        const ShadowPair::Prepared& prep = pair.prepared[k];
+        if (prep.group != int(g)) continue;
+        if (prep.maxHeight < height - tol) {
+            s.shellPoints.insert(s.shellPoints.end(), prep.vertices.begin(), prep.vertices.end());
+        } else {
+            clipToSlab(prep.vertices, q.centroid, q.normal, -std::numeric_limits<double>::infinity(), height - tol,
+                       s.spare, s.shellSlab);
+            s.shellPoints.insert(s.shellPoints.end(), s.shellSlab.begin(), s.shellSlab.end());
+        }
+    }
+    if (s.shellPoints.size() < 3) return true;
+    // Central projection from x onto the plane across the mean direction d; the points must all lie
+    // ahead of x along d (else the cone is not within a half-space here: face by face instead).
+    Vec3 d{0.0};
+    for (const Vec3& v : s.shellPoints) {
+        const double len = length(v - x);
+        if (!(len > tol)) return false;
+        d += (v - x) / len;
+    }
+    const double dl = length(d);
+    if (!(dl > 1e-6)) return false;
+    d /= dl;
+    const Vec3 e1 = normalize(std::abs(d.x) < 0.9 ? cross(d, Vec3{1, 0, 0}) : cross(d, Vec3{0, 1, 0}));
+    const Vec3 e2 = cross(d, e1);
+    s.shellPlane.clear();
+    for (size_t k = 0; k < s.shellPoints.size(); ++k) {
+        const Vec3 w = s.shellPoints[k] - x;
+        const double t = dot(w, d);
+        if (!(t > 1e-9 * length(w))) return false;
+        s.shellPlane.push_back({dot(w, e1) / t, dot(w, e2) / t, double(k)});
+    }
+    // Andrew's monotone chain: the hull counter-clockwise in (e1, e2), i.e. about d.
+    auto& pts = s.shellPlane;
+    std::sort(pts.begin(), pts.end());
+    auto turn = [](const std::array<double, 3>& o, const std::array<double, 3>& a, const std::array<double, 3>& b) {
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    };
+    std::vector<size_t>& hull = s.shellHull;
+    hull.clear();
+    for (int pass = 0; pass < 2; ++pass) {
+        const size_t start = hull.size();
+        for (size_t k = 0; k < pts.size(); ++k) {
+            const size_t at = pass == 0 ? k : pts.size() - 1 - k;
+            while (hull.size() >= start + 2 && turn(pts[hull[hull.size() - 2]], pts[hull.back()], pts[at]) <= 0.0)
+                hull.pop_back();
+            hull.push_back(at);
+        }
+        hull.pop_back();  // the last point of each chain starts the other
+    }
+    if (hull.size() < 3) return true;
+    for (size_t k = 0; k < hull.size(); ++k) {
+        const Vec3 a = s.shellPoints[size_t(pts[hull[k]][2])] - x;
+        const Vec3 b = s.shellPoints[size_t(pts[hull[(k + 1) % hull.size()]][2])] - x;
+        const Vec3 nrm = cross(a, b);
+        const double len = length(nrm);
+        // Hull vertices a hair apart in direction (the faces' shared corners, clipped once each to the
+        // slab, differ by rounding) span no plane worth the name: its normal would be rounding noise.
+        // Leaving it out widens the cone by that hair (1e-10 radians).
+        if (!(len > 1e-10 * length(a) * length(b))) continue;
+        s.cone.push_back({dot(nrm, d) >= 0.0 ? nrm / len : -nrm / len});
+    }
+    if (s.cone.size() < 3) s.cone.clear();
+    return true;
 }
 
 void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> from, Scratch& s,

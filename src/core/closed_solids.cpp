@@ -71,6 +71,7 @@ void ClosedSolids::findConvexShells(const std::vector<Patch>& p,
         if (!convex) continue;
         // The edges used once must close one planar hole (the hull's missing face), or none.
         const auto hole = boundary.find(root);
+        Hole missing;
         if (hole != boundary.end()) {
             std::vector<Vec3> points;
             for (const auto& [a, b] : hole->second) {
@@ -85,8 +86,13 @@ void ClosedSolids::findConvexShells(const std::vector<Patch>& p,
             bool planar = true;
             for (const Vec3& v : points) planar = planar && std::abs(dot(normal, v - points[0])) <= tol;
             if (!planar) continue;
+            // Oriented towards the shell: its faces' centroids lie on or in front of the hole's plane.
+            double side = 0.0;
+            for (size_t i : list) side += dot(normal, p[i].centroid - points[0]);
+            missing = {true, side >= 0.0 ? normal : -normal, points[0]};
         }
         for (size_t i : list) shell_[i] = static_cast<int>(shells_);
+        holes_.push_back(missing);
         ++shells_;
     }
 }

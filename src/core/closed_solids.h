@@ -43,6 +43,14 @@ public:
     // between two hidden viewpoints to a target point crosses the chord of their blocking points). So
     // a target hidden at an element's corners by one shell alone is hidden from all of the element.
     int convexShell(size_t patch) const { return shell_[patch]; }
+    // A convex shell's missing face, where it has one: the plane of its hole, its normal pointing to
+    // the side the shell lies on (every vertex of the shell on or in front of it).
+    struct Hole {
+        bool present = false;
+        Vec3 normal{0.0};
+        Vec3 point{0.0};
+    };
+    const Hole& shellHole(int shell) const { return holes_[size_t(shell)]; }
     // Every patch lies in a closed group and inside one inward closed group (a closed room with closed
     // solids in it): then a row of F can only sum to 1, less what faces touching it hide (none unless
     // two patches lie face to face on one plane).
@@ -54,6 +62,7 @@ private:
     size_t count_ = 0;
     std::vector<uint8_t> positive_;  // [patch * count_ + group]: the patch lies in the group's R+
     std::vector<int> shell_;         // per patch: its convex shell, or -1
+    std::vector<Hole> holes_;        // per convex shell
     size_t shells_ = 0;
     bool enclosed_ = false;
     std::vector<Vec3> position_;     // per vertex id (matched by position)

@@ -9,6 +9,7 @@
 
 #include "analytic/adaptive.h"
 #include "analytic/adaptive_internal.h"
+#include "core/closed_solids.h"
 #include "core/coincidence.h"
 #include "core/matrix.h"
 #include "core/quadrature.h"
@@ -112,6 +113,56 @@ TEST(ElementShaft, OneWidePlateProvesTheElementHidden) {
     const Scene halves = twoSquaresAnd({{-0.5, 0.5, -0.5, 1.5}, {0.5, 1.5, -0.5, 1.5}});
     const ShadowPair split = pairOf(halves);
     EXPECT_FALSE(hiddenByOne(halves.patches[0].vertices, split, split.all));
+}
+
+// An open box (a desk: five faces, no bottom) standing on the floor z = 0 of a room [0, 4]³: seen from
+// outside, its faces hide what its convex hull hides, so they cast one cone over the silhouette. At
+// viewpoints on a wall and on the floor, the merged cone leaves the same visible factor as the faces one
+// by one (1e-12 relative: the same shadow, clipped along other planes); under the desk (inside the hull)
+// the faces go one by one and nothing is seen.
+TEST(ShellSilhouette, OpenBoxCastsTheShadowOfItsFaces) {
+    SceneBuilder b("desk");
+    test::addBox(b, {0, 0, 0}, {4, 4, 4}, 1, test::BoxNormals::Inward, "room");
+    test::addBox(b, {1.5, 1.0, 0.0}, {2.5, 3.0, 0.8}, 1, test::BoxNormals::Outward, "desk", test::kBoxZ0);
+    const Scene scene = b.build();
+    const ClosedSolids solids(scene);
+    ASSERT_GE(solids.convexShell(6), 0);
+    ASSERT_TRUE(solids.shellHole(solids.convexShell(6)).present);
+    auto pairFor = [&](size_t viewer, size_t target, bool merge) {
+        ShadowPair pair;
+        pair.outer = &scene.patches[viewer];
+        pair.viewNormal = scene.patches[viewer].normal;
+        pair.inner = &scene.patches[target];
+        pair.target = scene.patches[target].vertices;
+        pair.lengthTolerance = 1e-12 * 8.0;
+        pair.solids = merge ? &solids : nullptr;
+        pair.scenePatches = scene.patches.data();
+        for (size_t k = 6; k < scene.patches.size(); ++k) pair.blockers.push_back(&scene.patches[k]);
+        prepareBlockers(pair);
+        return pair;
+    };
+    Scratch s;
+    unsigned seen = 0;
+    // Viewers: the wall x = 0 (patch 0) and the floor (patch 4); targets: the wall x = 4 (1) and y = 4 (3).
+    size_t compared = 0;
+    for (const auto& [viewer, target] : std::vector<std::pair<size_t, size_t>>{{0, 1}, {4, 1}, {4, 3}, {0, 3}}) {
+        const ShadowPair merged = pairFor(viewer, target, true), plain = pairFor(viewer, target, false);
+        ASSERT_EQ(merged.groups.size(), 1u) << viewer << " -> " << target;
+        ASSERT_TRUE(plain.groups.empty());
+        std::vector<AreaSample> points;
+        polygonQuadrature(scene.patches[viewer].vertices, scene.patches[viewer].normal, 6, points);
+        for (const AreaSample& x : points) {
+            const double one = visiblePointFactor(x.point, merged, merged.all, s, seen);
+            const double each = visiblePointFactor(x.point, plain, plain.all, s, seen);
+            EXPECT_NEAR(one, each, 1e-12 * std::max(each, 1e-3)) << viewer << " -> " << target;
+            ++compared;
+        }
+    }
+    EXPECT_EQ(compared, 4u * 36u);
+    // Under the desk the floor sees only the desk's inside: nothing of the far wall.
+    const ShadowPair under = pairFor(4, 1, true);
+    const Vec3 x = Vec3{2.0, 2.0, 0.0} - scene.origin;
+    EXPECT_EQ(visiblePointFactor(x, under, under.all, s, seen), 0.0);
 }
 
 // A room with a window on one wall (a subsurface) and a floating block: the pairs' store holds the wall's whole
