@@ -88,6 +88,8 @@ def main():
     ap.add_argument("--timeout", type=float, default=300)
     ap.add_argument("files", nargs="+")
     a = ap.parse_args()
+    # The tools run in scratch folders (View3D writes VIEW3D.LOG where it runs): absolute paths.
+    a.view3d, a.formfactor = os.path.abspath(a.view3d), os.path.abspath(a.formfactor)
     work = tempfile.mkdtemp(prefix="ff-real-files-")
     rows, table = [], []
     for src in a.files:
@@ -111,7 +113,9 @@ def main():
 
         def cell(k):
             s, err, status = cells[k]
-            return f"{s:.3g} s, {err:.1e}" if err is not None else status
+            if err is not None:
+                return f"{s:.3g} s, {err:.1e}"
+            return f"{s:.3g} s, no reference" if status == "ok" else status
 
         table.append(f"| {name} | {cell(('View3D', 1e-4))} | {cell(('formfactor', 1e-4))} | "
                      f"{cell(('View3D', 1e-6))} | {cell(('formfactor', 1e-6))} |")
