@@ -145,6 +145,7 @@ struct ShadowPair {
     // convex cone over the silhouette instead of a cone per face (mergedShellCone).
     struct Group {
         BoundingSphere sphere{Vec3{0.0}, 0.0};  // of its faces' prepared vertices
+        int hider = -1;                          // the hider id its cone reports
     };
     std::vector<Group> groups;
     std::vector<uint32_t> all;  // 0 .. prepared.size() - 1: every prepared blocker
@@ -181,6 +182,8 @@ struct Scratch {
     int lastHider = -1;
 };
 constexpr int kNoHider = -1;
+// Hider ids of tubes (convex groups with several holes) start here, above every other id.
+constexpr int kTubeHiders = 1 << 28;
 
 // Heights of b's vertices above a's plane: lowest and highest.
 struct Heights {

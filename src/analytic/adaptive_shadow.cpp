@@ -187,36 +187,56 @@ void prepareBlockers(ShadowPair& pair) {
         pair.prepared.back().sphere = vertexBoundingSphere(pair.prepared.back().vertices);
         pair.prepared.back().convex = isConvexPolygon(b->vertices, b->normal, 1e-12 * b->radius * b->radius);
     }
-    // Convex shells with at least two faces here whose hole no segment from o to q can pass.
+    // Convex groups (core/closed_solids.h) with at least two faces here through whose holes no
+    // segment from o to q can pass both ways: a segment that meets the hull without meeting a face goes
+    // in through one hole and out through another, so at most one hole may be open to the pair, one
+    // that o or q reaches behind or touches within the hole's box (a floor under a table leg's tube).
     if (pair.solids && pair.outer) {
-        std::vector<std::vector<size_t>> byShell(pair.solids->shellCount());
+        std::vector<std::vector<size_t>> byGroup(pair.solids->groupCount());
         for (size_t k = 0; k < pair.prepared.size(); ++k) {
-            const int shell = pair.solids->convexShell(size_t(pair.prepared[k].patch - pair.scenePatches));
-            if (shell >= 0) byShell[size_t(shell)].push_back(k);
+            const int g = pair.solids->convexGroup(size_t(pair.prepared[k].patch - pair.scenePatches));
+            if (g >= 0) byGroup[size_t(g)].push_back(k);
         }
         const double margin = 1e3 * pair.lengthTolerance;
-        for (size_t shell = 0; shell < byShell.size(); ++shell) {
-            if (byShell[shell].size() < 2) continue;
-            const ClosedSolids::Hole& hole = pair.solids->shellHole(int(shell));
-            bool sealed = true;
-            if (hole.present) {
-                // A segment crossing the hole goes from behind its plane to the shell's side: both ends
-                // on that side (or on the plane) cannot.
+        for (size_t g = 0; g < byGroup.size(); ++g) {
+            if (byGroup[g].size() < 2) continue;
+            size_t open = 0;
+            for (const ClosedSolids::Hole& hole : pair.solids->groupHoles(int(g))) {
+                bool sealed = true;
                 for (std::span<const Vec3> poly : {std::span<const Vec3>(pair.outer->vertices),
-                                                   std::span<const Vec3>(pair.target)})
-                    for (const Vec3& v : poly) sealed = sealed && dot(hole.normal, v - hole.point) >= -margin;
+                                                   std::span<const Vec3>(pair.target)}) {
+                    // The part of the polygon on the hole's plane (within the margin), by its box.
+                    Vec3 lo{std::numeric_limits<double>::infinity()}, hi{-std::numeric_limits<double>::infinity()};
+                    for (const Vec3& v : poly) {
+                        const double t = dot(hole.normal, v - hole.point);
+                        sealed = sealed && t >= -margin;
+                        if (t <= margin) {
+                            lo = glm::min(lo, v);
+                            hi = glm::max(hi, v);
+                        }
+                    }
+                    bool touches = true;
+                    for (int a = 0; a < 3; ++a)
+                        touches = touches && lo[a] <= hole.hi[a] + margin && hi[a] >= hole.lo[a] - margin;
+                    sealed = sealed && !touches;
+                }
+                open += sealed ? 0 : 1;
             }
             // A closed solid whose faces are skipped from behind already casts only its front faces'
             // cones (one to three for a box): the silhouette costs more than it saves there.
             bool skipping = true;
-            for (size_t k : byShell[shell]) skipping = skipping && pair.prepared[k].skipBackFacing;
-            if (!sealed || skipping) continue;
+            for (size_t k : byGroup[g]) skipping = skipping && pair.prepared[k].skipBackFacing;
+            if (open > 1 || skipping) continue;
             std::vector<Vec3> all;
-            for (size_t k : byShell[shell]) {
+            // What the group hides, it hides as one convex set: a convex shell keeps its id (the faces
+            // report it one by one too), a tube gets one of its own.
+            const int shell = pair.solids->convexShell(size_t(pair.prepared[byGroup[g].front()].patch - pair.scenePatches));
+            const int hider = shell >= 0 ? shell : kTubeHiders + int(g);
+            for (size_t k : byGroup[g]) {
                 pair.prepared[k].group = int(pair.groups.size());
                 all.insert(all.end(), pair.prepared[k].vertices.begin(), pair.prepared[k].vertices.end());
             }
-            pair.groups.push_back({vertexBoundingSphere(all)});
+            pair.groups.push_back({vertexBoundingSphere(all), hider});
         }
     }
     pair.all.resize(pair.prepared.size());
@@ -285,7 +305,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
             if (state == kGroupUnseen)
                 state = mergedShellCone(x, pair, size_t(prep.group), active, height, s) ? kGroupMerged : kGroupByFaces;
             if (state == kGroupMerged) {
-                if (s.cone.size() >= 3) cutByCone(prep.hider);
+                if (s.cone.size() >= 3) cutByCone(pair.groups[size_t(prep.group)].hider);
                 state = kGroupDone;
             }
             if (state == kGroupDone) continue;

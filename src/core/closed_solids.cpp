@@ -47,6 +47,7 @@ void ClosedSolids::findConvexShells(const std::vector<Patch>& p,
                                     std::vector<int>& parent) {
     const size_t n = p.size();
     shell_.assign(n, -1);
+    silhouette_.assign(n, -1);
     std::vector<uint8_t> bad(n, 0);
     std::map<int, std::vector<std::pair<int, int>>> boundary;  // root -> edges used once
     for (const auto& [edge, users] : edges) {
@@ -69,30 +70,54 @@ void ClosedSolids::findConvexShells(const std::vector<Patch>& p,
             for (size_t i : list)
                 for (const Vec3& v : p[i].vertices) convex = convex && dot(p[f].normal, v - p[f].centroid) <= tol;
         if (!convex) continue;
-        // The edges used once must close one planar hole (the hull's missing face), or none.
+        // The edges used once close the hull's missing faces: loops, each planar (a desk without its
+        // bottom has one, a table leg's tube two).
+        std::vector<Hole> holes;
         const auto hole = boundary.find(root);
-        Hole missing;
+        bool planar = true;
         if (hole != boundary.end()) {
-            std::vector<Vec3> points;
-            for (const auto& [a, b] : hole->second) {
-                points.push_back(position_[size_t(a)]);
-                points.push_back(position_[size_t(b)]);
+            std::map<int, int> next;
+            for (const auto& [a, b] : hole->second) planar = planar && next.emplace(a, b).second;
+            std::map<int, bool> visited;
+            for (const auto& [start, unused] : next) {
+                if (!planar || visited[start]) continue;
+                std::vector<Vec3> loop;
+                for (int v = start; !visited[v];) {
+                    visited[v] = true;
+                    loop.push_back(position_[size_t(v)]);
+                    const auto it = next.find(v);
+                    if (it == next.end()) {
+                        planar = false;
+                        break;
+                    }
+                    v = it->second;
+                }
+                if (!planar) break;
+                Vec3 normal{0.0};
+                for (size_t k = 2; k < loop.size() && length(normal) <= tol * size; ++k)
+                    normal = cross(loop[1] - loop[0], loop[k] - loop[0]);
+                if (loop.size() < 3 || !(length(normal) > tol * size)) {
+                    planar = false;
+                    break;
+                }
+                normal /= length(normal);
+                for (const Vec3& v : loop) planar = planar && std::abs(dot(normal, v - loop[0])) <= tol;
+                // Oriented towards the shell: its faces' centroids lie on or in front of the hole's plane.
+                double side = 0.0;
+                for (size_t i : list) side += dot(normal, p[i].centroid - loop[0]);
+                Vec3 lo = loop[0], hi = loop[0];
+                for (const Vec3& v : loop) {
+                    lo = glm::min(lo, v);
+                    hi = glm::max(hi, v);
+                }
+                holes.push_back({side >= 0.0 ? normal : -normal, loop[0], lo, hi});
             }
-            Vec3 normal{0.0};
-            for (size_t k = 2; k < points.size() && length(normal) <= tol * size; ++k)
-                normal = cross(points[1] - points[0], points[k] - points[0]);
-            if (!(length(normal) > tol * size)) continue;
-            normal /= length(normal);
-            bool planar = true;
-            for (const Vec3& v : points) planar = planar && std::abs(dot(normal, v - points[0])) <= tol;
-            if (!planar) continue;
-            // Oriented towards the shell: its faces' centroids lie on or in front of the hole's plane.
-            double side = 0.0;
-            for (size_t i : list) side += dot(normal, p[i].centroid - points[0]);
-            missing = {true, side >= 0.0 ? normal : -normal, points[0]};
         }
+        if (!planar || holes.size() > kMaxHoles) continue;
+        for (size_t i : list) silhouette_[i] = static_cast<int>(holes_.size());
+        holes_.push_back(holes);
+        if (holes.size() > 1) continue;  // a tube: seen through, not a convex blocker
         for (size_t i : list) shell_[i] = static_cast<int>(shells_);
-        holes_.push_back(missing);
         ++shells_;
     }
 }

@@ -43,14 +43,21 @@ public:
     // between two hidden viewpoints to a target point crosses the chord of their blocking points). So
     // a target hidden at an element's corners by one shell alone is hidden from all of the element.
     int convexShell(size_t patch) const { return shell_[patch]; }
-    // A convex shell's missing face, where it has one: the plane of its hole, its normal pointing to
-    // the side the shell lies on (every vertex of the shell on or in front of it).
+    // The patch's convex group, else -1: as a convex shell, but with up to kMaxHoles planar holes (a
+    // table leg's tube, open at both ends, has two). A segment between points outside its hull that
+    // meets the hull meets the group, unless it passes through two holes: so where o and q lie on the
+    // group's side of all its holes' planes but one, its faces hide what its hull hides. Numbered apart
+    // from convexShell; its holes by shellHoles.
+    int convexGroup(size_t patch) const { return silhouette_[patch]; }
+    // A hole: its plane, the normal pointing to the side the group lies on, and its bounding box.
     struct Hole {
-        bool present = false;
         Vec3 normal{0.0};
         Vec3 point{0.0};
+        Vec3 lo{0.0}, hi{0.0};
     };
-    const Hole& shellHole(int shell) const { return holes_[size_t(shell)]; }
+    const std::vector<Hole>& groupHoles(int group) const { return holes_[size_t(group)]; }
+    size_t groupCount() const { return holes_.size(); }
+    static constexpr size_t kMaxHoles = 4;
     // Every patch lies in a closed group and inside one inward closed group (a closed room with closed
     // solids in it): then a row of F can only sum to 1, less what faces touching it hide (none unless
     // two patches lie face to face on one plane).
@@ -62,7 +69,8 @@ private:
     size_t count_ = 0;
     std::vector<uint8_t> positive_;  // [patch * count_ + group]: the patch lies in the group's R+
     std::vector<int> shell_;         // per patch: its convex shell, or -1
-    std::vector<Hole> holes_;        // per convex shell
+    std::vector<int> silhouette_;    // per patch: its convex group, or -1
+    std::vector<std::vector<Hole>> holes_;  // per convex group
     size_t shells_ = 0;
     bool enclosed_ = false;
     std::vector<Vec3> position_;     // per vertex id (matched by position)

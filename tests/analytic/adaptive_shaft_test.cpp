@@ -127,7 +127,7 @@ TEST(ShellSilhouette, OpenBoxCastsTheShadowOfItsFaces) {
     const Scene scene = b.build();
     const ClosedSolids solids(scene);
     ASSERT_GE(solids.convexShell(6), 0);
-    ASSERT_TRUE(solids.shellHole(solids.convexShell(6)).present);
+    ASSERT_EQ(solids.groupHoles(solids.convexGroup(6)).size(), 1u);
     auto pairFor = [&](size_t viewer, size_t target, bool merge) {
         ShadowPair pair;
         pair.outer = &scene.patches[viewer];
@@ -163,6 +163,58 @@ TEST(ShellSilhouette, OpenBoxCastsTheShadowOfItsFaces) {
     const ShadowPair under = pairFor(4, 1, true);
     const Vec3 x = Vec3{2.0, 2.0, 0.0} - scene.origin;
     EXPECT_EQ(visiblePointFactor(x, under, under.all, s, seen), 0.0);
+}
+
+// A table leg: a square tube standing on the floor, open at both ends. Between two walls (their
+// bottom edges away from the tube's foot) no segment can pass through both holes, so its faces cast one
+// cone, with the same visible factors as one by one. From the ceiling to the floor under it a segment
+// can (down the tube): there the faces go one by one and the floor under the tube is seen.
+TEST(ShellSilhouette, TubeMergesOnlyWhereNoSegmentPassesThroughIt) {
+    SceneBuilder b("leg");
+    test::addBox(b, {0, 0, 0}, {4, 4, 4}, 1, test::BoxNormals::Inward, "room");
+    // The tube's four sides: a box without its bottom and top faces, built face by face.
+    const int leg = b.surface("leg");
+    auto quad = [&](Vec3 p, Vec3 u, Vec3 v) {
+        b.addPatch({b.addVertex(p), b.addVertex(p + u), b.addVertex(p + u + v), b.addVertex(p + v)}, leg);
+    };
+    const Vec3 lo{1.8, 1.8, 0.0}, X{0.4, 0, 0}, Y{0, 0.4, 0}, Z{0, 0, 1.0};
+    quad(lo, Z, Y);           // x = 1.8, facing -x
+    quad(lo + X, Y, Z);       // x = 2.2, facing +x
+    quad(lo, X, Z);           // y = 1.8, facing -y
+    quad(lo + Y, Z, X);       // y = 2.2, facing +y
+    const Scene scene = b.build();
+    const ClosedSolids solids(scene);
+    ASSERT_GE(solids.convexGroup(6), 0);
+    ASSERT_EQ(solids.groupHoles(solids.convexGroup(6)).size(), 2u);
+    EXPECT_LT(solids.convexShell(6), 0);  // seen through: no convex blocker
+    auto pairFor = [&](size_t viewer, size_t target, bool merge) {
+        ShadowPair pair;
+        pair.outer = &scene.patches[viewer];
+        pair.viewNormal = scene.patches[viewer].normal;
+        pair.inner = &scene.patches[target];
+        pair.target = scene.patches[target].vertices;
+        pair.lengthTolerance = 1e-12 * 8.0;
+        pair.solids = merge ? &solids : nullptr;
+        pair.scenePatches = scene.patches.data();
+        for (size_t k = 6; k < scene.patches.size(); ++k) pair.blockers.push_back(&scene.patches[k]);
+        prepareBlockers(pair);
+        return pair;
+    };
+    Scratch s;
+    unsigned seen = 0;
+    const ShadowPair merged = pairFor(0, 1, true), plain = pairFor(0, 1, false);
+    ASSERT_EQ(merged.groups.size(), 1u);
+    std::vector<AreaSample> points;
+    polygonQuadrature(scene.patches[0].vertices, scene.patches[0].normal, 6, points);
+    for (const AreaSample& x : points) {
+        const double each = visiblePointFactor(x.point, plain, plain.all, s, seen);
+        EXPECT_NEAR(visiblePointFactor(x.point, merged, merged.all, s, seen), each, 1e-12 * std::max(each, 1e-3));
+    }
+    // Ceiling (5) to floor (4): the floor under the tube is open to the ceiling above it.
+    const ShadowPair down = pairFor(5, 4, true);
+    EXPECT_TRUE(down.groups.empty());
+    const Vec3 above = Vec3{2.0, 2.0, 4.0} - scene.origin;
+    EXPECT_GT(visiblePointFactor(above, down, down.all, s, seen), 0.0);
 }
 
 // A room with a window on one wall (a subsurface) and a floating block: the pairs' store holds the wall's whole
