@@ -39,17 +39,24 @@ Scene twoSquaresAnd(const std::vector<Plate>& plates) {
     return b.build();
 }
 
-ShadowPair pairOf(const Scene& scene) {
+// The pair (viewer, target) with every patch from firstBlocker on as a blocker, prepared; with
+// `solids`, convex groups cast one cone.
+ShadowPair shadowPair(const Scene& scene, size_t viewer, size_t target, size_t firstBlocker,
+                      const ClosedSolids* solids, double lengthTolerance) {
     ShadowPair pair;
-    pair.outer = &scene.patches[0];
-    pair.viewNormal = scene.patches[0].normal;
-    pair.inner = &scene.patches[1];
-    pair.target = scene.patches[1].vertices;
-    pair.lengthTolerance = 1e-12 * 4.0;
-    for (size_t k = 2; k < scene.patches.size(); ++k) pair.blockers.push_back(&scene.patches[k]);
+    pair.outer = &scene.patches[viewer];
+    pair.viewNormal = scene.patches[viewer].normal;
+    pair.inner = &scene.patches[target];
+    pair.target = scene.patches[target].vertices;
+    pair.lengthTolerance = lengthTolerance;
+    pair.solids = solids;
+    pair.scenePatches = scene.patches.data();
+    for (size_t k = firstBlocker; k < scene.patches.size(); ++k) pair.blockers.push_back(&scene.patches[k]);
     prepareBlockers(pair);
     return pair;
 }
+
+ShadowPair pairOf(const Scene& scene) { return shadowPair(scene, 0, 1, 2, nullptr, 1e-12 * 4.0); }
 
 // The part [u0, u1] × [v0, v1] of o (the scene may have moved its origin: taken from o's vertices).
 std::vector<Vec3> partOfO(const Scene& scene, double u0, double u1, double v0, double v1) {
@@ -129,17 +136,7 @@ TEST(ShellSilhouette, OpenBoxCastsTheShadowOfItsFaces) {
     ASSERT_GE(solids.convexShell(6), 0);
     ASSERT_EQ(solids.groupHoles(solids.convexGroup(6)).size(), 1u);
     auto pairFor = [&](size_t viewer, size_t target, bool merge) {
-        ShadowPair pair;
-        pair.outer = &scene.patches[viewer];
-        pair.viewNormal = scene.patches[viewer].normal;
-        pair.inner = &scene.patches[target];
-        pair.target = scene.patches[target].vertices;
-        pair.lengthTolerance = 1e-12 * 8.0;
-        pair.solids = merge ? &solids : nullptr;
-        pair.scenePatches = scene.patches.data();
-        for (size_t k = 6; k < scene.patches.size(); ++k) pair.blockers.push_back(&scene.patches[k]);
-        prepareBlockers(pair);
-        return pair;
+        return shadowPair(scene, viewer, target, 6, merge ? &solids : nullptr, 1e-12 * 8.0);
     };
     Scratch s;
     unsigned seen = 0;
@@ -188,17 +185,7 @@ TEST(ShellSilhouette, TubeMergesOnlyWhereNoSegmentPassesThroughIt) {
     ASSERT_EQ(solids.groupHoles(solids.convexGroup(6)).size(), 2u);
     EXPECT_LT(solids.convexShell(6), 0);  // seen through: no convex blocker
     auto pairFor = [&](size_t viewer, size_t target, bool merge) {
-        ShadowPair pair;
-        pair.outer = &scene.patches[viewer];
-        pair.viewNormal = scene.patches[viewer].normal;
-        pair.inner = &scene.patches[target];
-        pair.target = scene.patches[target].vertices;
-        pair.lengthTolerance = 1e-12 * 8.0;
-        pair.solids = merge ? &solids : nullptr;
-        pair.scenePatches = scene.patches.data();
-        for (size_t k = 6; k < scene.patches.size(); ++k) pair.blockers.push_back(&scene.patches[k]);
-        prepareBlockers(pair);
-        return pair;
+        return shadowPair(scene, viewer, target, 6, merge ? &solids : nullptr, 1e-12 * 8.0);
     };
     Scratch s;
     unsigned seen = 0;
