@@ -28,9 +28,6 @@ constexpr int kUnprovenHiddenDepth = 2;
 // Weight of the corners' trapezoid rule against the higher Gauss rule (evaluateElement): on smooth
 // integrands it errs about twice as much as the one-point rule, so half the difference matches.
 constexpr double kCornerRuleWeight = 0.5;
-// How far over the 1/evaluations projection a budget may be at a quarter of the evaluation limit
-// before refine gives up early (see refine).
-constexpr double kLookAhead = 1.0;
 // Stated error of a settled element's closed form, relative (the unobstructed pairs' exact bound).
 constexpr double kSettledRelativeBound = 1e-12;
 
@@ -213,16 +210,9 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
     // Refine while the indicators exceed the target, unless the elements already at maxDepth alone do
     // (then nothing can meet it: the pair is reported unconverged), or the evaluations pass
     // evaluationLimit (when not 0: the caller gives up on this rule; the pair is then unconverged).
-    // A quarter of the way to evaluationLimit it looks ahead: near kinks the indicators fall about as
-    // 1/evaluations, so a budget still over 4× the target would not meet it by the limit, and the
-    // caller's other way starts at once instead of after the whole limit.
-    bool lookedAhead = false;
     while (!heap.empty() && r.budget + r.bound > target && r.bound < target) {
         if (!(heap.front().indicator > 0.0)) break;  // nothing left worth refining
-        const bool ahead = !lookedAhead && evaluationLimit != 0 && 4 * tally.evaluations >= evaluationLimit;
-        if (ahead) lookedAhead = true;
-        if (evaluationLimit != 0 &&
-            (tally.evaluations > evaluationLimit || (ahead && r.budget + r.bound > kLookAhead * 4.0 * target))) {
+        if (evaluationLimit != 0 && tally.evaluations > evaluationLimit) {
             tally.unconverged = true;
             return 0.0;
         }
