@@ -192,3 +192,34 @@ TEST(CoincidentCli, ComputeSeparatesSubsurfacesAsView3DDoes) {
 
 }  // namespace
 }  // namespace ff
+
+namespace ff {
+namespace {
+
+// The EnergyPlus-style office zone of bench/make_models.py (a window and a door as subsurfaces, a
+// partition stub and a desk standing on the floor): compute at 1e-4 agrees with 1e-6 within 1e-4 + 1e-6
+// per entry (both claims; View3D is 1.7e-2 off here), and no row is "off" for the window and door, so
+// the row repair recomputes nothing (judged on the raw sums, it did).
+TEST(CoincidentCli, OfficeZoneAtLooseToleranceMeetsItAndRepairsNothing) {
+    const std::string dir = test::makeTempDir("ff-office");
+    const std::string scene = kDataDir + "/zone_office.vs3";
+    const auto loose = test::runCommand(kExe + " compute " + scene + " --quiet --method adaptive --tolerance 1e-4 " +
+                                        "--output " + dir + "/loose.csv --report " + dir + "/loose.json");
+    ASSERT_EQ(loose.exitCode, 0) << loose.err;
+    const auto tight = test::runCommand(kExe + " compute " + scene +
+                                        " --quiet --method adaptive --tolerance 1e-6 --output " + dir + "/tight.csv");
+    ASSERT_EQ(tight.exitCode, 0) << tight.err;
+    const Matrix a = readMatrix(dir + "/loose.csv"), b = readMatrix(dir + "/tight.csv");
+    std::ifstream in(dir + "/loose.json");
+    const nlohmann::json report = nlohmann::json::parse(in);
+    std::filesystem::remove_all(dir);
+    ASSERT_EQ(a.n, b.n);
+    double worst = 0.0;
+    for (size_t k = 0; k < a.values.size(); ++k) worst = std::max(worst, std::abs(a.values[k] - b.values[k]));
+    EXPECT_LE(worst, 1e-4 + 1e-6);
+    EXPECT_EQ(report["adaptive"]["repaired_pairs"].get<int>(), 0);
+    EXPECT_GT(report["adaptive"]["obstructed_pairs"].get<int>(), 0);
+}
+
+}  // namespace
+}  // namespace ff
