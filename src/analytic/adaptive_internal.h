@@ -159,19 +159,12 @@ struct ShadowPair {
     const Patch* scenePatches = nullptr;
 };
 
-// A supporting plane of the convex hull of an element of o and the target: the hull lies on the side
-// dot(normal, y) <= offset.
-struct HullPlane {
-    Vec3 normal;
-    double offset;
-};
-
 struct Scratch {
     PolygonPool pieces, next;
     std::vector<Vec3> current, spare, blocker, clipped;
     std::vector<ConePlane> cone;
     std::vector<AreaSample> samples;
-    std::vector<HullPlane> hull;      // activeBlockers' planes of one element's shaft
+    std::vector<SupportPlane> hull;   // activeBlockers' planes of one element's shaft
     std::vector<uint32_t> parentActive;  // a copy of the parent's blockers while its children are filtered
     std::vector<uint8_t> groupState;     // per ShadowPair::Group at one viewpoint (visiblePointFactor)
     std::vector<Vec3> shellPoints, shellSlab;

@@ -73,37 +73,6 @@ bool isConvexPolygon(std::span<const Vec3> v, const Vec3& normal, double toleran
     return true;
 }
 
-// The supporting planes of conv(a ∪ b) through an edge of `edges` and a vertex of `other` (those with
-// every vertex of both on one side), appended to out.
-void addHullPlanes(std::span<const Vec3> edges, std::span<const Vec3> other, std::span<const Vec3> both0,
-                   std::span<const Vec3> both1, std::vector<HullPlane>& out) {
-    const size_t m = edges.size();
-    for (size_t e = 0; e < m; ++e) {
-        const Vec3& a = edges[e];
-        const Vec3 d = edges[(e + 1) % m] - a;
-        for (const Vec3& v : other) {
-            Vec3 n = cross(d, v - a);
-            const double len = length(n);
-            if (!(len > 0.0)) continue;
-            n /= len;
-            double lo = 0.0, hi = 0.0;
-            for (std::span<const Vec3> poly : {both0, both1}) {
-                for (const Vec3& x : poly) {
-                    const double t = dot(n, x - a);
-                    lo = std::min(lo, t);
-                    hi = std::max(hi, t);
-                }
-            }
-            // Both polygons lie in one closed half-space (up to rounding: 1e-12 of the edge and lever).
-            const double slack = 1e-12 * len;
-            if (hi <= slack)
-                out.push_back({n, dot(n, a)});
-            else if (lo >= -slack)
-                out.push_back({-n, -dot(n, a)});
-        }
-    }
-}
-
 }  // namespace
 
 bool splitByPlane(std::span<const Vec3> poly, const Vec3& apex, const Vec3& normal, double tolerance,
@@ -431,14 +400,14 @@ void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::
                     std::vector<uint32_t>& out) {
     if (from.empty()) return;
     const std::span<const Vec3> target(pair.target);
-    s.hull.clear();
-    addHullPlanes(element, target, element, target, s.hull);
-    addHullPlanes(target, element, element, target, s.hull);
     const double margin = 1e3 * pair.lengthTolerance;
+    s.hull.clear();
+    addSupportingPlanes(element, target, margin, s.hull);
+    addSupportingPlanes(target, element, margin, s.hull);
     for (uint32_t k : from) {
         const std::vector<Vec3>& v = pair.prepared[k].vertices;
         bool outside = false;
-        for (const HullPlane& plane : s.hull) {
+        for (const SupportPlane& plane : s.hull) {
             outside = true;
             for (const Vec3& w : v) {
                 if (dot(plane.normal, w) - plane.offset <= margin) {

@@ -123,6 +123,33 @@ double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const V
     return planeTolerance(radiusA, largestCoordinate(a), radiusB, largestCoordinate(b));
 }
 
+void addSupportingPlanes(std::span<const Vec3> edges, std::span<const Vec3> other, double margin,
+                         std::vector<SupportPlane>& out) {
+    const size_t m = edges.size();
+    for (size_t e = 0; e < m; ++e) {
+        const Vec3& a = edges[e];
+        const Vec3 d = edges[(e + 1) % m] - a;
+        for (const Vec3& v : other) {
+            Vec3 n = cross(d, v - a);
+            const double len = length(n);
+            if (!(len > 0.0)) continue;
+            n /= len;
+            double lo = 0.0, hi = 0.0;
+            for (std::span<const Vec3> poly : {edges, other}) {
+                for (const Vec3& x : poly) {
+                    const double t = dot(n, x - a);
+                    lo = std::min(lo, t);
+                    hi = std::max(hi, t);
+                }
+            }
+            if (hi <= margin)
+                out.push_back({n, dot(n, a)});
+            else if (lo >= -margin)
+                out.push_back({-n, -dot(n, a)});
+        }
+    }
+}
+
 double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b) {
     const Vec3 e = b - a;
     const double ee = dot(e, e);

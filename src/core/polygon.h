@@ -52,6 +52,18 @@ double pointPolygonDistance(const Vec3& p, std::span<const Vec3> polygon, const 
 // Distance from p to the segment a-b.
 double pointSegmentDistance(const Vec3& p, const Vec3& a, const Vec3& b);
 
+// A plane with the convex hull of two polygons on the side dot(normal, x) <= offset (normal unit).
+struct SupportPlane {
+    Vec3 normal;
+    double offset;
+};
+// The supporting planes of conv(edges ∪ other) through an edge of `edges` and a vertex of `other` (the
+// hull's side faces, in general position): those with every vertex of both polygons on one side, to
+// `margin` (absolute). Appended to out. Each contains the hull, so what lies wholly beyond one of them
+// (by more than a margin) meets no segment between the two polygons.
+void addSupportingPlanes(std::span<const Vec3> edges, std::span<const Vec3> other, double margin,
+                         std::vector<SupportPlane>& out);
+
 // Distance between the segments a0-a1 and b0-b1.
 double segmentSegmentDistance(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1);
 
