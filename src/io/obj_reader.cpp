@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "io/text.h"
+#include "core/message_text.h"
 
 namespace ff {
 namespace {

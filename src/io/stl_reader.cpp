@@ -27,7 +27,7 @@
 
 #include "core/error.h"
 #include "core/validate.h"
-#include "io/text.h"
+#include "core/message_text.h"
 
 namespace ff {
 namespace {

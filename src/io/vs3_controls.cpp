@@ -11,7 +11,7 @@
 
 #include "core/error.h"
 #include "io/vs3_words.h"
-#include "io/text.h"
+#include "core/message_text.h"
 
 namespace ff {
 

@@ -26,7 +26,7 @@
 #include "io/vs3_blast.h"
 #include "io/vs3_controls.h"
 #include "io/vs3_words.h"
-#include "io/text.h"
+#include "core/message_text.h"
 
 namespace ff {
 

@@ -7,7 +7,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
-#include "io/text.h"
+#include "core/message_text.h"
 
 namespace ff {
 

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/message_text.h"
 #include "solve/csv_table.h"
 
 namespace ff {
@@ -18,10 +19,10 @@ std::vector<int> parseHeader(const std::vector<std::string>& fields, const std::
     for (size_t k = 0; k < fields.size(); ++k) {
         const auto* name = std::find(std::begin(kColumnNames), std::end(kColumnNames), fields[k]);
         if (name == std::end(kColumnNames))
-            throw InputError(source, line, "unknown column " + csvQuoted(fields[k]) + " in the header: " + kExpected);
+            throw InputError(source, line, "unknown column " + inQuotes(fields[k]) + " in the header: " + kExpected);
         const size_t column = size_t(name - std::begin(kColumnNames));
         if (at[column] >= 0)
-            throw InputError(source, line, "column " + csvQuoted(fields[k]) + " appears twice in the header");
+            throw InputError(source, line, "column " + inQuotes(fields[k]) + " appears twice in the header");
         at[column] = int(k);
     }
     for (int c = 0; c < kColumns; ++c)
@@ -51,10 +52,10 @@ void applyMaterials(Materials& materials, std::string_view text, const std::stri
         if (found == surfaceIndex.end())
             throw InputError(
                 source, line,
-                "unknown surface " + csvQuoted(name) + " (the scene's surfaces: " + surfaceList(scene) + ")");
+                "unknown surface " + inQuotes(name) + " (the scene's surfaces: " + surfaceList(scene) + ")");
         if (seen[found->second] > 0)
             throw InputError(source, line,
-                             "surface " + csvQuoted(name) + " is given twice (first on line " +
+                             "surface " + inQuotes(name) + " is given twice (first on line " +
                                  std::to_string(seen[found->second]) + ")");
         seen[found->second] = line;
         Material m;
@@ -91,7 +92,7 @@ void setLights(Materials& materials, const std::vector<std::string>& names, cons
         const auto found = std::find(scene.surfaces.begin(), scene.surfaces.end(), name);
         if (found == scene.surfaces.end())
             throw InputError::ofParameter(
-                "lights", "unknown surface " + csvQuoted(name) + " (the scene's surfaces: " + surfaceList(scene) + ")");
+                "lights", "unknown surface " + inQuotes(name) + " (the scene's surfaces: " + surfaceList(scene) + ")");
         lit[size_t(found - scene.surfaces.begin())] = true;
     }
     for (size_t s = 0; s < lit.size(); ++s) materials.surfaces[s].emission = lit[s] ? emission : Rgb{0.0};

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/message_text.h"
 #include "solve/csv_table.h"
 
 namespace ff {
@@ -23,9 +24,9 @@ std::vector<int> parseHeader(const std::vector<std::string>& fields, const std::
         for (int c = 0; c < kColumns; ++c)
             if (fields[k] == kColumnNames[c]) column = c;
         if (column < 0)
-            throw InputError(source, number, "unknown column " + csvQuoted(fields[k]) + " in the header: " + expected);
+            throw InputError(source, number, "unknown column " + inQuotes(fields[k]) + " in the header: " + expected);
         if (at[size_t(column)] >= 0)
-            throw InputError(source, number, "column " + csvQuoted(fields[k]) + " appears twice in the header");
+            throw InputError(source, number, "column " + inQuotes(fields[k]) + " appears twice in the header");
         at[size_t(column)] = int(k);
     }
     if (at[kSurface] < 0 || at[kEmissivity] < 0 || (at[kTemperature] < 0 && at[kFlux] < 0))
@@ -73,12 +74,12 @@ BoundaryConditions parseBoundaryConditions(std::string_view text, const std::str
         if (found == surfaceIndex.end())
             throw InputError(
                 source, number,
-                "unknown surface " + csvQuoted(name) + " (the scene's surfaces: " + surfaceList(scene) + ")");
+                "unknown surface " + inQuotes(name) + " (the scene's surfaces: " + surfaceList(scene) + ")");
         SurfaceCondition& c = bc.surfaces[found->second];
         if (c.line > 0)
             throw InputError(
                 source, number,
-                "surface " + csvQuoted(name) + " is given twice (first on line " + std::to_string(c.line) + ")");
+                "surface " + inQuotes(name) + " is given twice (first on line " + std::to_string(c.line) + ")");
         c.line = number;
         if (field(kEmissivity).empty()) throw InputError(source, number, "the emissivity is missing");
         c.emissivity = parseCsvNumber(field(kEmissivity), "emissivity", source, number);
@@ -87,9 +88,9 @@ BoundaryConditions parseBoundaryConditions(std::string_view text, const std::str
         const bool hasTemperature = !field(kTemperature).empty(), hasFlux = !field(kFlux).empty();
         if (hasTemperature && hasFlux)
             throw InputError(source, number,
-                             "both a temperature and a flux for surface " + csvQuoted(name) + ": give one of them");
+                             "both a temperature and a flux for surface " + inQuotes(name) + ": give one of them");
         if (!hasTemperature && !hasFlux)
-            throw InputError(source, number, "neither a temperature nor a flux for surface " + csvQuoted(name));
+            throw InputError(source, number, "neither a temperature nor a flux for surface " + inQuotes(name));
         c.temperatureGiven = hasTemperature;
         if (hasTemperature) {
             c.temperature = parseCsvNumber(field(kTemperature), "temperature", source, number);
@@ -106,7 +107,7 @@ BoundaryConditions parseBoundaryConditions(std::string_view text, const std::str
     size_t missingCount = 0;
     for (size_t s = 0; s < scene.surfaces.size(); ++s) {
         if (!exchanging[s] || bc.surfaces[s].line > 0) continue;
-        if (++missingCount <= 20) missing += (missingCount > 1 ? ", " : "") + csvQuoted(scene.surfaces[s]);
+        if (++missingCount <= 20) missing += (missingCount > 1 ? ", " : "") + inQuotes(scene.surfaces[s]);
     }
     if (missingCount > 0) {
         if (missingCount > 20) missing += ", ... (" + std::to_string(missingCount) + " in all)";

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/message_text.h"
 
 namespace ff {
 namespace {
@@ -91,9 +92,9 @@ double parseCsvNumber(const std::string& field, const char* what, const std::str
     double value = 0.0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
     if (s.empty() || ec != std::errc{} || end != s.data() + s.size())
-        throw InputError(source, line, std::string(what) + " " + csvQuoted(field) + " is not a number");
+        throw InputError(source, line, std::string(what) + " " + inQuotes(field) + " is not a number");
     if (!std::isfinite(value))
-        throw InputError(source, line, std::string(what) + " " + csvQuoted(field) + " is not a finite number");
+        throw InputError(source, line, std::string(what) + " " + inQuotes(field) + " is not a finite number");
     return value;
 }
 
@@ -101,16 +102,6 @@ std::string formatCsvNumber(double v) {
     char buf[32];
     const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
     return std::string(buf, ec == std::errc{} ? end : buf);
-}
-
-std::string csvQuoted(std::string_view s) {
-    // Appended piece by piece: "'" + std::string(s) trips GCC 12's false -Wrestrict at -O3.
-    std::string q;
-    q.reserve(s.size() + 2);
-    q.push_back('\'');
-    q.append(s);
-    q.push_back('\'');
-    return q;
 }
 
 std::string surfaceList(const Scene& scene) {

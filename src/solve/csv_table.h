@@ -28,8 +28,6 @@ double parseCsvNumber(const std::string& field, const char* what, const std::str
 // The shortest form that reads back to the same double, as the file most likely wrote it.
 std::string formatCsvNumber(double v);
 
-// 's' in single quotes, for naming a field in a message.
-std::string csvQuoted(std::string_view s);
 
 // The scene's surface labels, for "unknown surface" messages: the first 20, then how many in all.
 std::string surfaceList(const Scene& scene);

@@ -1,4 +1,5 @@
-// Small text helpers shared by the readers' messages.
+// Words of the input inside an error or warning message (the readers', the boundary conditions', the
+// materials').
 #pragma once
 #include <string>
 #include <string_view>
