@@ -57,6 +57,7 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
                                                       : 3;
     ctx.maxDepth = options.maxDepth;
     ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);
+    ctx.elementTest = options.obstructedTest == ObstructedTest::Element;
     ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);
     return ctx;
 }

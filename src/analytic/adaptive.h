@@ -21,6 +21,16 @@ namespace ff {
 // Highest Gauss order an unobstructed pair's rule keeps: its rule pair (orders m, m + 1) stops at m = 4.
 constexpr int kMaxAdaptiveOrder = 5;
 
+// When an obstructed pair's refinement of its viewpoint polygon stops (docs/adaptive.md).
+enum class ObstructedTest {
+    // The elements' error indicators add up to the pair's target: the stated bound meets T.
+    Sum,
+    // Every element's indicator is below the pair's target, View3D's own test (ViewRP / ViewTP accept
+    // a subsurface once its 9- and 16-point rules differ by less than eps · min area): far fewer
+    // elements at loose T; the stated bound, still the indicators' sum, may exceed T.
+    Element,
+};
+
 struct AdaptiveOptions {
     // Target for every entry: |F_ij - exact| <= tolerance and |F_ji - exact| <= tolerance (absolute, as
     // View3D's eps: its test |ΔAF| < eps · min area is the same per-entry bound). 1e-13 .. 0.1.
@@ -33,6 +43,7 @@ struct AdaptiveOptions {
     bool sparse = false;
     int obstructedOrder = 0;  // lower Gauss order of the obstructed pairs' rule pair; 0: by T (1, 2 below 1e-5, 3 below 1e-6)
     int eventCuts = -1;       // cut along the shadows' critical planes: 1 yes, 0 no, -1 below T = 1e-5
+    ObstructedTest obstructedTest = ObstructedTest::Sum;
     // From worker threads, serialised: (done, total) of each pass in turn: the rows, then the
     // obstructed pairs, then each round of the row repair (its pairs); a pass starts again from 0.
     std::function<void(size_t, size_t)> progress;

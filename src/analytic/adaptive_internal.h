@@ -60,6 +60,7 @@ struct PairContext {
     int maxDepth = 8;
     double lengthTolerance = 0.0;
     bool eventCuts = false;  // cut o along the shadows' critical planes (see obstructedPair)
+    bool elementTest = false;  // ObstructedTest::Element: each element to the pair's target, not their sum
 };
 
 // The pair's points: the smaller parameter map carries them.
@@ -261,11 +262,12 @@ struct Refinement {
     std::vector<uint32_t> active;   // the elements' blocker lists, back to back (activeBlockers)
     double budget = 0.0;            // Σ indicators over heap
     double sum = 0.0, bound = 0.0;  // over the elements at maxDepth
+    double worstAtDepth = 0.0;      // the largest indicator of those
     bool unconverged = false;       // one of those had an infinite indicator
     void clear() {  // keeps the heap's capacity
         heap.clear();
         active.clear();
-        budget = sum = bound = 0.0;
+        budget = sum = bound = worstAtDepth = 0.0;
         unconverged = false;
     }
 };
@@ -277,11 +279,12 @@ void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int
 
 // Refines the element with the largest indicator four ways until the indicators add up to at most
 // `target` (a global budget: the error goes where it is cheapest to leave, shadow boundaries mostly),
-// or every element left over it is at maxDepth. Returns the integral; the stated error (the
-// indicators: a rule difference, 1/kKinkSafety of it across shadow boundaries, what an unproven
-// hidden element could lose) goes to tally.bound.
+// or, with `elementTest`, until every element's indicator is at most `target` (View3D's test), or
+// every element left over it is at maxDepth. Returns the integral; the stated error (the indicators:
+// a rule difference, 1/kKinkSafety of it across shadow boundaries, what an unproven hidden element
+// could lose) goes to tally.bound.
 double refine(Refinement& r, double target, int order, int maxDepth, const ShadowPair& pair, Scratch& s,
-              ObstructedTally& tally, uint64_t evaluationLimit = 0);
+              ObstructedTally& tally, uint64_t evaluationLimit = 0, bool elementTest = false);
 
 // ---- Obstructed pairs (adaptive_obstructed.cpp)
 

@@ -104,7 +104,7 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
                 roots.push_back({piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])]});
     }
     startRefinement(roots, order, ctx.maxDepth, pair, scratch, tally, refinement);
-    return refine(refinement, target, order, ctx.maxDepth, pair, scratch, tally, evaluationLimit);
+    return refine(refinement, target, order, ctx.maxDepth, pair, scratch, tally, evaluationLimit, ctx.elementTest);
 }
 
 }  // namespace

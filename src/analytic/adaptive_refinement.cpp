@@ -171,6 +171,7 @@ void pushElement(Refinement& r, const Element& e, int maxDepth) {
     if (e.settled || e.depth >= maxDepth) {
         r.sum += e.high;
         r.bound += std::isinf(e.indicator) ? e.difference : e.indicator;
+        r.worstAtDepth = std::max(r.worstAtDepth, e.indicator);
         r.unconverged = r.unconverged || std::isinf(e.indicator);
         return;
     }
@@ -205,12 +206,17 @@ void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int
 }
 
 double refine(Refinement& r, double target, int order, int maxDepth, const ShadowPair& pair, Scratch& s,
-              ObstructedTally& tally, uint64_t evaluationLimit) {
+              ObstructedTally& tally, uint64_t evaluationLimit, bool elementTest) {
     auto& heap = r.heap;
     // Refine while the indicators exceed the target, unless the elements already at maxDepth alone do
     // (then nothing can meet it: the pair is reported unconverged), or the evaluations pass
     // evaluationLimit (when not 0: the caller gives up on this rule; the pair is then unconverged).
-    while (!heap.empty() && r.budget + r.bound > target && r.bound < target) {
+    // With elementTest, while the largest indicator exceeds it.
+    auto more = [&] {
+        if (heap.empty()) return false;
+        return elementTest ? heap.front().indicator > target : r.budget + r.bound > target && r.bound < target;
+    };
+    while (more()) {
         if (!(heap.front().indicator > 0.0)) break;  // nothing left worth refining
         if (evaluationLimit != 0 && tally.evaluations > evaluationLimit) {
             tally.unconverged = true;
@@ -268,7 +274,9 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
         bound += std::isinf(e.indicator) ? e.difference : e.indicator;
     }
     tally.bound += bound;
-    if (r.budget + r.bound > target || r.unconverged) tally.unconverged = true;
+    const bool met = elementTest ? r.worstAtDepth <= target && (heap.empty() || !(heap.front().indicator > target))
+                                 : r.budget + r.bound <= target;
+    if (!met || r.unconverged) tally.unconverged = true;
     return sum;
 }
 

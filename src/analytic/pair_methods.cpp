@@ -102,6 +102,7 @@ nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
     for (int m = 1; m <= kMaxAdaptiveOrder; ++m)
         if (s.orderCounts[m] > 0) orders[std::to_string(m)] = s.orderCounts[m];
     return {{"tolerance", o.tolerance},
+            {"obstructed_test", o.obstructedTest == ObstructedTest::Element ? "element" : "sum"},
             {"achieved_bound", s.maxBound},
             {"achieved_row_bound", s.maxRowBound},
             {"bound_meaning", "max over entries of the stated |F_ij error| bound: the centroid rules' a-priori Taylor "

@@ -184,6 +184,13 @@ int run(int argc, char** argv) {
         cmd->add_flag("--sparse", m.sparse,
                       "--method adaptive: keep only the nonzeros (memory grows with the pairs that see each other, "
                       "not N²); best written as .mtx (the nonzeros), .csv and .npy are written row by row");
+        cmd->add_option("--obstructed-test", m.obstructedTest,
+                        "--method adaptive: when an obstructed pair's refinement stops. sum: its elements' error "
+                        "estimates add up to the target (every entry's stated bound meets --tolerance); element: each "
+                        "element's estimate is within the target, View3D's test (far cheaper at loose tolerances; the "
+                        "stated bounds, still the sums, may exceed --tolerance)")
+            ->check(CLI::IsMember({"sum", "element"}))
+            ->capture_default_str();
         cmd->add_option("--threads", m.threads, "Worker threads (0: all cores); results do not depend on it")
             ->check(CLI::Range(0, 1024))
             ->capture_default_str();
@@ -370,6 +377,12 @@ int run(int argc, char** argv) {
                    "closed-form factors (unoccluded; eps is not needed)")
         ->check(CLI::IsMember({"adaptive", "exact"}))
         ->capture_default_str();
+    v3->add_option("--obstructed-test", view3d.obstructedTest,
+                   "adaptive: when an obstructed pair's refinement stops. element: each element's error estimate "
+                   "within eps · min area, View3D's own test (ViewRP / ViewTP), so eps means what it means to View3D; "
+                   "sum: the estimates add up to it, so every entry's stated bound meets eps (slower)")
+        ->check(CLI::IsMember({"element", "sum"}))
+        ->capture_default_str();
     v3->add_option("--threads", view3d.threads, "Worker threads (0: all cores); results do not depend on it")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
@@ -430,7 +443,7 @@ int run(int argc, char** argv) {
             solve.factors.receiversGiven = so->get_option("--receivers")->count() > 0;
             for (const char* name : {"--method", "--order", "--tolerance", "--receivers", "--resolution", "--backend",
                                      "--plane-extent", "--delta", "--rays", "--seed", "--sampling",
-                                     "--visibility-samples", "--sparse", "--threads"})
+                                     "--visibility-samples", "--sparse", "--obstructed-test", "--threads"})
                 if (so->get_option(name)->count() > 0) solve.methodOptionsGiven.push_back(name);
             return runSolve(solve);
         }

@@ -30,6 +30,7 @@ struct ComputeArgs {
     std::string report;
     bool bySurface = false;
     bool sparse = false;  // --sparse: adaptive keeps only the nonzeros
+    std::string obstructedTest = "sum";  // --obstructed-test: sum or element (adaptive)
     int threads = 0;
     size_t rowBlock = 0;  // --row-block; 0: the method's default for the scene
     std::string rows;     // --rows A:B: compute rows [A, B) only; empty: all
@@ -130,6 +131,7 @@ struct View3DArgs {
     std::string input;
     std::string output;
     std::string method = "adaptive";
+    std::string obstructedTest = "element";  // --obstructed-test: element (View3D's test) or sum
     int threads = 0;
     std::optional<int> decimals;  // unset: auto
     bool quiet = false;

@@ -127,6 +127,7 @@ MethodSpec methodSpec(const ComputeArgs& a) {
     s.receivers = a.receivers;
     s.receiversGiven = a.receiversGiven;
     s.sparse = a.sparse;
+    s.elementTest = a.obstructedTest == "element";
     s.keepErrors = !a.rays.errorOutput.empty();
     return s;
 }

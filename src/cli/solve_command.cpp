@@ -95,6 +95,9 @@ Factors computeFactors(SolveArgs& a, const Scene& scene, bool quiet) {
                          "applies to --method auto and adaptive only (the factors here come from " + m.method + ")");
     if (m.sparse && m.method != "adaptive")
         throw InputError("--sparse", 0, "applies to --method adaptive only (the other methods fill the dense matrix)");
+    if (m.obstructedTest != "sum" && m.method != "adaptive")
+        throw InputError("--obstructed-test", 0, "applies to --method adaptive only (the factors here come from " +
+                                                     m.method + ")");
     MethodSpec spec = methodSpec(m);
     Progress progress(!quiet, "rows");
     spec.progress = [&](size_t done, size_t total) { progress(done, total); };

@@ -43,7 +43,13 @@ int runView3D(const View3DArgs& a) {
                          obstructions ? "the model has O (obstruction) surfaces" : "some surfaces may block others");
     }
     const auto t1 = Clock::now();
-    Matrix raw = computeView3DMatrix(model, c.eps, a.threads, a.method == "adaptive");
+    View3DMatrix computed;
+    if (a.method == "adaptive")
+        computed = computeView3DMatrix(model, c.eps, a.threads,
+                                       a.obstructedTest == "sum" ? ObstructedTest::Sum : ObstructedTest::Element);
+    else
+        computed.f = computeView3DMatrix(model, c.eps, a.threads, false);
+    Matrix raw = std::move(computed.f);
     const double tCompute = secondsSince(t1);
     if (c.row > 0) {
         // View3D leaves its output file empty in row mode and logs the row; we write that log's lines.
@@ -70,7 +76,12 @@ int runView3D(const View3DArgs& a) {
             hi = i == 0 ? sum : std::max(hi, sum);
         }
         std::printf("input      %s (%s; %zu surfaces)\n", a.input.c_str(), model.title.c_str(), model.surfaces.size());
-        std::printf("method     %s\n", a.method.c_str());
+        if (a.method == "adaptive")
+            std::printf("method     adaptive, eps %.3g, obstructed test %s: stated error max %.3g per entry%s\n", c.eps,
+                        a.obstructedTest.c_str(), computed.maxBound,
+                        computed.unconvergedPairs ? " (some pairs reached maxO above the test)" : "");
+        else
+            std::printf("method     %s\n", a.method.c_str());
         std::printf("output     %s (%zu surfaces, %s%s%s)\n", a.output.c_str(), f.n, c.out ? "binary" : "text",
                     c.encl ? ", enclosure" : "", c.emit ? ", script-F" : "");
         if (c.encl)

@@ -146,6 +146,7 @@ std::unique_ptr<MatrixMethod> makeMethod(const MethodSpec& s) {
         o.progress = s.progress;
         o.keepBounds = s.keepErrors;
         o.sparse = s.sparse;
+        o.obstructedTest = s.elementTest ? ObstructedTest::Element : ObstructedTest::Sum;
         return std::make_unique<AdaptiveMethod>(std::move(o));
     }
     if (m == "auto") {

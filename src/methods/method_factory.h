@@ -49,6 +49,9 @@ struct MethodSpec {
     int visibilitySamples = 4;
     // adaptive: keep the nonzeros alone (the rows are pushed sparse), and state a bound per entry.
     bool sparse = false;
+    // adaptive: stop an obstructed pair's refinement when each element's estimate, not their sum, is
+    // within the pair's target (View3D's test; AdaptiveOptions::obstructedTest).
+    bool elementTest = false;
     bool keepErrors = false;
 };
 

@@ -13,6 +13,9 @@ void checkMethodOptions(const MethodSpec& spec, bool toleranceGiven) {
         throw InputError::ofParameter("tolerance", "expected a positive number, the max error asked of each entry");
     if (spec.sparse && !adaptive)
         throw InputError::ofParameter("sparse", "applies to --method adaptive only (the other methods fill the dense matrix)");
+    if (spec.elementTest && !adaptive)
+        throw InputError::ofParameter("obstructed test", "element applies to --method adaptive only (the only method "
+                                                         "that refines obstructed pairs by elements)");
 }
 
 void checkRows(RowRange rows, size_t n, const std::string& text) {
@@ -41,6 +44,7 @@ std::string withFlag(const InputError& e) {
         {"seed", "--seed"},                   {"sampling", "--sampling"},
         {"visibility samples", "--visibility-samples"}, {"threads", "--threads"},
         {"sparse", "--sparse"},               {"rows", "--rows"},
+        {"obstructed test", "--obstructed-test"},
         {"drop below", "--drop-below"},       {"receiving point", "--at"},
         {"normal", "--normal"},               {"ambient temperature", "--ambient"},
         {"patch size", "--patch-size"},       {"camera", "--camera"},

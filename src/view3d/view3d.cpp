@@ -90,17 +90,20 @@ Scene view3dComputeScene(const Vs3Model& model) {
 Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, bool adaptive) {
     // The pipeline below gives the model's masks, nulls and subsurfaces their meaning in View3D's
     // order, so the integrator's matrix is taken as computed (computeRaw), before any scene meaning.
-    const Scene scene = view3dComputeScene(model);
-    if (adaptive) {
-        AdaptiveOptions options;
-        options.tolerance = std::clamp(tolerance, 1e-13, 0.1);
-        options.threads = threads;
-        return AdaptiveMethod(options).computeRaw(scene).f;
-    }
+    if (adaptive) return computeView3DMatrix(model, tolerance, threads, ObstructedTest::Sum).f;
     PairOptions options;
     options.method = PairMethod::Exact;
     options.threads = threads;
-    return PairMatrixMethod(options).computeRaw(scene).f;
+    return PairMatrixMethod(options).computeRaw(view3dComputeScene(model)).f;
+}
+
+View3DMatrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, ObstructedTest test) {
+    AdaptiveOptions options;
+    options.tolerance = std::clamp(tolerance, 1e-13, 0.1);
+    options.threads = threads;
+    options.obstructedTest = test;
+    AdaptiveResult r = computeAdaptiveMatrix(view3dComputeScene(model), options);
+    return {std::move(r.f), r.stats.maxBound, r.stats.unconvergedPairs};
 }
 
 View3DResult view3dPostProcess(const Vs3Model& model, Matrix raw) {

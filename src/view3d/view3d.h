@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "analytic/adaptive.h"
 #include "core/enclosure.h"
 #include "core/matrix.h"
 #include "core/scene.h"
@@ -51,6 +52,16 @@ Scene view3dComputeScene(const Vs3Model& model);
 // with View3D's eps as its tolerance (clamped to [1e-13, 0.1]) and exact obstruction; else the exact
 // method (computePairMatrix, PairMethod::Exact, unoccluded, eps unused).
 Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, bool adaptive = true);
+
+// computeView3DMatrix with the adaptive integrator's obstructed test (`formfactor view3d` uses
+// ObstructedTest::Element by default: View3D's own test, so that the file's eps means what it means to
+// View3D) and the largest stated error of an entry (F units; 0 for the exact method).
+struct View3DMatrix {
+    Matrix f;
+    double maxBound = 0.0;
+    size_t unconvergedPairs = 0;
+};
+View3DMatrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, ObstructedTest test);
 
 struct View3DResult {
     View3DFile file;                    // what View3D writes (areas, F, emissivities, flags)

@@ -265,12 +265,9 @@ TEST(Adaptive, ThreadCountDoesNotChangeABit) {
     EXPECT_EQ(one.f.values, two.f.values);
 }
 
-// Obstructed: a room with a block against the exact visible point factor integrated by a 48×48
-// midpoint rule over each row's patch (its own error ≤ ~3e-6 on this room, measured by its row sums),
-// and the closed form where nothing can block. Entries within T, never above their unoccluded value,
-// never negative.
-TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
-    const Scene s = roomWithBlock(3, 0.3);
+// F of every pair of `s` with the culler's candidate blockers, by a k×k midpoint rule of the exact
+// visible point factor over patch i (pairs without candidates: the closed form).
+Matrix shadowOracle(const Scene& s, int k) {
     const size_t n = s.patches.size();
     const OcclusionCuller culler(s);
     const Matrix unoccluded = exactMatrix(s);
@@ -280,7 +277,7 @@ TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
     std::vector<AreaSample> pts;
     for (size_t i = 0; i < n; ++i) {
         pts.clear();
-        polygonMidpointSamples(s.patches[i].vertices, s.patches[i].normal, 48, pts);
+        polygonMidpointSamples(s.patches[i].vertices, s.patches[i].normal, k, pts);
         for (size_t j = 0; j < n; ++j) {
             if (j == i) continue;
             culler.candidateBlockers(i, j, candidates);
@@ -289,13 +286,25 @@ TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
                 continue;
             }
             blockers.clear();
-            for (uint32_t k : candidates) blockers.push_back(&s.patches[k]);
+            for (uint32_t c : candidates) blockers.push_back(&s.patches[c]);
             double g = 0;
             for (const AreaSample& a : pts)
                 g += a.weight * visiblePointFactor(a.point, s.patches[i].normal, s.patches[j], blockers, 1e-12);
             ref(i, j) = g / s.patches[i].area;
         }
     }
+    return ref;
+}
+
+// Obstructed: a room with a block against the exact visible point factor integrated by a 48×48
+// midpoint rule over each row's patch (its own error ≤ ~3e-6 on this room, measured by its row sums),
+// and the closed form where nothing can block. Entries within T, never above their unoccluded value,
+// never negative.
+TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
+    const Scene s = roomWithBlock(3, 0.3);
+    const size_t n = s.patches.size();
+    const Matrix unoccluded = exactMatrix(s);
+    const Matrix ref = shadowOracle(s, 48);
     for (double t : {1e-3, 1e-4}) {
         const AdaptiveResult r = adaptive(s, t);
         EXPECT_LE(maxAbsDifference(r.f, ref), t) << "T=" << t;
@@ -312,6 +321,31 @@ TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
             for (size_t j = 0; j < n; ++j) sum += r.f(i, j);
             EXPECT_NEAR(sum, 1.0, t) << "row " << i << " T=" << t;
         }
+    }
+}
+
+// View3D's test (ObstructedTest::Element): an obstructed pair stops once each element's estimate, not
+// their sum, is within the target. On the room with a block (the oracle as above, its error ≤ ~3e-6)
+// it takes fewer visible point factors than the sum, and every entry stays within its stated bound
+// (the estimates' sum, which may now exceed T) plus the oracle's error. Measured: at T = 1e-4 66,681
+// visible point factors against 224,394, max error 2.7e-5, stated bound 6.9e-4, none beyond it; at
+// 1e-3 113,664 against 138,114 (the row repair takes most), max error 2.0e-4, 9.4e-7 beyond a bound.
+TEST(Adaptive, ElementTestStopsSoonerWithinItsStatedBounds) {
+    const Scene s = roomWithBlock(3, 0.3);
+    const Matrix ref = shadowOracle(s, 48);
+    for (double t : {1e-3, 1e-4}) {
+        const AdaptiveResult sum = adaptive(s, t);
+        AdaptiveOptions o;
+        o.tolerance = t;
+        o.keepBounds = true;
+        o.obstructedTest = ObstructedTest::Element;
+        const AdaptiveResult element = computeAdaptiveMatrix(s, o);
+        EXPECT_LT(element.stats.shadowEvaluations, sum.stats.shadowEvaluations) << "T=" << t;
+        double beyond = -1.0;
+        for (size_t k = 0; k < ref.values.size(); ++k) {
+            beyond = std::max(beyond, std::abs(element.f.values[k] - ref.values[k]) - element.bound.values[k]);
+        }
+        EXPECT_LE(beyond, 3e-6) << "T=" << t;
     }
 }
 

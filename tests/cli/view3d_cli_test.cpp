@@ -2,6 +2,8 @@
 // `compute` on .vs3 input with --output-format.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -191,6 +193,50 @@ TEST_F(View3DCli, WarningsAndF3a) {
     ASSERT_EQ(f3.exitCode, 0) << f3.err;
     ASSERT_EQ(f3a.exitCode, 0) << f3a.err;
     EXPECT_EQ(slurp(path("f3a.out")), slurp(path("f3.out")));
+}
+
+// The stated error the summary prints ("stated error max X per entry"), or -1 when it is missing.
+double statedError(const std::string& out) {
+    const std::string key = "stated error max ";
+    const size_t at = out.find(key);
+    return at == std::string::npos ? -1.0 : std::stod(out.substr(at + key.size()));
+}
+
+// By default obstructed pairs stop at View3D's own test (each element's estimate within eps · min
+// area) and the summary says so with the stated error; --obstructed-test sum makes eps a bound on
+// every entry. On the IEA L-shaped room (eps 1e-6, obstructed pairs; written without encl and emit,
+// so the output is F with its combinations): the sum's stated error is at most eps, the default's is
+// larger (measured 1.8e-5), and the two outputs agree within three times the two stated errors (cmb
+// sums up to three surfaces' columns; measured 1.6e-7).
+TEST_F(View3DCli, ObstructedTestIsView3DsByDefaultAndSumOnRequest) {
+    std::string text = slurp(kVs3 + "/view3d/test4.vs3");
+    const std::string controls = "C  encl=1 list=1 eps=1.0e-6 emit=1 out=1";
+    ASSERT_NE(text.find(controls), std::string::npos);
+    text.replace(text.find(controls), controls.size(), "C eps=1.0e-6");
+    const std::string in = path("room.vs3");
+    std::ofstream(in) << text;
+    const auto element = ff("view3d " + in + " " + path("e.out") + " --decimals -1");
+    const auto sum = ff("view3d " + in + " " + path("s.out") + " --decimals -1 --obstructed-test sum");
+    ASSERT_EQ(element.exitCode, 0) << element.err;
+    ASSERT_EQ(sum.exitCode, 0) << sum.err;
+    EXPECT_NE(element.out.find("obstructed test element"), std::string::npos) << element.out;
+    const double statedElement = statedError(element.out), statedSum = statedError(sum.out);
+    EXPECT_GT(statedSum, 0.0) << sum.out;
+    EXPECT_LE(statedSum, 1e-6) << sum.out;
+    EXPECT_GT(statedElement, statedSum) << element.out;
+    const View3DFile e = readView3DFile(path("e.out")), s = readView3DFile(path("s.out"));
+    ASSERT_EQ(e.f.n, 8u);
+    ASSERT_EQ(s.f.n, 8u);
+    double worst = 0.0;
+    for (size_t k = 0; k < e.f.values.size(); ++k) worst = std::max(worst, std::abs(e.f.values[k] - s.f.values[k]));
+    EXPECT_LE(worst, 3.0 * (statedElement + statedSum));
+    const auto bad = ff("view3d " + in + " " + path("b.out") + " --obstructed-test rows");
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("--obstructed-test"), std::string::npos) << bad.err;
+    // compute takes the same choice for adaptive (default sum) and refuses it for other methods.
+    const auto other = ff("compute builtin:cube --quiet --method exact --obstructed-test element");
+    EXPECT_EQ(other.exitCode, 2);
+    EXPECT_NE(other.err.find("--obstructed-test"), std::string::npos) << other.err;
 }
 
 TEST_F(View3DCli, BadInputNamesFileAndLineAndLeavesNoOutput) {
