@@ -150,6 +150,9 @@ struct ShadowPair {
     };
     std::vector<Group> groups;
     std::vector<uint32_t> all;  // 0 .. prepared.size() - 1: every prepared blocker
+    // Convex blockers that share a plane, two or more per plane (a row of rooms' walls on one
+    // partition plane), by index into `prepared`; the first one's plane stands for all (hiddenByCoplanar).
+    std::vector<std::vector<uint32_t>> planes;
     BoundingSphere targetSphere{Vec3{0.0}, 0.0};  // of `target`
     double lengthTolerance;  // absolute, scene units
     // What a settled element's closed form may err by rounding (A_o F_oq units; see settle).
@@ -221,6 +224,13 @@ void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::
 // opposite sides of a plane cross it in the convex hull of those crossings (the plane's section of
 // the hull of both), so then every segment meets the blocker: F_vis is 0 on the whole element.
 bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active);
+
+// Whether the convex blockers of one of pair.planes together hide all of the target from every point
+// of `element`: as hiddenByOne, with the section of the segments (the convex hull of the vertex-to-
+// vertex crossings) covered by the union of the plane's blockers, to the margin. A floor and the
+// diagonal neighbour room's wall: the segments cross the partition between the rows along two rooms'
+// walls, neither of which covers them alone.
+bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair);
 
 // ---- Refinement of an obstructed pair's viewpoint polygon o (adaptive_refinement.cpp)
 

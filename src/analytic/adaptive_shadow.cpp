@@ -210,6 +210,31 @@ void prepareBlockers(ShadowPair& pair) {
     }
     pair.all.resize(pair.prepared.size());
     for (size_t k = 0; k < pair.all.size(); ++k) pair.all[k] = uint32_t(k);
+    // Coplanar convex blockers (every vertex within the margin of the first one's plane).
+    pair.planes.clear();
+    {
+        const double margin = 1e3 * pair.lengthTolerance;
+        std::vector<std::vector<uint32_t>> planes;
+        for (uint32_t k = 0; k < pair.prepared.size(); ++k) {
+            const ShadowPair::Prepared& prep = pair.prepared[k];
+            if (!prep.convex) continue;
+            bool placed = false;
+            for (auto& plane : planes) {
+                const Patch& first = *pair.prepared[plane.front()].patch;
+                if (std::abs(dot(first.normal, prep.patch->normal)) < 1.0 - 1e-12) continue;
+                bool on = true;
+                for (const Vec3& v : prep.patch->vertices) on = on && std::abs(dot(first.normal, v - first.centroid)) <= margin;
+                if (on) {
+                    plane.push_back(k);
+                    placed = true;
+                    break;
+                }
+            }
+            if (!placed) planes.push_back({k});
+        }
+        for (auto& plane : planes)
+            if (plane.size() >= 2) pair.planes.push_back(std::move(plane));
+    }
     // The target's bounding sphere, for the per-viewpoint cone test.
     if (!pair.target.empty()) pair.targetSphere = vertexBoundingSphere(pair.target);
 }
@@ -429,39 +454,190 @@ bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::spa
         if (!prep.convex) continue;
         const Patch& b = *prep.patch;
         const Vec3 nb = b.normal, cb = b.centroid;
-        // The element on one side of b's plane, the target on the other, both by more than the margin.
-        double sign = 0.0;
-        bool apart = true;
-        for (const Vec3& x : element) {
+        // Heights over b's plane within the margin count as 0 (on it). The element on one side of the
+        // plane, the target on the other, neither wholly on it: then every segment between them meets
+        // the plane. A floor and the neighbour's ceiling touch the wall between them at its foot and
+        // its top edge; that must not stop the proof, or such pairs refine to kUnprovenHiddenDepth.
+        auto height = [&](const Vec3& x) {
             const double d = dot(nb, x - cb);
-            if (sign == 0.0) sign = d > 0.0 ? 1.0 : -1.0;
-            if (!(sign * d > margin)) apart = false;
+            return std::abs(d) <= margin ? 0.0 : d;
+        };
+        double sign = 0.0;
+        for (const Vec3& x : element) {
+            const double d = height(x);
+            if (d != 0.0) {
+                sign = d > 0.0 ? 1.0 : -1.0;
+                break;
+            }
         }
-        for (const Vec3& y : target)
-            if (!(sign * dot(nb, y - cb) < -margin)) apart = false;
-        if (!apart) continue;
-        // Every crossing inside b by the margin (b counter-clockwise about its normal).
+        if (sign == 0.0) continue;
+        bool apart = true, targetOff = false;
+        for (const Vec3& x : element) apart = apart && sign * height(x) >= 0.0;
+        for (const Vec3& y : target) {
+            const double d = sign * height(y);
+            apart = apart && d <= 0.0;
+            targetOff = targetOff || d < 0.0;
+        }
+        if (!apart || !targetOff) continue;
+        // Every crossing within b, to the margin (b counter-clockwise about its normal). The segments
+        // meet the plane in the convex hull of the vertex-to-vertex crossings (a vertex on the plane is
+        // its own crossing; a segment between two such lies in it, within b if both ends are).
         const std::vector<Vec3>& w = b.vertices;
         const size_t m = w.size();
+        auto within = [&](const Vec3& c) {
+            for (size_t q = 0; q < m; ++q) {
+                const Vec3 edge = w[(q + 1) % m] - w[q];
+                if (dot(cross(edge, c - w[q]), nb) < -margin * length(edge)) return false;
+            }
+            return true;
+        };
         bool inside = true;
         for (size_t e = 0; e < element.size() && inside; ++e) {
             const Vec3& x = element[e];
-            const double dx = dot(nb, x - cb);
+            const double dx = height(x);
             for (size_t t = 0; t < target.size() && inside; ++t) {
                 const Vec3& y = target[t];
-                const double dy = dot(nb, y - cb);
-                const Vec3 c = x + (dx / (dx - dy)) * (y - x);
-                for (size_t q = 0; q < m; ++q) {
-                    const Vec3 edge = w[(q + 1) % m] - w[q];
-                    const double len = length(edge);
-                    if (dot(cross(edge, c - w[q]), nb) <= margin * len) {
-                        inside = false;
-                        break;
-                    }
-                }
+                const double dy = height(y);
+                if (dx == 0.0 || dy == 0.0)
+                    inside = (dx != 0.0 || within(x)) && (dy != 0.0 || within(y));
+                else
+                    inside = within(x + (dx / (dx - dy)) * (y - x));
             }
         }
         if (inside) return true;
+    }
+    return false;
+}
+
+namespace {
+
+using Point2 = std::array<double, 2>;
+
+double cross2(const Point2& o, const Point2& a, const Point2& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+double area2(const std::vector<Point2>& p) {
+    double a = 0.0;
+    for (size_t k = 0; k < p.size(); ++k) a += p[k][0] * p[(k + 1) % p.size()][1] - p[(k + 1) % p.size()][0] * p[k][1];
+    return 0.5 * a;
+}
+
+// The convex hull of `pts`, counter-clockwise (Andrew's monotone chain); `pts` is sorted.
+std::vector<Point2> hull2(std::vector<Point2>& pts) {
+    std::sort(pts.begin(), pts.end());
+    std::vector<Point2> h;
+    for (int pass = 0; pass < 2; ++pass) {
+        const size_t start = h.size();
+        for (size_t k = 0; k < pts.size(); ++k) {
+            const Point2& p = pass == 0 ? pts[k] : pts[pts.size() - 1 - k];
+            while (h.size() >= start + 2 && cross2(h[h.size() - 2], h.back(), p) <= 0.0) h.pop_back();
+            h.push_back(p);
+        }
+        h.pop_back();
+    }
+    return h;
+}
+
+// The part of convex `poly` with a·p + c >= 0 (a the half-plane's inward normal).
+std::vector<Point2> clipHalfPlane(const std::vector<Point2>& poly, const Point2& a, double c) {
+    std::vector<Point2> out;
+    for (size_t k = 0; k < poly.size(); ++k) {
+        const Point2& p = poly[k];
+        const Point2& q = poly[(k + 1) % poly.size()];
+        const double dp = a[0] * p[0] + a[1] * p[1] + c, dq = a[0] * q[0] + a[1] * q[1] + c;
+        if (dp >= 0.0) out.push_back(p);
+        if ((dp < 0.0) != (dq < 0.0)) {
+            const double t = dp / (dp - dq);
+            out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair) {
+    if (pair.planes.empty()) return false;
+    const std::vector<Vec3>& target = pair.target;
+    const double margin = 1e3 * pair.lengthTolerance;
+    for (const std::vector<uint32_t>& plane : pair.planes) {
+        const Patch& first = *pair.prepared[plane.front()].patch;
+        const Vec3 nb = first.normal, cb = first.centroid;
+        // Heights within the margin count as on the plane, as in hiddenByOne.
+        auto height = [&](const Vec3& x) {
+            const double d = dot(nb, x - cb);
+            return std::abs(d) <= margin ? 0.0 : d;
+        };
+        double sign = 0.0;
+        for (const Vec3& x : element)
+            if (const double d = height(x); d != 0.0) {
+                sign = d > 0.0 ? 1.0 : -1.0;
+                break;
+            }
+        if (sign == 0.0) continue;
+        bool apart = true, targetOff = false;
+        for (const Vec3& x : element) apart = apart && sign * height(x) >= 0.0;
+        for (const Vec3& y : target) {
+            const double d = sign * height(y);
+            apart = apart && d <= 0.0;
+            targetOff = targetOff || d < 0.0;
+        }
+        if (!apart || !targetOff) continue;
+        // The crossings in the plane's coordinates (e1, e2; e1 × e2 = nb).
+        const Vec3 e1 = normalize(std::abs(nb.x) < 0.9 ? cross(nb, Vec3{1, 0, 0}) : cross(nb, Vec3{0, 1, 0}));
+        const Vec3 e2 = cross(nb, e1);
+        auto at = [&](const Vec3& p) { return Point2{dot(p - cb, e1), dot(p - cb, e2)}; };
+        std::vector<Point2> crossings;
+        for (const Vec3& x : element) {
+            const double dx = height(x);
+            for (const Vec3& y : target) {
+                const double dy = height(y);
+                if (dx == 0.0) crossings.push_back(at(x));
+                if (dy == 0.0) crossings.push_back(at(y));
+                if (dx != 0.0 && dy != 0.0) crossings.push_back(at(x + (dx / (dx - dy)) * (y - x)));
+            }
+        }
+        std::vector<std::vector<Point2>> left{hull2(crossings)};
+        // A section without area (o and q in one plane across this one) is left to the other proofs.
+        if (left.front().size() < 3) continue;
+        // Take each blocker away from what is left: the parts outside each of its edges stay, edge by
+        // edge (convex pieces), the part inside all of them goes. Slivers under the margin go too.
+        for (uint32_t k : plane) {
+            std::vector<Point2> b;
+            for (const Vec3& v : pair.prepared[k].patch->vertices) b.push_back(at(v));
+            if (area2(b) < 0.0) std::reverse(b.begin(), b.end());
+            std::vector<std::vector<Point2>> next;
+            for (std::vector<Point2> piece : left) {
+                for (size_t e = 0; e < b.size() && piece.size() >= 3; ++e) {
+                    const Point2& p = b[e];
+                    const Point2& q = b[(e + 1) % b.size()];
+                    const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
+                    if (!(len > 0.0)) continue;
+                    // Inward normal of edge p -> q (counter-clockwise: to its left), widened by the margin.
+                    const Point2 a{-(q[1] - p[1]) / len, (q[0] - p[0]) / len};
+                    const double c = -(a[0] * p[0] + a[1] * p[1]);
+                    std::vector<Point2> out = clipHalfPlane(piece, {-a[0], -a[1]}, -c - margin);
+                    if (out.size() >= 3 && std::abs(area2(out)) > margin * margin) next.push_back(std::move(out));
+                    piece = clipHalfPlane(piece, a, c + margin);
+                }
+            }
+            left = std::move(next);
+            if (left.empty()) break;
+        }
+        // What is left is thinner than the margin everywhere it is not empty.
+        bool covered = true;
+        for (const auto& piece : left) {
+            double lo0 = piece[0][0], hi0 = lo0, lo1 = piece[0][1], hi1 = lo1, perimeter = 0.0;
+            for (size_t k = 0; k < piece.size(); ++k) {
+                lo0 = std::min(lo0, piece[k][0]), hi0 = std::max(hi0, piece[k][0]);
+                lo1 = std::min(lo1, piece[k][1]), hi1 = std::max(hi1, piece[k][1]);
+                const Point2& n = piece[(k + 1) % piece.size()];
+                perimeter += std::hypot(n[0] - piece[k][0], n[1] - piece[k][1]);
+            }
+            covered = covered && std::abs(area2(piece)) <= margin * perimeter;
+        }
+        if (covered) return true;
     }
     return false;
 }

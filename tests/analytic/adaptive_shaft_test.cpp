@@ -122,6 +122,67 @@ TEST(ElementShaft, OneWidePlateProvesTheElementHidden) {
     EXPECT_FALSE(hiddenByOne(halves.patches[0].vertices, split, split.all));
 }
 
+TEST(ElementShaft, CoplanarPlatesTogetherProveTheElementHidden) {
+    Scratch s;
+    unsigned seen = 0;
+    // Two plates meeting along x = 0.5 cover the section together: proven, and every point sees 0.
+    const Scene halves = twoSquaresAnd({{-0.5, 0.5, -0.5, 1.5}, {0.5, 1.5, -0.5, 1.5}});
+    const ShadowPair split = pairOf(halves);
+    ASSERT_EQ(split.planes.size(), 1u);
+    EXPECT_TRUE(hiddenByCoplanar(halves.patches[0].vertices, split));
+    for (const AreaSample& x : pointsOf(halves.patches[0]))
+        EXPECT_EQ(visiblePointFactor(x.point, split, split.all, s, seen), 0.0);
+    // Four plates, one per quadrant, meeting at the section's middle: proven.
+    const Scene quarters = twoSquaresAnd(
+        {{-0.5, 0.5, -0.5, 0.5}, {0.5, 1.5, -0.5, 0.5}, {-0.5, 0.5, 0.5, 1.5}, {0.5, 1.5, 0.5, 1.5}});
+    const ShadowPair four = pairOf(quarters);
+    EXPECT_TRUE(hiddenByCoplanar(quarters.patches[0].vertices, four));
+    // A gap of 1e-3 between two halves: no proof, and a point of o sees q through it.
+    const Scene gap = twoSquaresAnd({{-0.5, 0.4995, -0.5, 1.5}, {0.5005, 1.5, -0.5, 1.5}});
+    const ShadowPair apart = pairOf(gap);
+    EXPECT_FALSE(hiddenByCoplanar(gap.patches[0].vertices, apart));
+    const Vec3 under{0.5, 0.5, 0.0};
+    EXPECT_GT(visiblePointFactor(under, apart, apart.all, s, seen), 0.0);
+    // The halves a little short of the section's side (y up to 0.9 only): no proof.
+    const Scene shortOf = twoSquaresAnd({{-0.5, 0.5, -0.5, 0.9}, {0.5, 1.5, -0.5, 0.9}});
+    const ShadowPair partial = pairOf(shortOf);
+    EXPECT_FALSE(hiddenByCoplanar(shortOf.patches[0].vertices, partial));
+    // Plates at different heights share no plane: nothing to prove with.
+    EXPECT_TRUE(pairOf(twoSquaresAnd({{-0.5, 1.5, -0.5, 1.5}})).planes.empty());
+}
+
+// A floor and the neighbour room's ceiling both touch the wall between them (its foot and its top
+// edge): the proof holds with the element and the target on the wall's plane at their edges.
+TEST(ElementShaft, WallProvesTheNeighboursCeilingHiddenFromTheFloor) {
+    SceneBuilder b("twin rooms");
+    const int s = b.surface("s");
+    auto quad = [&](Vec3 a, Vec3 c, Vec3 d, Vec3 e) {
+        b.addPatch({b.addVertex(a), b.addVertex(c), b.addVertex(d), b.addVertex(e)}, s);
+    };
+    quad({0, 0, 0}, {4, 0, 0}, {4, 3, 0}, {0, 3, 0});              // floor of room [0, 4] x [0, 3], up
+    quad({4, 0, 2.7}, {4, 3, 2.7}, {8, 3, 2.7}, {8, 0, 2.7});      // ceiling of room [4, 8], down
+    quad({4, 0, 0}, {4, 3, 0}, {4, 3, 2.7}, {4, 0, 2.7});          // the wall between the rooms
+    const Scene scene = b.build();
+    const ShadowPair pair = shadowPair(scene, 0, 1, 2, nullptr, 1e-12 * 8.0);
+    EXPECT_TRUE(hiddenByOne(scene.patches[0].vertices, pair, pair.all));
+    Scratch scratch;
+    unsigned seen = 0;
+    for (const AreaSample& x : pointsOf(scene.patches[0]))
+        EXPECT_EQ(visiblePointFactor(x.point, pair, pair.all, scratch, seen), 0.0);
+    // A wall 1 cm short of the ceiling leaves a slit: no proof.
+    SceneBuilder c("twin rooms with a slit");
+    const int t = c.surface("s");
+    auto quad2 = [&](Vec3 a, Vec3 d, Vec3 e, Vec3 f) {
+        c.addPatch({c.addVertex(a), c.addVertex(d), c.addVertex(e), c.addVertex(f)}, t);
+    };
+    quad2({0, 0, 0}, {4, 0, 0}, {4, 3, 0}, {0, 3, 0});
+    quad2({4, 0, 2.7}, {4, 3, 2.7}, {8, 3, 2.7}, {8, 0, 2.7});
+    quad2({4, 0, 0}, {4, 3, 0}, {4, 3, 2.69}, {4, 0, 2.69});
+    const Scene slit = c.build();
+    const ShadowPair open = shadowPair(slit, 0, 1, 2, nullptr, 1e-12 * 8.0);
+    EXPECT_FALSE(hiddenByOne(slit.patches[0].vertices, open, open.all));
+}
+
 // An open box (a desk: five faces, no bottom) standing on the floor z = 0 of a room [0, 4]³: seen from
 // outside, its faces hide what its convex hull hides, so they cast one cone over the silhouette. At
 // viewpoints on a wall and on the floor, the merged cone leaves the same visible factor as the faces one
