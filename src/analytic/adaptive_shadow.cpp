@@ -59,19 +59,6 @@ bool conesMayOverlap(const Vec3& x, const BoundingSphere& a, const BoundingSpher
 }
 
 
-// Whether polygon v turns the same way about `normal` at every vertex (no reflex corner), up to
-// `tolerance` (length² units).
-bool isConvexPolygon(std::span<const Vec3> v, const Vec3& normal, double tolerance) {
-    const size_t m = v.size();
-    if (m < 3) return false;
-    for (size_t k = 0; k < m; ++k) {
-        const Vec3& a = v[k];
-        const Vec3& b = v[(k + 1) % m];
-        const Vec3& c = v[(k + 2) % m];
-        if (dot(cross(b - a, c - b), normal) < -tolerance) return false;
-    }
-    return true;
-}
 
 }  // namespace
 
@@ -170,7 +157,10 @@ void prepareBlockers(ShadowPair& pair) {
         for (size_t g = 0; g < byGroup.size(); ++g) {
             if (byGroup[g].size() < 2) continue;
             size_t open = 0;
+            const int outer = int(pair.outer - pair.scenePatches), inner = int(pair.inner - pair.scenePatches);
             for (const ClosedSolids::Hole& hole : pair.solids->groupHoles(int(g))) {
+                // Covered by a patch other than o and q (a table top over its leg): closed to the pair.
+                if (hole.cover >= 0 && hole.cover != outer && hole.cover != inner) continue;
                 bool sealed = true;
                 for (std::span<const Vec3> poly : {std::span<const Vec3>(pair.outer->vertices),
                                                    std::span<const Vec3>(pair.target)}) {

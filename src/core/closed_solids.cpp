@@ -1,11 +1,14 @@
 #include "core/closed_solids.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <numeric>
 #include <tuple>
+
+#include "core/polygon.h"
 
 namespace ff {
 
@@ -114,11 +117,39 @@ void ClosedSolids::findConvexShells(const std::vector<Patch>& p,
             }
         }
         if (!planar || holes.size() > kMaxHoles) continue;
+        if (holes.size() > 1) coverHoles(p, list, holes, tol);
         for (size_t i : list) silhouette_[i] = static_cast<int>(holes_.size());
         holes_.push_back(holes);
         if (holes.size() > 1) continue;  // a tube: seen through, not a convex blocker
         for (size_t i : list) shell_[i] = static_cast<int>(shells_);
         ++shells_;
+    }
+}
+
+void ClosedSolids::coverHoles(const std::vector<Patch>& patches, const std::vector<size_t>& group,
+                              std::vector<Hole>& holes, double tol) const {
+    for (Hole& hole : holes) {
+        // The loop's box corners, projected onto the hole's plane, stand for the loop (it lies within).
+        std::array<Vec3, 8> corners;
+        for (int k = 0; k < 8; ++k) {
+            const Vec3 v{(k & 1) ? hole.hi.x : hole.lo.x, (k & 2) ? hole.hi.y : hole.lo.y, (k & 4) ? hole.hi.z : hole.lo.z};
+            corners[size_t(k)] = v - dot(hole.normal, v - hole.point) * hole.normal;
+        }
+        for (size_t i = 0; i < patches.size() && hole.cover < 0; ++i) {
+            const Patch& c = patches[i];
+            if (std::find(group.begin(), group.end(), i) != group.end()) continue;
+            if (std::abs(dot(hole.normal, c.centroid - hole.point)) > tol + c.radius) continue;
+            bool fits = std::abs(std::abs(dot(hole.normal, c.normal)) - 1.0) <= 1e-12 &&
+                        isConvexPolygon(c.vertices, c.normal, 1e-12 * c.radius * c.radius);
+            for (const Vec3& v : c.vertices) fits = fits && std::abs(dot(hole.normal, v - hole.point)) <= tol;
+            const size_t m = c.vertices.size();
+            for (size_t e = 0; e < m && fits; ++e) {
+                const Vec3 edge = c.vertices[(e + 1) % m] - c.vertices[e];
+                for (const Vec3& v : corners)
+                    fits = fits && dot(cross(edge, v - c.vertices[e]), c.normal) >= -tol * length(edge);
+            }
+            if (fits) hole.cover = int(i);
+        }
     }
 }
 

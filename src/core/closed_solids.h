@@ -50,10 +50,14 @@ public:
     // from convexShell; its holes by shellHoles.
     int convexGroup(size_t patch) const { return silhouette_[patch]; }
     // A hole: its plane, the normal pointing to the side the group lies on, and its bounding box.
+    // cover: for a group with several holes, a convex patch outside the group in the hole's plane that
+    // holds the whole loop (a table top over its leg's tube), else -1. A segment through a covered hole
+    // meets that patch, so the hole lets nothing through unless the segment ends on the patch.
     struct Hole {
         Vec3 normal{0.0};
         Vec3 point{0.0};
         Vec3 lo{0.0}, hi{0.0};
+        int cover = -1;
     };
     const std::vector<Hole>& groupHoles(int group) const { return holes_[size_t(group)]; }
     size_t groupCount() const { return holes_.size(); }
@@ -74,6 +78,9 @@ private:
     size_t shells_ = 0;
     bool enclosed_ = false;
     std::vector<Vec3> position_;     // per vertex id (matched by position)
+    // Hole::cover for each of `holes` of the convex group `group` (tol: the group's length tolerance).
+    void coverHoles(const std::vector<Patch>& patches, const std::vector<size_t>& group, std::vector<Hole>& holes,
+                    double tol) const;
     void findConvexShells(const std::vector<Patch>& patches,
                           const std::map<std::pair<int, int>, std::vector<int>>& edges, std::vector<int>& parent);
 };

@@ -270,4 +270,18 @@ std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& poi
     return out;
 }
 
+// Whether polygon v turns the same way about `normal` at every vertex (no reflex corner), up to
+// `tolerance` (length² units).
+bool isConvexPolygon(std::span<const Vec3> v, const Vec3& normal, double tolerance) {
+    const size_t m = v.size();
+    if (m < 3) return false;
+    for (size_t k = 0; k < m; ++k) {
+        const Vec3& a = v[k];
+        const Vec3& b = v[(k + 1) % m];
+        const Vec3& c = v[(k + 2) % m];
+        if (dot(cross(b - a, c - b), normal) < -tolerance) return false;
+    }
+    return true;
+}
+
 }  // namespace ff

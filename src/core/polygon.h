@@ -80,4 +80,8 @@ double polygonDistance(std::span<const Vec3> a, const Vec3& normalA, std::span<c
 inline constexpr double kOnPolygonTolerance = 1e-12;
 double onPolygonTolerance(std::span<const Vec3> polygon);
 
+// Whether polygon v turns the same way about `normal` at every vertex (no reflex corner), up to
+// `tolerance` (length² units).
+bool isConvexPolygon(std::span<const Vec3> v, const Vec3& normal, double tolerance);
+
 }  // namespace ff

@@ -265,6 +265,48 @@ TEST(ShellSilhouette, TubeMergesOnlyWhereNoSegmentPassesThroughIt) {
     EXPECT_GT(visiblePointFactor(above, down, down.all, s, seen), 0.0);
 }
 
+// The same tube with a plate on top (a table top over its leg): the top hole is covered, so a segment
+// through the tube meets the plate unless it ends on it. From the wall to the floor (the bottom hole
+// open: the floor is the target) and from the ceiling to the floor, the tube now merges, and the merged
+// cone leaves the same visible factor as the faces one by one, the plate a blocker in both (1e-12
+// relative: the same shadow, clipped along other planes).
+TEST(ShellSilhouette, TubeUnderACoverMerges) {
+    SceneBuilder b("table leg");
+    test::addBox(b, {0, 0, 0}, {4, 4, 4}, 1, test::BoxNormals::Inward, "room");
+    const int leg = b.surface("leg");
+    auto quad = [&](Vec3 p, Vec3 u, Vec3 v) {
+        b.addPatch({b.addVertex(p), b.addVertex(p + u), b.addVertex(p + u + v), b.addVertex(p + v)}, leg);
+    };
+    const Vec3 lo{1.8, 1.8, 0.0}, X{0.4, 0, 0}, Y{0, 0.4, 0}, Z{0, 0, 1.0};
+    quad(lo, Z, Y);
+    quad(lo + X, Y, Z);
+    quad(lo, X, Z);
+    quad(lo + Y, Z, X);
+    quad({1.6, 1.6, 1.0}, {0.8, 0, 0}, {0, 0.8, 0});  // the plate over the tube, facing up
+    const Scene scene = b.build();
+    const ClosedSolids solids(scene);
+    const int g = solids.convexGroup(6);
+    ASSERT_GE(g, 0);
+    ASSERT_EQ(solids.groupHoles(g).size(), 2u);
+    std::vector<int> covers;
+    for (const ClosedSolids::Hole& h : solids.groupHoles(g)) covers.push_back(h.cover);
+    std::sort(covers.begin(), covers.end());
+    EXPECT_EQ(covers, (std::vector<int>{4, 10}));  // the floor under it, the plate over it
+    Scratch s;
+    unsigned seen = 0;
+    for (const auto& [viewer, target] : std::vector<std::pair<size_t, size_t>>{{0, 4}, {5, 4}}) {
+        const ShadowPair merged = shadowPair(scene, viewer, target, 6, &solids, 1e-12 * 8.0);
+        const ShadowPair plain = shadowPair(scene, viewer, target, 6, nullptr, 1e-12 * 8.0);
+        ASSERT_EQ(merged.groups.size(), 1u) << viewer << " -> " << target;
+        std::vector<AreaSample> points;
+        polygonQuadrature(scene.patches[viewer].vertices, scene.patches[viewer].normal, 6, points);
+        for (const AreaSample& x : points) {
+            const double each = visiblePointFactor(x.point, plain, plain.all, s, seen);
+            EXPECT_NEAR(visiblePointFactor(x.point, merged, merged.all, s, seen), each, 1e-12 * std::max(each, 1e-3));
+        }
+    }
+}
+
 // A room with a window on one wall (a subsurface) and a floating block: the pairs' store holds the wall's whole
 // polygon, so its rows counted the window twice (1 + the window's share) and the row repair recomputed
 // pairs that could not bring them down. Judged as written, the rows are within the tolerance with no
