@@ -42,6 +42,9 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
                           double target, bool eventCuts, int order, uint64_t evaluationLimit, const PairContext& ctx,
                           Scratch& scratch, Refinement& refinement, ObstructedTally& tally) {
     const double lengthTolerance = ctx.lengthTolerance;
+    // Wholly hidden by one plate, or by coplanar plates together (the walls between two rooms): 0,
+    // before any cut (the proofs hold for the convex hull of o's part, so for any shape of it).
+    if (hiddenByOne(viewpoints, pair, pair.all) || hiddenByCoplanar(viewpoints, pair)) return 0.0;
     // Blockers that touch or cross o's plane (a box standing on the floor o) make the integrand
     // jump where they meet o: under the box nothing is seen. No rule point need fall in a small
     // footprint, so o is first cut along the planes of those blockers, and every jump lies on the
@@ -84,15 +87,64 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
             if (eventSegment(apex, a, b, c, nrm, pa, pb) && pointSegmentDistance(c, pa, pb) > po.radius) return;
             cutAlong(apex, normal / len);
         };
-        for (const ShadowPair::Prepared& prep : pair.prepared) {
+        // Each plane once: the blockers' planes (twin walls share one), their edges (a solid's faces
+        // share theirs) and vertices, matched within the margin.
+        const double margin = 1e3 * lengthTolerance;
+        auto same = [&](const Vec3& a, const Vec3& b) { return length(a - b) <= margin; };
+        std::vector<std::pair<Vec3, double>> planes;  // unit normal (up to sign), offset
+        std::vector<Vec3> corners;
+        struct Edge {
+            Vec3 a, b;
+            int face[2] = {-1, -1};  // the prepared blockers it bounds (two where a solid's faces meet)
+        };
+        std::vector<Edge> edges;
+        for (size_t k = 0; k < pair.prepared.size(); ++k) {
+            const ShadowPair::Prepared& prep = pair.prepared[k];
+            const Vec3& n = prep.patch->normal;
+            const double offset = dot(n, prep.patch->centroid);
+            bool known = false;
+            for (const auto& [pn, po2] : planes)
+                known = known || (std::abs(dot(pn, n)) > 1.0 - 1e-12 && std::abs(dot(pn, n) * offset - po2) <= margin);
+            if (!known) {
+                planes.emplace_back(n, offset);
+                cutAlong(prep.patch->centroid, n);  // splits only the pieces it crosses
+            }
             const std::vector<Vec3>& bv = prep.vertices;
-            const size_t m = bv.size();
-            cutAlong(prep.patch->centroid, prep.patch->normal);  // splits only the pieces it crosses
-            for (size_t e = 0; e < m; ++e)
-                for (const Vec3& v : t) consider(v, bv[e], bv[(e + 1) % m]);
-            for (const Vec3& w : bv)
-                for (size_t e = 0; e < t.size(); ++e) consider(w, t[e], t[(e + 1) % t.size()]);
+            for (size_t e = 0; e < bv.size(); ++e) {
+                const Vec3 &a = bv[e], &b = bv[(e + 1) % bv.size()];
+                bool found = false;
+                for (Edge& edge : edges)
+                    if ((same(edge.a, a) && same(edge.b, b)) || (same(edge.a, b) && same(edge.b, a))) {
+                        if (edge.face[1] < 0 && edge.face[0] != int(k)) edge.face[1] = int(k);
+                        found = true;
+                        break;
+                    }
+                if (!found) edges.push_back({a, b, {int(k), -1}});
+                bool seen = false;
+                for (const Vec3& w : corners) seen = seen || same(w, a);
+                if (!seen) corners.push_back(a);
+            }
         }
+        // An edge between two faces of one convex group is no shadow edge from a target vertex that
+        // both faces face (a front crease: the rays beside it meet one face or the other), nor, for a
+        // closed group, from one that both face away from (a back edge): on the plane through the vertex
+        // and the edge, viewpoint and vertex lie on opposite sides of each face's plane, so the edge is
+        // on the silhouette from neither. F_vis has no kink there.
+        auto interior = [&](const Edge& edge, const Vec3& v) {
+            if (edge.face[1] < 0 || !pair.solids) return false;
+            const Patch& f0 = *pair.prepared[size_t(edge.face[0])].patch;
+            const Patch& f1 = *pair.prepared[size_t(edge.face[1])].patch;
+            const int g = pair.solids->convexGroup(size_t(&f0 - pair.scenePatches));
+            if (g < 0 || g != pair.solids->convexGroup(size_t(&f1 - pair.scenePatches))) return false;
+            const double s0 = dot(f0.normal, v - f0.centroid), s1 = dot(f1.normal, v - f1.centroid);
+            if (s0 > margin && s1 > margin) return true;
+            return s0 < -margin && s1 < -margin && pair.solids->groupHoles(g).empty();
+        };
+        for (const Edge& edge : edges)
+            for (const Vec3& v : t)
+                if (!interior(edge, v)) consider(v, edge.a, edge.b);
+        for (const Vec3& w : corners)
+            for (size_t e = 0; e < t.size(); ++e) consider(w, t[e], t[(e + 1) % t.size()]);
     }
     std::vector<std::vector<Vec3>> roots;
     for (size_t k = 0; k < cut.size(); ++k) {
