@@ -147,6 +147,9 @@ struct ShadowPair {
     struct Group {
         BoundingSphere sphere{Vec3{0.0}, 0.0};  // of its faces' prepared vertices
         int hider = -1;                          // the hider id its cone reports
+        std::vector<Vec3> corners;               // its faces' prepared vertices, each position once
+        uint32_t faces = 0;                      // its faces among the prepared blockers
+        double maxHeight = 0.0;                  // the highest of them over q's plane
     };
     std::vector<Group> groups;
     std::vector<uint32_t> all;  // 0 .. prepared.size() - 1: every prepared blocker

@@ -195,7 +195,18 @@ void prepareBlockers(ShadowPair& pair) {
                 pair.prepared[k].group = int(pair.groups.size());
                 all.insert(all.end(), pair.prepared[k].vertices.begin(), pair.prepared[k].vertices.end());
             }
-            pair.groups.push_back({vertexBoundingSphere(all), hider});
+            ShadowPair::Group group;
+            group.sphere = vertexBoundingSphere(all);
+            group.hider = hider;
+            // Shared corners once (matched within the margin): the silhouette's hull needs each once.
+            for (const Vec3& v : all) {
+                bool known = false;
+                for (const Vec3& w : group.corners) known = known || length(v - w) <= margin;
+                if (!known) group.corners.push_back(v);
+            }
+            group.faces = uint32_t(byGroup[g].size());
+            for (size_t k : byGroup[g]) group.maxHeight = std::max(group.maxHeight, pair.prepared[k].maxHeight);
+            pair.groups.push_back(std::move(group));
         }
     }
     pair.all.resize(pair.prepared.size());
@@ -343,9 +354,15 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
     }
     if (!outside) return false;
     if (!conesMayOverlap(x, pair.groups[g].sphere, pair.targetSphere)) return true;
-    // The faces' parts between q's plane and x: their convex hull is the hull's part there.
+    // The faces' parts between q's plane and x: their convex hull is the hull's part there. With all
+    // of them active and below x, their corners (each once).
     s.shellPoints.clear();
-    for (uint32_t k : active) {
+    uint32_t faces = 0;
+    for (uint32_t k : active) faces += pair.prepared[k].group == int(g) ? 1 : 0;
+    const ShadowPair::Group& group = pair.groups[g];
+    if (faces == group.faces && group.maxHeight < height - tol)
+        s.shellPoints.assign(group.corners.begin(), group.corners.end());
+    else for (uint32_t k : active) {
         const ShadowPair::Prepared& prep = pair.prepared[k];
         if (prep.group != int(g)) continue;
         if (prep.maxHeight < height - tol) {
