@@ -189,10 +189,15 @@ void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int
         Element e;
         std::copy(root.begin(), root.end(), e.v.begin());
         e.corners = uint8_t(root.size());
-        // A root's blockers are the pair's (the culler's shaft of the two polygons is about the root's).
-        e.activeBegin = uint32_t(r.active.size());
-        r.active.insert(r.active.end(), pair.all.begin(), pair.all.end());
-        e.activeCount = uint32_t(pair.all.size());
+        // A lone root's blockers are the pair's (the culler's shaft of the two polygons is about the
+        // root's); the pieces of o that cuts made keep those in their own shafts, as children do.
+        if (roots.size() == 1) {
+            e.activeBegin = uint32_t(r.active.size());
+            r.active.insert(r.active.end(), pair.all.begin(), pair.all.end());
+            e.activeCount = uint32_t(pair.all.size());
+        } else {
+            filterBlockers(e, pair.all, pair, s, r);
+        }
         if (!settle(e, pair, r)) {
             Vec3 centre{0.0};
             for (const Vec3& x : root) centre += x;
