@@ -286,9 +286,10 @@ struct Refinement {
 };
 
 // Starts `r` afresh with the elements `roots` (triangles and convex quads covering o): their corners,
-// rules and indicators.
+// rules and indicators. acceptBelow > 0 (the element test's target): from order 2, an element whose
+// rules of orders order - 1 and order agree to a quarter of it keeps those (see evaluateElement).
 void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
-                     Scratch& s, ObstructedTally& tally, Refinement& r);
+                     Scratch& s, ObstructedTally& tally, Refinement& r, double acceptBelow = 0.0);
 
 // Refines the element with the largest indicator four ways until the indicators add up to at most
 // `target` (a global budget: the error goes where it is cheapest to leave, shadow boundaries mostly),

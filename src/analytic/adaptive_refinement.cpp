@@ -28,6 +28,11 @@ constexpr int kUnprovenHiddenDepth = 2;
 // Weight of the corners' trapezoid rule against the higher Gauss rule (evaluateElement): on smooth
 // integrands it errs about twice as much as the one-point rule, so half the difference matches.
 constexpr double kCornerRuleWeight = 0.5;
+// With the element test, the share of its target within which the rules of orders m - 1 and m must
+// agree for an element to keep the order-m rule instead of taking the order-(m + 1) one: that rule errs
+// less than their difference but more than the next would, and at the whole target the rows' errors,
+// which share a sign, grew (gunter1.vs3 at 1e-6: the row repair recomputed 122 pairs instead of 70).
+constexpr double kLowerPairShare = 0.25;
 // Stated error of a settled element's closed form, relative (the unobstructed pairs' exact bound).
 constexpr double kSettledRelativeBound = 1e-12;
 
@@ -112,20 +117,20 @@ bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
     return true;
 }
 
-// e's rules and indicator (its corners and blockers set), unless it settles.
+// e's rules and indicator (its corners and blockers set), unless it settles. With acceptBelow > 0 (the
+// element test) and order >= 2, the rules of orders order - 1 and order first: an element whose
+// indicator from those is at most kLowerPairShare · acceptBelow keeps the order-`order` rule, without
+// the order-(order + 1) rule's points (after the event cuts most pieces of o are small and smooth).
 Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s, const Refinement& r,
-                        ObstructedTally& tally) {
+                        ObstructedTally& tally, double acceptBelow = 0.0) {
     if (settle(e, pair, r)) return e;
     const std::span<const uint32_t> active = activeOf(e, r);
     const size_t corners = e.corners;
     const std::array<Corner, 4>& corner = e.corner;
     const int depth = e.depth;
-    unsigned seen = 0;
+    const double area = length(areaVector(e.span()));
+    unsigned seen = 0, cornerSeen = 0;
     Range range;
-    const double low = ruleOverElement(e.span(), order, pair, active, s, tally, seen, range);
-    e.high = ruleOverElement(e.span(), order + 1, pair, active, s, tally, seen, range);
-    e.difference = std::abs(e.high - low);
-    unsigned cornerSeen = 0;
     double cornerMean = 0.0;
     for (size_t k = 0; k < corners; ++k) {
         range.add(corner[k].f, corner[k].hider);
@@ -133,33 +138,44 @@ Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s
         cornerMean += corner[k].f;
     }
     cornerMean /= double(corners);
-    // With the one-point rule as the lower (order 1), the corners' rule too (area times their mean: the
-    // trapezoid rule, degree 1 as the one-point rule, with about twice its error on smooth integrands)
-    // against the higher rule: half their difference is about the rules' own where the integrand is
-    // smooth, and much more where it falls steeply at an edge the rule points do not reach (a viewpoint
-    // patch under a shelf standing on its wall: F_vis drops from 2.4e-3 to 0 within 0.06 m of the
-    // shelf, 10% of the pair, the Gauss rules agreeing to 1e-6). From order 2 on the trapezoid rule is
-    // the far less accurate one and would drive the refinement far past the rules' need, so there the
-    // rules' difference stands alone.
-    if (order == 1) {
-        const double cornerRule = length(areaVector(e.span())) * cornerMean;
-        e.difference = std::max(e.difference, kCornerRuleWeight * std::abs(e.high - cornerRule));
+    // The indicator of rules `low` (of order lowOrder) and `high` (the next), with what the points saw.
+    auto judge = [&](double low, double high, int lowOrder) {
+        e.high = high;
+        e.difference = std::abs(high - low);
+        // With the one-point rule as the lower (order 1), the corners' rule too (area times their mean:
+        // the trapezoid rule, degree 1 as the one-point rule, with about twice its error on smooth
+        // integrands) against the higher rule: half their difference is about the rules' own where the
+        // integrand is smooth, and much more where it falls steeply at an edge the rule points do not
+        // reach (a viewpoint patch under a shelf standing on its wall: F_vis drops from 2.4e-3 to 0
+        // within 0.06 m of the shelf, 10% of the pair, the Gauss rules agreeing to 1e-6). From order 2
+        // on the trapezoid rule is the far less accurate one and would drive the refinement far past the
+        // rules' need, so there the rules' difference stands alone.
+        if (lowOrder == 1) e.difference = std::max(e.difference, kCornerRuleWeight * std::abs(high - area * cornerMean));
+        constexpr double kMust = std::numeric_limits<double>::infinity();
+        if (cornerSeen & ~seen)
+            e.indicator = std::max(e.difference / kKinkSafety, area * (range.hi - range.lo));
+        else if (!(seen & kShadowed))
+            e.indicator = e.difference;
+        else if (!(seen & kVisible)) {
+            // Hidden at every point. By one convex set at all corners (and the rule points), the element
+            // is hidden from every point (ClosedSolids::convexShell): exactly 0. Otherwise (several
+            // blockers hide q together) a gap between them could open inside it; such elements are
+            // looked at kUnprovenHiddenDepth levels down before they count as hidden. (Charging them
+            // their unoccluded share instead would refine every such region to maxDepth.)
+            e.indicator = range.hider >= 0 || depth >= kUnprovenHiddenDepth ? 0.0 : kMust;
+        } else
+            e.indicator = e.difference / kKinkSafety;
+    };
+    double low;
+    if (acceptBelow > 0.0 && order >= 2) {
+        const double lower = ruleOverElement(e.span(), order - 1, pair, active, s, tally, seen, range);
+        low = ruleOverElement(e.span(), order, pair, active, s, tally, seen, range);
+        judge(lower, low, order - 1);
+        if (e.indicator <= kLowerPairShare * acceptBelow) return e;
+    } else {
+        low = ruleOverElement(e.span(), order, pair, active, s, tally, seen, range);
     }
-    constexpr double kMust = std::numeric_limits<double>::infinity();
-    if (cornerSeen & ~seen)
-        e.indicator = std::max(e.difference / kKinkSafety, length(areaVector(e.span())) * (range.hi - range.lo));
-    else if (!(seen & kShadowed))
-        e.indicator = e.difference;
-    else if (!(seen & kVisible)) {
-        // Hidden at every point. By one convex set at all corners (and the rule points), the element is
-        // hidden from every point (ClosedSolids::convexShell): exactly 0. Otherwise (several blockers
-        // hide q together) a gap between them could open inside it; such elements are looked at
-        // kUnprovenHiddenDepth levels down before they count as hidden. (Charging them their unoccluded
-        // share instead would refine every such region to maxDepth.)
-        e.indicator = range.hider >= 0 || depth >= kUnprovenHiddenDepth ? 0.0 : kMust;
-    }
-    else
-        e.indicator = e.difference / kKinkSafety;
+    judge(low, ruleOverElement(e.span(), order + 1, pair, active, s, tally, seen, range), order);
     return e;
 }
 
@@ -183,7 +199,7 @@ void pushElement(Refinement& r, const Element& e, int maxDepth) {
 }  // namespace
 
 void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
-                     Scratch& s, ObstructedTally& tally, Refinement& r) {
+                     Scratch& s, ObstructedTally& tally, Refinement& r, double acceptBelow) {
     r.clear();
     for (const auto& root : roots) {
         Element e;
@@ -204,7 +220,7 @@ void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int
             centre /= double(root.size());
             for (size_t k = 0; k < root.size(); ++k)
                 e.corner[k] = cornerAt(e.v[k], centre, pair, activeOf(e, r), s, tally);
-            e = evaluateElement(e, order, pair, s, r, tally);
+            e = evaluateElement(e, order, pair, s, r, tally, acceptBelow);
         }
         pushElement(r, e, maxDepth);
     }
@@ -265,7 +281,7 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
             c.corners = e.corners;
             c.depth = uint8_t(e.depth + 1);
             filterBlockers(c, activeOf(e, r), pair, s, r);
-            pushElement(r, evaluateElement(c, order, pair, s, r, tally), maxDepth);
+            pushElement(r, evaluateElement(c, order, pair, s, r, tally, elementTest ? target : 0.0), maxDepth);
         }
         // An infinite indicator subtracted from an infinite budget leaves NaN: recount then.
         if (!std::isfinite(r.budget)) {

@@ -327,13 +327,14 @@ TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
 // View3D's test (ObstructedTest::Element): an obstructed pair stops once each element's estimate, not
 // their sum, is within the target. On the room with a block (the oracle as above, its error ≤ ~3e-6)
 // it takes fewer visible point factors than the sum, and every entry stays within its stated bound
-// (the estimates' sum, which may now exceed T) plus the oracle's error. Measured: at T = 1e-4 66,681
-// visible point factors against 224,394, max error 2.7e-5, stated bound 6.9e-4, none beyond it; at
-// 1e-3 113,664 against 138,114 (the row repair takes most), max error 2.0e-4, 9.4e-7 beyond a bound.
+// (the estimates' sum, which may now exceed T) plus the oracle's error. Measured: 49,250 visible point
+// factors against 93,039 at T = 1e-3, 66,441 against 223,086 at 1e-4 (none beyond its bound), 149,665
+// against 240,673 at 1e-6 (6.6e-7 beyond a bound of 6.4e-6, within the oracle's error).
 TEST(Adaptive, ElementTestStopsSoonerWithinItsStatedBounds) {
     const Scene s = roomWithBlock(3, 0.3);
     const Matrix ref = shadowOracle(s, 48);
-    for (double t : {1e-3, 1e-4}) {
+    // 1e-6: the event cuts, rules from order 2 (elements whose orders 1 and 2 agree keep those).
+    for (double t : {1e-3, 1e-4, 1e-6}) {
         const AdaptiveResult sum = adaptive(s, t);
         AdaptiveOptions o;
         o.tolerance = t;
