@@ -337,6 +337,8 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
     if (s.pieces.size() == 0 && !severalCutters) s.lastHider = cutter;
     seen |= (shadowed ? kShadowed : 0u) | (s.pieces.size() > 0 ? kVisible : 0u);
     double sum = 0.0;
+    if (lambertContourSum(x, pair.viewNormal, s.pieces.v, s.pieces.start, nq, sum)) return sum;
+    sum = 0.0;
     for (size_t k = 0; k < s.pieces.size(); ++k)
         sum += pointToPolygonFormFactor(x, pair.viewNormal, s.pieces.piece(k), nq);
     return sum;

@@ -110,14 +110,37 @@ xp::Conditioned lambertContourIn(const Vec3& point, const Vec3& normal, std::spa
 
 }  // namespace
 
+// Relative accuracy asked of a contour sum in each precision before the next is tried.
+constexpr double kContourTarget = 1e-13;
+
 double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
-    // Relative accuracy asked of each precision before the next is tried.
-    constexpr double kTarget = 1e-13;
+    constexpr double kTarget = kContourTarget;
     const xp::Conditioned d = lambertContourIn<double>(point, normal, polygon);
     if (d.accurateTo<double>(kTarget)) return d.value;
     const xp::Conditioned l = lambertContourIn<long double>(point, normal, polygon);
     if (l.accurateTo<long double>(kTarget)) return l.value;
     return lambertContourIn<xp::quad>(point, normal, polygon).value;
+}
+
+bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
+                       std::span<const uint32_t> start, const Vec3& polygonNormal, double& value) {
+    if (vertices.empty() || start.size() < 2) {
+        value = 0.0;
+        return true;
+    }
+    const double margin = onPolygonTolerance(vertices);
+    for (const Vec3& v : vertices)
+        if (!(dot(normal, v - point) >= 0.0) || !(dot(polygonNormal, point - v) > margin)) return false;
+    double sum = 0.0, absSum = 0.0;
+    for (size_t k = 0; k + 1 < start.size(); ++k) {
+        const xp::Conditioned c =
+            lambertContourIn<double>(point, normal, vertices.subspan(start[k], start[k + 1] - start[k]));
+        sum += c.value;
+        absSum += c.absSum;
+    }
+    if (!xp::Conditioned{sum, absSum}.accurateTo<double>(kContourTarget)) return false;
+    value = std::max(0.0, sum);
+    return true;
 }
 
 namespace {

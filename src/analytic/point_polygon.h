@@ -27,6 +27,15 @@ double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span
 // upper half-space and face the receiver.
 double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon);
 
+// F from the point to the union of polygons `vertices[start[k] .. start[k + 1])` (pieces of one
+// polygon: what its shadows leave) as one contour sum in double, where no vertex lies below the
+// receiver's tangent plane (a wall's foot on the floor may lie on it) and the point strictly in front of the pieces' plane (normal `polygonNormal`, by
+// more than onPolygonTolerance of the pieces' extent) and the sum's rounding is within lambertContour's
+// 1e-13 relative; false otherwise (then take pointToPolygonFormFactor piece by piece). Edges shared by
+// two pieces cancel, so the pieces' own conditioning does not matter, only the union's.
+bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
+                       std::span<const uint32_t> start, const Vec3& polygonNormal, double& value);
+
 // The point-to-point kernel cosθ_p cosθ_q / (π r²) integrated over the polygon (clipped to the
 // receiver's tangent plane) with a Gauss rule of `order` points per direction.
 double pointToPolygonQuadrature(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,

@@ -273,5 +273,41 @@ TEST(ExactPoint, RegularPolygonOnAxis) {
     }
 }
 
+// A rectangle cut into four pieces (what shadows might leave of it, here all of it): one contour sum over
+// the pieces equals the closed form of the whole (the shared edges cancel; kTolerance as above), from a
+// point over it, beside it, and at the foot of a wall it stands on (a vertex on the tangent plane).
+// Where the point lies on or behind the pieces' plane, or a vertex below its tangent plane, the sum is
+// refused (false) and the caller goes piece by piece.
+TEST(ExactPoint, ContourSumOverPiecesIsTheWhole) {
+    const Vec3 o{0, 0, 1}, u{2, 0, 0}, v{0, 1, 0};  // the rectangle [0, 2] x [0, 1] at z = 1, facing -z
+    const Poly whole = reversed(rect(o, u, v));
+    const Vec3 nq = unitNormal(whole);
+    ASSERT_LT(nq.z, 0.0);
+    const Vec3 m{1, 0.5, 1}, a{1, 0, 1}, b{2, 0.5, 1}, c{1, 1, 1}, d{0, 0.5, 1};
+    std::vector<Vec3> pieces;
+    std::vector<uint32_t> start{0};
+    for (const Poly& p : {Poly{o, d, m, a}, Poly{a, m, b, o + u}, Poly{m, c, o + u + v, b}, Poly{d, o + v, c, m}}) {
+        pieces.insert(pieces.end(), p.begin(), p.end());  // clockwise about +z: facing -z, as the whole
+        start.push_back(uint32_t(pieces.size()));
+    }
+    for (const auto& [point, normal] : std::vector<std::pair<Vec3, Vec3>>{
+             {{0.7, 0.3, 0.0}, {0, 0, 1}}, {{3.0, -1.0, 0.2}, {0, 0, 1}}, {{1.0, 0.5, 0.0}, {0, 0.6, 0.8}}}) {
+        double sum = -1.0;
+        ASSERT_TRUE(lambertContourSum(point, normal, pieces, start, nq, sum));
+        EXPECT_LE(test::relativeError(sum, pointToPolygonFormFactor(point, normal, whole, nq)), kTolerance);
+    }
+    // A wall x = 0 standing on the floor z = 0, facing +x; the point on the floor in front of it.
+    const Poly wall = rect({0, 0, 0}, {0, 1, 0}, {0, 0, 1});
+    const std::vector<uint32_t> one{0, 4};
+    double foot = -1.0;
+    ASSERT_TRUE(lambertContourSum({0.5, 0.5, 0.0}, {0, 0, 1}, wall, one, unitNormal(wall), foot));
+    EXPECT_LE(test::relativeError(foot, pointToPolygonFormFactor({0.5, 0.5, 0.0}, {0, 0, 1}, wall, unitNormal(wall))),
+              kTolerance);
+    double refused = 0.0;
+    EXPECT_FALSE(lambertContourSum({0.5, 0.5, 1.0}, {0, 0, 1}, pieces, start, nq, refused));   // on the plane
+    EXPECT_FALSE(lambertContourSum({0.5, 0.5, 2.0}, {0, 0, -1}, pieces, start, nq, refused));  // behind it
+    EXPECT_FALSE(lambertContourSum({0.5, 0.5, 0.5}, {1, 0, 0}, pieces, start, nq, refused));   // partly below
+}
+
 }  // namespace
 }  // namespace ff
