@@ -215,6 +215,14 @@ add_executable(formfactor ${FF_CLI_SOURCES})
 target_link_libraries(formfactor PRIVATE ff_methods_light ff::view3d ff::solve ff::render ff::io CLI11::CLI11 ${CMAKE_DL_LIBS}
                                          ff_warnings)
 add_dependencies(formfactor ff_layer_check formfactor_full)
+# libstdc++ and libgcc linked in: loading and relocating libstdc++.so is most of a small run's start
+# (an iostream hello: 3.1 ms against 2.2 ms static on the 2-core machine). Nothing C++ crosses into the
+# full module (ff_full_main takes argc, argv), which brings its own libstdc++.so, and the executable
+# exports none of these symbols (no ENABLE_EXPORTS), so the module binds to its own. Not under the
+# sanitizers, whose runtimes expect the shared ones.
+if(NOT FF_SANITIZE)
+  target_link_options(formfactor PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 # python: the module `formfactor` (pybind11), options -> method -> sinks -> NumPy arrays, as the CLI's
 # compute and point; build/python/ holds it (PYTHONPATH=build/python). cmake/FFPython.cmake finds it.
