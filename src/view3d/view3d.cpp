@@ -231,16 +231,20 @@ View3DResult view3dPostProcess(const Vs3Model& model, Matrix raw) {
         for (size_t i = 0; i < n; ++i) result.outputOf[alive[i]] = group[i];
     }
 
-    // 5. exact symmetry
+    // 5. exact symmetry: each pair once, in tiles (a column walk over a 3456² matrix misses the cache at
+    // every step).
     double largest = 0.0, asym = 0.0;
-    for (size_t i = 0; i < m; ++i)
-        for (size_t j = 0; j < m; ++j) {
-            largest = std::max(largest, std::abs(g(i, j)));
-            asym = std::max(asym, std::abs(g(i, j) - g(j, i)));
-        }
+    constexpr size_t kTile = 64;
+    for (size_t ib = 0; ib < m; ib += kTile)
+        for (size_t jb = 0; jb <= ib; jb += kTile)
+            for (size_t i = ib; i < std::min(ib + kTile, m); ++i)
+                for (size_t j = jb; j < std::min(jb + kTile, i + 1); ++j) {
+                    const double a = g(i, j), b = g(j, i);
+                    largest = std::max({largest, std::abs(a), std::abs(b)});
+                    asym = std::max(asym, std::abs(a - b));
+                    g(i, j) = g(j, i) = i == j ? a : 0.5 * (a + b);
+                }
     result.asymmetry = largest > 0.0 ? asym / largest : 0.0;
-    for (size_t i = 0; i < m; ++i)
-        for (size_t j = 0; j < i; ++j) g(i, j) = g(j, i) = 0.5 * (g(i, j) + g(j, i));
 
     // 6., 7. enclosure and emissivities
     const Vs3Controls& c = model.controls;
