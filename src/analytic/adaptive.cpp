@@ -133,7 +133,12 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     forEachRowParallel(obstructed.pairs.size(), options.threads, options.progress, [&](size_t k) {
         solveObstructed(ctx, tolerance, obstructed, k, store, total, tallyMutex);
     });
-    repairRows(ctx, options, obstructed, store, total, tallyMutex);
+    // The row repair keeps rows within the sum test's promise (every entry within T). The element test
+    // (View3D's) makes none for rows, and the repair would spend most of a tight run on them: a 3462-
+    // patch room with a box at 1e-8, 36.5 s instead of 11.9 s, recomputing 8.2 M pairs, rows up to
+    // 1.9e-8 above 1 instead of 9.6e-9. View3D leaves its rows as computed too; with encl=1 both
+    // normalise them.
+    if (!ctx.elementTest) repairRows(ctx, options, obstructed, store, total, tallyMutex);
     total.obstructedPairs = obstructed.pairs.size();
     for (uint8_t f : obstructed.flags) {
         total.hiddenPairs += f & 1;

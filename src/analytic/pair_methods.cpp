@@ -92,9 +92,11 @@ void AdaptiveMethod::finish(const Scene& scene, const MethodMatrix& m) {
         worst = std::max(worst, sum - 1.0);
     }
     if (overfull > 0)
-        report_.warnings.push_back(std::to_string(overfull) + " rows sum above 1 + tolerance (worst 1 + " +
-                                   formatShort(worst) +
-                                   "): the entries meet it but obstructed entries' errors add up with one sign");
+        report_.warnings.push_back(
+            std::to_string(overfull) + " rows sum above 1 + tolerance (worst 1 + " + formatShort(worst) +
+            (options_.obstructedTest == ObstructedTest::Element
+                 ? "): the element test holds each element of an obstructed pair to the tolerance, not each entry"
+                 : "): the entries meet it but obstructed entries' errors add up with one sign"));
 }
 
 nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {

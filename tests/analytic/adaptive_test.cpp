@@ -327,8 +327,9 @@ TEST(Adaptive, RoomWithABlockAgainstTheShadowOracle) {
 // View3D's test (ObstructedTest::Element): an obstructed pair stops once each element's estimate, not
 // their sum, is within the target. On the room with a block (the oracle as above, its error ≤ ~3e-6)
 // it takes fewer visible point factors than the sum, and every entry stays within its stated bound
-// (the estimates' sum, which may now exceed T) plus the oracle's error. Measured: 49,250 visible point
-// factors against 93,039 at T = 1e-3, 66,441 against 223,086 at 1e-4 (none beyond its bound), 149,665
+// (the estimates' sum, which may now exceed T) plus the oracle's error. Measured: 12,006 visible point
+// factors against 93,039 at T = 1e-3 (no row repair with the element test), 66,441 against 223,086 at
+// 1e-4 (none beyond its bound), 149,665
 // against 240,673 at 1e-6 (6.6e-7 beyond a bound of 6.4e-6, within the oracle's error).
 TEST(Adaptive, ElementTestStopsSoonerWithinItsStatedBounds) {
     const Scene s = roomWithBlock(3, 0.3);
