@@ -228,12 +228,12 @@ void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::
 // the hull of both), so then every segment meets the blocker: F_vis is 0 on the whole element.
 bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active);
 
-// Whether the convex blockers of one of pair.planes together hide all of the target from every point
+// Whether the convex blockers of one of pair.planes among `active` together hide all of the target from every point
 // of `element`: as hiddenByOne, with the section of the segments (the convex hull of the vertex-to-
 // vertex crossings) covered by the union of the plane's blockers, to the margin. A floor and the
 // diagonal neighbour room's wall: the segments cross the partition between the rows along two rooms'
 // walls, neither of which covers them alone.
-bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair);
+bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active);
 
 // ---- Refinement of an obstructed pair's viewpoint polygon o (adaptive_refinement.cpp)
 

@@ -44,7 +44,7 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
     const double lengthTolerance = ctx.lengthTolerance;
     // Wholly hidden by one plate, or by coplanar plates together (the walls between two rooms): 0,
     // before any cut (the proofs hold for the convex hull of o's part, so for any shape of it).
-    if (hiddenByOne(viewpoints, pair, pair.all) || hiddenByCoplanar(viewpoints, pair)) return 0.0;
+    if (hiddenByOne(viewpoints, pair, pair.all) || hiddenByCoplanar(viewpoints, pair, pair.all)) return 0.0;
     // Blockers that touch or cross o's plane (a box standing on the floor o) make the integrand
     // jump where they meet o: under the box nothing is seen. No rule point need fall in a small
     // footprint, so o is first cut along the planes of those blockers, and every jump lies on the

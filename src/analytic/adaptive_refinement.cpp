@@ -106,7 +106,7 @@ bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
         e.high = exactAreaFormFactorWithin(e.span(), pair.outer->normal, pair.target, pair.inner->normal,
                                            pair.exactAllowance, rounding);
         e.indicator = kSettledRelativeBound * std::abs(e.high) + rounding;
-    } else if (hiddenByOne(e.span(), pair, active) || hiddenByCoplanar(e.span(), pair)) {
+    } else if (hiddenByOne(e.span(), pair, active) || hiddenByCoplanar(e.span(), pair, active)) {
         e.high = 0.0;
         e.indicator = 0.0;
     } else {

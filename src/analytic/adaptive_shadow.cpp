@@ -143,6 +143,15 @@ void prepareBlockers(ShadowPair& pair) {
         pair.prepared.back().sphere = vertexBoundingSphere(pair.prepared.back().vertices);
         pair.prepared.back().convex = isConvexPolygon(b->vertices, b->normal, 1e-12 * b->radius * b->radius);
     }
+    // Nearest to o first: from o's points they hide the most, so the pieces of q left for the others
+    // are fewer (the visible factor stops once none is left). On a sawtooth roof a strip's pairs hold
+    // some 80 blockers, most of them hidden behind the nearest few.
+    if (pair.outer) {
+        const Vec3 c = pair.outer->centroid;
+        auto gap = [&](const ShadowPair::Prepared& b) { return length(b.sphere.centre - c) - b.sphere.radius; };
+        std::stable_sort(pair.prepared.begin(), pair.prepared.end(),
+                         [&](const ShadowPair::Prepared& a, const ShadowPair::Prepared& b) { return gap(a) < gap(b); });
+    }
     // Convex groups (core/closed_solids.h) with at least two faces here through whose holes no
     // segment from o to q can pass both ways: a segment that meets the hull without meeting a face goes
     // in through one hole and out through another, so at most one hole may be open to the pair, one
@@ -566,12 +575,23 @@ std::vector<Point2> clipHalfPlane(const std::vector<Point2>& poly, const Point2&
 
 }  // namespace
 
-bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair) {
+bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active) {
     if (pair.planes.empty()) return false;
     const std::vector<Vec3>& target = pair.target;
     const double margin = 1e3 * pair.lengthTolerance;
+    // A plate outside the element's shaft meets none of its segments: only the active ones can cover
+    // (active is ascending, as pair.all and every list filtered from it).
+    thread_local std::vector<uint32_t> plates;
     for (const std::vector<uint32_t>& plane : pair.planes) {
-        const Patch& first = *pair.prepared[plane.front()].patch;
+        plates.clear();
+        double plateArea = 0.0;
+        for (uint32_t k : plane)
+            if (std::binary_search(active.begin(), active.end(), k)) {
+                plates.push_back(k);
+                plateArea += pair.prepared[k].patch->area;
+            }
+        if (plates.size() < 2) continue;  // one plate: hiddenByOne's case
+        const Patch& first = *pair.prepared[plates.front()].patch;
         const Vec3 nb = first.normal, cb = first.centroid;
         // Heights within the margin count as on the plane, as in hiddenByOne.
         auto height = [&](const Vec3& x) {
@@ -608,16 +628,30 @@ bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair) {
             }
         }
         std::vector<std::vector<Point2>> left{hull2(crossings)};
-        // A section without area (o and q in one plane across this one) is left to the other proofs.
-        if (left.front().size() < 3) continue;
+        // A section without area (o and q in one plane across this one) is left to the other proofs,
+        // and so is one larger than the plates together.
+        if (left.front().size() < 3 || std::abs(area2(left.front())) > plateArea + margin * margin) continue;
         // Take each blocker away from what is left: the parts outside each of its edges stay, edge by
         // edge (convex pieces), the part inside all of them goes. Slivers under the margin go too.
-        for (uint32_t k : plane) {
+        for (uint32_t k : plates) {
             std::vector<Point2> b;
             for (const Vec3& v : pair.prepared[k].patch->vertices) b.push_back(at(v));
             if (area2(b) < 0.0) std::reverse(b.begin(), b.end());
+            Point2 lo = b[0], hi = b[0];
+            for (const Point2& w : b) lo = {std::min(lo[0], w[0]), std::min(lo[1], w[1])}, hi = {std::max(hi[0], w[0]), std::max(hi[1], w[1])};
             std::vector<std::vector<Point2>> next;
             for (std::vector<Point2> piece : left) {
+                // A piece beside the plate's box stays as it is.
+                bool beside = false;
+                for (size_t a = 0; a < 2 && !beside; ++a) {
+                    double pl = piece[0][a], ph = pl;
+                    for (const Point2& w : piece) pl = std::min(pl, w[a]), ph = std::max(ph, w[a]);
+                    beside = ph < lo[a] - margin || pl > hi[a] + margin;
+                }
+                if (beside) {
+                    next.push_back(std::move(piece));
+                    continue;
+                }
                 for (size_t e = 0; e < b.size() && piece.size() >= 3; ++e) {
                     const Point2& p = b[e];
                     const Point2& q = b[(e + 1) % b.size()];
@@ -637,10 +671,8 @@ bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair) {
         // What is left is thinner than the margin everywhere it is not empty.
         bool covered = true;
         for (const auto& piece : left) {
-            double lo0 = piece[0][0], hi0 = lo0, lo1 = piece[0][1], hi1 = lo1, perimeter = 0.0;
+            double perimeter = 0.0;
             for (size_t k = 0; k < piece.size(); ++k) {
-                lo0 = std::min(lo0, piece[k][0]), hi0 = std::max(hi0, piece[k][0]);
-                lo1 = std::min(lo1, piece[k][1]), hi1 = std::max(hi1, piece[k][1]);
                 const Point2& n = piece[(k + 1) % piece.size()];
                 perimeter += std::hypot(n[0] - piece[k][0], n[1] - piece[k][1]);
             }

@@ -129,24 +129,24 @@ TEST(ElementShaft, CoplanarPlatesTogetherProveTheElementHidden) {
     const Scene halves = twoSquaresAnd({{-0.5, 0.5, -0.5, 1.5}, {0.5, 1.5, -0.5, 1.5}});
     const ShadowPair split = pairOf(halves);
     ASSERT_EQ(split.planes.size(), 1u);
-    EXPECT_TRUE(hiddenByCoplanar(halves.patches[0].vertices, split));
+    EXPECT_TRUE(hiddenByCoplanar(halves.patches[0].vertices, split, split.all));
     for (const AreaSample& x : pointsOf(halves.patches[0]))
         EXPECT_EQ(visiblePointFactor(x.point, split, split.all, s, seen), 0.0);
     // Four plates, one per quadrant, meeting at the section's middle: proven.
     const Scene quarters = twoSquaresAnd(
         {{-0.5, 0.5, -0.5, 0.5}, {0.5, 1.5, -0.5, 0.5}, {-0.5, 0.5, 0.5, 1.5}, {0.5, 1.5, 0.5, 1.5}});
     const ShadowPair four = pairOf(quarters);
-    EXPECT_TRUE(hiddenByCoplanar(quarters.patches[0].vertices, four));
+    EXPECT_TRUE(hiddenByCoplanar(quarters.patches[0].vertices, four, four.all));
     // A gap of 1e-3 between two halves: no proof, and a point of o sees q through it.
     const Scene gap = twoSquaresAnd({{-0.5, 0.4995, -0.5, 1.5}, {0.5005, 1.5, -0.5, 1.5}});
     const ShadowPair apart = pairOf(gap);
-    EXPECT_FALSE(hiddenByCoplanar(gap.patches[0].vertices, apart));
+    EXPECT_FALSE(hiddenByCoplanar(gap.patches[0].vertices, apart, apart.all));
     const Vec3 under{0.5, 0.5, 0.0};
     EXPECT_GT(visiblePointFactor(under, apart, apart.all, s, seen), 0.0);
     // The halves a little short of the section's side (y up to 0.9 only): no proof.
     const Scene shortOf = twoSquaresAnd({{-0.5, 0.5, -0.5, 0.9}, {0.5, 1.5, -0.5, 0.9}});
     const ShadowPair partial = pairOf(shortOf);
-    EXPECT_FALSE(hiddenByCoplanar(shortOf.patches[0].vertices, partial));
+    EXPECT_FALSE(hiddenByCoplanar(shortOf.patches[0].vertices, partial, partial.all));
     // Plates at different heights share no plane: nothing to prove with.
     EXPECT_TRUE(pairOf(twoSquaresAnd({{-0.5, 1.5, -0.5, 1.5}})).planes.empty());
 }
