@@ -6,8 +6,10 @@
 
 For each file, copies that differ only in the C record's eps (and out=0: the text output both tools
 write) run through `View3D copy.vs3 out.txt` and `formfactor view3d copy.vs3 out.txt` at eps 1e-4 and
-1e-6, in a scratch folder, wall time from start to exit (the median of 3 where a run takes under 1 s).
-The reference is `formfactor view3d` at --ref-eps; each run's error is max |F - R| over the entries of
+1e-6 (formfactor as users run it: View3D's own stopping test per element; and at 1e-4 also with
+--obstructed-test sum, eps a bound on every entry), in a scratch folder, wall time from start to exit
+(the median of 3 where a run takes under 1 s). The reference is `formfactor view3d --obstructed-test
+sum` at --ref-eps; each run's error is max |F - R| over the entries of
 the written matrix (View3D's post-processing applied by both: combined surfaces, subsurfaces, encl).
 Writes one CSV row per run and prints a Markdown table. Needs numpy. Not a test: no asserts.
 """
@@ -55,8 +57,8 @@ def timed(cmd, cwd, timeout):
     return time.perf_counter() - t0, p.returncode, p.stderr.decode(errors="replace")[-300:]
 
 
-def run(tool, exe, src, eps, work, timeout):
-    """(seconds, matrix or None, status) of one tool on src at eps."""
+def run(tool, exe, src, eps, work, timeout, extra=()):
+    """(seconds, matrix or None, status) of one tool on src at eps (extra: formfactor's options)."""
     name = os.path.basename(src)
     d = tempfile.mkdtemp(prefix=f"{tool}-{eps:g}-", dir=work)
     vs3 = os.path.join(d, name)
@@ -64,7 +66,7 @@ def run(tool, exe, src, eps, work, timeout):
         text = f.read().replace("\r\n", "\n")
     with open(vs3, "w") as f:
         f.write(with_eps(text, eps))
-    cmd = [exe, vs3, "out.txt"] if tool == "View3D" else [exe, "view3d", vs3, "out.txt", "--quiet"]
+    cmd = [exe, vs3, "out.txt"] if tool == "View3D" else [exe, "view3d", vs3, "out.txt", "--quiet", *extra]
     times = []
     try:
         for _ in range(3):
@@ -77,6 +79,9 @@ def run(tool, exe, src, eps, work, timeout):
     except subprocess.TimeoutExpired:
         return timeout, None, f"timed out after {timeout} s"
     return statistics.median(times), read_output(os.path.join(d, "out.txt")), "ok"
+
+
+SUM = ("--obstructed-test", "sum")
 
 
 def main():
@@ -95,21 +100,26 @@ def main():
     for src in a.files:
         name = os.path.basename(src)
         print(f"== {name}", flush=True)
-        ref_s, ref, ref_status = run("formfactor", a.formfactor, src, a.ref_eps, work, a.timeout)
-        print(f"   reference formfactor eps {a.ref_eps:g}: {ref_s:.2f} s, {ref_status}", flush=True)
+        # The reference: every entry's stated bound within ref-eps (the sum test).
+        ref_s, ref, ref_status = run("formfactor", a.formfactor, src, a.ref_eps, work, a.timeout, SUM)
+        print(f"   reference formfactor eps {a.ref_eps:g} (sum test): {ref_s:.2f} s, {ref_status}", flush=True)
         cells = {}
-        for tool, exe in (("View3D", a.view3d), ("formfactor", a.formfactor)):
-            for eps in (1e-4, 1e-6):
-                s, f, status = run(tool, exe, src, eps, work, a.timeout)
-                err = float(np.abs(f - ref).max()) if f is not None and ref is not None and f.shape == ref.shape else None
-                if f is not None and ref is not None and f.shape != ref.shape:
-                    status = f"shape {f.shape} vs reference {ref.shape}"
-                cells[(tool, eps)] = (s, err, status)
-                n = f.shape[0] if f is not None else ""
-                rows.append([name, n, tool, eps, f"{s:.4f}", "" if err is None else f"{err:.3e}", status,
-                             f"{a.ref_eps:g}", f"{ref_s:.2f}"])
-                print(f"   {tool:10s} eps {eps:g}: {s:.3f} s, max error {err if err is None else f'{err:.2e}'} ({status})",
-                      flush=True)
+        # formfactor view3d as users run it (View3D's own test per element), and with --obstructed-test
+        # sum (eps a bound on every entry) at 1e-4.
+        runs = [("View3D", a.view3d, eps, ()) for eps in (1e-4, 1e-6)]
+        runs += [("formfactor", a.formfactor, eps, ()) for eps in (1e-4, 1e-6)]
+        runs += [("formfactor sum", a.formfactor, 1e-4, SUM)]
+        for tool, exe, eps, extra in runs:
+            s, f, status = run(tool, exe, src, eps, work, a.timeout, extra)
+            err = float(np.abs(f - ref).max()) if f is not None and ref is not None and f.shape == ref.shape else None
+            if f is not None and ref is not None and f.shape != ref.shape:
+                status = f"shape {f.shape} vs reference {ref.shape}"
+            cells[(tool, eps)] = (s, err, status)
+            n = f.shape[0] if f is not None else ""
+            rows.append([name, n, tool, eps, f"{s:.4f}", "" if err is None else f"{err:.3e}", status,
+                         f"{a.ref_eps:g}", f"{ref_s:.2f}"])
+            print(f"   {tool:10s} eps {eps:g}: {s:.3f} s, max error {err if err is None else f'{err:.2e}'} ({status})",
+                  flush=True)
 
         def cell(k):
             s, err, status = cells[k]
@@ -118,7 +128,7 @@ def main():
             return f"{s:.3g} s, no reference" if status == "ok" else status
 
         table.append(f"| {name} | {cell(('View3D', 1e-4))} | {cell(('formfactor', 1e-4))} | "
-                     f"{cell(('View3D', 1e-6))} | {cell(('formfactor', 1e-6))} |")
+                     f"{cell(('formfactor sum', 1e-4))} | {cell(('View3D', 1e-6))} | {cell(('formfactor', 1e-6))} |")
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     with open(a.out, "w", newline="") as f:
         w = csv.writer(f)
@@ -126,7 +136,8 @@ def main():
                     "reference_seconds"])
         w.writerows(rows)
     shutil.rmtree(work, ignore_errors=True)
-    print("\n| file | View3D 1e-4 | formfactor 1e-4 | View3D 1e-6 | formfactor 1e-6 |\n|---|---|---|---|---|")
+    print("\n| file | View3D 1e-4 | formfactor 1e-4 | formfactor sum 1e-4 | View3D 1e-6 | formfactor 1e-6 |\n"
+          "|---|---|---|---|---|---|")
     print("\n".join(table))
     return 0
 
