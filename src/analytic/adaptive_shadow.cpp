@@ -464,6 +464,40 @@ void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::
     }
 }
 
+namespace {
+
+// A plane (unit normal n through c) on which heights within `margin` count as 0.
+struct SnappedPlane {
+    Vec3 n, c;
+    double margin;
+    double height(const Vec3& x) const {
+        const double d = dot(n, x - c);
+        return std::abs(d) <= margin ? 0.0 : d;
+    }
+};
+
+// The side (+1 or -1) of `plane` the element lies on with the target on the other, neither wholly on
+// the plane (touching it is allowed): then every segment between them meets the plane. 0 otherwise.
+double sideApart(const SnappedPlane& plane, std::span<const Vec3> element, std::span<const Vec3> target) {
+    double sign = 0.0;
+    for (const Vec3& x : element)
+        if (const double d = plane.height(x); d != 0.0) {
+            sign = d > 0.0 ? 1.0 : -1.0;
+            break;
+        }
+    if (sign == 0.0) return 0.0;
+    bool apart = true, targetOff = false;
+    for (const Vec3& x : element) apart = apart && sign * plane.height(x) >= 0.0;
+    for (const Vec3& y : target) {
+        const double d = sign * plane.height(y);
+        apart = apart && d <= 0.0;
+        targetOff = targetOff || d < 0.0;
+    }
+    return apart && targetOff ? sign : 0.0;
+}
+
+}  // namespace
+
 bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active) {
     const std::vector<Vec3>& target = pair.target;
     const double margin = 1e3 * pair.lengthTolerance;
@@ -472,31 +506,12 @@ bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::spa
         if (!prep.convex) continue;
         const Patch& b = *prep.patch;
         const Vec3 nb = b.normal, cb = b.centroid;
-        // Heights over b's plane within the margin count as 0 (on it). The element on one side of the
-        // plane, the target on the other, neither wholly on it: then every segment between them meets
-        // the plane. A floor and the neighbour's ceiling touch the wall between them at its foot and
-        // its top edge; that must not stop the proof, or such pairs refine to kUnprovenHiddenDepth.
-        auto height = [&](const Vec3& x) {
-            const double d = dot(nb, x - cb);
-            return std::abs(d) <= margin ? 0.0 : d;
-        };
-        double sign = 0.0;
-        for (const Vec3& x : element) {
-            const double d = height(x);
-            if (d != 0.0) {
-                sign = d > 0.0 ? 1.0 : -1.0;
-                break;
-            }
-        }
-        if (sign == 0.0) continue;
-        bool apart = true, targetOff = false;
-        for (const Vec3& x : element) apart = apart && sign * height(x) >= 0.0;
-        for (const Vec3& y : target) {
-            const double d = sign * height(y);
-            apart = apart && d <= 0.0;
-            targetOff = targetOff || d < 0.0;
-        }
-        if (!apart || !targetOff) continue;
+        // Heights over b's plane within the margin count as 0 (on it): a floor and the neighbour's
+        // ceiling touch the wall between them at its foot and its top edge, which must not stop the
+        // proof, or such pairs refine to kUnprovenHiddenDepth.
+        const SnappedPlane plane{nb, cb, margin};
+        if (sideApart(plane, element, target) == 0.0) continue;
+        auto height = [&](const Vec3& x) { return plane.height(x); };
         // Every crossing within b, to the margin (b counter-clockwise about its normal). The segments
         // meet the plane in the convex hull of the vertex-to-vertex crossings (a vertex on the plane is
         // its own crossing; a segment between two such lies in it, within b if both ends are).
@@ -594,25 +609,9 @@ bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair, std
         const Patch& first = *pair.prepared[plates.front()].patch;
         const Vec3 nb = first.normal, cb = first.centroid;
         // Heights within the margin count as on the plane, as in hiddenByOne.
-        auto height = [&](const Vec3& x) {
-            const double d = dot(nb, x - cb);
-            return std::abs(d) <= margin ? 0.0 : d;
-        };
-        double sign = 0.0;
-        for (const Vec3& x : element)
-            if (const double d = height(x); d != 0.0) {
-                sign = d > 0.0 ? 1.0 : -1.0;
-                break;
-            }
-        if (sign == 0.0) continue;
-        bool apart = true, targetOff = false;
-        for (const Vec3& x : element) apart = apart && sign * height(x) >= 0.0;
-        for (const Vec3& y : target) {
-            const double d = sign * height(y);
-            apart = apart && d <= 0.0;
-            targetOff = targetOff || d < 0.0;
-        }
-        if (!apart || !targetOff) continue;
+        const SnappedPlane snapped{nb, cb, margin};
+        if (sideApart(snapped, element, target) == 0.0) continue;
+        auto height = [&](const Vec3& x) { return snapped.height(x); };
         // The crossings in the plane's coordinates (e1, e2; e1 × e2 = nb).
         const Vec3 e1 = normalize(std::abs(nb.x) < 0.9 ? cross(nb, Vec3{1, 0, 0}) : cross(nb, Vec3{0, 1, 0}));
         const Vec3 e2 = cross(nb, e1);

@@ -1,9 +1,11 @@
 // The adaptive integrator's per-element shortcuts (analytic/adaptive_internal.h): the shaft test that
-// drops blockers an element cannot see past, the single-blocker proof that an element sees nothing of
-// the target, and the row repair judging rows as they are written (subsurfaces separated).
+// drops blockers an element cannot see past, the proofs (one plate, or the plates of one plane together)
+// that an element sees nothing of the target, convex groups' silhouettes, and the row repair judging
+// rows as they are written (subsurfaces separated).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -27,16 +29,20 @@ struct Plate {
     double x0, x1, y0, y1;
 };
 
-Scene twoSquaresAnd(const std::vector<Plate>& plates) {
-    SceneBuilder b("shaft test");
+// One patch per quadrilateral (vertices in order), all of one surface.
+Scene quadScene(const char* name, const std::vector<std::array<Vec3, 4>>& quads) {
+    SceneBuilder b(name);
     const int s = b.surface("s");
-    auto quad = [&](Vec3 a, Vec3 c, Vec3 d, Vec3 e) {
-        b.addPatch({b.addVertex(a), b.addVertex(c), b.addVertex(d), b.addVertex(e)}, s);
-    };
-    quad({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0});
-    quad({0, 0, 2}, {0, 1, 2}, {1, 1, 2}, {1, 0, 2});
-    for (const Plate& p : plates) quad({p.x0, p.y0, 1}, {p.x1, p.y0, 1}, {p.x1, p.y1, 1}, {p.x0, p.y1, 1});
+    for (const auto& q : quads) b.addPatch({b.addVertex(q[0]), b.addVertex(q[1]), b.addVertex(q[2]), b.addVertex(q[3])}, s);
     return b.build();
+}
+
+Scene twoSquaresAnd(const std::vector<Plate>& plates) {
+    std::vector<std::array<Vec3, 4>> quads{{Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{1, 1, 0}, Vec3{0, 1, 0}},
+                                           {Vec3{0, 0, 2}, Vec3{0, 1, 2}, Vec3{1, 1, 2}, Vec3{1, 0, 2}}};
+    for (const Plate& p : plates)
+        quads.push_back({Vec3{p.x0, p.y0, 1}, Vec3{p.x1, p.y0, 1}, Vec3{p.x1, p.y1, 1}, Vec3{p.x0, p.y1, 1}});
+    return quadScene("shaft test", quads);
 }
 
 // The pair (viewer, target) with every patch from firstBlocker on as a blocker, prepared; with
@@ -154,15 +160,11 @@ TEST(ElementShaft, CoplanarPlatesTogetherProveTheElementHidden) {
 // A floor and the neighbour room's ceiling both touch the wall between them (its foot and its top
 // edge): the proof holds with the element and the target on the wall's plane at their edges.
 TEST(ElementShaft, WallProvesTheNeighboursCeilingHiddenFromTheFloor) {
-    SceneBuilder b("twin rooms");
-    const int s = b.surface("s");
-    auto quad = [&](Vec3 a, Vec3 c, Vec3 d, Vec3 e) {
-        b.addPatch({b.addVertex(a), b.addVertex(c), b.addVertex(d), b.addVertex(e)}, s);
-    };
-    quad({0, 0, 0}, {4, 0, 0}, {4, 3, 0}, {0, 3, 0});              // floor of room [0, 4] x [0, 3], up
-    quad({4, 0, 2.7}, {4, 3, 2.7}, {8, 3, 2.7}, {8, 0, 2.7});      // ceiling of room [4, 8], down
-    quad({4, 0, 0}, {4, 3, 0}, {4, 3, 2.7}, {4, 0, 2.7});          // the wall between the rooms
-    const Scene scene = b.build();
+    const std::array<Vec3, 4> floor{Vec3{0, 0, 0}, Vec3{4, 0, 0}, Vec3{4, 3, 0}, Vec3{0, 3, 0}};  // room [0, 4] x [0, 3], up
+    const std::array<Vec3, 4> ceiling{Vec3{4, 0, 2.7}, Vec3{4, 3, 2.7}, Vec3{8, 3, 2.7}, Vec3{8, 0, 2.7}};  // room [4, 8], down
+    // The wall between the rooms, up to the ceiling, and 1 cm short of it (a slit).
+    auto wall = [](double top) { return std::array<Vec3, 4>{Vec3{4, 0, 0}, Vec3{4, 3, 0}, Vec3{4, 3, top}, Vec3{4, 0, top}}; };
+    const Scene scene = quadScene("twin rooms", {floor, ceiling, wall(2.7)});
     const ShadowPair pair = shadowPair(scene, 0, 1, 2, nullptr, 1e-12 * 8.0);
     EXPECT_TRUE(hiddenByOne(scene.patches[0].vertices, pair, pair.all));
     Scratch scratch;
@@ -170,15 +172,7 @@ TEST(ElementShaft, WallProvesTheNeighboursCeilingHiddenFromTheFloor) {
     for (const AreaSample& x : pointsOf(scene.patches[0]))
         EXPECT_EQ(visiblePointFactor(x.point, pair, pair.all, scratch, seen), 0.0);
     // A wall 1 cm short of the ceiling leaves a slit: no proof.
-    SceneBuilder c("twin rooms with a slit");
-    const int t = c.surface("s");
-    auto quad2 = [&](Vec3 a, Vec3 d, Vec3 e, Vec3 f) {
-        c.addPatch({c.addVertex(a), c.addVertex(d), c.addVertex(e), c.addVertex(f)}, t);
-    };
-    quad2({0, 0, 0}, {4, 0, 0}, {4, 3, 0}, {0, 3, 0});
-    quad2({4, 0, 2.7}, {4, 3, 2.7}, {8, 3, 2.7}, {8, 0, 2.7});
-    quad2({4, 0, 0}, {4, 3, 0}, {4, 3, 2.69}, {4, 0, 2.69});
-    const Scene slit = c.build();
+    const Scene slit = quadScene("twin rooms with a slit", {floor, ceiling, wall(2.69)});
     const ShadowPair open = shadowPair(slit, 0, 1, 2, nullptr, 1e-12 * 8.0);
     EXPECT_FALSE(hiddenByOne(slit.patches[0].vertices, open, open.all));
 }
@@ -223,24 +217,34 @@ TEST(ShellSilhouette, OpenBoxCastsTheShadowOfItsFaces) {
     EXPECT_EQ(visiblePointFactor(x, under, under.all, s, seen), 0.0);
 }
 
+// The room [0, 4]³ (inward faces, patches 0..5; 4 the floor, 5 the ceiling) with a table leg standing on
+// its floor: a square tube over [1.8, 2.2]² up to z = 1, open at both ends, its four sides built face by
+// face (patches 6..9); then `extra` plates (lower corner, two edges) of surface "plate".
+SceneBuilder legRoom(const char* name, const std::vector<std::array<Vec3, 3>>& extra = {}) {
+    SceneBuilder b(name);
+    test::addBox(b, {0, 0, 0}, {4, 4, 4}, 1, test::BoxNormals::Inward, "room");
+    auto quad = [&](int surface, Vec3 p, Vec3 u, Vec3 v) {
+        b.addPatch({b.addVertex(p), b.addVertex(p + u), b.addVertex(p + u + v), b.addVertex(p + v)}, surface);
+    };
+    const int leg = b.surface("leg");
+    const Vec3 lo{1.8, 1.8, 0.0}, X{0.4, 0, 0}, Y{0, 0.4, 0}, Z{0, 0, 1.0};
+    quad(leg, lo, Z, Y);      // x = 1.8, facing -x
+    quad(leg, lo + X, Y, Z);  // x = 2.2, facing +x
+    quad(leg, lo, X, Z);      // y = 1.8, facing -y
+    quad(leg, lo + Y, Z, X);  // y = 2.2, facing +y
+    if (!extra.empty()) {
+        const int plate = b.surface("plate");
+        for (const auto& [p, u, v] : extra) quad(plate, p, u, v);
+    }
+    return b;
+}
+
 // A table leg: a square tube standing on the floor, open at both ends. Between two walls (their
 // bottom edges away from the tube's foot) no segment can pass through both holes, so its faces cast one
 // cone, with the same visible factors as one by one. From the ceiling to the floor under it a segment
 // can (down the tube): there the faces go one by one and the floor under the tube is seen.
 TEST(ShellSilhouette, TubeMergesOnlyWhereNoSegmentPassesThroughIt) {
-    SceneBuilder b("leg");
-    test::addBox(b, {0, 0, 0}, {4, 4, 4}, 1, test::BoxNormals::Inward, "room");
-    // The tube's four sides: a box without its bottom and top faces, built face by face.
-    const int leg = b.surface("leg");
-    auto quad = [&](Vec3 p, Vec3 u, Vec3 v) {
-        b.addPatch({b.addVertex(p), b.addVertex(p + u), b.addVertex(p + u + v), b.addVertex(p + v)}, leg);
-    };
-    const Vec3 lo{1.8, 1.8, 0.0}, X{0.4, 0, 0}, Y{0, 0.4, 0}, Z{0, 0, 1.0};
-    quad(lo, Z, Y);           // x = 1.8, facing -x
-    quad(lo + X, Y, Z);       // x = 2.2, facing +x
-    quad(lo, X, Z);           // y = 1.8, facing -y
-    quad(lo + Y, Z, X);       // y = 2.2, facing +y
-    const Scene scene = b.build();
+    const Scene scene = legRoom("leg").build();
     const ClosedSolids solids(scene);
     ASSERT_GE(solids.convexGroup(6), 0);
     ASSERT_EQ(solids.groupHoles(solids.convexGroup(6)).size(), 2u);
@@ -271,19 +275,8 @@ TEST(ShellSilhouette, TubeMergesOnlyWhereNoSegmentPassesThroughIt) {
 // cone leaves the same visible factor as the faces one by one, the plate a blocker in both (1e-12
 // relative: the same shadow, clipped along other planes).
 TEST(ShellSilhouette, TubeUnderACoverMerges) {
-    SceneBuilder b("table leg");
-    test::addBox(b, {0, 0, 0}, {4, 4, 4}, 1, test::BoxNormals::Inward, "room");
-    const int leg = b.surface("leg");
-    auto quad = [&](Vec3 p, Vec3 u, Vec3 v) {
-        b.addPatch({b.addVertex(p), b.addVertex(p + u), b.addVertex(p + u + v), b.addVertex(p + v)}, leg);
-    };
-    const Vec3 lo{1.8, 1.8, 0.0}, X{0.4, 0, 0}, Y{0, 0.4, 0}, Z{0, 0, 1.0};
-    quad(lo, Z, Y);
-    quad(lo + X, Y, Z);
-    quad(lo, X, Z);
-    quad(lo + Y, Z, X);
-    quad({1.6, 1.6, 1.0}, {0.8, 0, 0}, {0, 0.8, 0});  // the plate over the tube, facing up
-    const Scene scene = b.build();
+    // The plate over the tube (patch 10), facing up.
+    const Scene scene = legRoom("table leg", {{Vec3{1.6, 1.6, 1.0}, Vec3{0.8, 0, 0}, Vec3{0, 0.8, 0}}}).build();
     const ClosedSolids solids(scene);
     const int g = solids.convexGroup(6);
     ASSERT_GE(g, 0);
