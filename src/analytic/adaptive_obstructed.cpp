@@ -125,11 +125,13 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
                 if (!seen) corners.push_back(a);
             }
         }
-        // An edge between two faces of one convex group is no shadow edge from a target vertex that
-        // both faces face (a front crease: the rays beside it meet one face or the other), nor, for a
-        // closed group, from one that both face away from (a back edge): on the plane through the vertex
-        // and the edge, viewpoint and vertex lie on opposite sides of each face's plane, so the edge is
-        // on the silhouette from neither. F_vis has no kink there.
+        // On the plane through a target vertex v and a blocker edge, the viewpoint and v lie on
+        // opposite sides of the edge, so on opposite sides of each adjacent face's plane: a face that
+        // faces away from v faces the viewpoint. An edge between two faces of one convex group that
+        // both face away from v is a front crease from the viewpoint (the rays beside it meet one face or
+        // the other), and for a closed group one whose faces both face v is a back edge (the rays beside
+        // it pass through the solid): on the silhouette from neither, so F_vis has no kink there. (With
+        // a hole, a ray could reach a back edge from inside.)
         auto interior = [&](const Edge& edge, const Vec3& v) {
             if (edge.face[1] < 0 || !pair.solids) return false;
             const Patch& f0 = *pair.prepared[size_t(edge.face[0])].patch;
@@ -137,8 +139,8 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
             const int g = pair.solids->convexGroup(size_t(&f0 - pair.scenePatches));
             if (g < 0 || g != pair.solids->convexGroup(size_t(&f1 - pair.scenePatches))) return false;
             const double s0 = dot(f0.normal, v - f0.centroid), s1 = dot(f1.normal, v - f1.centroid);
-            if (s0 > margin && s1 > margin) return true;
-            return s0 < -margin && s1 < -margin && pair.solids->groupHoles(g).empty();
+            if (s0 < -margin && s1 < -margin) return true;
+            return s0 > margin && s1 > margin && pair.solids->groupHoles(g).empty();
         };
         for (const Edge& edge : edges)
             for (const Vec3& v : t)
