@@ -1,0 +1,258 @@
+// The adaptive integrator's per-element shortcuts for obstructed pairs (docs/adaptive.md): the
+// blockers in an element's own shaft, and the proofs that an element sees nothing of the target (one
+// convex plate, or the convex plates of one plane together).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "analytic/adaptive_internal.h"
+#include "core/polygon.h"
+
+namespace ff::adaptive_detail {
+
+void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> from, Scratch& s,
+                    std::vector<uint32_t>& out) {
+    if (from.empty()) return;
+    const std::span<const Vec3> target(pair.target);
+    const double margin = 1e3 * pair.lengthTolerance;
+    s.hull.clear();
+    addSupportingPlanes(element, target, margin, s.hull);
+    addSupportingPlanes(target, element, margin, s.hull);
+    for (uint32_t k : from) {
+        const std::vector<Vec3>& v = pair.prepared[k].vertices;
+        bool outside = false;
+        for (const SupportPlane& plane : s.hull) {
+            outside = true;
+            for (const Vec3& w : v) {
+                if (dot(plane.normal, w) - plane.offset <= margin) {
+                    outside = false;
+                    break;
+                }
+            }
+            if (outside) break;
+        }
+        if (!outside) out.push_back(k);
+    }
+}
+
+namespace {
+
+// A plane (unit normal n through c) on which heights within `margin` count as 0.
+struct SnappedPlane {
+    Vec3 n, c;
+    double margin;
+    double height(const Vec3& x) const {
+        const double d = dot(n, x - c);
+        return std::abs(d) <= margin ? 0.0 : d;
+    }
+};
+
+// The side (+1 or -1) of `plane` the element lies on with the target on the other, neither wholly on
+// the plane (touching it is allowed): then every segment between them meets the plane. 0 otherwise.
+double sideApart(const SnappedPlane& plane, std::span<const Vec3> element, std::span<const Vec3> target) {
+    double sign = 0.0;
+    for (const Vec3& x : element)
+        if (const double d = plane.height(x); d != 0.0) {
+            sign = d > 0.0 ? 1.0 : -1.0;
+            break;
+        }
+    if (sign == 0.0) return 0.0;
+    bool apart = true, targetOff = false;
+    for (const Vec3& x : element) apart = apart && sign * plane.height(x) >= 0.0;
+    for (const Vec3& y : target) {
+        const double d = sign * plane.height(y);
+        apart = apart && d <= 0.0;
+        targetOff = targetOff || d < 0.0;
+    }
+    return apart && targetOff ? sign : 0.0;
+}
+
+}  // namespace
+
+bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active) {
+    const std::vector<Vec3>& target = pair.target;
+    const double margin = 1e3 * pair.lengthTolerance;
+    for (uint32_t k : active) {
+        const ShadowPair::Prepared& prep = pair.prepared[k];
+        if (!prep.convex) continue;
+        const Patch& b = *prep.patch;
+        const Vec3 nb = b.normal, cb = b.centroid;
+        // Heights over b's plane within the margin count as 0 (on it): a floor and the neighbour's
+        // ceiling touch the wall between them at its foot and its top edge, which must not stop the
+        // proof, or such pairs refine to kUnprovenHiddenDepth.
+        const SnappedPlane plane{nb, cb, margin};
+        if (sideApart(plane, element, target) == 0.0) continue;
+        auto height = [&](const Vec3& x) { return plane.height(x); };
+        // Every crossing within b, to the margin (b counter-clockwise about its normal). The segments
+        // meet the plane in the convex hull of the vertex-to-vertex crossings (a vertex on the plane is
+        // its own crossing; a segment between two such lies in it, within b if both ends are).
+        const std::vector<Vec3>& w = b.vertices;
+        const size_t m = w.size();
+        auto within = [&](const Vec3& c) {
+            for (size_t q = 0; q < m; ++q) {
+                const Vec3 edge = w[(q + 1) % m] - w[q];
+                if (dot(cross(edge, c - w[q]), nb) < -margin * length(edge)) return false;
+            }
+            return true;
+        };
+        bool inside = true;
+        for (size_t e = 0; e < element.size() && inside; ++e) {
+            const Vec3& x = element[e];
+            const double dx = height(x);
+            for (size_t t = 0; t < target.size() && inside; ++t) {
+                const Vec3& y = target[t];
+                const double dy = height(y);
+                if (dx == 0.0 || dy == 0.0)
+                    inside = (dx != 0.0 || within(x)) && (dy != 0.0 || within(y));
+                else
+                    inside = within(x + (dx / (dx - dy)) * (y - x));
+            }
+        }
+        if (inside) return true;
+    }
+    return false;
+}
+
+namespace {
+
+using Point2 = std::array<double, 2>;
+
+double cross2(const Point2& o, const Point2& a, const Point2& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+double area2(const std::vector<Point2>& p) {
+    double a = 0.0;
+    for (size_t k = 0; k < p.size(); ++k) a += p[k][0] * p[(k + 1) % p.size()][1] - p[(k + 1) % p.size()][0] * p[k][1];
+    return 0.5 * a;
+}
+
+// The convex hull of `pts`, counter-clockwise (Andrew's monotone chain); `pts` is sorted.
+std::vector<Point2> hull2(std::vector<Point2>& pts) {
+    std::sort(pts.begin(), pts.end());
+    std::vector<Point2> h;
+    for (int pass = 0; pass < 2; ++pass) {
+        const size_t start = h.size();
+        for (size_t k = 0; k < pts.size(); ++k) {
+            const Point2& p = pass == 0 ? pts[k] : pts[pts.size() - 1 - k];
+            while (h.size() >= start + 2 && cross2(h[h.size() - 2], h.back(), p) <= 0.0) h.pop_back();
+            h.push_back(p);
+        }
+        h.pop_back();
+    }
+    return h;
+}
+
+// The part of convex `poly` with a·p + c >= 0 (a the half-plane's inward normal).
+std::vector<Point2> clipHalfPlane(const std::vector<Point2>& poly, const Point2& a, double c) {
+    std::vector<Point2> out;
+    for (size_t k = 0; k < poly.size(); ++k) {
+        const Point2& p = poly[k];
+        const Point2& q = poly[(k + 1) % poly.size()];
+        const double dp = a[0] * p[0] + a[1] * p[1] + c, dq = a[0] * q[0] + a[1] * q[1] + c;
+        if (dp >= 0.0) out.push_back(p);
+        if ((dp < 0.0) != (dq < 0.0)) {
+            const double t = dp / (dp - dq);
+            out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active) {
+    if (pair.planes.empty()) return false;
+    const std::vector<Vec3>& target = pair.target;
+    const double margin = 1e3 * pair.lengthTolerance;
+    // A plate outside the element's shaft meets none of its segments: only the active ones can cover
+    // (active is ascending, as pair.all and every list filtered from it).
+    thread_local std::vector<uint32_t> plates;
+    for (const std::vector<uint32_t>& plane : pair.planes) {
+        plates.clear();
+        double plateArea = 0.0;
+        for (uint32_t k : plane)
+            if (std::binary_search(active.begin(), active.end(), k)) {
+                plates.push_back(k);
+                plateArea += pair.prepared[k].patch->area;
+            }
+        if (plates.size() < 2) continue;  // one plate: hiddenByOne's case
+        const Patch& first = *pair.prepared[plates.front()].patch;
+        const Vec3 nb = first.normal, cb = first.centroid;
+        // Heights within the margin count as on the plane, as in hiddenByOne.
+        const SnappedPlane snapped{nb, cb, margin};
+        if (sideApart(snapped, element, target) == 0.0) continue;
+        auto height = [&](const Vec3& x) { return snapped.height(x); };
+        // The crossings in the plane's coordinates (e1, e2; e1 × e2 = nb).
+        const Vec3 e1 = normalize(std::abs(nb.x) < 0.9 ? cross(nb, Vec3{1, 0, 0}) : cross(nb, Vec3{0, 1, 0}));
+        const Vec3 e2 = cross(nb, e1);
+        auto at = [&](const Vec3& p) { return Point2{dot(p - cb, e1), dot(p - cb, e2)}; };
+        std::vector<Point2> crossings;
+        for (const Vec3& x : element) {
+            const double dx = height(x);
+            for (const Vec3& y : target) {
+                const double dy = height(y);
+                if (dx == 0.0) crossings.push_back(at(x));
+                if (dy == 0.0) crossings.push_back(at(y));
+                if (dx != 0.0 && dy != 0.0) crossings.push_back(at(x + (dx / (dx - dy)) * (y - x)));
+            }
+        }
+        std::vector<std::vector<Point2>> left{hull2(crossings)};
+        // A section without area (o and q in one plane across this one) is left to the other proofs,
+        // and so is one larger than the plates together.
+        if (left.front().size() < 3 || std::abs(area2(left.front())) > plateArea + margin * margin) continue;
+        // Take each blocker away from what is left: the parts outside each of its edges stay, edge by
+        // edge (convex pieces), the part inside all of them goes. Slivers under the margin go too.
+        for (uint32_t k : plates) {
+            std::vector<Point2> b;
+            for (const Vec3& v : pair.prepared[k].patch->vertices) b.push_back(at(v));
+            if (area2(b) < 0.0) std::reverse(b.begin(), b.end());
+            Point2 lo = b[0], hi = b[0];
+            for (const Point2& w : b) lo = {std::min(lo[0], w[0]), std::min(lo[1], w[1])}, hi = {std::max(hi[0], w[0]), std::max(hi[1], w[1])};
+            std::vector<std::vector<Point2>> next;
+            for (std::vector<Point2> piece : left) {
+                // A piece beside the plate's box stays as it is.
+                bool beside = false;
+                for (size_t a = 0; a < 2 && !beside; ++a) {
+                    double pl = piece[0][a], ph = pl;
+                    for (const Point2& w : piece) pl = std::min(pl, w[a]), ph = std::max(ph, w[a]);
+                    beside = ph < lo[a] - margin || pl > hi[a] + margin;
+                }
+                if (beside) {
+                    next.push_back(std::move(piece));
+                    continue;
+                }
+                for (size_t e = 0; e < b.size() && piece.size() >= 3; ++e) {
+                    const Point2& p = b[e];
+                    const Point2& q = b[(e + 1) % b.size()];
+                    const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
+                    if (!(len > 0.0)) continue;
+                    // Inward normal of edge p -> q (counter-clockwise: to its left), widened by the margin.
+                    const Point2 a{-(q[1] - p[1]) / len, (q[0] - p[0]) / len};
+                    const double c = -(a[0] * p[0] + a[1] * p[1]);
+                    std::vector<Point2> out = clipHalfPlane(piece, {-a[0], -a[1]}, -c - margin);
+                    if (out.size() >= 3 && std::abs(area2(out)) > margin * margin) next.push_back(std::move(out));
+                    piece = clipHalfPlane(piece, a, c + margin);
+                }
+            }
+            left = std::move(next);
+            if (left.empty()) break;
+        }
+        // What is left is thinner than the margin everywhere it is not empty.
+        bool covered = true;
+        for (const auto& piece : left) {
+            double perimeter = 0.0;
+            for (size_t k = 0; k < piece.size(); ++k) {
+                const Point2& n = piece[(k + 1) % piece.size()];
+                perimeter += std::hypot(n[0] - piece[k][0], n[1] - piece[k][1]);
+            }
+            covered = covered && std::abs(area2(piece)) <= margin * perimeter;
+        }
+        if (covered) return true;
+    }
+    return false;
+}
+
+}  // namespace ff::adaptive_detail
