@@ -84,7 +84,6 @@ bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::spa
         // proof, or such pairs refine to kUnprovenHiddenDepth.
         const SnappedPlane plane{nb, cb, margin};
         if (sideApart(plane, element, target) == 0.0) continue;
-        auto height = [&](const Vec3& x) { return plane.height(x); };
         // Every crossing within b, to the margin (b counter-clockwise about its normal). The segments
         // meet the plane in the convex hull of the vertex-to-vertex crossings (a vertex on the plane is
         // its own crossing; a segment between two such lies in it, within b if both ends are).
@@ -100,10 +99,10 @@ bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::spa
         bool inside = true;
         for (size_t e = 0; e < element.size() && inside; ++e) {
             const Vec3& x = element[e];
-            const double dx = height(x);
+            const double dx = plane.height(x);
             for (size_t t = 0; t < target.size() && inside; ++t) {
                 const Vec3& y = target[t];
-                const double dy = height(y);
+                const double dy = plane.height(y);
                 if (dx == 0.0 || dy == 0.0)
                     inside = (dx != 0.0 || within(x)) && (dy != 0.0 || within(y));
                 else
@@ -119,30 +118,10 @@ namespace {
 
 using Point2 = std::array<double, 2>;
 
-double cross2(const Point2& o, const Point2& a, const Point2& b) {
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
-
 double area2(const std::vector<Point2>& p) {
     double a = 0.0;
     for (size_t k = 0; k < p.size(); ++k) a += p[k][0] * p[(k + 1) % p.size()][1] - p[(k + 1) % p.size()][0] * p[k][1];
     return 0.5 * a;
-}
-
-// The convex hull of `pts`, counter-clockwise (Andrew's monotone chain); `pts` is sorted.
-std::vector<Point2> hull2(std::vector<Point2>& pts) {
-    std::sort(pts.begin(), pts.end());
-    std::vector<Point2> h;
-    for (int pass = 0; pass < 2; ++pass) {
-        const size_t start = h.size();
-        for (size_t k = 0; k < pts.size(); ++k) {
-            const Point2& p = pass == 0 ? pts[k] : pts[pts.size() - 1 - k];
-            while (h.size() >= start + 2 && cross2(h[h.size() - 2], h.back(), p) <= 0.0) h.pop_back();
-            h.push_back(p);
-        }
-        h.pop_back();
-    }
-    return h;
 }
 
 // The part of convex `poly` with a·p + c >= 0 (a the half-plane's inward normal).
@@ -184,22 +163,22 @@ bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair, std
         // Heights within the margin count as on the plane, as in hiddenByOne.
         const SnappedPlane snapped{nb, cb, margin};
         if (sideApart(snapped, element, target) == 0.0) continue;
-        auto height = [&](const Vec3& x) { return snapped.height(x); };
         // The crossings in the plane's coordinates (e1, e2; e1 × e2 = nb).
         const Vec3 e1 = normalize(std::abs(nb.x) < 0.9 ? cross(nb, Vec3{1, 0, 0}) : cross(nb, Vec3{0, 1, 0}));
         const Vec3 e2 = cross(nb, e1);
         auto at = [&](const Vec3& p) { return Point2{dot(p - cb, e1), dot(p - cb, e2)}; };
         std::vector<Point2> crossings;
         for (const Vec3& x : element) {
-            const double dx = height(x);
+            const double dx = snapped.height(x);
             for (const Vec3& y : target) {
-                const double dy = height(y);
+                const double dy = snapped.height(y);
                 if (dx == 0.0) crossings.push_back(at(x));
                 if (dy == 0.0) crossings.push_back(at(y));
                 if (dx != 0.0 && dy != 0.0) crossings.push_back(at(x + (dx / (dx - dy)) * (y - x)));
             }
         }
-        std::vector<std::vector<Point2>> left{hull2(crossings)};
+        std::vector<std::vector<Point2>> left(1);
+        convexHull2D(crossings, left.front());
         // A section without area (o and q in one plane across this one) is left to the other proofs,
         // and so is one larger than the plates together.
         if (left.front().size() < 3 || std::abs(area2(left.front())) > plateArea + margin * margin) continue;

@@ -176,7 +176,7 @@ struct Scratch {
     std::vector<uint8_t> groupState;     // per ShadowPair::Group at one viewpoint (visiblePointFactor)
     std::vector<Vec3> shellPoints, shellSlab;
     std::vector<std::array<double, 3>> shellPlane;  // projected points (u, v, index) for the hull
-    std::vector<size_t> shellHull;
+    std::vector<std::array<double, 3>> shellHull;  // their hull (convexHull2D)
     // Set by visiblePointFactor: the hider id of the one convex set that hid all of q from the point
     // (a blocker polygon or a convex solid: every cut was its), or kNoHider.
     int lastHider = -1;

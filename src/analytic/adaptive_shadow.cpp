@@ -405,28 +405,13 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
         if (!(t > 1e-9 * length(w))) return false;
         s.shellPlane.push_back({dot(w, e1) / t, dot(w, e2) / t, double(k)});
     }
-    // Andrew's monotone chain: the hull counter-clockwise in (e1, e2), i.e. about d.
-    auto& pts = s.shellPlane;
-    std::sort(pts.begin(), pts.end());
-    auto turn = [](const std::array<double, 3>& o, const std::array<double, 3>& a, const std::array<double, 3>& b) {
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    };
-    std::vector<size_t>& hull = s.shellHull;
-    hull.clear();
-    for (int pass = 0; pass < 2; ++pass) {
-        const size_t start = hull.size();
-        for (size_t k = 0; k < pts.size(); ++k) {
-            const size_t at = pass == 0 ? k : pts.size() - 1 - k;
-            while (hull.size() >= start + 2 && turn(pts[hull[hull.size() - 2]], pts[hull.back()], pts[at]) <= 0.0)
-                hull.pop_back();
-            hull.push_back(at);
-        }
-        hull.pop_back();  // the last point of each chain starts the other
-    }
+    // The hull counter-clockwise in (e1, e2), i.e. about d.
+    std::vector<std::array<double, 3>>& hull = s.shellHull;
+    convexHull2D(s.shellPlane, hull);
     if (hull.size() < 3) return true;
     for (size_t k = 0; k < hull.size(); ++k) {
-        const Vec3 a = s.shellPoints[size_t(pts[hull[k]][2])] - x;
-        const Vec3 b = s.shellPoints[size_t(pts[hull[(k + 1) % hull.size()]][2])] - x;
+        const Vec3 a = s.shellPoints[size_t(hull[k][2])] - x;
+        const Vec3 b = s.shellPoints[size_t(hull[(k + 1) % hull.size()][2])] - x;
         const Vec3 nrm = cross(a, b);
         const double len = length(nrm);
         // Hull vertices a hair apart in direction (the faces' shared corners, clipped once each to the

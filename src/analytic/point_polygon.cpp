@@ -114,11 +114,10 @@ xp::Conditioned lambertContourIn(const Vec3& point, const Vec3& normal, std::spa
 constexpr double kContourTarget = 1e-13;
 
 double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
-    constexpr double kTarget = kContourTarget;
     const xp::Conditioned d = lambertContourIn<double>(point, normal, polygon);
-    if (d.accurateTo<double>(kTarget)) return d.value;
+    if (d.accurateTo<double>(kContourTarget)) return d.value;
     const xp::Conditioned l = lambertContourIn<long double>(point, normal, polygon);
-    if (l.accurateTo<long double>(kTarget)) return l.value;
+    if (l.accurateTo<long double>(kContourTarget)) return l.value;
     return lambertContourIn<xp::quad>(point, normal, polygon).value;
 }
 

@@ -1,6 +1,7 @@
 // Planar polygons: vertices counter-clockwise seen from the front (the side the normal points to).
 // Lengths in scene units (metres by convention); every routine is double precision.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <span>
 #include <vector>
@@ -83,5 +84,27 @@ double onPolygonTolerance(std::span<const Vec3> polygon);
 // Whether polygon v turns the same way about `normal` at every vertex (no reflex corner), up to
 // `tolerance` (length² units).
 bool isConvexPolygon(std::span<const Vec3> v, const Vec3& normal, double tolerance);
+
+// The convex hull of `pts` by their first two coordinates (the others ride along: an index, say),
+// counter-clockwise, points on its edges left out (Andrew's monotone chain), into `hull`. Sorts `pts`.
+template <size_t N>
+void convexHull2D(std::vector<std::array<double, N>>& pts, std::vector<std::array<double, N>>& hull) {
+    static_assert(N >= 2);
+    hull.clear();
+    if (pts.empty()) return;
+    std::sort(pts.begin(), pts.end());
+    auto turn = [](const std::array<double, N>& o, const std::array<double, N>& a, const std::array<double, N>& b) {
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+        const size_t start = hull.size();
+        for (size_t k = 0; k < pts.size(); ++k) {
+            const std::array<double, N>& p = pass == 0 ? pts[k] : pts[pts.size() - 1 - k];
+            while (hull.size() >= start + 2 && turn(hull[hull.size() - 2], hull.back(), p) <= 0.0) hull.pop_back();
+            hull.push_back(p);
+        }
+        hull.pop_back();  // the last point of each chain starts the other
+    }
+}
 
 }  // namespace ff

@@ -89,7 +89,8 @@ Scene view3dComputeScene(const Vs3Model& model) {
 
 Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, bool adaptive) {
     // The pipeline below gives the model's masks, nulls and subsurfaces their meaning in View3D's
-    // order, so the integrator's matrix is taken as computed (computeRaw), before any scene meaning.
+    // order, so the integrator's matrix is taken as computed (computeRaw, computeAdaptiveMatrix),
+    // before any scene meaning.
     if (adaptive) return computeView3DMatrix(model, tolerance, threads, ObstructedTest::Sum).f;
     PairOptions options;
     options.method = PairMethod::Exact;

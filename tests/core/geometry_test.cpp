@@ -2,6 +2,7 @@
 // known in closed form (areas, centroids, moments, row sums), each tested on its own.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <vector>
@@ -59,6 +60,20 @@ TEST(Polygon, Distances) {
     EXPECT_DOUBLE_EQ(pointPolygonDistance({1.5, 1.5, 0}, kL, kUp), 0.5);        // in the L's notch
     EXPECT_DOUBLE_EQ(pointSegmentDistance({0, 1, 0}, {-1, 0, 0}, {1, 0, 0}), 1.0);
     EXPECT_DOUBLE_EQ(segmentSegmentDistance({0, 0, 0}, {1, 0, 0}, {0.5, -1, 2}, {0.5, 1, 2}), 2.0);
+}
+
+// The 2-D hull keeps the corners of a square, counter-clockwise, and leaves out a point inside it and
+// one on an edge; the third coordinate (an index) rides along with its point. Empty in, empty out.
+TEST(Polygon, ConvexHull2DKeepsTheCornersWithTheirTags) {
+    std::vector<std::array<double, 3>> pts{{0, 0, 0}, {1, 0, 1}, {0.5, 0.5, 2}, {1, 1, 3}, {0.5, 0, 4}, {0, 1, 5}};
+    std::vector<std::array<double, 3>> hull;
+    convexHull2D(pts, hull);
+    ASSERT_EQ(hull.size(), 4u);
+    const std::vector<std::array<double, 3>> expected{{0, 0, 0}, {1, 0, 1}, {1, 1, 3}, {0, 1, 5}};
+    EXPECT_EQ(hull, expected);
+    std::vector<std::array<double, 2>> none, empty{{9, 9}};
+    convexHull2D(none, empty);
+    EXPECT_TRUE(empty.empty());
 }
 
 TEST(Quadrature, GaussRulesIntegratePolynomialsExactly) {
