@@ -239,6 +239,13 @@ TEST_F(SolveCli, BadBoundaryFilesExitTwoNamingFileLineAndProblem) {
     const auto ambient = ff("solve " + kScene + " --boundary " + path("bc.csv") + " --ambient -1 --quiet");
     EXPECT_EQ(ambient.exitCode, 2);
     EXPECT_NE(ambient.err.find("--ambient"), std::string::npos) << ambient.err;
+    // The obstructed test belongs to the adaptive factors only.
+    write(path("bc.csv"), header + walls + "box,1,300\n");
+    const auto test = ff("solve " + kScene + " --method exact --obstructed-test element --boundary " + path("bc.csv") +
+                         " --output " + path("R.csv") + " --quiet");
+    EXPECT_EQ(test.exitCode, 2);
+    EXPECT_NE(test.err.find("--obstructed-test: applies to --method adaptive only"), std::string::npos) << test.err;
+    EXPECT_FALSE(std::filesystem::exists(path("R.csv")));
 }
 
 // --matrix takes the factors of the scene it was computed for, and no method options.
