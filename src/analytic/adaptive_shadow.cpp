@@ -60,6 +60,17 @@ bool conesMayOverlap(const Vec3& x, const BoundingSphere& a, const BoundingSpher
 
 
 
+// Whether every vertex of `poly` lies outside (or within `tolerance` of) one of the cone's planes
+// through `apex`: then the convex piece and the cone share no interior point.
+bool outsideSomePlane(std::span<const Vec3> poly, const Vec3& apex, std::span<const ConePlane> cone, double tolerance) {
+    for (const ConePlane& c : cone) {
+        bool anyIn = false;
+        for (const Vec3& v : poly) anyIn = anyIn || dot(c.normal, v - apex) > tolerance;
+        if (!anyIn) return true;
+    }
+    return false;
+}
+
 }  // namespace
 
 bool splitByPlane(std::span<const Vec3> poly, const Vec3& apex, const Vec3& normal, double tolerance,
@@ -272,6 +283,13 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         bool cut = false;
         for (size_t k = 0; k < s.pieces.size(); ++k) {
             const std::span<const Vec3> piece = s.pieces.piece(k);
+            // A piece wholly outside one of the planes is missed by the cone: kept whole, not split
+            // along the planes before that one into fragments that are all visible anyway.
+            if (outsideSomePlane(piece, x, s.cone, tol)) {
+                s.next.v.insert(s.next.v.end(), piece.begin(), piece.end());
+                s.next.close();
+                continue;
+            }
             s.current.assign(piece.begin(), piece.end());
             for (const ConePlane& c : s.cone) {
                 if (!splitByPlane(s.current, x, c.normal, tol, s.next, s.spare)) {
