@@ -148,6 +148,7 @@ struct ShadowPair {
         BoundingSphere sphere{Vec3{0.0}, 0.0};  // of its faces' prepared vertices
         int hider = -1;                          // the hider id its cone reports
         std::vector<Vec3> corners;               // its faces' prepared vertices, each position once
+        std::vector<std::array<uint32_t, 2>> edges;  // its faces' edges, each once, by index into corners
         uint32_t faces = 0;                      // its faces among the prepared blockers
         double maxHeight = 0.0;                  // the highest of them over q's plane
     };
@@ -175,6 +176,7 @@ struct Scratch {
     std::vector<uint32_t> parentActive;  // a copy of the parent's blockers while its children are filtered
     std::vector<uint8_t> groupState;     // per ShadowPair::Group at one viewpoint (visiblePointFactor)
     std::vector<Vec3> shellPoints, shellSlab;
+    std::vector<double> shellHeights;
     std::vector<std::array<double, 3>> shellPlane;  // projected points (u, v, index) for the hull
     std::vector<std::array<double, 3>> shellHull;  // their hull (convexHull2D)
     // Set by visiblePointFactor: the hider id of the one convex set that hid all of q from the point

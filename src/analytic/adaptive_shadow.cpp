@@ -20,30 +20,26 @@ namespace adaptive_detail {
 
 namespace {
 
-// Keeps the part of `poly` with lo <= dot(n, x - p) <= hi, into out.
-void clipToSlab(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double lo, double hi,
-                std::vector<Vec3>& tmp, std::vector<Vec3>& out) {
-    auto clip = [&](std::span<const Vec3> in, double sign, double offset, std::vector<Vec3>& res) {
-        // keeps sign * (dot(n, x - p) - offset) >= 0
-        res.clear();
-        const size_t m = in.size();
-        for (size_t k = 0; k < m; ++k) {
-            const Vec3& a = in[k];
-            const Vec3& b = in[(k + 1) % m];
-            const double da = sign * (dot(n, a - p) - offset), db = sign * (dot(n, b - p) - offset);
-            if (da >= 0.0) res.push_back(a);
-            if ((da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0)) res.push_back(a + (da / (da - db)) * (b - a));
-        }
-    };
-    clip(poly, 1.0, lo, tmp);
-    if (tmp.size() < 3) {
-        out.clear();
-        return;
+// Keeps the part of `poly` with sign · (dot(n, x - p) - offset) >= 0, into out (emptied when under 3
+// vertices are left).
+void clipSide(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double sign, double offset,
+              std::vector<Vec3>& out) {
+    out.clear();
+    const size_t m = poly.size();
+    for (size_t k = 0; k < m; ++k) {
+        const Vec3& a = poly[k];
+        const Vec3& b = poly[(k + 1) % m];
+        const double da = sign * (dot(n, a - p) - offset), db = sign * (dot(n, b - p) - offset);
+        if (da >= 0.0) out.push_back(a);
+        if ((da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0)) out.push_back(a + (da / (da - db)) * (b - a));
     }
-    clip(tmp, -1.0, hi, out);
     if (out.size() < 3) out.clear();
 }
 
+// Keeps the part of `poly` with dot(n, x - p) <= hi (the slab below a viewpoint), into out.
+void clipBelow(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double hi, std::vector<Vec3>& out) {
+    clipSide(poly, p, n, -1.0, hi, out);
+}
 
 // Whether the cones from x around two spheres can share a direction: the angle between the centres
 // against the sum of the half-angles, in cosines (no trigonometry), with 1e-9 of slack.
@@ -129,7 +125,7 @@ Heights heightsOver(const Patch& a, const Patch& b) {
 
 void prepareBlockers(ShadowPair& pair) {
     const Patch& q = *pair.inner;
-    std::vector<Vec3> tmp, clipped;
+    std::vector<Vec3> clipped;
     pair.prepared.clear();
     pair.groups.clear();
     for (const Patch* b : pair.blockers) {
@@ -146,8 +142,7 @@ void prepareBlockers(ShadowPair& pair) {
         if (lo >= pair.lengthTolerance) {
             pair.prepared.push_back({b, b->vertices, hi, skip, hider});
         } else {
-            clipToSlab(b->vertices, q.centroid, q.normal, pair.lengthTolerance,
-                       std::numeric_limits<double>::infinity(), tmp, clipped);
+            clipSide(b->vertices, q.centroid, q.normal, 1.0, pair.lengthTolerance, clipped);
             if (clipped.size() < 3) continue;
             pair.prepared.push_back({b, clipped, hi, skip, hider});
         }
@@ -218,11 +213,23 @@ void prepareBlockers(ShadowPair& pair) {
             ShadowPair::Group group;
             group.sphere = vertexBoundingSphere(all);
             group.hider = hider;
-            // Shared corners once (matched within the margin): the silhouette's hull needs each once.
-            for (const Vec3& v : all) {
-                bool known = false;
-                for (const Vec3& w : group.corners) known = known || length(v - w) <= margin;
-                if (!known) group.corners.push_back(v);
+            // Shared corners and edges once (matched within the margin): the silhouette's hull needs
+            // each corner once, and the slab's cut through the group crosses each edge once.
+            auto cornerOf = [&](const Vec3& v) {
+                for (size_t c = 0; c < group.corners.size(); ++c)
+                    if (length(v - group.corners[c]) <= margin) return uint32_t(c);
+                group.corners.push_back(v);
+                return uint32_t(group.corners.size() - 1);
+            };
+            for (size_t k : byGroup[g]) {
+                const std::vector<Vec3>& face = pair.prepared[k].vertices;
+                for (size_t e = 0; e < face.size(); ++e) {
+                    const uint32_t a = cornerOf(face[e]), b = cornerOf(face[(e + 1) % face.size()]);
+                    if (a == b) continue;
+                    const std::array<uint32_t, 2> edge{std::min(a, b), std::max(a, b)};
+                    if (std::find(group.edges.begin(), group.edges.end(), edge) == group.edges.end())
+                        group.edges.push_back(edge);
+                }
             }
             group.faces = uint32_t(byGroup[g].size());
             for (size_t k : byGroup[g]) group.maxHeight = std::max(group.maxHeight, pair.prepared[k].maxHeight);
@@ -314,8 +321,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
             s.clipped.assign(prep.vertices.begin(), prep.vertices.end());
             return true;
         }
-        clipToSlab(prep.vertices, q.centroid, nq, -std::numeric_limits<double>::infinity(), height - tol, s.spare,
-                   s.clipped);
+        clipBelow(prep.vertices, q.centroid, nq, height - tol, s.clipped);
         return s.clipped.size() >= 3;
     };
     s.groupState.assign(pair.groups.size(), kGroupUnseen);
@@ -351,7 +357,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
             const Vec3 nrm = cross(s.clipped[e] - x, s.clipped[(e + 1) % m] - x);
             const double len = length(nrm);
             if (!(len > tol * tol)) continue;
-            const Vec3 unit = nrm / len;
+            const Vec3 unit = nrm * (1.0 / len);
             const double t = dot(unit, mid - x);
             if (std::abs(t) > std::abs(orient)) orient = t;
             s.cone.push_back({unit});
@@ -377,28 +383,42 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
     const Patch& q = *pair.inner;
     s.cone.clear();
     bool outside = false;
+    uint32_t faces = 0;
     for (uint32_t k : active) {
         const ShadowPair::Prepared& prep = pair.prepared[k];
-        if (prep.group == int(g)) outside = outside || dot(prep.patch->normal, x - prep.patch->centroid) > tol;
+        if (prep.group != int(g)) continue;
+        ++faces;
+        outside = outside || dot(prep.patch->normal, x - prep.patch->centroid) > tol;
     }
     if (!outside) return false;
     if (!conesMayOverlap(x, pair.groups[g].sphere, pair.targetSphere)) return true;
     // The faces' parts between q's plane and x: their convex hull is the hull's part there. With all
-    // of them active and below x, their corners (each once).
+    // of them active: their corners below x and where their edges cross the slab's top (each once:
+    // the same points as the faces clipped one by one, without the copies a shared edge makes).
     s.shellPoints.clear();
-    uint32_t faces = 0;
-    for (uint32_t k : active) faces += pair.prepared[k].group == int(g) ? 1 : 0;
     const ShadowPair::Group& group = pair.groups[g];
-    if (faces == group.faces && group.maxHeight < height - tol)
+    if (faces == group.faces && group.maxHeight < height - tol) {
         s.shellPoints.assign(group.corners.begin(), group.corners.end());
-    else for (uint32_t k : active) {
+    } else if (faces == group.faces) {
+        const double top = height - tol;
+        std::vector<double>& below = s.shellHeights;  // -(height over q's plane - top): >= 0 kept
+        below.resize(group.corners.size());
+        for (size_t c = 0; c < group.corners.size(); ++c) {
+            below[c] = -(dot(q.normal, group.corners[c] - q.centroid) - top);
+            if (below[c] >= 0.0) s.shellPoints.push_back(group.corners[c]);
+        }
+        for (const auto& [i, j] : group.edges) {
+            const double da = below[i], db = below[j];
+            if ((da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0))
+                s.shellPoints.push_back(group.corners[i] + (da / (da - db)) * (group.corners[j] - group.corners[i]));
+        }
+    } else for (uint32_t k : active) {
         const ShadowPair::Prepared& prep = pair.prepared[k];
         if (prep.group != int(g)) continue;
         if (prep.maxHeight < height - tol) {
             s.shellPoints.insert(s.shellPoints.end(), prep.vertices.begin(), prep.vertices.end());
         } else {
-            clipToSlab(prep.vertices, q.centroid, q.normal, -std::numeric_limits<double>::infinity(), height - tol,
-                       s.spare, s.shellSlab);
+            clipBelow(prep.vertices, q.centroid, q.normal, height - tol, s.shellSlab);
             s.shellPoints.insert(s.shellPoints.end(), s.shellSlab.begin(), s.shellSlab.end());
         }
     }
@@ -406,22 +426,27 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
     // Central projection from x onto the plane across the mean direction d; the points must all lie
     // ahead of x along d (else the cone is not within a half-space here: face by face instead).
     Vec3 d{0.0};
-    for (const Vec3& v : s.shellPoints) {
-        const double len = length(v - x);
+    std::vector<double>& lengths = s.shellHeights;  // |v - x| of each point
+    lengths.resize(s.shellPoints.size());
+    for (size_t k = 0; k < s.shellPoints.size(); ++k) {
+        const Vec3 w = s.shellPoints[k] - x;
+        const double len = length(w);
         if (!(len > tol)) return false;
-        d += (v - x) / len;
+        lengths[k] = len;
+        d += w * (1.0 / len);
     }
     const double dl = length(d);
     if (!(dl > 1e-6)) return false;
-    d /= dl;
+    d *= 1.0 / dl;
     const Vec3 e1 = normalize(std::abs(d.x) < 0.9 ? cross(d, Vec3{1, 0, 0}) : cross(d, Vec3{0, 1, 0}));
     const Vec3 e2 = cross(d, e1);
     s.shellPlane.clear();
     for (size_t k = 0; k < s.shellPoints.size(); ++k) {
         const Vec3 w = s.shellPoints[k] - x;
         const double t = dot(w, d);
-        if (!(t > 1e-9 * length(w))) return false;
-        s.shellPlane.push_back({dot(w, e1) / t, dot(w, e2) / t, double(k)});
+        if (!(t > 1e-9 * lengths[k])) return false;
+        const double inv = 1.0 / t;
+        s.shellPlane.push_back({dot(w, e1) * inv, dot(w, e2) * inv, double(k)});
     }
     // The hull counter-clockwise in (e1, e2), i.e. about d.
     std::vector<std::array<double, 3>>& hull = s.shellHull;
@@ -436,7 +461,7 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
         // slab, differ by rounding) span no plane worth the name: its normal would be rounding noise.
         // Leaving it out widens the cone by that hair (1e-10 radians).
         if (!(len > 1e-10 * length(a) * length(b))) continue;
-        s.cone.push_back({dot(nrm, d) >= 0.0 ? nrm / len : -nrm / len});
+        s.cone.push_back({nrm * ((dot(nrm, d) >= 0.0 ? 1.0 : -1.0) / len)});
     }
     if (s.cone.size() < 3) s.cone.clear();
     return true;
