@@ -22,6 +22,12 @@ namespace {
 // fraction of their target: on a room with a block (tests/analytic/adaptive_test.cpp) the error of the
 // higher rule reaches 7x the difference there, and stays within 1x where nothing is hidden.
 constexpr double kKinkSafety = 0.25;
+// The same with the element test (View3D's, which takes the rules' difference as it is): there the stated
+// error is the sum of the elements' indicators, which errors that partly cancel stay far below, and no
+// entry is promised eps. Half the difference keeps every entry of the seven real files of
+// bench/real_files.py within eps at 1e-4 (max 6.9e-5 against a 1e-7 reference) for a fifth less time
+// than a quarter; the whole difference (View3D's) lets the building's reach 1.8e-4.
+constexpr double kElementKinkSafety = 0.5;
 // Levels of refinement before an element seen hidden at every point, by several blockers together,
 // counts as hidden (one convex blocker or shell proves it at any level).
 constexpr int kUnprovenHiddenDepth = 2;
@@ -138,6 +144,7 @@ Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s
         cornerMean += corner[k].f;
     }
     cornerMean /= double(corners);
+    const double kink = acceptBelow > 0.0 ? kElementKinkSafety : kKinkSafety;
     // The indicator of rules `low` (of order lowOrder) and `high` (the next), with what the points saw.
     auto judge = [&](double low, double high, int lowOrder) {
         e.high = high;
@@ -153,7 +160,7 @@ Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s
         if (lowOrder == 1) e.difference = std::max(e.difference, kCornerRuleWeight * std::abs(high - area * cornerMean));
         constexpr double kMust = std::numeric_limits<double>::infinity();
         if (cornerSeen & ~seen)
-            e.indicator = std::max(e.difference / kKinkSafety, area * (range.hi - range.lo));
+            e.indicator = std::max(e.difference / kink, area * (range.hi - range.lo));
         else if (!(seen & kShadowed))
             e.indicator = e.difference;
         else if (!(seen & kVisible)) {
@@ -164,7 +171,7 @@ Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s
             // their unoccluded share instead would refine every such region to maxDepth.)
             e.indicator = range.hider >= 0 || depth >= kUnprovenHiddenDepth ? 0.0 : kMust;
         } else
-            e.indicator = e.difference / kKinkSafety;
+            e.indicator = e.difference / kink;
     };
     double low;
     if (acceptBelow > 0.0 && order >= 2) {
