@@ -47,6 +47,11 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
     if (options.visibility && sceneMayOcclude(scene)) {
         ctx.culler = std::make_unique<OcclusionCuller>(scene);
         ctx.solids = std::make_unique<ClosedSolids>(scene);
+        ctx.convex.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            const Patch& b = p[i];
+            ctx.convex[i] = isConvexPolygon(b.vertices, b.normal, 1e-12 * b.radius * b.radius) ? 1 : 0;
+        }
     }
     // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
     // Between the event cuts the integrand is smooth, so tighter targets take higher rules, which need
@@ -59,6 +64,7 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
     ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);
     ctx.elementTest = options.obstructedTest == ObstructedTest::Element;
     ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);
+    if (!ctx.convex.empty()) ctx.plane = coplanarGroups(scene.patches, ctx.convex, 1e3 * ctx.lengthTolerance);
     return ctx;
 }
 

@@ -71,45 +71,42 @@ double sideApart(const SnappedPlane& plane, std::span<const Vec3> element, std::
 
 }  // namespace
 
+bool plateHides(const Patch& b, std::span<const Vec3> element, std::span<const Vec3> target, double margin) {
+    const Vec3 nb = b.normal, cb = b.centroid;
+    // Heights over b's plane within the margin count as 0 (on it): a floor and the neighbour's
+    // ceiling touch the wall between them at its foot and its top edge, which must not stop the
+    // proof, or such pairs refine to kUnprovenHiddenDepth.
+    const SnappedPlane plane{nb, cb, margin};
+    if (sideApart(plane, element, target) == 0.0) return false;
+    // Every crossing within b, to the margin (b counter-clockwise about its normal). The segments
+    // meet the plane in the convex hull of the vertex-to-vertex crossings (a vertex on the plane is
+    // its own crossing; a segment between two such lies in it, within b if both ends are).
+    const std::vector<Vec3>& w = b.vertices;
+    const size_t m = w.size();
+    auto within = [&](const Vec3& c) {
+        for (size_t q = 0; q < m; ++q) {
+            const Vec3 edge = w[(q + 1) % m] - w[q];
+            if (dot(cross(edge, c - w[q]), nb) < -margin * length(edge)) return false;
+        }
+        return true;
+    };
+    for (const Vec3& x : element) {
+        const double dx = plane.height(x);
+        for (const Vec3& y : target) {
+            const double dy = plane.height(y);
+            const bool inside = dx == 0.0 || dy == 0.0 ? (dx != 0.0 || within(x)) && (dy != 0.0 || within(y))
+                                                       : within(x + (dx / (dx - dy)) * (y - x));
+            if (!inside) return false;
+        }
+    }
+    return true;
+}
+
 bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active) {
-    const std::vector<Vec3>& target = pair.target;
     const double margin = 1e3 * pair.lengthTolerance;
     for (uint32_t k : active) {
         const ShadowPair::Prepared& prep = pair.prepared[k];
-        if (!prep.convex) continue;
-        const Patch& b = *prep.patch;
-        const Vec3 nb = b.normal, cb = b.centroid;
-        // Heights over b's plane within the margin count as 0 (on it): a floor and the neighbour's
-        // ceiling touch the wall between them at its foot and its top edge, which must not stop the
-        // proof, or such pairs refine to kUnprovenHiddenDepth.
-        const SnappedPlane plane{nb, cb, margin};
-        if (sideApart(plane, element, target) == 0.0) continue;
-        // Every crossing within b, to the margin (b counter-clockwise about its normal). The segments
-        // meet the plane in the convex hull of the vertex-to-vertex crossings (a vertex on the plane is
-        // its own crossing; a segment between two such lies in it, within b if both ends are).
-        const std::vector<Vec3>& w = b.vertices;
-        const size_t m = w.size();
-        auto within = [&](const Vec3& c) {
-            for (size_t q = 0; q < m; ++q) {
-                const Vec3 edge = w[(q + 1) % m] - w[q];
-                if (dot(cross(edge, c - w[q]), nb) < -margin * length(edge)) return false;
-            }
-            return true;
-        };
-        bool inside = true;
-        for (size_t e = 0; e < element.size() && inside; ++e) {
-            const Vec3& x = element[e];
-            const double dx = plane.height(x);
-            for (size_t t = 0; t < target.size() && inside; ++t) {
-                const Vec3& y = target[t];
-                const double dy = plane.height(y);
-                if (dx == 0.0 || dy == 0.0)
-                    inside = (dx != 0.0 || within(x)) && (dy != 0.0 || within(y));
-                else
-                    inside = within(x + (dx / (dx - dy)) * (y - x));
-            }
-        }
-        if (inside) return true;
+        if (prep.convex && plateHides(*prep.patch, element, pair.target, margin)) return true;
     }
     return false;
 }
@@ -142,94 +139,93 @@ std::vector<Point2> clipHalfPlane(const std::vector<Point2>& poly, const Point2&
 
 }  // namespace
 
+bool platesHide(std::span<const Vec3> element, std::span<const Vec3> target, std::span<const Patch* const> plates,
+                double margin) {
+    if (plates.size() < 2) return false;  // one plate: plateHides's case
+    double plateArea = 0.0;
+    for (const Patch* b : plates) plateArea += b->area;
+    const Patch& first = *plates.front();
+    const Vec3 nb = first.normal, cb = first.centroid;
+    // Heights within the margin count as on the plane, as in hiddenByOne.
+    const SnappedPlane snapped{nb, cb, margin};
+    if (sideApart(snapped, element, target) == 0.0) return false;
+    // The crossings in the plane's coordinates (e1, e2; e1 × e2 = nb).
+    const Vec3 e1 = normalize(std::abs(nb.x) < 0.9 ? cross(nb, Vec3{1, 0, 0}) : cross(nb, Vec3{0, 1, 0}));
+    const Vec3 e2 = cross(nb, e1);
+    auto at = [&](const Vec3& p) { return Point2{dot(p - cb, e1), dot(p - cb, e2)}; };
+    std::vector<Point2> crossings;
+    for (const Vec3& x : element) {
+        const double dx = snapped.height(x);
+        for (const Vec3& y : target) {
+            const double dy = snapped.height(y);
+            if (dx == 0.0) crossings.push_back(at(x));
+            if (dy == 0.0) crossings.push_back(at(y));
+            if (dx != 0.0 && dy != 0.0) crossings.push_back(at(x + (dx / (dx - dy)) * (y - x)));
+        }
+    }
+    std::vector<std::vector<Point2>> left(1);
+    convexHull2D(crossings, left.front());
+    // A section without area (o and q in one plane across this one) is left to the other proofs,
+    // and so is one larger than the plates together.
+    if (left.front().size() < 3 || std::abs(area2(left.front())) > plateArea + margin * margin) return false;
+    // Take each blocker away from what is left: the parts outside each of its edges stay, edge by
+    // edge (convex pieces), the part inside all of them goes. Slivers under the margin go too.
+    for (const Patch* plate : plates) {
+        std::vector<Point2> b;
+        for (const Vec3& v : plate->vertices) b.push_back(at(v));
+        if (area2(b) < 0.0) std::reverse(b.begin(), b.end());
+        Point2 lo = b[0], hi = b[0];
+        for (const Point2& w : b) lo = {std::min(lo[0], w[0]), std::min(lo[1], w[1])}, hi = {std::max(hi[0], w[0]), std::max(hi[1], w[1])};
+        std::vector<std::vector<Point2>> next;
+        for (std::vector<Point2> piece : left) {
+            // A piece beside the plate's box stays as it is.
+            bool beside = false;
+            for (size_t a = 0; a < 2 && !beside; ++a) {
+                double pl = piece[0][a], ph = pl;
+                for (const Point2& w : piece) pl = std::min(pl, w[a]), ph = std::max(ph, w[a]);
+                beside = ph < lo[a] - margin || pl > hi[a] + margin;
+            }
+            if (beside) {
+                next.push_back(std::move(piece));
+                continue;
+            }
+            for (size_t e = 0; e < b.size() && piece.size() >= 3; ++e) {
+                const Point2& p = b[e];
+                const Point2& q = b[(e + 1) % b.size()];
+                const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
+                if (!(len > 0.0)) continue;
+                // Inward normal of edge p -> q (counter-clockwise: to its left), widened by the margin.
+                const Point2 a{-(q[1] - p[1]) / len, (q[0] - p[0]) / len};
+                const double c = -(a[0] * p[0] + a[1] * p[1]);
+                std::vector<Point2> out = clipHalfPlane(piece, {-a[0], -a[1]}, -c - margin);
+                if (out.size() >= 3 && std::abs(area2(out)) > margin * margin) next.push_back(std::move(out));
+                piece = clipHalfPlane(piece, a, c + margin);
+            }
+        }
+        left = std::move(next);
+        if (left.empty()) break;
+    }
+    // What is left is thinner than the margin everywhere it is not empty.
+    for (const auto& piece : left) {
+        double perimeter = 0.0;
+        for (size_t k = 0; k < piece.size(); ++k) {
+            const Point2& n = piece[(k + 1) % piece.size()];
+            perimeter += std::hypot(n[0] - piece[k][0], n[1] - piece[k][1]);
+        }
+        if (std::abs(area2(piece)) > margin * perimeter) return false;
+    }
+    return true;
+}
+
 bool hiddenByCoplanar(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active) {
-    if (pair.planes.empty()) return false;
-    const std::vector<Vec3>& target = pair.target;
-    const double margin = 1e3 * pair.lengthTolerance;
     // A plate outside the element's shaft meets none of its segments: only the active ones can cover
     // (active is ascending, as pair.all and every list filtered from it).
-    thread_local std::vector<uint32_t> plates;
+    thread_local std::vector<const Patch*> plates;
     for (const std::vector<uint32_t>& plane : pair.planes) {
         plates.clear();
-        double plateArea = 0.0;
         for (uint32_t k : plane)
-            if (std::binary_search(active.begin(), active.end(), k)) {
-                plates.push_back(k);
-                plateArea += pair.prepared[k].patch->area;
-            }
-        if (plates.size() < 2) continue;  // one plate: hiddenByOne's case
-        const Patch& first = *pair.prepared[plates.front()].patch;
-        const Vec3 nb = first.normal, cb = first.centroid;
-        // Heights within the margin count as on the plane, as in hiddenByOne.
-        const SnappedPlane snapped{nb, cb, margin};
-        if (sideApart(snapped, element, target) == 0.0) continue;
-        // The crossings in the plane's coordinates (e1, e2; e1 × e2 = nb).
-        const Vec3 e1 = normalize(std::abs(nb.x) < 0.9 ? cross(nb, Vec3{1, 0, 0}) : cross(nb, Vec3{0, 1, 0}));
-        const Vec3 e2 = cross(nb, e1);
-        auto at = [&](const Vec3& p) { return Point2{dot(p - cb, e1), dot(p - cb, e2)}; };
-        std::vector<Point2> crossings;
-        for (const Vec3& x : element) {
-            const double dx = snapped.height(x);
-            for (const Vec3& y : target) {
-                const double dy = snapped.height(y);
-                if (dx == 0.0) crossings.push_back(at(x));
-                if (dy == 0.0) crossings.push_back(at(y));
-                if (dx != 0.0 && dy != 0.0) crossings.push_back(at(x + (dx / (dx - dy)) * (y - x)));
-            }
-        }
-        std::vector<std::vector<Point2>> left(1);
-        convexHull2D(crossings, left.front());
-        // A section without area (o and q in one plane across this one) is left to the other proofs,
-        // and so is one larger than the plates together.
-        if (left.front().size() < 3 || std::abs(area2(left.front())) > plateArea + margin * margin) continue;
-        // Take each blocker away from what is left: the parts outside each of its edges stay, edge by
-        // edge (convex pieces), the part inside all of them goes. Slivers under the margin go too.
-        for (uint32_t k : plates) {
-            std::vector<Point2> b;
-            for (const Vec3& v : pair.prepared[k].patch->vertices) b.push_back(at(v));
-            if (area2(b) < 0.0) std::reverse(b.begin(), b.end());
-            Point2 lo = b[0], hi = b[0];
-            for (const Point2& w : b) lo = {std::min(lo[0], w[0]), std::min(lo[1], w[1])}, hi = {std::max(hi[0], w[0]), std::max(hi[1], w[1])};
-            std::vector<std::vector<Point2>> next;
-            for (std::vector<Point2> piece : left) {
-                // A piece beside the plate's box stays as it is.
-                bool beside = false;
-                for (size_t a = 0; a < 2 && !beside; ++a) {
-                    double pl = piece[0][a], ph = pl;
-                    for (const Point2& w : piece) pl = std::min(pl, w[a]), ph = std::max(ph, w[a]);
-                    beside = ph < lo[a] - margin || pl > hi[a] + margin;
-                }
-                if (beside) {
-                    next.push_back(std::move(piece));
-                    continue;
-                }
-                for (size_t e = 0; e < b.size() && piece.size() >= 3; ++e) {
-                    const Point2& p = b[e];
-                    const Point2& q = b[(e + 1) % b.size()];
-                    const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
-                    if (!(len > 0.0)) continue;
-                    // Inward normal of edge p -> q (counter-clockwise: to its left), widened by the margin.
-                    const Point2 a{-(q[1] - p[1]) / len, (q[0] - p[0]) / len};
-                    const double c = -(a[0] * p[0] + a[1] * p[1]);
-                    std::vector<Point2> out = clipHalfPlane(piece, {-a[0], -a[1]}, -c - margin);
-                    if (out.size() >= 3 && std::abs(area2(out)) > margin * margin) next.push_back(std::move(out));
-                    piece = clipHalfPlane(piece, a, c + margin);
-                }
-            }
-            left = std::move(next);
-            if (left.empty()) break;
-        }
-        // What is left is thinner than the margin everywhere it is not empty.
-        bool covered = true;
-        for (const auto& piece : left) {
-            double perimeter = 0.0;
-            for (size_t k = 0; k < piece.size(); ++k) {
-                const Point2& n = piece[(k + 1) % piece.size()];
-                perimeter += std::hypot(n[0] - piece[k][0], n[1] - piece[k][1]);
-            }
-            covered = covered && std::abs(area2(piece)) <= margin * perimeter;
-        }
-        if (covered) return true;
+            if (std::binary_search(active.begin(), active.end(), k)) plates.push_back(pair.prepared[k].patch);
+        if (platesHide(element, pair.target, plates, 1e3 * pair.lengthTolerance)) return true;
     }
     return false;
 }

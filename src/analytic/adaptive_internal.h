@@ -61,6 +61,9 @@ struct PairContext {
     double lengthTolerance = 0.0;
     bool eventCuts = false;  // cut o along the shadows' critical planes (see obstructedPair)
     bool elementTest = false;  // ObstructedTest::Element: each element to the pair's target, not their sum
+    std::vector<uint8_t> convex{};  // per patch, with the culler: a convex polygon (plateHides may use it)
+    // Per patch, with the culler: the convex patches of one plane share an id (coplanarGroups), others -1.
+    std::vector<int32_t> plane{};
 };
 
 // The pair's points: the smaller parameter map carries them.
@@ -161,6 +164,8 @@ struct ShadowPair {
     double lengthTolerance;  // absolute, scene units
     // What a settled element's closed form may err by rounding (A_o F_oq units; see settle).
     double exactAllowance = 0.0;
+    // PairContext::plane, where set: prepareBlockers groups pair.planes by it.
+    const int32_t* planeOf = nullptr;
     // Back-face skipping (core/closed_solids.h): the scene's patches and solids, with the viewpoints'
     // patch; null without them.
     const ClosedSolids* solids = nullptr;
@@ -192,6 +197,10 @@ struct Heights {
     double lo, hi;
 };
 Heights heightsOver(const Patch& a, const Patch& b);
+
+// Ids of the planes of convex patches (convex[i] set): patches whose every vertex lies within
+// `margin` of the first one's plane share one; -1 for the others.
+std::vector<int32_t> coplanarGroups(std::span<const Patch> patches, const std::vector<uint8_t>& convex, double margin);
 
 // Fills pair.prepared from pair.blockers (each clipped to the front of q's plane, its hider id) and
 // pair.targetSphere.
@@ -229,6 +238,14 @@ void activeBlockers(std::span<const Vec3> element, const ShadowPair& pair, std::
 // opposite sides of a plane cross it in the convex hull of those crossings (the plane's section of
 // the hull of both), so then every segment meets the blocker: F_vis is 0 on the whole element.
 bool hiddenByOne(std::span<const Vec3> element, const ShadowPair& pair, std::span<const uint32_t> active);
+
+// hiddenByOne's test for one convex plate b (margin: heights within it count as on b's plane).
+bool plateHides(const Patch& b, std::span<const Vec3> element, std::span<const Vec3> target, double margin);
+
+// hiddenByCoplanar's test for the convex plates of one plane (two or more; the first one's plane
+// stands for all).
+bool platesHide(std::span<const Vec3> element, std::span<const Vec3> target, std::span<const Patch* const> plates,
+                double margin);
 
 // Whether the convex blockers of one of pair.planes among `active` together hide all of the target from every point
 // of `element`: as hiddenByOne, with the section of the segments (the convex hull of the vertex-to-

@@ -161,6 +161,31 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
     return refine(refinement, target, order, ctx.maxDepth, pair, scratch, tally, evaluationLimit, ctx.elementTest);
 }
 
+// Whether one convex plate, or the convex plates of one plane together, hide all of q from all of o
+// (hiddenByOne, hiddenByCoplanar): the walls between two rooms settle most pairs of a building, so
+// this is tried on the candidates before they are prepared.
+bool hiddenByCandidates(const PairContext& ctx, std::span<const Vec3> viewpoints, std::span<const Vec3> target,
+                        const std::vector<uint32_t>& candidates) {
+    const auto& p = ctx.scene.patches;
+    const double margin = 1e3 * ctx.lengthTolerance;
+    for (uint32_t k : candidates)
+        if (ctx.convex[k] && plateHides(p[k], viewpoints, target, margin)) return true;
+    thread_local std::vector<std::pair<int32_t, uint32_t>> byPlane;
+    byPlane.clear();
+    for (uint32_t k : candidates)
+        if (ctx.plane[k] >= 0) byPlane.emplace_back(ctx.plane[k], k);
+    std::sort(byPlane.begin(), byPlane.end());
+    thread_local std::vector<const Patch*> plates;
+    for (size_t a = 0; a < byPlane.size();) {
+        size_t b = a;
+        plates.clear();
+        for (; b < byPlane.size() && byPlane[b].first == byPlane[a].first; ++b) plates.push_back(&p[byPlane[b].second]);
+        if (platesHide(viewpoints, target, plates, margin)) return true;
+        a = b;
+    }
+    return false;
+}
+
 }  // namespace
 
 PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const PairOutcome& un, double target,
@@ -185,7 +210,14 @@ PairOutcome obstructedPair(const PairContext& ctx, size_t i, size_t j, const Pai
     const double tol = planeTolerance(po.vertices, po.radius, pq.vertices, pq.radius);
     pair.target = clipToHalfSpace(pq.vertices, po.centroid, po.normal, tol);
     const std::vector<Vec3> viewpoints = clipToHalfSpace(po.vertices, pq.centroid, pq.normal, tol);
+    if (pair.target.size() >= 3 && viewpoints.size() >= 3 && hiddenByCandidates(ctx, viewpoints, pair.target, candidates)) {
+        out.g = out.bound = 0.0;
+        ++row.obstructedPairs;
+        ++row.hiddenPairs;
+        return out;
+    }
     for (uint32_t k : candidates) pair.blockers.push_back(&p[k]);
+    if (!ctx.plane.empty()) pair.planeOf = ctx.plane.data();
     prepareBlockers(pair);
     ObstructedTally tally;
     double g = 0.0;

@@ -123,6 +123,26 @@ Heights heightsOver(const Patch& a, const Patch& b) {
     return h;
 }
 
+std::vector<int32_t> coplanarGroups(std::span<const Patch> patches, const std::vector<uint8_t>& convex, double margin) {
+    std::vector<int32_t> id(patches.size(), -1);
+    std::vector<size_t> firsts;  // each plane's first patch
+    for (size_t k = 0; k < patches.size(); ++k) {
+        if (!convex[k]) continue;
+        for (size_t g = 0; g < firsts.size() && id[k] < 0; ++g) {
+            const Patch& first = patches[firsts[g]];
+            if (std::abs(dot(first.normal, patches[k].normal)) < 1.0 - 1e-12) continue;
+            bool on = true;
+            for (const Vec3& v : patches[k].vertices) on = on && std::abs(dot(first.normal, v - first.centroid)) <= margin;
+            if (on) id[k] = int32_t(g);
+        }
+        if (id[k] < 0) {
+            id[k] = int32_t(firsts.size());
+            firsts.push_back(k);
+        }
+    }
+    return id;
+}
+
 void prepareBlockers(ShadowPair& pair) {
     const Patch& q = *pair.inner;
     std::vector<Vec3> clipped;
@@ -238,27 +258,35 @@ void prepareBlockers(ShadowPair& pair) {
     }
     pair.all.resize(pair.prepared.size());
     for (size_t k = 0; k < pair.all.size(); ++k) pair.all[k] = uint32_t(k);
-    // Coplanar convex blockers (every vertex within the margin of the first one's plane).
+    // Coplanar convex blockers (every vertex within the margin of the first one's plane): by the
+    // scene's plane ids where the pair has them, else among the blockers.
     pair.planes.clear();
     {
-        const double margin = 1e3 * pair.lengthTolerance;
         std::vector<std::vector<uint32_t>> planes;
-        for (uint32_t k = 0; k < pair.prepared.size(); ++k) {
-            const ShadowPair::Prepared& prep = pair.prepared[k];
-            if (!prep.convex) continue;
-            bool placed = false;
-            for (auto& plane : planes) {
-                const Patch& first = *pair.prepared[plane.front()].patch;
-                if (std::abs(dot(first.normal, prep.patch->normal)) < 1.0 - 1e-12) continue;
-                bool on = true;
-                for (const Vec3& v : prep.patch->vertices) on = on && std::abs(dot(first.normal, v - first.centroid)) <= margin;
-                if (on) {
-                    plane.push_back(k);
-                    placed = true;
-                    break;
-                }
+        if (pair.planeOf) {
+            std::vector<std::pair<int32_t, uint32_t>> byPlane;
+            for (uint32_t k = 0; k < pair.prepared.size(); ++k) {
+                const int32_t id = pair.planeOf[pair.prepared[k].patch - pair.scenePatches];
+                if (id >= 0) byPlane.emplace_back(id, k);
             }
-            if (!placed) planes.push_back({k});
+            std::sort(byPlane.begin(), byPlane.end());
+            for (size_t a = 0; a < byPlane.size(); ++a) {
+                if (a == 0 || byPlane[a].first != byPlane[a - 1].first) planes.emplace_back();
+                planes.back().push_back(byPlane[a].second);
+            }
+        } else {
+            std::vector<uint8_t> convex;
+            std::vector<Patch> patches;
+            for (const ShadowPair::Prepared& prep : pair.prepared) {
+                patches.push_back(*prep.patch);
+                convex.push_back(prep.convex ? 1 : 0);
+            }
+            const std::vector<int32_t> ids = coplanarGroups(patches, convex, 1e3 * pair.lengthTolerance);
+            for (uint32_t k = 0; k < ids.size(); ++k) {
+                if (ids[k] < 0) continue;
+                if (size_t(ids[k]) >= planes.size()) planes.resize(size_t(ids[k]) + 1);
+                planes[size_t(ids[k])].push_back(k);
+            }
         }
         for (auto& plane : planes)
             if (plane.size() >= 2) pair.planes.push_back(std::move(plane));

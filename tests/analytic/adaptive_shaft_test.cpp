@@ -157,6 +157,28 @@ TEST(ElementShaft, CoplanarPlatesTogetherProveTheElementHidden) {
     EXPECT_TRUE(pairOf(twoSquaresAnd({{-0.5, 1.5, -0.5, 1.5}})).planes.empty());
 }
 
+// The scene's plane ids (computed once, PairContext::plane) group the plates as a pair's own grouping
+// does, and the integrator settles a pair that coplanar plates hide before preparing its blockers: no
+// visible point factor at all.
+TEST(ElementShaft, ScenePlaneIdsGroupThePlatesAndSettleTheHiddenPair) {
+    const Scene quarters = twoSquaresAnd(
+        {{-0.5, 0.5, -0.5, 0.5}, {0.5, 1.5, -0.5, 0.5}, {-0.5, 0.5, 0.5, 1.5}, {0.5, 1.5, 0.5, 1.5}});
+    std::vector<uint8_t> convex(quarters.patches.size(), 1);
+    convex[3] = 0;  // not convex: no plane id
+    const std::vector<int32_t> id = coplanarGroups(quarters.patches, convex, 1e-9);
+    EXPECT_EQ(id[2], id[4]);
+    EXPECT_EQ(id[2], id[5]);
+    EXPECT_EQ(id[3], -1);
+    EXPECT_NE(id[0], id[1]);  // z = 0 and z = 2: parallel, apart
+    EXPECT_NE(id[0], id[2]);
+    AdaptiveOptions options;
+    options.tolerance = 1e-6;
+    const AdaptiveResult r = computeAdaptiveMatrix(quarters, options);
+    EXPECT_EQ(r.f(0, 1), 0.0);
+    EXPECT_EQ(r.stats.shadowEvaluations, 0u);
+    EXPECT_GE(r.stats.hiddenPairs, 1u);
+}
+
 // A floor and the neighbour room's ceiling both touch the wall between them (its foot and its top
 // edge): the proof holds with the element and the target on the wall's plane at their edges.
 TEST(ElementShaft, WallProvesTheNeighboursCeilingHiddenFromTheFloor) {
