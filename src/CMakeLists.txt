@@ -39,7 +39,7 @@ target_compile_definitions(ff_core PUBLIC FF_VERSION="${PROJECT_VERSION}")
 
 # analytic: point-to-polygon and polygon-to-polygon integrals, the pair methods, adaptive, the
 # closed-form catalogue (quadmath).
-ff_add_layer(analytic analytic ff::core quadmath)
+ff_add_layer(analytic analytic ff::core ff_quadmath)
 # quadmath.h lives in GCC's own include folder, which clang (the fuzz build) does not search; after
 # every other folder, so clang's own intrinsics headers still win.
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -63,7 +63,7 @@ ff_add_layer(raster raster ff::core)
 # io: scene readers (OBJ, STL, .vs3, builtin), matrix writers and the PNG writer (libpng-dev). Calls no
 # method.
 ff_add_layer(io io ff::core)
-target_link_libraries(ff_io PRIVATE PNG::PNG)
+target_link_libraries(ff_io PRIVATE ff_png)
 
 # render: materials, the render mesh, the light solve per colour channel, a CPU rasterizer, shading and
 # tone mapping. No GL and no method: it draws a solution whoever computed the factors.
@@ -220,8 +220,12 @@ add_dependencies(formfactor ff_layer_check formfactor_full)
 # full module (ff_full_main takes argc, argv), which brings its own libstdc++.so, and the executable
 # exports none of these symbols (no ENABLE_EXPORTS), so the module binds to its own. Not under the
 # sanitizers, whose runtimes expect the shared ones.
+# Likewise libpng, zlib and libquadmath (FF_STATIC_DEPS, cmake/FFDependencies.cmake), and no PIE: its
+# 4,000 relative relocations dirtied pages at every start. A 2-surface view3d run: 4.4 -> 3.8 ms
+# task-clock, 198 -> 165 page faults.
 if(NOT FF_SANITIZE)
-  target_link_options(formfactor PRIVATE -static-libstdc++ -static-libgcc)
+  target_link_options(formfactor PRIVATE -static-libstdc++ -static-libgcc -no-pie)
+  set_target_properties(formfactor PROPERTIES FF_STATIC_DEPS ON)
 endif()
 
 # python: the module `formfactor` (pybind11), options -> method -> sinks -> NumPy arrays, as the CLI's

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <new>
 #include <string>
 
@@ -32,9 +33,95 @@ int runScenes() {
     return 0;
 }
 
+namespace {
+
+// The view3d command's options into `view3d`.
+CLI::App* addView3D(CLI::App& app, View3DArgs& view3d) {
+    CLI::App* v3 = app.add_subcommand(
+        "view3d", "Drop-in for `View3D INPUT.vs3 OUTPUT`: View3D's post-processing (nulls, subsurfaces, combinations, "
+                  "encl, emit) and its output file; row/col write the row (entry) instead");
+    v3->add_option("input", view3d.input, "View3D input file (.vs3, F 3)")->required();
+    v3->add_option("output", view3d.output, "View3D output file to write")->required();
+    v3->add_option("--method", view3d.method,
+                   "adaptive: View3D-class per-pair rules to the file's eps with exact obstruction; exact: "
+                   "closed-form factors (unoccluded; eps is not needed)")
+        ->check(CLI::IsMember({"adaptive", "exact"}))
+        ->capture_default_str();
+    v3->add_option("--obstructed-test", view3d.obstructedTest,
+                   "adaptive: when an obstructed pair's refinement stops. element: each element's error estimate "
+                   "within eps · min area, View3D's own test (ViewRP / ViewTP), so eps means what it means to View3D; "
+                   "sum: the estimates add up to it, so every entry's stated bound meets eps (slower)")
+        ->check(CLI::IsMember({"element", "sum"}))
+        ->capture_default_str();
+    v3->add_option("--threads", view3d.threads, "Worker threads (0: all cores); results do not depend on it")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+    v3->add_option("--decimals", view3d.decimals,
+                   "Decimals of the factors in the text output: -1 writes the shortest form that reads back to "
+                   "the same double; the default (auto) is 2 places below eps for adaptive (rounding adds at most "
+                   "eps/200) and -1 for exact")
+        ->check(CLI::Range(-1, kMaxDecimals));
+    v3->add_flag("--quiet", view3d.quiet, "No summary");
+    v3->add_flag("--strict-planarity", view3d.strictPlanarity, "Refuse non-planar polygons instead of projecting them");
+    return v3;
+}
+
+constexpr const char* kDescription =
+    "formfactor: radiosity form factors (view factors) between the polygons of a scene.\n"
+    "F[i][j] is the fraction of the energy leaving patch i that reaches patch j.";
+
+// Parses argv into app: -1 once parsed, else the exit status (help or version printed: 0; a parse
+// error: 2, with CLI11's message).
+int parseArguments(CLI::App& app, int argc, char** argv) {
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+    return -1;
+}
+
+// A command's exit status, its exceptions turned into the command line's messages and statuses.
+template <class Command>
+int guarded(Command&& command) {
+    try {
+        return command();
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "formfactor: error: %s\n", withFlag(e).c_str());
+        return 2;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "formfactor: error: out of memory\n");
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "formfactor: internal error: %s\n", e.what());
+        return 1;
+    }
+}
+
+}  // namespace
+
 int run(int argc, char** argv) {
-    CLI::App app{"formfactor: radiosity form factors (view factors) between the polygons of a scene.\n"
-                 "F[i][j] is the fraction of the energy leaving patch i that reaches patch j."};
+#ifdef FF_LIGHT_BUILD
+    // The light executable runs the command named first (main.cpp's fitsLight: help, --version and
+    // unknown commands go to the full module). view3d, the drop-in EnergyPlus runs once per zone,
+    // registers only its own options: building every command's is most of a small file's start-up.
+    if (argc > 1 && std::strcmp(argv[1], "view3d") == 0) {
+        CLI::App app{kDescription};
+        app.require_subcommand(1);
+        View3DArgs view3d;
+        addView3D(app, view3d);
+        if (const int rc = parseArguments(app, argc, argv); rc >= 0) return rc;
+        return guarded([&] { return runView3D(view3d); });
+    }
+#endif
+    CLI::App app{kDescription};
     std::string layers = " (layers: core, analytic, raster, io, solve, render: libpng ";
     layers += libpngVersion();
 #ifdef FF_WITH_GL
@@ -367,32 +454,7 @@ int run(int argc, char** argv) {
     cv->add_flag("--strict-planarity", convert.strictPlanarity, "Refuse non-planar polygons instead of projecting them");
 
     View3DArgs view3d;
-    CLI::App* v3 = app.add_subcommand(
-        "view3d", "Drop-in for `View3D INPUT.vs3 OUTPUT`: View3D's post-processing (nulls, subsurfaces, combinations, "
-                  "encl, emit) and its output file; row/col write the row (entry) instead");
-    v3->add_option("input", view3d.input, "View3D input file (.vs3, F 3)")->required();
-    v3->add_option("output", view3d.output, "View3D output file to write")->required();
-    v3->add_option("--method", view3d.method,
-                   "adaptive: View3D-class per-pair rules to the file's eps with exact obstruction; exact: "
-                   "closed-form factors (unoccluded; eps is not needed)")
-        ->check(CLI::IsMember({"adaptive", "exact"}))
-        ->capture_default_str();
-    v3->add_option("--obstructed-test", view3d.obstructedTest,
-                   "adaptive: when an obstructed pair's refinement stops. element: each element's error estimate "
-                   "within eps · min area, View3D's own test (ViewRP / ViewTP), so eps means what it means to View3D; "
-                   "sum: the estimates add up to it, so every entry's stated bound meets eps (slower)")
-        ->check(CLI::IsMember({"element", "sum"}))
-        ->capture_default_str();
-    v3->add_option("--threads", view3d.threads, "Worker threads (0: all cores); results do not depend on it")
-        ->check(CLI::Range(0, 1024))
-        ->capture_default_str();
-    v3->add_option("--decimals", view3d.decimals,
-                   "Decimals of the factors in the text output: -1 writes the shortest form that reads back to "
-                   "the same double; the default (auto) is 2 places below eps for adaptive (rounding adds at most "
-                   "eps/200) and -1 for exact")
-        ->check(CLI::Range(-1, kMaxDecimals));
-    v3->add_flag("--quiet", view3d.quiet, "No summary");
-    v3->add_flag("--strict-planarity", view3d.strictPlanarity, "Refuse non-planar polygons instead of projecting them");
+    CLI::App* v3 = addView3D(app, view3d);
 
     StudyArgs study;
     CLI::App* st = app.add_subcommand(
@@ -419,19 +481,8 @@ int run(int argc, char** argv) {
             return 2;
         }
     }
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return 2;
-    }
-    try {
+    if (const int rc = parseArguments(app, argc, argv); rc >= 0) return rc;
+    return guarded([&] {
         if (c->parsed()) {
             compute.toleranceGiven = c->get_option("--tolerance")->count() > 0;
             compute.receiversGiven = c->get_option("--receivers")->count() > 0;
@@ -460,16 +511,7 @@ int run(int argc, char** argv) {
         if (cv->parsed()) return runConvert(convert);
         if (v3->parsed()) return runView3D(view3d);
         return runScenes();
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "formfactor: error: %s\n", withFlag(e).c_str());
-        return 2;
-    } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "formfactor: error: out of memory\n");
-        return 2;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "formfactor: internal error: %s\n", e.what());
-        return 1;
-    }
+    });
 }
 
 }  // namespace ff::cli
