@@ -98,7 +98,7 @@ xp::Conditioned lambertContourIn(const Vec3& point, const Vec3& normal, std::spa
         const V c = xp::cross(a, vNext - V::from(polygon[k]));
         const T cLen = xp::length(c);
         if (cLen > T(0)) {  // an edge through the point spans no solid angle
-            const T term = xp::atan2(cLen, xp::dot(a, aNext)) * xp::dot(nn, c) / cLen;
+            const T term = xp::angle(cLen, xp::dot(a, aNext)) * xp::dot(nn, c) / cLen;
             sum += term;
             absSum += xp::abs(term);
         }

@@ -130,22 +130,27 @@ void addSupportingPlanes(std::span<const Vec3> edges, std::span<const Vec3> othe
         const Vec3& a = edges[e];
         const Vec3 d = edges[(e + 1) % m] - a;
         for (const Vec3& v : other) {
-            Vec3 n = cross(d, v - a);
+            const Vec3 n = cross(d, v - a);
             const double len = length(n);
             if (!(len > 0.0)) continue;
-            n /= len;
-            double lo = 0.0, hi = 0.0;
+            // Heights along the unnormalised n against the margin scaled alike; most planes have points
+            // beyond it on both sides (no supporting plane), found with the first polygon often.
+            const double scaled = margin * len;
+            bool above = false, below = false;
             for (std::span<const Vec3> poly : {edges, other}) {
                 for (const Vec3& x : poly) {
                     const double t = dot(n, x - a);
-                    lo = std::min(lo, t);
-                    hi = std::max(hi, t);
+                    above = above || t > scaled;
+                    below = below || t < -scaled;
                 }
+                if (above && below) break;
             }
-            if (hi <= margin)
-                out.push_back({n, dot(n, a)});
-            else if (lo >= -margin)
-                out.push_back({-n, -dot(n, a)});
+            if (above && below) continue;
+            const Vec3 unit = n * (1.0 / len);
+            if (!above)
+                out.push_back({unit, dot(unit, a)});
+            else
+                out.push_back({-unit, -dot(unit, a)});
         }
     }
 }

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "analytic/catalogue.h"
+#include "analytic/extended.h"
 #include "analytic/point_polygon.h"
 #include "analytic/polygon_polygon.h"
 #include "core/polygon.h"
@@ -260,6 +262,38 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, ExactPoint, ::testing::Combine(::testing::Va
                          pointName);
 
 // Regular 256-gon on its axis: the polygon's own exact value, and the disk's r²/(r²+h²) only in the limit.
+// xp::angle, the contour sums' atan2 for y >= 0, against atan2q rounded to double: within 2 ulp over
+// twenty decades of |y| and |x| both ways, near the axes, the diagonals (where the reduction switches
+// and k / 8 splits) and its edge cases. Measured: 1.0 ulp at most; glibc's atan2 is within 1 ulp, so
+// 2 catches any wrong coefficient, table entry or branch (each of those errs by 1e3 ulp or more).
+TEST(ExactPoint, AngleIsAtan2WithinTwoUlp) {
+    auto ulpError = [](double y, double x) {
+        const double got = xp::angle(y, x);
+        const double want = double(atan2q(xp::quad(y), xp::quad(x)));
+        const double ulp = std::nextafter(std::abs(want), 10.0) - std::abs(want);
+        return std::abs(got - want) / ulp;
+    };
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), decade(-10.0, 10.0);
+    double worst = 0.0;
+    for (int k = 0; k < 200000; ++k) {
+        const double y = std::abs(unit(random)) * std::pow(10.0, decade(random));
+        double x = unit(random) * std::pow(10.0, decade(random));
+        if (k % 5 == 1) x = y * (1.0 + 1e-9 * unit(random));   // the diagonal
+        if (k % 5 == 2) x = -y * (1.0 + 1e-9 * unit(random));  // the other diagonal
+        if (k % 5 == 3) x = y * (8.0 / (1.0 + 2.0 * (k % 8)) + 1e-12 * unit(random));  // r near a midpoint (2j+1)/16
+        worst = std::max(worst, ulpError(y, x));
+    }
+    EXPECT_LE(worst, 2.0);
+    for (const auto& [y, x] : std::vector<std::pair<double, double>>{
+             {1.0, 0.0}, {1.0, 1e-300}, {1e-300, 1.0}, {1e-300, -1.0}, {1.0, -1e-300}, {1.0, 1.0}, {1.0, -1.0},
+             {1e300, 1e-300}, {5e-324, 1.0}, {1.0, 8.0}, {3.0, 8.0}})
+        EXPECT_LE(ulpError(y, x), 2.0) << y << ", " << x;
+    EXPECT_EQ(xp::angle(0.0, 2.0), 0.0);
+    EXPECT_NEAR(xp::angle(0.0, -2.0), std::numbers::pi, 1e-16);
+    EXPECT_TRUE(std::isnan(xp::angle(std::nan(""), 1.0)));
+}
+
 TEST(ExactPoint, RegularPolygonOnAxis) {
     for (double h : {0.01, 1.0, 100.0}) {
         const Poly poly = ngon(256, 1.0, h, false);
