@@ -183,9 +183,11 @@ ff_add_layer(study study ff::methods ff::io)
 target_compile_definitions(ff_study PRIVATE FF_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-# The full CLI, every built layer: a module (libformfactor_full.so) that the executable loads with
-# dlopen for the commands that need Embree, OpenEXR, HDF5, MPI or the study (cli/main.cpp).
-add_library(formfactor_full MODULE ${FF_CLI_SOURCES})
+# The full CLI, every built layer: the executable formfactor-full, which `formfactor` runs in its
+# place (exec, the same arguments) for the commands that need GL, Embree, OpenEXR, HDF5, MPI or the
+# study (cli/main.cpp).
+add_executable(formfactor_full ${FF_CLI_SOURCES})
+set_target_properties(formfactor_full PROPERTIES OUTPUT_NAME formfactor-full)
 target_compile_definitions(formfactor_full PRIVATE FF_FULL_MODULE=1)
 target_link_libraries(formfactor_full PRIVATE ff::study ff::view3d ff::solve ff::render ff::io CLI11::CLI11 ff_warnings)
 if(FF_WITH_EXR)
@@ -199,33 +201,33 @@ if(FF_WITH_MPI)
 endif()
 add_dependencies(formfactor_full ff_layer_check)
 
-# The executable: the light build (FF_LIGHT_BUILD), the layers whose libraries load in no time (GL
-# is opened at run time), so a small run starts in a few milliseconds; the methods layer without the
-# ray methods and auto.
+# The executable: the light build (FF_LIGHT_BUILD), the layers that need no shared library but libpng,
+# zlib and libquadmath (core, analytic, raster, io, view3d, solve, render; the methods layer without
+# the GL, ray and auto methods), so a small run starts in a few milliseconds.
 file(GLOB FF_METHODS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/methods/*.cpp)
-set(FF_LIGHT_METHOD_LAYERS ff::analytic)
-if(FF_WITH_GL)
-  list(APPEND FF_LIGHT_METHOD_LAYERS ff::raster_gl)
-endif()
 add_library(ff_methods_light STATIC ${FF_METHODS_SOURCES})
 target_compile_definitions(ff_methods_light PUBLIC FF_LIGHT_BUILD=1)
-target_link_libraries(ff_methods_light PUBLIC ${FF_LIGHT_METHOD_LAYERS} PRIVATE ff_warnings)
+target_link_libraries(ff_methods_light PUBLIC ff::analytic PRIVATE ff_warnings)
 add_dependencies(ff_methods_light ff_layer_check)
 add_executable(formfactor ${FF_CLI_SOURCES})
-target_link_libraries(formfactor PRIVATE ff_methods_light ff::view3d ff::solve ff::render ff::io CLI11::CLI11 ${CMAKE_DL_LIBS}
+target_link_libraries(formfactor PRIVATE ff_methods_light ff::view3d ff::solve ff::render ff::io CLI11::CLI11
                                          ff_warnings)
 add_dependencies(formfactor ff_layer_check formfactor_full)
-# libstdc++ and libgcc linked in: loading and relocating libstdc++.so is most of a small run's start
-# (an iostream hello: 3.1 ms against 2.2 ms static on the 2-core machine). Nothing C++ crosses into the
-# full module (ff_full_main takes argc, argv), which brings its own libstdc++.so, and the executable
-# exports none of these symbols (no ENABLE_EXPORTS), so the module binds to its own. Not under the
-# sanitizers, whose runtimes expect the shared ones.
-# Likewise libpng, zlib and libquadmath (FF_STATIC_DEPS, cmake/FFDependencies.cmake), and no PIE: its
-# 4,000 relative relocations dirtied pages at every start. A 2-surface view3d run: 4.4 -> 3.8 ms
-# task-clock, 198 -> 165 page faults.
+# Linked statically where the archives are there (libc6-dev, libpng-dev, zlib1g-dev and GCC's
+# libquadmath.a; FF_STATIC_DEPS, cmake/FFDependencies.cmake): no shared object to map and relocate, no
+# dynamic loader. A 2-surface view3d run: 4.4 ms task-clock and 198 page faults dynamically linked,
+# 3.4 ms and 92 static (View3D 3.2: 2.9 ms, 81). Nothing is loaded at run time (the full build runs as
+# a process of its own), so the static C library's dlopen caveats do not arise. Otherwise, and under
+# the sanitizers (whose runtimes expect the shared libraries), dynamically linked, without PIE and with
+# libstdc++ and libgcc linked in.
 if(NOT FF_SANITIZE)
-  target_link_options(formfactor PRIVATE -static-libstdc++ -static-libgcc -no-pie)
   set_target_properties(formfactor PROPERTIES FF_STATIC_DEPS ON)
+  find_library(FF_LIBC_ARCHIVE NAMES libc.a)
+  if(FF_LIBC_ARCHIVE AND FF_PNG_ARCHIVE AND FF_Z_ARCHIVE AND IS_ABSOLUTE "${FF_QUADMATH_ARCHIVE}")
+    target_link_options(formfactor PRIVATE -static)
+  else()
+    target_link_options(formfactor PRIVATE -static-libstdc++ -static-libgcc -no-pie)
+  endif()
 endif()
 
 # python: the module `formfactor` (pybind11), options -> method -> sinks -> NumPy arrays, as the CLI's

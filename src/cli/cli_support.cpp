@@ -81,6 +81,9 @@ ProjectionOptions projectionOptions(const std::string& method, const ProjectionA
 #endif
 
 void noGl(const std::string& method) {
+#ifdef FF_LIGHT_BUILD
+    throw NeedsFullBuild{"the GL rasterizers"};
+#endif
     throw InputError("--method", 0, "this formfactor was built without the GL rasterizers, so --method " + method +
                                         " is not available (install the GL headers: scripts/setup.sh)");
 }

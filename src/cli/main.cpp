@@ -1,13 +1,13 @@
-// formfactor's entry points. The executable is the light build (FF_LIGHT_BUILD: no Embree, OpenEXR,
-// HDF5, MPI or study, whose shared libraries take ~30 ms to load and relocate on every start); a
-// command that needs one of them goes on, with the same arguments, in the full CLI, a module next to
-// the executable (libformfactor_full.so, FF_FULL_MODULE) loaded with dlopen. Commands whose flags
-// show they need the full build go there at once; any other that finds it needs it (NeedsFullBuild,
-// core/error.h) before doing anything is handed over then.
-#include <dlfcn.h>
+// formfactor's entry points. The executable is the light build (FF_LIGHT_BUILD: no GL, Embree,
+// OpenEXR, HDF5, MPI or study, whose shared libraries take ~30 ms to load and relocate on every start);
+// a command that needs one of them goes on, with the same arguments, in the full CLI, the executable
+// formfactor-full next to it (FF_FULL_MODULE), which it runs in its own place (execv). Commands whose
+// flags show they need the full build go there at once; any other that finds it needs it
+// (NeedsFullBuild, core/error.h) before doing anything is handed over then.
 #include <malloc.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -35,7 +35,7 @@ void tuneMalloc() {
 
 #ifdef FF_FULL_MODULE
 
-extern "C" __attribute__((visibility("default"))) int ff_full_main(int argc, char** argv) {
+int main(int argc, char** argv) {
     tuneMalloc();
 #ifdef FF_WITH_MPI
     // Under mpirun with several ranks (else MPI is not touched); a rank that fails ends them all.
@@ -77,13 +77,16 @@ bool fitsLight(int argc, char** argv) {
         std::string method;
         if (arg == "--method" && k + 1 < argc) method = argv[k + 1];
         if (arg.rfind("--method=", 0) == 0) method = arg.substr(9);
-        if (method == "montecarlo" || method == "contour+visibility" || method == "auto") return false;
+        if (method == "montecarlo" || method == "contour+visibility" || method == "auto" || method == "hemicube" ||
+            method == "plane")
+            return false;
     }
     return true;
 }
 
-// The full CLI module beside this executable (FF_FULL_CLI names another).
-int runFull(int argc, char** argv) {
+// Runs the full CLI beside this executable in this process's place (FF_FULL_CLI names another); returns
+// only when it cannot.
+int runFull(char** argv) {
     std::string path;
     if (const char* override = std::getenv("FF_FULL_CLI")) {
         path = override;
@@ -95,33 +98,24 @@ int runFull(int argc, char** argv) {
             path = self;
             path = path.substr(0, path.rfind('/') + 1);
         }
-        path += "libformfactor_full.so";
+        path += "formfactor-full";
     }
-    void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!module) {
-        std::fprintf(stderr, "error: this command needs formfactor's full build (%s), which could not be loaded: %s\n",
-                     path.c_str(), dlerror());
-        return 2;
-    }
-    using Main = int (*)(int, char**);
-    const auto full = reinterpret_cast<Main>(dlsym(module, "ff_full_main"));
-    if (!full) {
-        std::fprintf(stderr, "error: %s has no ff_full_main\n", path.c_str());
-        return 2;
-    }
-    // Left loaded: its libraries' threads and exit handlers outlive this call.
-    return full(argc, argv);
+    std::fflush(nullptr);
+    execv(path.c_str(), argv);
+    std::fprintf(stderr, "error: this command needs formfactor's full build (%s), which could not be run: %s\n",
+                 path.c_str(), std::strerror(errno));
+    return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     tuneMalloc();
-    if (!fitsLight(argc, argv)) return runFull(argc, argv);
+    if (!fitsLight(argc, argv)) return runFull(argv);
     try {
         return ff::cli::run(argc, argv);
     } catch (const ff::NeedsFullBuild&) {
-        return runFull(argc, argv);
+        return runFull(argv);
     }
 }
 

@@ -13,7 +13,7 @@ namespace ff {
 
 namespace {
 
-void addWarnings(const nlohmann::json& report, std::vector<std::string>& out) {
+[[maybe_unused]] void addWarnings(const nlohmann::json& report, std::vector<std::string>& out) {
     if (!report.contains("warnings")) return;
     for (const auto& w : report["warnings"]) out.push_back(w.get<std::string>());
 }
