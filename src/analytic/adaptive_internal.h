@@ -174,6 +174,7 @@ struct ShadowPair {
 
 struct Scratch {
     PolygonPool pieces, next;
+    PolygonPool hidden;  // what the cones took from q at one viewpoint (visiblePointFactor)
     std::vector<Vec3> current, spare, blocker, clipped;
     std::vector<ConePlane> cone;
     std::vector<AreaSample> samples;

@@ -311,6 +311,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
     s.pieces.clear();
     s.pieces.v.assign(pair.target.begin(), pair.target.end());
     s.pieces.close();
+    s.hidden.clear();
     // Cuts every piece by the cone in s.cone: what lies outside some plane stays visible, what is
     // inside all is shadow.
     auto cutByCone = [&](int hider) {
@@ -333,7 +334,11 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
                 }
                 std::swap(s.current, s.spare);
             }
-            cut |= !s.current.empty();
+            if (!s.current.empty()) {
+                s.hidden.v.insert(s.hidden.v.end(), s.current.begin(), s.current.end());
+                s.hidden.close();
+                cut = true;
+            }
         }
         if (cut) {
             severalCutters |= cutter != kNoHider && cutter != hider;
@@ -398,6 +403,11 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
     if (s.pieces.size() == 0 && !severalCutters) s.lastHider = cutter;
     seen |= (shadowed ? kShadowed : 0u) | (s.pieces.size() > 0 ? kVisible : 0u);
     double sum = 0.0;
+    // q less what was hidden where that has fewer edges than what is left (a small shadow splits q
+    // into up to one piece per cone plane, and their shared edges cost as much as the others).
+    if (s.pieces.size() > 0 && s.hidden.size() > 0 && pair.target.size() + s.hidden.v.size() < s.pieces.v.size() &&
+        lambertContourDifference(x, pair.viewNormal, pair.target, s.hidden.v, s.hidden.start, nq, sum))
+        return sum;
     if (lambertContourSum(x, pair.viewNormal, s.pieces.v, s.pieces.start, nq, sum)) return sum;
     sum = 0.0;
     for (size_t k = 0; k < s.pieces.size(); ++k)

@@ -121,24 +121,47 @@ double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec
     return lambertContourIn<xp::quad>(point, normal, polygon).value;
 }
 
-bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
-                       std::span<const uint32_t> start, const Vec3& polygonNormal, double& value) {
-    if (vertices.empty() || start.size() < 2) {
-        value = 0.0;
-        return true;
-    }
+namespace {
+
+// The contour sums over the pieces (and their absolute terms) into sum and absSum, where every vertex
+// is on or above the receiver's tangent plane and the point strictly in front of the pieces' plane;
+// false otherwise.
+bool addContourSums(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
+                    std::span<const uint32_t> start, const Vec3& polygonNormal, double& sum, double& absSum) {
+    if (vertices.empty() || start.size() < 2) return true;
     const double margin = onPolygonTolerance(vertices);
     for (const Vec3& v : vertices)
         if (!(dot(normal, v - point) >= 0.0) || !(dot(polygonNormal, point - v) > margin)) return false;
-    double sum = 0.0, absSum = 0.0;
     for (size_t k = 0; k + 1 < start.size(); ++k) {
         const xp::Conditioned c =
             lambertContourIn<double>(point, normal, vertices.subspan(start[k], start[k + 1] - start[k]));
         sum += c.value;
         absSum += c.absSum;
     }
+    return true;
+}
+
+}  // namespace
+
+bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
+                       std::span<const uint32_t> start, const Vec3& polygonNormal, double& value) {
+    double sum = 0.0, absSum = 0.0;
+    if (!addContourSums(point, normal, vertices, start, polygonNormal, sum, absSum)) return false;
     if (!xp::Conditioned{sum, absSum}.accurateTo<double>(kContourTarget)) return false;
     value = std::max(0.0, sum);
+    return true;
+}
+
+bool lambertContourDifference(const Vec3& point, const Vec3& normal, std::span<const Vec3> whole,
+                              std::span<const Vec3> vertices, std::span<const uint32_t> start,
+                              const Vec3& polygonNormal, double& value) {
+    const uint32_t one[2] = {0, uint32_t(whole.size())};
+    double plus = 0.0, minus = 0.0, absSum = 0.0;
+    if (!addContourSums(point, normal, whole, one, polygonNormal, plus, absSum) ||
+        !addContourSums(point, normal, vertices, start, polygonNormal, minus, absSum))
+        return false;
+    if (!xp::Conditioned{plus - minus, absSum}.accurateTo<double>(kContourTarget)) return false;
+    value = std::max(0.0, plus - minus);
     return true;
 }
 

@@ -36,6 +36,13 @@ double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec
 bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
                        std::span<const uint32_t> start, const Vec3& polygonNormal, double& value);
 
+// F from the point to `whole` less its pieces `vertices[start[k] .. start[k + 1])` (disjoint convex parts
+// of it: what shadows hide), as lambertContourSum: false where a vertex is out of place or the
+// difference is not within 1e-13 relative (most of `whole` taken away; then sum what is left).
+bool lambertContourDifference(const Vec3& point, const Vec3& normal, std::span<const Vec3> whole,
+                              std::span<const Vec3> vertices, std::span<const uint32_t> start,
+                              const Vec3& polygonNormal, double& value);
+
 // The point-to-point kernel cosθ_p cosθ_q / (π r²) integrated over the polygon (clipped to the
 // receiver's tangent plane) with a Gauss rule of `order` points per direction.
 double pointToPolygonQuadrature(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,

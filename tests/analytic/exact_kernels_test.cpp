@@ -343,5 +343,42 @@ TEST(ExactPoint, ContourSumOverPiecesIsTheWhole) {
     EXPECT_FALSE(lambertContourSum({0.5, 0.5, 0.5}, {1, 0, 0}, pieces, start, nq, refused));   // partly below
 }
 
+// The whole less some of its pieces (what shadows hid) is the contour sum over the others; refused
+// where most of the whole is taken away (the difference would lose its digits) and where a vertex is
+// out of place, as lambertContourSum.
+TEST(ExactPoint, ContourDifferenceIsWhatThePiecesLeave) {
+    const Vec3 o{0, 0, 1}, u{2, 0, 0}, v{0, 1, 0};  // as above: [0, 2] x [0, 1] at z = 1, facing -z
+    const Poly whole = reversed(rect(o, u, v));
+    const Vec3 nq = unitNormal(whole);
+    const Vec3 m{1, 0.5, 1}, a{1, 0, 1}, b{2, 0.5, 1}, c{1, 1, 1}, d{0, 0.5, 1};
+    const std::vector<Poly> quarter{Poly{o, d, m, a}, Poly{a, m, b, o + u}, Poly{m, c, o + u + v, b}, Poly{d, o + v, c, m}};
+    auto pool = [&](std::initializer_list<size_t> which, std::vector<Vec3>& vertices, std::vector<uint32_t>& start) {
+        vertices.clear();
+        start.assign(1, 0);
+        for (size_t k : which) {
+            vertices.insert(vertices.end(), quarter[k].begin(), quarter[k].end());
+            start.push_back(uint32_t(vertices.size()));
+        }
+    };
+    std::vector<Vec3> hidden, left;
+    std::vector<uint32_t> hiddenStart, leftStart;
+    pool({1}, hidden, hiddenStart);
+    pool({0, 2, 3}, left, leftStart);
+    for (const auto& [point, normal] : std::vector<std::pair<Vec3, Vec3>>{
+             {{0.7, 0.3, 0.0}, {0, 0, 1}}, {{3.0, -1.0, 0.2}, {0, 0, 1}}, {{1.0, 0.5, 0.0}, {0, 0.6, 0.8}}}) {
+        double difference = -1.0, sum = -1.0;
+        ASSERT_TRUE(lambertContourDifference(point, normal, whole, hidden, hiddenStart, nq, difference));
+        ASSERT_TRUE(lambertContourSum(point, normal, left, leftStart, nq, sum));
+        EXPECT_LE(test::relativeError(difference, sum), kTolerance);
+    }
+    // All four pieces taken away: nothing left, and no digits to say so with.
+    std::vector<Vec3> all;
+    std::vector<uint32_t> allStart;
+    pool({0, 1, 2, 3}, all, allStart);
+    double refused = 0.0;
+    EXPECT_FALSE(lambertContourDifference({0.7, 0.3, 0.0}, {0, 0, 1}, whole, all, allStart, nq, refused));
+    EXPECT_FALSE(lambertContourDifference({0.5, 0.5, 2.0}, {0, 0, -1}, whole, hidden, hiddenStart, nq, refused));
+}
+
 }  // namespace
 }  // namespace ff
