@@ -272,6 +272,7 @@ struct Corner {
     double f = 0.0;
     int hider = kNoHider;
     unsigned seen = 0;
+    bool known = true;  // false: not evaluated yet (startRefinement's lazyCorners)
 };
 
 // One element of a pair's viewpoint polygon o (a triangle or a convex quad) with its two rules.
@@ -308,8 +309,12 @@ struct Refinement {
 // Starts `r` afresh with the elements `roots` (triangles and convex quads covering o): their corners,
 // rules and indicators. acceptBelow > 0 (the element test's target): from order 2, an element whose
 // rules of orders order - 1 and order agree to a quarter of it keeps those (see evaluateElement).
+// lazyCorners (the cells of the event cuts, inside which the shadows' combinatorics do not change):
+// a root's corners are evaluated only where its rule points see q hidden everywhere (the corners then
+// decide whether one convex set hides all of it) or it is split (its children share them).
 void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
-                     Scratch& s, ObstructedTally& tally, Refinement& r, double acceptBelow = 0.0);
+                     Scratch& s, ObstructedTally& tally, Refinement& r, double acceptBelow = 0.0,
+                     bool lazyCorners = false);
 
 // Refines the element with the largest indicator four ways until the indicators add up to at most
 // `target` (a global budget: the error goes where it is cheapest to leave, shadow boundaries mostly),

@@ -157,7 +157,8 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
             for (const auto& t : triangulatePolygon(piece, po.normal))
                 roots.push_back({piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])]});
     }
-    startRefinement(roots, order, ctx.maxDepth, pair, scratch, tally, refinement, ctx.elementTest ? target : 0.0);
+    startRefinement(roots, order, ctx.maxDepth, pair, scratch, tally, refinement, ctx.elementTest ? target : 0.0,
+                    eventCuts && order >= 2);
     return refine(refinement, target, order, ctx.maxDepth, pair, scratch, tally, evaluationLimit, ctx.elementTest);
 }
 

@@ -138,13 +138,32 @@ Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s
     unsigned seen = 0, cornerSeen = 0;
     Range range;
     double cornerMean = 0.0;
+    bool cornersKnown = true;
     for (size_t k = 0; k < corners; ++k) {
+        if (!corner[k].known) { cornersKnown = false; continue; }
         range.add(corner[k].f, corner[k].hider);
         cornerSeen |= corner[k].seen;
         cornerMean += corner[k].f;
     }
     cornerMean /= double(corners);
     const double kink = acceptBelow > 0.0 ? kElementKinkSafety : kKinkSafety;
+    // A root of the event cuts gets its corners only where they are needed (see startRefinement).
+    auto ensureCorners = [&] {
+        if (cornersKnown) return;
+        Vec3 centre{0.0};
+        for (size_t k = 0; k < corners; ++k) centre += e.v[k];
+        centre /= double(corners);
+        cornerMean *= double(corners);
+        for (size_t k = 0; k < corners; ++k) {
+            if (e.corner[k].known) continue;
+            e.corner[k] = cornerAt(e.v[k], centre, pair, active, s, tally);
+            range.add(e.corner[k].f, e.corner[k].hider);
+            cornerSeen |= e.corner[k].seen;
+            cornerMean += e.corner[k].f;
+        }
+        cornerMean /= double(corners);
+        cornersKnown = true;
+    };
     // The indicator of rules `low` (of order lowOrder) and `high` (the next), with what the points saw.
     auto judge = [&](double low, double high, int lowOrder) {
         e.high = high;
@@ -157,8 +176,10 @@ Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s
         // within 0.06 m of the shelf, 10% of the pair, the Gauss rules agreeing to 1e-6). From order 2
         // on the trapezoid rule is the far less accurate one and would drive the refinement far past the
         // rules' need, so there the rules' difference stands alone.
-        if (lowOrder == 1) e.difference = std::max(e.difference, kCornerRuleWeight * std::abs(high - area * cornerMean));
+        if (lowOrder == 1 && cornersKnown) e.difference = std::max(e.difference, kCornerRuleWeight * std::abs(high - area * cornerMean));
         constexpr double kMust = std::numeric_limits<double>::infinity();
+        // Hidden at every rule point: only the corners can tell that one convex set hides it all.
+        if ((seen & kShadowed) && !(seen & kVisible)) ensureCorners();
         if (cornerSeen & ~seen)
             e.indicator = std::max(e.difference / kink, area * (range.hi - range.lo));
         else if (!(seen & kShadowed))
@@ -206,7 +227,7 @@ void pushElement(Refinement& r, const Element& e, int maxDepth) {
 }  // namespace
 
 void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
-                     Scratch& s, ObstructedTally& tally, Refinement& r, double acceptBelow) {
+                     Scratch& s, ObstructedTally& tally, Refinement& r, double acceptBelow, bool lazyCorners) {
     r.clear();
     for (const auto& root : roots) {
         Element e;
@@ -225,8 +246,10 @@ void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int
             Vec3 centre{0.0};
             for (const Vec3& x : root) centre += x;
             centre /= double(root.size());
-            for (size_t k = 0; k < root.size(); ++k)
-                e.corner[k] = cornerAt(e.v[k], centre, pair, activeOf(e, r), s, tally);
+            for (size_t k = 0; k < root.size(); ++k) {
+                e.corner[k].known = !lazyCorners;
+                if (!lazyCorners) e.corner[k] = cornerAt(e.v[k], centre, pair, activeOf(e, r), s, tally);
+            }
             e = evaluateElement(e, order, pair, s, r, tally, acceptBelow);
         }
         pushElement(r, e, maxDepth);
@@ -251,8 +274,14 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
             return 0.0;
         }
         std::pop_heap(heap.begin(), heap.end(), lessIndicator);
-        const Element e = heap.back();
+        Element e = heap.back();
         heap.pop_back();
+        // Its children share its corners: a root that has none yet gets them now.
+        Vec3 centre{0.0};
+        for (size_t k = 0; k < e.corners; ++k) centre += e.v[k];
+        centre /= double(e.corners);
+        for (size_t k = 0; k < e.corners; ++k)
+            if (!e.corner[k].known) e.corner[k] = cornerAt(e.v[k], centre, pair, activeOf(e, r), s, tally);
         r.budget -= e.indicator;
         // Four children; their corners are the parent's and the edge midpoints (and, for a quad, its
         // centre), each evaluated once.
