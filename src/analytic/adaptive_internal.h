@@ -309,7 +309,8 @@ struct Refinement {
 // Starts `r` afresh with the elements `roots` (triangles and convex quads covering o): their corners,
 // rules and indicators. acceptBelow > 0 (the element test's target): from order 2, an element whose
 // rules of orders order - 1 and order agree to a quarter of it keeps those (see evaluateElement).
-// lazyCorners (the cells of the event cuts, inside which the shadows' combinatorics do not change):
+// lazyCorners (the cells of the event cuts, inside which the shadows' combinatorics do not change but
+// for what the cuts leave to the refinement):
 // a root's corners are evaluated only where its rule points see q hidden everywhere (the corners then
 // decide whether one convex set hides all of it) or it is split (its children share them).
 void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,

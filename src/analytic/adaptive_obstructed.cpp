@@ -22,6 +22,13 @@ namespace {
 // again with them at order 2 (see obstructedPair).
 constexpr uint64_t kOrderOneEvaluations = 4096;
 
+// Blockers smaller than this share of the pair's smaller patch cut no critical planes: their shadows'
+// kinks are weak and meet few elements, which the refinement takes. A table's four legs (16 faces of
+// 0.035 m² against a 20 m² floor) made the floor-ceiling pair of two_zones.vs3 4,233 roots at 1e-6:
+// the file 190 -> 80 ms, its max error against the 1e-7 reference 2.1e-6 -> 3.9e-6 (View3D's at 1e-6:
+// 2.1e-4); the other real files unchanged to two digits.
+constexpr double kEventBlockerShare = 0.005;
+
 // Where the rays from `apex` through a and b meet o's plane (point c, normal n): the segment of o's
 // plane on which a critical plane through apex, a and b is a real event. False where a ray runs
 // parallel to the plane or away from it: then the event reaches infinitely far, and the caller cuts.
@@ -74,8 +81,8 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
         // vertex), through a blocker vertex and a target edge (a shadow vertex crosses the edge),
         // and a blocker's own plane (it turns edge-on): there F_vis has kinks, which refinement
         // meets only at O(h³) per element; between them it is smooth. Only planes whose event
-        // segment on o's plane comes near o. (Events between two blockers' shadows are left to
-        // the refinement.)
+        // segment on o's plane comes near o. (Events between two blockers' shadows, and those of
+        // blockers under kEventBlockerShare, are left to the refinement.)
         const Vec3 c = po.centroid, nrm = po.normal;
         const std::vector<Vec3>& t = pair.target;
         auto consider = [&](const Vec3& apex, const Vec3& a, const Vec3& b) {
@@ -98,8 +105,10 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
             int face[2] = {-1, -1};  // the prepared blockers it bounds (two where a solid's faces meet)
         };
         std::vector<Edge> edges;
+        const double small = kEventBlockerShare * std::min(po.area, pair.inner->area);
         for (size_t k = 0; k < pair.prepared.size(); ++k) {
             const ShadowPair::Prepared& prep = pair.prepared[k];
+            if (prep.patch->area < small) continue;
             const Vec3& n = prep.patch->normal;
             const double offset = dot(n, prep.patch->centroid);
             bool known = false;
