@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Start to exit of small runs: the median of RUNS runs each (fork, exec, exit; wall clock from
 time.perf_counter around subprocess.run), for the light executable's commands and for those it hands
-to the full CLI module (src/cli/main.cpp). Beside them, /bin/true the same way: what the measurement
+to the full build (formfactor-full, src/cli/main.cpp). Beside them, /bin/true the same way: what the measurement
 itself costs.
     bench/startup.py OUT.csv [FORMFACTOR]"""
 import csv, os, statistics, subprocess, sys, tempfile, time
@@ -17,8 +17,8 @@ with tempfile.TemporaryDirectory() as d:
         ("compute exact, 2 patches to .csv", [ff, "compute", "builtin:parallel-squares", "--method", "exact", "--output", f"{d}/F.csv", "--quiet"]),
         ("compute adaptive, Cornell box to .mtx", [ff, "compute", "builtin:cornell", "--method", "adaptive", "--output", f"{d}/F.mtx", "--quiet"]),
         ("scenes", [ff, "scenes"]),
-        ("--version (full module)", [ff, "--version"]),
-        ("compute montecarlo, 2 patches (full module)", [ff, "compute", "builtin:parallel-squares", "--method", "montecarlo", "--rays", "64", "--output", f"{d}/M.csv", "--quiet"]),
+        ("--version (the full build)", [ff, "--version"]),
+        ("compute montecarlo, 2 patches (the full build)", [ff, "compute", "builtin:parallel-squares", "--method", "montecarlo", "--rays", "64", "--output", f"{d}/M.csv", "--quiet"]),
     ]
     rows = []
     for name, cmd in cases:

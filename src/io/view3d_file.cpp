@@ -120,7 +120,10 @@ void writeText(const View3DFile& f, const std::function<void(const std::string&)
     text.encl = f.encl;
     text.emit = f.emit;
     text.f.n = f.f.n;
-    std::string out = header(text);
+    std::string out;
+    // The chunk's room once (a row's worth past it), not by doubling copies.
+    out.reserve((1u << 20) + 26 * (f.f.n + 1));
+    out += header(text);
     out.push_back('\n');
     appendLine(out, f.area.data(), f.area.size());
     for (size_t i = 0; i < f.f.n; ++i) {
