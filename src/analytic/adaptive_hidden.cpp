@@ -115,15 +115,14 @@ namespace {
 
 using Point2 = std::array<double, 2>;
 
-double area2(const std::vector<Point2>& p) {
+double area2(std::span<const Point2> p) {
     double a = 0.0;
     for (size_t k = 0; k < p.size(); ++k) a += p[k][0] * p[(k + 1) % p.size()][1] - p[(k + 1) % p.size()][0] * p[k][1];
     return 0.5 * a;
 }
 
-// The part of convex `poly` with a·p + c >= 0 (a the half-plane's inward normal).
-std::vector<Point2> clipHalfPlane(const std::vector<Point2>& poly, const Point2& a, double c) {
-    std::vector<Point2> out;
+// Appends to `out` the part of convex `poly` with a·p + c >= 0 (a the half-plane's inward normal).
+void clipHalfPlane(std::span<const Point2> poly, const Point2& a, double c, std::vector<Point2>& out) {
     for (size_t k = 0; k < poly.size(); ++k) {
         const Point2& p = poly[k];
         const Point2& q = poly[(k + 1) % poly.size()];
@@ -134,8 +133,23 @@ std::vector<Point2> clipHalfPlane(const std::vector<Point2>& poly, const Point2&
             out.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
         }
     }
-    return out;
 }
+
+// Convex pieces back to back, as PolygonPool: piece k is v[start[k], start[k + 1]).
+struct Pieces2 {
+    std::vector<Point2> v;
+    std::vector<uint32_t> start{0};
+    void clear() {
+        v.clear();
+        start.assign(1, 0);
+    }
+    size_t size() const { return start.size() - 1; }
+    std::span<const Point2> piece(size_t k) const { return {v.data() + start[k], start[k + 1] - start[k]}; }
+    void add(std::span<const Point2> p) {
+        v.insert(v.end(), p.begin(), p.end());
+        start.push_back(uint32_t(v.size()));
+    }
+};
 
 }  // namespace
 
@@ -153,7 +167,10 @@ bool platesHide(std::span<const Vec3> element, std::span<const Vec3> target, std
     const Vec3 e1 = normalize(std::abs(nb.x) < 0.9 ? cross(nb, Vec3{1, 0, 0}) : cross(nb, Vec3{0, 1, 0}));
     const Vec3 e2 = cross(nb, e1);
     auto at = [&](const Vec3& p) { return Point2{dot(p - cb, e1), dot(p - cb, e2)}; };
-    std::vector<Point2> crossings;
+    // Scratch reused from call to call (an element of a sawtooth roof tries a dozen planes).
+    thread_local std::vector<Point2> crossings, hull, b, current, out;
+    thread_local Pieces2 left, next;
+    crossings.clear();
     for (const Vec3& x : element) {
         const double dx = snapped.height(x);
         for (const Vec3& y : target) {
@@ -163,21 +180,23 @@ bool platesHide(std::span<const Vec3> element, std::span<const Vec3> target, std
             if (dx != 0.0 && dy != 0.0) crossings.push_back(at(x + (dx / (dx - dy)) * (y - x)));
         }
     }
-    std::vector<std::vector<Point2>> left(1);
-    convexHull2D(crossings, left.front());
+    convexHull2D(crossings, hull);
     // A section without area (o and q in one plane across this one) is left to the other proofs,
     // and so is one larger than the plates together.
-    if (left.front().size() < 3 || std::abs(area2(left.front())) > plateArea + margin * margin) return false;
+    if (hull.size() < 3 || std::abs(area2(hull)) > plateArea + margin * margin) return false;
+    left.clear();
+    left.add(hull);
     // Take each blocker away from what is left: the parts outside each of its edges stay, edge by
     // edge (convex pieces), the part inside all of them goes. Slivers under the margin go too.
     for (const Patch* plate : plates) {
-        std::vector<Point2> b;
+        b.clear();
         for (const Vec3& v : plate->vertices) b.push_back(at(v));
         if (area2(b) < 0.0) std::reverse(b.begin(), b.end());
         Point2 lo = b[0], hi = b[0];
         for (const Point2& w : b) lo = {std::min(lo[0], w[0]), std::min(lo[1], w[1])}, hi = {std::max(hi[0], w[0]), std::max(hi[1], w[1])};
-        std::vector<std::vector<Point2>> next;
-        for (std::vector<Point2> piece : left) {
+        next.clear();
+        for (size_t k = 0; k < left.size(); ++k) {
+            const std::span<const Point2> piece = left.piece(k);
             // A piece beside the plate's box stays as it is.
             bool beside = false;
             for (size_t a = 0; a < 2 && !beside; ++a) {
@@ -186,10 +205,11 @@ bool platesHide(std::span<const Vec3> element, std::span<const Vec3> target, std
                 beside = ph < lo[a] - margin || pl > hi[a] + margin;
             }
             if (beside) {
-                next.push_back(std::move(piece));
+                next.add(piece);
                 continue;
             }
-            for (size_t e = 0; e < b.size() && piece.size() >= 3; ++e) {
+            current.assign(piece.begin(), piece.end());
+            for (size_t e = 0; e < b.size() && current.size() >= 3; ++e) {
                 const Point2& p = b[e];
                 const Point2& q = b[(e + 1) % b.size()];
                 const double len = std::hypot(q[0] - p[0], q[1] - p[1]);
@@ -197,20 +217,24 @@ bool platesHide(std::span<const Vec3> element, std::span<const Vec3> target, std
                 // Inward normal of edge p -> q (counter-clockwise: to its left), widened by the margin.
                 const Point2 a{-(q[1] - p[1]) / len, (q[0] - p[0]) / len};
                 const double c = -(a[0] * p[0] + a[1] * p[1]);
-                std::vector<Point2> out = clipHalfPlane(piece, {-a[0], -a[1]}, -c - margin);
-                if (out.size() >= 3 && std::abs(area2(out)) > margin * margin) next.push_back(std::move(out));
-                piece = clipHalfPlane(piece, a, c + margin);
+                out.clear();
+                clipHalfPlane(current, {-a[0], -a[1]}, -c - margin, out);
+                if (out.size() >= 3 && std::abs(area2(out)) > margin * margin) next.add(out);
+                out.clear();
+                clipHalfPlane(current, a, c + margin, out);
+                std::swap(current, out);
             }
         }
-        left = std::move(next);
-        if (left.empty()) break;
+        std::swap(left, next);
+        if (left.size() == 0) break;
     }
     // What is left is thinner than the margin everywhere it is not empty.
-    for (const auto& piece : left) {
+    for (size_t k = 0; k < left.size(); ++k) {
+        const std::span<const Point2> piece = left.piece(k);
         double perimeter = 0.0;
-        for (size_t k = 0; k < piece.size(); ++k) {
-            const Point2& n = piece[(k + 1) % piece.size()];
-            perimeter += std::hypot(n[0] - piece[k][0], n[1] - piece[k][1]);
+        for (size_t j = 0; j < piece.size(); ++j) {
+            const Point2& n = piece[(j + 1) % piece.size()];
+            perimeter += std::hypot(n[0] - piece[j][0], n[1] - piece[j][1]);
         }
         if (std::abs(area2(piece)) > margin * perimeter) return false;
     }
