@@ -161,6 +161,7 @@ struct ShadowPair {
     // partition plane), by index into `prepared`; the first one's plane stands for all (hiddenByCoplanar).
     std::vector<std::vector<uint32_t>> planes;
     BoundingSphere targetSphere{Vec3{0.0}, 0.0};  // of `target`
+    bool targetConvex = false;                    // `target` is convex (its view pyramid bounds it)
     double lengthTolerance;  // absolute, scene units
     // What a settled element's closed form may err by rounding (A_o F_oq units; see settle).
     double exactAllowance = 0.0;
@@ -177,6 +178,7 @@ struct Scratch {
     PolygonPool hidden;  // what the cones took from q at one viewpoint (visiblePointFactor)
     std::vector<Vec3> current, spare, blocker, clipped;
     std::vector<ConePlane> cone;
+    std::vector<ConePlane> pyramid;  // q's view pyramid from one viewpoint (visiblePointFactor)
     std::vector<AreaSample> samples;
     std::vector<SupportPlane> hull;   // activeBlockers' planes of one element's shaft
     std::vector<uint32_t> parentActive;  // a copy of the parent's blockers while its children are filtered

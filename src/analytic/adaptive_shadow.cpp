@@ -291,8 +291,11 @@ void prepareBlockers(ShadowPair& pair) {
         for (auto& plane : planes)
             if (plane.size() >= 2) pair.planes.push_back(std::move(plane));
     }
-    // The target's bounding sphere, for the per-viewpoint cone test.
-    if (!pair.target.empty()) pair.targetSphere = vertexBoundingSphere(pair.target);
+    // The target's bounding sphere, for the per-viewpoint cone test, and its convexity (the pyramid test).
+    if (!pair.target.empty()) {
+        pair.targetSphere = vertexBoundingSphere(pair.target);
+        pair.targetConvex = isConvexPolygon(pair.target, q.normal, 1e-12 * q.radius * q.radius);
+    }
 }
 
 double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const uint32_t> active, Scratch& s,
@@ -357,12 +360,42 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         clipBelow(prep.vertices, q.centroid, nq, height - tol, s.clipped);
         return s.clipped.size() >= 3;
     };
+    // q's view pyramid from x (a plane through x and each edge of convex q, facing in), made when the
+    // first blocker needs it: a blocker with every vertex outside or on one of its planes (within the
+    // tolerance, as splitByPlane counts them) casts no shadow of positive measure on q, and its cone
+    // need not be built: a wall beside q, sharing its edge, is in every shaft of the pair.
+    bool pyramidMade = false;
+    auto missesPyramid = [&](std::span<const Vec3> poly) {
+        if (!pair.targetConvex) return false;
+        if (!pyramidMade) {
+            pyramidMade = true;
+            s.pyramid.clear();
+            const std::vector<Vec3>& t = pair.target;
+            Vec3 mid{0.0};
+            for (const Vec3& v : t) mid += v;
+            mid /= double(t.size());
+            for (size_t k = 0; k < t.size(); ++k) {
+                const Vec3 nrm = cross(t[k] - x, t[(k + 1) % t.size()] - x);
+                const double len = length(nrm);
+                if (!(len > tol * tol)) continue;  // an edge seen end-on: no plane (the test only weakens)
+                const Vec3 unit = nrm * (1.0 / len);
+                s.pyramid.push_back({dot(unit, mid - x) >= 0.0 ? unit : -unit});
+            }
+        }
+        for (const ConePlane& c : s.pyramid) {
+            bool anyIn = false;
+            for (const Vec3& v : poly) anyIn = anyIn || dot(c.normal, v - x) > tol;
+            if (!anyIn) return true;
+        }
+        return false;
+    };
     s.groupState.assign(pair.groups.size(), kGroupUnseen);
     for (uint32_t index : active) {
         const ShadowPair::Prepared& prep = pair.prepared[index];
         if (s.pieces.size() == 0) break;
         if (prep.group >= 0) {
             uint8_t& state = s.groupState[size_t(prep.group)];
+            if (state == kGroupUnseen && missesPyramid(pair.groups[size_t(prep.group)].corners)) state = kGroupDone;
             if (state == kGroupUnseen)
                 state = mergedShellCone(x, pair, size_t(prep.group), active, height, s) ? kGroupMerged : kGroupByFaces;
             if (state == kGroupMerged) {
@@ -378,6 +411,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         // Seen from behind, a closed solid's face is never the first it meets (core/closed_solids.h).
         if (prep.skipBackFacing && side < 0.0) continue;
         if (!conesMayOverlap(x, prep.sphere, pair.targetSphere)) continue;
+        if (missesPyramid(prep.vertices)) continue;
         if (!clipToView(prep)) continue;
         // The cone's planes through x and each edge, oriented so the blocker's interior is inside.
         s.cone.clear();

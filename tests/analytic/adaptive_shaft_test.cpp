@@ -11,6 +11,7 @@
 
 #include "analytic/adaptive.h"
 #include "analytic/adaptive_internal.h"
+#include "analytic/point_polygon.h"
 #include "core/closed_solids.h"
 #include "core/coincidence.h"
 #include "core/matrix.h"
@@ -177,6 +178,35 @@ TEST(ElementShaft, ScenePlaneIdsGroupThePlatesAndSettleTheHiddenPair) {
     EXPECT_EQ(r.f(0, 1), 0.0);
     EXPECT_EQ(r.stats.shadowEvaluations, 0u);
     EXPECT_GE(r.stats.hiddenPairs, 1u);
+}
+
+// A wall standing beside q on q's edge lies on the plane through the viewpoint and that edge or
+// outside it, and hides nothing of q (it is skipped before its cone is built: the view pyramid test);
+// a plate across the pyramid still casts its shadow. Both against the unoccluded factor.
+TEST(ElementShaft, AWallBesideTheTargetHidesNothingOfIt) {
+    const std::array<Vec3, 4> floor{Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{1, 1, 0}, Vec3{0, 1, 0}};  // o, up
+    const std::array<Vec3, 4> ceiling{Vec3{0, 0, 2}, Vec3{0, 1, 2}, Vec3{1, 1, 2}, Vec3{1, 0, 2}};  // q, down
+    // A wall x = 1 from q's edge up to z = 3 (above q, beside it), and one from z = 1 to 2 below it.
+    const std::array<Vec3, 4> above{Vec3{1, 0, 2}, Vec3{1, 1, 2}, Vec3{1, 1, 3}, Vec3{1, 0, 3}};
+    const std::array<Vec3, 4> below{Vec3{1, 0, 1}, Vec3{1, 1, 1}, Vec3{1, 1, 2}, Vec3{1, 0, 2}};
+    const std::array<Vec3, 4> plate{Vec3{0.4, 0.4, 1}, Vec3{0.6, 0.4, 1}, Vec3{0.6, 0.6, 1}, Vec3{0.4, 0.6, 1}};
+    for (const auto& [blocker, hides] : std::vector<std::pair<std::array<Vec3, 4>, bool>>{{above, false}, {below, false}, {plate, true}}) {
+        const Scene scene = quadScene("beside", {floor, ceiling, blocker});
+        const ShadowPair pair = shadowPair(scene, 0, 1, 2, nullptr, 1e-12 * 3.0);
+        Scratch scratch;
+        const std::vector<Vec3>& o = scene.patches[0].vertices;  // the scene may have moved its origin
+        for (const auto& [u, v] : std::vector<std::pair<double, double>>{{0.5, 0.5}, {0.1, 0.9}, {0.95, 0.2}}) {
+            const Vec3 x = o[0] + u * (o[1] - o[0]) + v * (o[3] - o[0]);
+            unsigned seen = 0;
+            const double vis = visiblePointFactor(x, pair, pair.all, scratch, seen);
+            const double whole = pointToPolygonFormFactor(x, scene.patches[0].normal, scene.patches[1].vertices,
+                                                          scene.patches[1].normal);
+            if (hides)
+                EXPECT_LT(vis, whole - 1e-3);  // the plate's shadow: 0.01 m² at half the height, ~1e-2 of F
+            else
+                EXPECT_NEAR(vis, whole, 1e-13 * whole);  // the same contour sum, to rounding
+        }
+    }
 }
 
 // A floor and the neighbour room's ceiling both touch the wall between them (its foot and its top
