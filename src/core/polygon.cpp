@@ -123,35 +123,72 @@ double planeTolerance(std::span<const Vec3> a, double radiusA, std::span<const V
     return planeTolerance(radiusA, largestCoordinate(a), radiusB, largestCoordinate(b));
 }
 
+namespace {
+
+// The plane through a and a + d and v, as a supporting plane of both polygons when it is one (every
+// vertex on one side, to `margin`), into out.
+bool addIfSupporting(const Vec3& a, const Vec3& d, const Vec3& v, std::span<const Vec3> edges,
+                     std::span<const Vec3> other, double margin, std::vector<SupportPlane>& out) {
+    const Vec3 n = cross(d, v - a);
+    const double len = length(n);
+    if (!(len > 0.0)) return false;
+    // Heights along the unnormalised n against the margin scaled alike; most planes have points
+    // beyond it on both sides (no supporting plane), found with the first polygon often.
+    const double scaled = margin * len;
+    bool above = false, below = false;
+    for (std::span<const Vec3> poly : {edges, other}) {
+        for (const Vec3& x : poly) {
+            const double t = dot(n, x - a);
+            above = above || t > scaled;
+            below = below || t < -scaled;
+        }
+        if (above && below) return false;
+    }
+    const Vec3 unit = n * (1.0 / len);
+    if (!above)
+        out.push_back({unit, dot(unit, a)});
+    else
+        out.push_back({-unit, -dot(unit, a)});
+    return true;
+}
+
+}  // namespace
+
 void addSupportingPlanes(std::span<const Vec3> edges, std::span<const Vec3> other, double margin,
                          std::vector<SupportPlane>& out) {
     const size_t m = edges.size();
+    if (m == 0 || other.empty()) return;
+    Vec3 inside{0.0};  // a point of `edges` off its edges (its vertex centroid)
+    for (const Vec3& x : edges) inside += x;
+    inside /= double(m);
     for (size_t e = 0; e < m; ++e) {
         const Vec3& a = edges[e];
         const Vec3 d = edges[(e + 1) % m] - a;
-        for (const Vec3& v : other) {
-            const Vec3 n = cross(d, v - a);
-            const double len = length(n);
-            if (!(len > 0.0)) continue;
-            // Heights along the unnormalised n against the margin scaled alike; most planes have points
-            // beyond it on both sides (no supporting plane), found with the first polygon often.
-            const double scaled = margin * len;
-            bool above = false, below = false;
-            for (std::span<const Vec3> poly : {edges, other}) {
-                for (const Vec3& x : poly) {
-                    const double t = dot(n, x - a);
-                    above = above || t > scaled;
-                    below = below || t < -scaled;
+        // Wrap around the edge: the vertex of `other` whose plane through it has the rest of `other`
+        // on the side of `edges` (the hull's face there, if the edge is on the hull), one pass; its plane
+        // alone is tried. Where that fails (the other polygon reaches round the edge, or lies on its
+        // line), every vertex is tried as a candidate.
+        size_t best = other.size();
+        Vec3 n{0.0};
+        double side = 0.0;
+        for (size_t k = 0; k < other.size(); ++k) {
+            const Vec3 w = other[k] - a;
+            const Vec3 c = cross(d, w);
+            if (best == other.size()) {
+                const double s0 = dot(c, inside - a);
+                if (s0 == 0.0) continue;
+                best = k, n = c, side = s0;
+            } else if (dot(n, w) * side < 0.0) {
+                const double s0 = dot(c, inside - a);
+                if (s0 == 0.0) {
+                    best = other.size();
+                    break;
                 }
-                if (above && below) break;
+                best = k, n = c, side = s0;
             }
-            if (above && below) continue;
-            const Vec3 unit = n * (1.0 / len);
-            if (!above)
-                out.push_back({unit, dot(unit, a)});
-            else
-                out.push_back({-unit, -dot(unit, a)});
         }
+        if (best < other.size() && addIfSupporting(a, d, other[best], edges, other, margin, out)) continue;
+        for (const Vec3& v : other) addIfSupporting(a, d, v, edges, other, margin, out);
     }
 }
 
