@@ -8,7 +8,7 @@ For each file, copies that differ only in the C record's eps (and out=0: the tex
 write) run through `View3D copy.vs3 out.txt` and `formfactor view3d copy.vs3 out.txt` at eps 1e-4 and
 1e-6 (formfactor as users run it: View3D's own stopping test per element; and at 1e-4 also with
 --obstructed-test sum, eps a bound on every entry), in a scratch folder, wall time from start to exit
-(the median of 3 where a run takes under 1 s). The reference is `formfactor view3d --obstructed-test
+(the median of 3 where a run takes under 1 s, of 11 under 0.1 s). The reference is `formfactor view3d --obstructed-test
 sum` at --ref-eps; each run's error is max |F - R| over the entries of
 the written matrix (View3D's post-processing applied by both: combined surfaces, subsurfaces, encl).
 Writes one CSV row per run and prints a Markdown table. Needs numpy. Not a test: no asserts.
@@ -69,12 +69,14 @@ def run(tool, exe, src, eps, work, timeout, extra=()):
     cmd = [exe, vs3, "out.txt"] if tool == "View3D" else [exe, "view3d", vs3, "out.txt", "--quiet", *extra]
     times = []
     try:
-        for _ in range(3):
+        # 3 runs under 1 s, 11 under 0.1 s (a few milliseconds' run varies by tens of percent).
+        while True:
             t, rc, err = timed(cmd, d, timeout)
             if rc != 0:
                 return t, None, f"exit {rc}: {err.strip().splitlines()[-1] if err.strip() else ''}"
             times.append(t)
-            if t >= 1.0:
+            wanted = 1 if times[0] >= 1.0 else 3 if times[0] >= 0.1 else 11
+            if len(times) >= wanted:
                 break
     except subprocess.TimeoutExpired:
         return timeout, None, f"timed out after {timeout} s"
