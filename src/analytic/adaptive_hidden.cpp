@@ -135,21 +135,7 @@ void clipHalfPlane(std::span<const Point2> poly, const Point2& a, double c, std:
     }
 }
 
-// Convex pieces back to back, as PolygonPool: piece k is v[start[k], start[k + 1]).
-struct Pieces2 {
-    std::vector<Point2> v;
-    std::vector<uint32_t> start{0};
-    void clear() {
-        v.clear();
-        start.assign(1, 0);
-    }
-    size_t size() const { return start.size() - 1; }
-    std::span<const Point2> piece(size_t k) const { return {v.data() + start[k], start[k + 1] - start[k]}; }
-    void add(std::span<const Point2> p) {
-        v.insert(v.end(), p.begin(), p.end());
-        start.push_back(uint32_t(v.size()));
-    }
-};
+using Pieces2 = PiecePool<Point2>;  // the section's pieces left
 
 }  // namespace
 

@@ -92,16 +92,18 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
 
 // ---- Shadow clipping (adaptive_shadow.cpp)
 
-// Convex polygons stored back to back: piece k is v[start[k], start[k+1]).
-struct PolygonPool {
-    std::vector<Vec3> v;
+// Convex polygons stored back to back: piece k is v[start[k], start[k+1]) (points P: Vec3, or 2-D
+// points of a plane's coordinates).
+template <class P>
+struct PiecePool {
+    std::vector<P> v;
     std::vector<uint32_t> start{0};
     void clear() {
         v.clear();
         start.assign(1, 0);
     }
     size_t size() const { return start.size() - 1; }
-    std::span<const Vec3> piece(size_t k) const { return {v.data() + start[k], start[k + 1] - start[k]}; }
+    std::span<const P> piece(size_t k) const { return {v.data() + start[k], start[k + 1] - start[k]}; }
     // Closes the vertices pushed since the last close as a piece (dropped when under 3).
     void close() {
         if (v.size() - start.back() >= 3)
@@ -109,7 +111,13 @@ struct PolygonPool {
         else
             v.resize(start.back());
     }
+    // Appends p as a piece (of any size).
+    void add(std::span<const P> p) {
+        v.insert(v.end(), p.begin(), p.end());
+        start.push_back(uint32_t(v.size()));
+    }
 };
+using PolygonPool = PiecePool<Vec3>;
 
 // Splits `poly` by the plane through `apex`: the part with d < 0 goes to `outside` (closed as a
 // piece), the part with d > 0 to `inside`. Vertices within `tolerance` count as on the plane.
