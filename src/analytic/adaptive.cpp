@@ -64,7 +64,11 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
     ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);
     ctx.elementTest = options.obstructedTest == ObstructedTest::Element;
     ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);
-    if (!ctx.convex.empty()) ctx.plane = coplanarGroups(scene.patches, ctx.convex, 1e3 * ctx.lengthTolerance);
+    if (!ctx.convex.empty()) {
+        std::vector<const Patch*> patches;
+        for (const Patch& b : scene.patches) patches.push_back(&b);
+        ctx.plane = coplanarGroups(patches, ctx.convex, 1e3 * ctx.lengthTolerance);
+    }
     return ctx;
 }
 

@@ -211,7 +211,8 @@ Heights heightsOver(const Patch& a, const Patch& b);
 
 // Ids of the planes of convex patches (convex[i] set): patches whose every vertex lies within
 // `margin` of the first one's plane share one; -1 for the others.
-std::vector<int32_t> coplanarGroups(std::span<const Patch> patches, const std::vector<uint8_t>& convex, double margin);
+std::vector<int32_t> coplanarGroups(std::span<const Patch* const> patches, const std::vector<uint8_t>& convex,
+                                    double margin);
 
 // Fills pair.prepared from pair.blockers (each clipped to the front of q's plane, its hider id) and
 // pair.targetSphere.

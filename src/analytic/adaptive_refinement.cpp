@@ -84,6 +84,19 @@ Corner cornerAt(const Vec3& v, const Vec3& towards, const ShadowPair& pair, std:
     return c;
 }
 
+// Evaluates e's corners not known yet (startRefinement's lazyCorners), pulled in towards its centre.
+void fillCorners(Element& e, const ShadowPair& pair, std::span<const uint32_t> active, Scratch& s,
+                 ObstructedTally& tally) {
+    bool all = true;
+    for (size_t k = 0; k < e.corners; ++k) all = all && e.corner[k].known;
+    if (all) return;
+    Vec3 centre{0.0};
+    for (size_t k = 0; k < e.corners; ++k) centre += e.v[k];
+    centre /= double(e.corners);
+    for (size_t k = 0; k < e.corners; ++k)
+        if (!e.corner[k].known) e.corner[k] = cornerAt(e.v[k], centre, pair, active, s, tally);
+}
+
 // Rules and corners over one element; the indicator says how much of the target its error may take:
 // the difference where nothing was hidden (the integrand is smooth there, as far as the points tell),
 // 1/kKinkSafety of it where a shadow boundary crosses (kinks, on which two rules can agree by chance),
@@ -150,13 +163,12 @@ Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s
     // A root of the event cuts gets its corners only where they are needed (see startRefinement).
     auto ensureCorners = [&] {
         if (cornersKnown) return;
-        Vec3 centre{0.0};
-        for (size_t k = 0; k < corners; ++k) centre += e.v[k];
-        centre /= double(corners);
+        std::array<bool, 4> known{};
+        for (size_t k = 0; k < corners; ++k) known[k] = e.corner[k].known;
+        fillCorners(e, pair, active, s, tally);
         cornerMean *= double(corners);
         for (size_t k = 0; k < corners; ++k) {
-            if (e.corner[k].known) continue;
-            e.corner[k] = cornerAt(e.v[k], centre, pair, active, s, tally);
+            if (known[k]) continue;
             range.add(e.corner[k].f, e.corner[k].hider);
             cornerSeen |= e.corner[k].seen;
             cornerMean += e.corner[k].f;
@@ -277,11 +289,7 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
         Element e = heap.back();
         heap.pop_back();
         // Its children share its corners: a root that has none yet gets them now.
-        Vec3 centre{0.0};
-        for (size_t k = 0; k < e.corners; ++k) centre += e.v[k];
-        centre /= double(e.corners);
-        for (size_t k = 0; k < e.corners; ++k)
-            if (!e.corner[k].known) e.corner[k] = cornerAt(e.v[k], centre, pair, activeOf(e, r), s, tally);
+        fillCorners(e, pair, activeOf(e, r), s, tally);
         r.budget -= e.indicator;
         // Four children; their corners are the parent's and the edge midpoints (and, for a quad, its
         // centre), each evaluated once.

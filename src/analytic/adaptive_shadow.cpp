@@ -123,16 +123,17 @@ Heights heightsOver(const Patch& a, const Patch& b) {
     return h;
 }
 
-std::vector<int32_t> coplanarGroups(std::span<const Patch> patches, const std::vector<uint8_t>& convex, double margin) {
+std::vector<int32_t> coplanarGroups(std::span<const Patch* const> patches, const std::vector<uint8_t>& convex,
+                                    double margin) {
     std::vector<int32_t> id(patches.size(), -1);
     std::vector<size_t> firsts;  // each plane's first patch
     for (size_t k = 0; k < patches.size(); ++k) {
         if (!convex[k]) continue;
         for (size_t g = 0; g < firsts.size() && id[k] < 0; ++g) {
-            const Patch& first = patches[firsts[g]];
-            if (std::abs(dot(first.normal, patches[k].normal)) < 1.0 - 1e-12) continue;
+            const Patch& first = *patches[firsts[g]];
+            if (std::abs(dot(first.normal, patches[k]->normal)) < 1.0 - 1e-12) continue;
             bool on = true;
-            for (const Vec3& v : patches[k].vertices) on = on && std::abs(dot(first.normal, v - first.centroid)) <= margin;
+            for (const Vec3& v : patches[k]->vertices) on = on && std::abs(dot(first.normal, v - first.centroid)) <= margin;
             if (on) id[k] = int32_t(g);
         }
         if (id[k] < 0) {
@@ -276,9 +277,9 @@ void prepareBlockers(ShadowPair& pair) {
             }
         } else {
             std::vector<uint8_t> convex;
-            std::vector<Patch> patches;
+            std::vector<const Patch*> patches;
             for (const ShadowPair::Prepared& prep : pair.prepared) {
-                patches.push_back(*prep.patch);
+                patches.push_back(prep.patch);
                 convex.push_back(prep.convex ? 1 : 0);
             }
             const std::vector<int32_t> ids = coplanarGroups(patches, convex, 1e3 * pair.lengthTolerance);

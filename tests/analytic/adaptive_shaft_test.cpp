@@ -166,7 +166,9 @@ TEST(ElementShaft, ScenePlaneIdsGroupThePlatesAndSettleTheHiddenPair) {
         {{-0.5, 0.5, -0.5, 0.5}, {0.5, 1.5, -0.5, 0.5}, {-0.5, 0.5, 0.5, 1.5}, {0.5, 1.5, 0.5, 1.5}});
     std::vector<uint8_t> convex(quarters.patches.size(), 1);
     convex[3] = 0;  // not convex: no plane id
-    const std::vector<int32_t> id = coplanarGroups(quarters.patches, convex, 1e-9);
+    std::vector<const Patch*> patches;
+    for (const Patch& b : quarters.patches) patches.push_back(&b);
+    const std::vector<int32_t> id = coplanarGroups(patches, convex, 1e-9);
     EXPECT_EQ(id[2], id[4]);
     EXPECT_EQ(id[2], id[5]);
     EXPECT_EQ(id[3], -1);
