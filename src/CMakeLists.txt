@@ -188,7 +188,7 @@ file(GLOB FF_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp
 # study (cli/main.cpp).
 add_executable(formfactor_full ${FF_CLI_SOURCES})
 set_target_properties(formfactor_full PROPERTIES OUTPUT_NAME formfactor-full)
-target_compile_definitions(formfactor_full PRIVATE FF_FULL_MODULE=1)
+target_compile_definitions(formfactor_full PRIVATE FF_FULL_BUILD=1)
 target_link_libraries(formfactor_full PRIVATE ff::study ff::view3d ff::solve ff::render ff::io CLI11::CLI11 ff_warnings)
 if(FF_WITH_EXR)
   target_link_libraries(formfactor_full PRIVATE ff::exr)
@@ -216,7 +216,7 @@ add_dependencies(formfactor ff_layer_check formfactor_full)
 # Linked statically where the archives are there (libc6-dev, libpng-dev, zlib1g-dev and GCC's
 # libquadmath.a; FF_STATIC_DEPS, cmake/FFDependencies.cmake): no shared object to map and relocate, no
 # dynamic loader. A 2-surface view3d run: 4.4 ms task-clock and 198 page faults dynamically linked,
-# 3.4 ms and 92 static (View3D 3.2: 2.9 ms, 81). Nothing is loaded at run time (the full build runs as
+# 2.4 ms and 88 static (View3D 3.2: 2.2-2.5 ms, 81). Nothing is loaded at run time (the full build runs as
 # a process of its own), so the static C library's dlopen caveats do not arise. Otherwise, and under
 # the sanitizers (whose runtimes expect the shared libraries), dynamically linked, without PIE and with
 # libstdc++ and libgcc linked in.

@@ -1,7 +1,7 @@
 // formfactor's entry points. The executable is the light build (FF_LIGHT_BUILD: no GL, Embree,
 // OpenEXR, HDF5, MPI or study, whose shared libraries take ~30 ms to load and relocate on every start);
 // a command that needs one of them goes on, with the same arguments, in the full CLI, the executable
-// formfactor-full next to it (FF_FULL_MODULE), which it runs in its own place (execv). Commands whose
+// formfactor-full next to it (FF_FULL_BUILD), which it runs in its own place (execv). Commands whose
 // flags show they need the full build go there at once; any other that finds it needs it
 // (NeedsFullBuild, core/error.h) before doing anything is handed over then.
 #include <malloc.h>
@@ -33,7 +33,7 @@ void tuneMalloc() {
 
 }  // namespace
 
-#ifdef FF_FULL_MODULE
+#ifdef FF_FULL_BUILD
 
 int main(int argc, char** argv) {
     tuneMalloc();

@@ -188,7 +188,8 @@ void addSupportingPlanes(std::span<const Vec3> edges, std::span<const Vec3> othe
             }
         }
         if (best < other.size() && addIfSupporting(a, d, other[best], edges, other, margin, out)) continue;
-        for (const Vec3& v : other) addIfSupporting(a, d, v, edges, other, margin, out);
+        for (size_t k = 0; k < other.size(); ++k)
+            if (k != best) addIfSupporting(a, d, other[k], edges, other, margin, out);
     }
 }
 
