@@ -91,6 +91,15 @@ double visiblePointFactor(const Vec3& point, const Vec3& normal, const Patch& ta
 // Jacobian grows on the ellipse); gap: distance between the bounding spheres (> 0); span: an upper
 // bound on the distance between points of the two polygons; ellipse: c > 2 in b = gap / (c · mapRadius),
 // the Bernstein ellipse used. Infinity where the ellipse would reach the singularity.
+// A-priori bound on the order-m tensor Gauss rule (m² points) of the exact point factor F(x -> q) over
+// a parallelogram o (half-edges h1, h2) at least `distance` from q, the pair in front of each other:
+//   |G_m - A_o F_oq| <= K_m A_o A_q (h1^2m + h2^2m) / (π d^(2m+2)),  K_m = 4^m (m!)^4 / ((2m)!)².
+// From Gauss-Legendre's remainder per direction, (2h)^(2m+1) (m!)^4 / ((2m+1) ((2m)!)³) f^(2m)(ξ),
+// added over the two directions of the tensor rule, and the point factor's derivatives
+// |Dⁿ F| <= A_q (n+1)! / (π dⁿ⁺²), from the kernel's |Dⁿ k(r)| <= (n+1)! / (π |r|ⁿ⁺²) (attained along r).
+// Infinite when distance is not positive.
+double gaussDerivativeBound(int order, double outerArea, double innerArea, const double halfEdge[2], double distance);
+
 double gaussRuleBound(double mapRadius, bool convexQuad, double outerArea, double innerArea, double gap,
                       double span, int order, double ellipse);
 

@@ -44,6 +44,9 @@ struct PatchShape {
     double polarMoment = 0.0;    // J = tr M = ∫ |x - c|² dA
     double fourthMoment = 0.0;   // Q = ∫ |x - c|⁴ dA
     bool centrallySymmetric = false;  // odd moments about c vanish (parallelograms)
+    // A parallelogram's affine map from [-1, 1]²: its half-edges' lengths (0 for other shapes), for the
+    // a-priori bound on the Gauss rules (gaussDerivativeBound).
+    double halfEdge[2] = {0.0, 0.0};
     double maxCoordinate = 0.0;  // max |coordinate| of a vertex (planeTolerance's float floor)
 };
 

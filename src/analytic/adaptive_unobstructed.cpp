@@ -66,6 +66,37 @@ bool sharesVertex(const Patch& a, const Patch& b) {
     return false;
 }
 
+// The lower order m of the rule pair ruleFor starts from: g ≈ A_o A_q / (π d²) and error_m ≈ g ρ^(-2m),
+// ρ = 4 d / mapRadius.
+int predictedOrder(const Patch& o, const Patch& q, const PatchShape& shape, double distance, double target) {
+    const double rho = 4.0 * distance / shape.mapRadius;
+    int m = 1;
+    const double g = o.area * q.area / (std::numbers::pi * distance * distance);
+    for (double e = g / (rho * rho); m < kMaxRuleOrder && e > target; e /= rho * rho) ++m;
+    return m;
+}
+
+// A lower bound on the distance between o and q: their projections' gap along the best of a few unit
+// directions (the centres' direction, both normals, their difference); projection shortens no
+// distance. Exact for facing parallel polygons and for perpendicular ones across a corner; 0 when no
+// direction separates them. About 40 flops a direction, against ~200 point-segment distances of the
+// exact polygonDistance.
+double separation(const Patch& o, const Patch& q) {
+    double best = 0.0;
+    auto along = [&](const Vec3& u) {
+        double hiO = -std::numeric_limits<double>::infinity(), loQ = std::numeric_limits<double>::infinity();
+        for (const Vec3& v : o.vertices) hiO = std::max(hiO, dot(u, v));
+        for (const Vec3& v : q.vertices) loQ = std::min(loQ, dot(u, v));
+        best = std::max(best, loQ - hiO);
+    };
+    along(normalize(q.centroid - o.centroid));
+    along(o.normal);
+    along(-q.normal);
+    const Vec3 both = o.normal - q.normal;
+    if (dot(both, both) > 1e-6) along(normalize(both));
+    return best;
+}
+
 // Unobstructed separated pair by Gauss rules of the point factor over o: orders m and m + 1 from the
 // predicted one, keeping the higher while the two differ by more than the target; their difference is
 // the stated error (the rules converge like ρ^(-2m), ρ ≈ 4 d / mapRadius, so the kept rule's error is
@@ -73,16 +104,11 @@ bool sharesVertex(const Patch& a, const Patch& b) {
 int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, double distance, double target, PairOutcome& out,
             AdaptiveStats& stats) {
     const size_t pieces = shape.convexQuad ? 1 : o.vertices.size() - 2;
-    // Predicted start: g ≈ A_o A_q / (π d²) and error_m ≈ g ρ^(-2m).
-    const double rho = 4.0 * distance / shape.mapRadius;
-    int m = 1;
-    const double g = o.area * q.area / (std::numbers::pi * distance * distance);
-    for (double e = g / (rho * rho); m < kMaxRuleOrder && e > target; e /= rho * rho) ++m;
+    int m = predictedOrder(o, q, shape, distance, target);
+    const PointFactorTarget toQ(q.vertices, q.normal);
     auto rule = [&](int order) {
         stats.pointEvaluations += uint64_t(order * order) * pieces;
-        return integrateOverPolygon(o.vertices, o.normal, order, [&](const Vec3& x) {
-            return pointToPolygonFormFactor(x, o.normal, q.vertices, q.normal);
-        });
+        return integrateOverPolygon(o.vertices, o.normal, order, [&](const Vec3& x) { return toQ(x, o.normal); });
     };
     double low = rule(m);
     for (; m <= kMaxRuleOrder; ++m) {
@@ -111,6 +137,13 @@ PatchShape shapeOf(const Patch& p) {
         const double e2 = 0.5 * std::max(length(p.vertices[3] - a), length(p.vertices[2] - p.vertices[1]));
         shape.mapRadius = e1 + e2;
         shape.convexQuad = true;
+        // A parallelogram within rounding (the bilinear map's uv term p0 - p1 + p2 - p3 vanishes): the map
+        // is affine and the Jacobian constant, as gaussDerivativeBound needs.
+        const Vec3 twist = p.vertices[0] - p.vertices[1] + p.vertices[2] - p.vertices[3];
+        if (length(twist) <= 1e-12 * p.radius) {
+            shape.halfEdge[0] = 0.5 * length(p.vertices[1] - a);
+            shape.halfEdge[1] = 0.5 * length(p.vertices[3] - a);
+        }
     }
     // Otherwise Duffy fans from vertex 0: the collapsed square's derivatives are at most the fan's edge
     // lengths, half of them per unit of the reference coordinates; the bounding diameter bounds those.
@@ -185,6 +218,24 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
             return {std::max(0.0, g), byPoint};
         }
     }
+    // One Gauss rule with its a-priori bound (gaussDerivativeBound), where o is a parallelogram and the
+    // pair in front and apart, when its m² points cost no more than the rule pair predicted below.
+    if (front && shapes[o].halfEdge[0] > 0.0) {
+        const double distance = separation(po, pq);
+        const int predicted = predictedOrder(po, pq, shapes[o], centreDistance, target);
+        const int cheapest = predicted * predicted + (predicted + 1) * (predicted + 1);
+        for (int m = 1; m <= kMaxAdaptiveOrder && m * m <= cheapest; ++m) {
+            const double bound = gaussDerivativeBound(m, po.area, pq.area, shapes[o].halfEdge, distance);
+            if (bound > target) continue;
+            row.pointEvaluations += uint64_t(m * m);
+            const PointFactorTarget toQ(pq.vertices, pq.normal);
+            const double g =
+                integrateOverPolygon(po.vertices, po.normal, m, [&](const Vec3& x) { return toQ(x, po.normal); });
+            ++row.rulePairs;
+            ++row.orderCounts[m];
+            return {std::max(0.0, g), bound};
+        }
+    }
     int order = 0;
     // Rules are also tried on pairs whose bounding spheres overlap if their centres are apart by more
     // than 3/4 of the outer map's size (ρ >= 3) and the polygons are apart by a quarter of it: closer,
@@ -223,6 +274,23 @@ Facing facingOf(const PairContext& ctx, size_t i, size_t j) {
 }
 
 }  // namespace adaptive_detail
+
+double gaussDerivativeBound(int order, double outerArea, double innerArea, const double halfEdge[2], double distance) {
+    if (!(distance > 0.0) || !(halfEdge[0] > 0.0) || !(halfEdge[1] > 0.0)) return std::numeric_limits<double>::infinity();
+    // K_m = 4^m (m!)^4 / ((2m)!)², by the recurrence K_(m+1) / K_m = 4 (m+1)² / (2m+1)².
+    double k = 1.0;
+    for (int m = 1; m < order; ++m) k *= 4.0 * double((m + 1) * (m + 1)) / double((2 * m + 1) * (2 * m + 1));
+    // (h1^2m + h2^2m) / d^(2m+2) as ((h1/d)²)^m + ((h2/d)²)^m over d², by multiplication (pow costs more
+    // than the rest of the bound).
+    const double a = (halfEdge[0] / distance) * (halfEdge[0] / distance);
+    const double b = (halfEdge[1] / distance) * (halfEdge[1] / distance);
+    double pa = 1.0, pb = 1.0;
+    for (int m = 0; m < order; ++m) {
+        pa *= a;
+        pb *= b;
+    }
+    return k * outerArea * innerArea * (pa + pb) / (std::numbers::pi * distance * distance);
+}
 
 double gaussRuleBound(double mapRadius, bool convexQuad, double outerArea, double innerArea, double gap, double span,
                       int order, double ellipse) {

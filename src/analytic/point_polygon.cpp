@@ -237,6 +237,34 @@ double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span
     return std::max(0.0, lambertContour(point, normal, visible));
 }
 
+PointFactorTarget::PointFactorTarget(std::span<const Vec3> polygon, const Vec3& polygonNormal)
+    : polygon_(polygon), normal_(polygonNormal), tolerance_(0.0), centre_(0.0), radius_(0.0) {
+    if (polygon.size() < 3) return;
+    tolerance_ = onPolygonTolerance(polygon);
+    const BoundingSphere sphere = vertexBoundingSphere(polygon);
+    centre_ = sphere.centre;
+    radius_ = sphere.radius;
+}
+
+double PointFactorTarget::operator()(const Vec3& point, const Vec3& normal) const {
+    if (polygon_.size() < 3) return 0.0;
+    // pointToPolygonFormFactor's tests in its order; where the polygon is clipped, on it or far from
+    // the point, pointToPolygonFormFactor itself.
+    const double h = dot(normal_, point - polygon_[0]);
+    if (std::abs(h) <= tolerance_) return pointToPolygonFormFactor(point, normal, polygon_, normal_);
+    if (h <= 0.0) return 0.0;
+    bool anyAbove = false, anyBelow = false;
+    for (const Vec3& v : polygon_) {
+        const double d = dot(normal, v - point);
+        anyAbove |= d > 0.0;
+        anyBelow |= d < 0.0;
+    }
+    if (!anyAbove) return 0.0;
+    if (anyBelow || length(centre_ - point) > kFarRatio * radius_)
+        return pointToPolygonFormFactor(point, normal, polygon_, normal_);
+    return std::max(0.0, lambertContour(point, normal, polygon_));
+}
+
 double pointToPolygonQuadrature(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
                                 const Vec3& polygonNormal, int order) {
     if (polygon.size() < 3) return 0.0;

@@ -23,6 +23,22 @@ namespace ff {
 double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
                                 const Vec3& polygonNormal);
 
+// pointToPolygonFormFactor from many points to one polygon, with what depends on the polygon alone
+// (its on-polygon tolerance, its bounding sphere) found once: the same value, bit for bit, from the
+// same arithmetic. The Gauss rules of the adaptive integrator call it m² times a pair.
+class PointFactorTarget {
+public:
+    PointFactorTarget(std::span<const Vec3> polygon, const Vec3& polygonNormal);
+    double operator()(const Vec3& point, const Vec3& normal) const;
+
+private:
+    std::span<const Vec3> polygon_;
+    Vec3 normal_;
+    double tolerance_;
+    Vec3 centre_;
+    double radius_;
+};
+
 // The contour sum alone: no clipping, no back-face test. The polygon must lie in the receiver's
 // upper half-space and face the receiver.
 double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -257,6 +258,52 @@ TEST(GaussRuleBound, BoundsTheRuleError) {
             }
         }
     }
+}
+
+// The a-priori bound that picks the unobstructed pairs' single Gauss rule: above the actual error of
+// the order-m rule on parallelograms (rectangles, skewed, stretched 4:1) facing each other at
+// distances from a third of o's size to ten times it, tilted up to ~60 degrees. The closed form is
+// good to 1e-13 relative, well below the smallest bound compared (1e-3 of it is added as slack).
+TEST(GaussDerivativeBound, BoundsTheRuleError) {
+    auto parallelogram = [](const Vec3& c, const Vec3& e1, const Vec3& e2) {
+        return std::vector<Vec3>{c - e1 - e2, c + e1 - e2, c + e1 + e2, c - e1 + e2};
+    };
+    int compared = 0;
+    for (const Vec3& skew : {Vec3{0, 0.5, 0}, Vec3{0.3, 0.5, 0}, Vec3{0, 2.0, 0}}) {
+        for (double h : {0.35, 0.7, 1.5, 4.0, 10.0}) {
+            for (const Vec3& tilt : {Vec3{0, 0, 0}, Vec3{0.4, 0, 0}, Vec3{0.3, -0.6, 0}, Vec3{-1.2, 0.5, 0}}) {
+                const std::vector<Vec3> o = parallelogram(Vec3{0.0}, Vec3{0.5, 0, 0}, skew);
+                const Vec3 no{0, 0, 1};
+                // q above o, facing down, turned by `tilt` (a rotation about x then y, small-angle style
+                // through the normalised frame).
+                Vec3 nq = normalize(Vec3{tilt.x, tilt.y, -1.0});
+                const Vec3 u = normalize(cross(nq, Vec3{0, 1, 0}));
+                const Vec3 v = cross(nq, u);
+                const Vec3 qc{0.2 * h, -0.1 * h, h};
+                std::vector<Vec3> q = parallelogram(qc, 0.4 * u, 0.3 * v + 0.1 * u);
+                if (dot(cross(q[1] - q[0], q[2] - q[0]), nq) < 0.0) std::reverse(q.begin(), q.end());
+                bool front = true;
+                for (const Vec3& w : q) front = front && dot(no, w) > 0.0;
+                for (const Vec3& w : o) front = front && dot(nq, w - qc) > 0.0;
+                if (!front) continue;
+                const double areaO = length(cross(o[1] - o[0], o[3] - o[0]));
+                const double areaQ = length(cross(q[1] - q[0], q[3] - q[0]));
+                const double distance = polygonDistance(o, no, q, nq);
+                const double exact = exactAreaFormFactor(o, no, q, nq);
+                const double half[2] = {0.5 * length(o[1] - o[0]), 0.5 * length(o[3] - o[0])};
+                for (int m = 1; m <= kMaxAdaptiveOrder; ++m) {
+                    const double rule = contourAreaFormFactor(o, no, q, nq, m);
+                    const double bound = gaussDerivativeBound(m, areaO, areaQ, half, distance);
+                    EXPECT_LE(std::abs(rule - exact), bound * (1.0 + 1e-3))
+                        << "h=" << h << " m=" << m << " skew " << skew.y << " tilt " << tilt.x << "," << tilt.y;
+                    ++compared;
+                }
+            }
+        }
+    }
+    EXPECT_GT(compared, 200);
+    const double half[2] = {0.5, 0.5};
+    EXPECT_EQ(gaussDerivativeBound(2, 1.0, 1.0, half, 0.0), std::numeric_limits<double>::infinity());
 }
 
 TEST(Adaptive, ThreadCountDoesNotChangeABit) {
