@@ -1,13 +1,46 @@
 #include "core/matrix.h"
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 
 #include "core/error.h"
 
 namespace ff {
+
+namespace {
+
+// The 2 MiB-aligned interior of [data, data + bytes) marked MADV_HUGEPAGE before anything touches it.
+void adviseHugePages([[maybe_unused]] void* data, [[maybe_unused]] size_t bytes) {
+#ifdef __linux__
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+    if (bytes < 2 * kHuge) return;
+    const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+    const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+#endif
+}
+
+template <class T>
+void zeros(std::vector<T>& v, size_t count) {
+    if (count * sizeof(T) >= (size_t(4) << 20) && v.capacity() < count) {
+        std::vector<T>().swap(v);
+        v.reserve(count);
+        adviseHugePages(v.data(), count * sizeof(T));
+    }
+    v.assign(count, T(0));
+}
+
+}  // namespace
+
+void assignZeros(std::vector<double>& v, size_t count) { zeros(v, count); }
+void assignZeros(std::vector<float>& v, size_t count) { zeros(v, count); }
 
 namespace {
 

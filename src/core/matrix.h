@@ -8,11 +8,17 @@
 
 namespace ff {
 
+// Resizes v to `count` zeros. Storage of 4 MiB and more is first offered to transparent huge pages
+// (madvise, where the kernel has them in that mode): on the 2-core VM a 3456-patch matrix (95 MB) is
+// otherwise ~23,000 first-touch page faults, a fifth of a 864-patch room's run.
+void assignZeros(std::vector<double>& v, size_t count);
+void assignZeros(std::vector<float>& v, size_t count);
+
 struct Matrix {
     size_t n = 0;
     std::vector<double> values;  // n*n, row-major
 
-    explicit Matrix(size_t size = 0) : n(size), values(size * size, 0.0) {}
+    explicit Matrix(size_t size = 0) : n(size) { assignZeros(values, size * size); }
     double& operator()(size_t i, size_t j) { return values[i * n + j]; }
     double operator()(size_t i, size_t j) const { return values[i * n + j]; }
     std::span<const double> row(size_t i) const { return {values.data() + i * n, n}; }
