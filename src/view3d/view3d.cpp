@@ -87,6 +87,24 @@ Scene view3dComputeScene(const Vs3Model& model) {
     return builder.build();
 }
 
+bool modelSceneIsComputeScene(const Vs3Model& model) {
+    for (const Vs3Surface& s : model.surfaces)
+        if (isMaskOrNull(s.type) || s.base != 0) return false;
+    return true;
+}
+
+namespace {
+
+// The compute scene, built only where it differs from the model's (a second build of a 3456-surface
+// room's scene, with its coincidence search, costs more than its integration at 1e-4 takes per row).
+template <class Compute>
+auto withComputeScene(const Vs3Model& model, Compute&& compute) {
+    if (modelSceneIsComputeScene(model)) return compute(model.scene);
+    return compute(view3dComputeScene(model));
+}
+
+}  // namespace
+
 Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, bool adaptive) {
     // The pipeline below gives the model's masks, nulls and subsurfaces their meaning in View3D's
     // order, so the integrator's matrix is taken as computed (computeRaw, computeAdaptiveMatrix),
@@ -95,7 +113,7 @@ Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads,
     PairOptions options;
     options.method = PairMethod::Exact;
     options.threads = threads;
-    return PairMatrixMethod(options).computeRaw(view3dComputeScene(model)).f;
+    return withComputeScene(model, [&](const Scene& scene) { return PairMatrixMethod(options).computeRaw(scene).f; });
 }
 
 View3DMatrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, ObstructedTest test) {
@@ -103,7 +121,8 @@ View3DMatrix computeView3DMatrix(const Vs3Model& model, double tolerance, int th
     options.tolerance = std::clamp(tolerance, 1e-13, 0.1);
     options.threads = threads;
     options.obstructedTest = test;
-    AdaptiveResult r = computeAdaptiveMatrix(view3dComputeScene(model), options);
+    AdaptiveResult r =
+        withComputeScene(model, [&](const Scene& scene) { return computeAdaptiveMatrix(scene, options); });
     return {std::move(r.f), r.stats.maxBound, r.stats.unconvergedPairs};
 }
 

@@ -46,6 +46,9 @@ namespace ff {
 // obstruction), with M and N surfaces turned around (vertices reversed) so each faces like its base
 // and stands for the part of the base it covers.
 Scene view3dComputeScene(const Vs3Model& model);
+// Whether the model's own scene is that scene already: no mask, null or subsurface (whose base the
+// reader sets), so nothing is turned around; the integrators then take model.scene as it is.
+bool modelSceneIsComputeScene(const Vs3Model& model);
 
 // The one place `formfactor view3d` integrates: F over every surface of view3dComputeScene(model)
 // (N×N with N = all surfaces, O included). adaptive: the View3D-class integrator (analytic/adaptive.h)

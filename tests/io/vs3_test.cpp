@@ -372,6 +372,32 @@ TEST(View3D, ObstructionOnlySurfacesHaveNoRowOrColumn) {
     EXPECT_TRUE(c.patches[2].obstruction);
 }
 
+// Where no surface is turned around and none has a base, the model's own scene is the compute scene
+// (the integrators take it instead of building a second): the same patches, bit for bit, on a file
+// of plain surfaces, with an obstruction or combinations, and not so with subsurfaces, masks or nulls.
+TEST(View3D, PlainModelSceneIsTheComputeScene) {
+    for (const char* name : {"cube.vs3", "obstruction.vs3", "combined.vs3", "view3d/test4.vs3", "view3d/gunter1.vs3"}) {
+        const Vs3Model m = fixture(name);
+        ASSERT_TRUE(modelSceneIsComputeScene(m)) << name;
+        const Scene c = view3dComputeScene(m);
+        ASSERT_EQ(c.patches.size(), m.scene.patches.size()) << name;
+        for (size_t k = 0; k < c.patches.size(); ++k) {
+            const Patch &a = c.patches[k], &b = m.scene.patches[k];
+            EXPECT_EQ(a.vertices, b.vertices) << name << " " << k;
+            EXPECT_EQ(a.vertexIds, b.vertexIds) << name << " " << k;
+            EXPECT_EQ(a.normal, b.normal) << name << " " << k;
+            EXPECT_EQ(a.area, b.area) << name << " " << k;
+            EXPECT_EQ(a.obstruction, b.obstruction) << name << " " << k;
+            EXPECT_EQ(a.base, b.base) << name << " " << k;
+            EXPECT_EQ(a.twins, b.twins) << name << " " << k;
+            EXPECT_EQ(a.surface, b.surface) << name << " " << k;
+        }
+        EXPECT_EQ(c.origin, m.scene.origin) << name;
+    }
+    for (const char* name : {"window.vs3", "mask.vs3", "null.vs3"})
+        EXPECT_FALSE(modelSceneIsComputeScene(fixture(name))) << name;
+}
+
 // Combination against core's groupMatrix over the same raw matrix (an independent implementation of
 // the area-weighted row sum), on the manual's L-shaped room without normalisation.
 TEST(View3D, CombinationIsTheAreaWeightedGroupSum) {
