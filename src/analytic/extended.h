@@ -25,10 +25,13 @@ inline long double atan2(long double y, long double x) { return atan2l(y, x); }
 inline quad atan2(quad y, quad x) { return atan2q(y, x); }
 
 // atan2(y, x) for y >= 0, the angle in [0, π] between two vectors from |a × b| and a · b (Lambert's
-// contour sums take one per edge). In double, within about 1 ulp of atan2 and half its cost (11.9
-// against 21.5 ns on the 2-core machine): the ratio r = min/max in [0, 1] is reduced about the nearest
-// k/8 by atan r = atan(k/8) + atan((r - k/8) / (1 + r k/8)), whose argument t is at most 1/16, where
-// the Taylor series to t¹⁵ leaves t¹⁷/17 < 4e-21 t. NaN goes to std::atan2.
+// contour sums take one per edge). In double, within about 1 ulp of atan2 and under half its cost:
+// the ratio r = min/max in [0, 1] is reduced about the nearest k/8 by atan r = atan(k/8) +
+// atan(t), t = (r - k/8) / (1 + r k/8) = (min - k/8 max) / (max + k/8 min), |t| <= 1/16, where the
+// Taylor series to t¹⁵ leaves t¹⁷/17 < 4e-21 t. k comes from comparisons of min against the
+// midpoints (2j - 1)/16 of max, so the one division left is t's (r's was on the critical path of
+// every edge); the series by Estrin's scheme. NaN and magnitudes past 1e±290 (where the products
+// could leave double's range) go through the quotient r, or std::atan2.
 inline double angle(double y, double x) {
     // atan(k / 8), k = 0 .. 8, correctly rounded (atanq).
     static constexpr double kAtanEighths[9] = {0x0p+0, 0x1.fd5ba9aac2f6ep-4, 0x1.f5b75f92c80ddp-3,
@@ -38,14 +41,23 @@ inline double angle(double y, double x) {
     const double ax = std::abs(x);
     const bool steep = y > ax;  // past π/4 from the x axis: atan(ax / y) from π/2
     const double num = steep ? ax : y, den = steep ? y : ax;
-    const double r = num / den;
-    if (!(r <= 1.0)) return den == 0.0 ? (x < 0.0 ? 2.0 * kHalfPi : 0.0) : std::atan2(y, x);
-    const int k = int(r * 8.0 + 0.5);
-    const double c = 0.125 * k;
-    const double t = (r - c) / (1.0 + r * c);
-    const double z = t * t;
-    const double series =
-        -1.0 / 3 + z * (1.0 / 5 + z * (-1.0 / 7 + z * (1.0 / 9 + z * (-1.0 / 11 + z * (1.0 / 13 + z * (-1.0 / 15))))));
+    double t;
+    int k;
+    if (den >= 1e-290 && den <= 1e290 && num >= 0.0) {
+        k = 0;
+        for (int j = 1; j <= 8; ++j) k += num >= double(2 * j - 1) * 0.0625 * den;
+        const double c = 0.125 * k;
+        t = (num - c * den) / (den + c * num);
+    } else {
+        const double r = num / den;
+        if (!(r <= 1.0)) return den == 0.0 ? (x < 0.0 ? 2.0 * kHalfPi : 0.0) : std::atan2(y, x);
+        k = int(r * 8.0 + 0.5);
+        const double c = 0.125 * k;
+        t = (r - c) / (1.0 + r * c);
+    }
+    const double z = t * t, z2 = z * z, z4 = z2 * z2;
+    const double series = ((-1.0 / 3 + z * (1.0 / 5)) + z2 * (-1.0 / 7 + z * (1.0 / 9))) +
+                          z4 * ((-1.0 / 11 + z * (1.0 / 13)) + z2 * (-1.0 / 15));
     double phi = kAtanEighths[k] + (t + t * z * series);
     if (steep) phi = (kHalfPi - phi) + kHalfPiLow;
     if (x < 0.0) phi = (2.0 * kHalfPi - phi) + 2.0 * kHalfPiLow;

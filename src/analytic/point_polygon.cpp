@@ -91,18 +91,21 @@ xp::Conditioned lambertContourIn(const Vec3& point, const Vec3& normal, std::spa
     T sum = 0, absSum = 0;
     // Differences of the double inputs are formed in T, so nothing is lost before the sum.
     const V p = V::from(point);
-    V a = V::from(polygon[0]) - p;
+    V v = V::from(polygon[0]);
+    V a = v - p;
     for (size_t k = 0; k < n; ++k) {
-        const V vNext = V::from(polygon[(k + 1) % n]);
+        const V vNext = V::from(polygon[k + 1 < n ? k + 1 : 0]);  // no modulo: a division per edge
         const V aNext = vNext - p;
-        const V c = xp::cross(a, vNext - V::from(polygon[k]));
+        const V c = xp::cross(a, vNext - v);
         const T cLen = xp::length(c);
         if (cLen > T(0)) {  // an edge through the point spans no solid angle
-            const T term = xp::angle(cLen, xp::dot(a, aNext)) * xp::dot(nn, c) / cLen;
+            // The cosine first: its division runs beside the angle's instead of after it.
+            const T term = xp::angle(cLen, xp::dot(a, aNext)) * (xp::dot(nn, c) / cLen);
             sum += term;
             absSum += xp::abs(term);
         }
         a = aNext;
+        v = vNext;
     }
     const T scale = T(-0.5) * T(std::numbers::inv_pi);
     return {double(sum * scale), double(absSum * -scale)};
