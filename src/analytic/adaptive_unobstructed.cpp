@@ -32,6 +32,11 @@ constexpr double kExactRelativeBound = 1e-12;
 // at most kMaxAdaptiveOrder: an order-m rule costs m² point factors (~0.14 µs each here), the closed
 // form of two quads ~3 µs (bench/results/kernels.csv), so beyond it the rules lose.
 constexpr int kMaxRuleOrder = kMaxAdaptiveOrder - 1;
+// Share of the target the a-priori bound of the single Gauss rule must meet. That rule's errors take
+// one sign along a row (a Gauss rule errs the same way on these kernels), so at the whole target the
+// rows of the 864-patch cube at 1e-8 summed to 4.1e-8 off (the rule pairs: 2.9e-9); at half of it
+// 1.1e-8, with a fifth fewer point factors than the rule pairs take at 1e-4 and at 1e-8.
+constexpr double kAprioriShare = 0.5;
 // Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
 // size, for the Gauss rules to be tried on them (else the closed form).
 constexpr double kRuleClearance = 0.25;
@@ -226,7 +231,7 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
         const int cheapest = predicted * predicted + (predicted + 1) * (predicted + 1);
         for (int m = 1; m <= kMaxAdaptiveOrder && m * m <= cheapest; ++m) {
             const double bound = gaussDerivativeBound(m, po.area, pq.area, shapes[o].halfEdge, distance);
-            if (bound > target) continue;
+            if (bound > kAprioriShare * target) continue;
             row.pointEvaluations += uint64_t(m * m);
             const PointFactorTarget toQ(pq.vertices, pq.normal);
             const double g =
