@@ -37,9 +37,13 @@ constexpr int kMaxRuleOrder = kMaxAdaptiveOrder - 1;
 // rows of the 864-patch cube at 1e-8 summed to 4.1e-8 off (the rule pairs: 2.9e-9); at half of it
 // 1.1e-8, with a fifth fewer point factors than the rule pairs take at 1e-4 and at 1e-8.
 constexpr double kAprioriShare = 0.5;
-// Least distance between two polygons whose bounding spheres overlap, in units of the outer map's
-// size, for the Gauss rules to be tried on them (else the closed form).
-constexpr double kRuleClearance = 0.25;
+// Pairs whose centres are closer than kNearCentres times the sum of their radii are near: there the
+// closed form in double costs about seven point factors (bench_kernels: 0.93 µs a pair on the near
+// pairs of the 8×8 cube, against 0.13 µs a point factor), so no rule of more than kNearRulePoints
+// points is tried on them (nor the rule pairs, 13 points and up). The 4×4 cube at 1e-4: 3.2 ms instead
+// of 4.0; at 1e-8 6.8 ms instead of 10.6, max error 1.0e-10 instead of 9.6e-10.
+constexpr double kNearCentres = 2.5;
+constexpr int kNearRulePoints = 9;
 
 // M, J and Q exactly: Gauss order 3 is exact for degree 5 per direction on the triangles' collapsed
 // squares, and |x - c|⁴ times the Duffy Jacobian has degree 5.
@@ -62,13 +66,6 @@ void momentsOf(const Patch& p, PatchShape& shape) {
         const Vec3 mid = 0.5 * (p.vertices[k] + p.vertices[k + n / 2]);
         shape.centrallySymmetric = length(mid - p.centroid) <= 1e-12 * p.radius;
     }
-}
-
-bool sharesVertex(const Patch& a, const Patch& b) {
-    for (int x : a.vertexIds)
-        for (int y : b.vertexIds)
-            if (x == y) return true;
-    return false;
 }
 
 // The lower order m of the rule pair ruleFor starts from: g ≈ A_o A_q / (π d²) and error_m ≈ g ρ^(-2m),
@@ -225,10 +222,13 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     }
     // One Gauss rule with its a-priori bound (gaussDerivativeBound), where o is a parallelogram and the
     // pair in front and apart, when its m² points cost no more than the rule pair predicted below.
+    // Near pairs take at most kNearRulePoints points, then the closed form (which is exact).
+    const bool near = centreDistance < kNearCentres * (po.radius + pq.radius);
     if (front && shapes[o].halfEdge[0] > 0.0) {
         const double distance = separation(po, pq);
         const int predicted = predictedOrder(po, pq, shapes[o], centreDistance, target);
-        const int cheapest = predicted * predicted + (predicted + 1) * (predicted + 1);
+        const int pair = predicted * predicted + (predicted + 1) * (predicted + 1);
+        const int cheapest = near ? std::min(kNearRulePoints, pair) : pair;
         for (int m = 1; m <= kMaxAdaptiveOrder && m * m <= cheapest; ++m) {
             const double bound = gaussDerivativeBound(m, po.area, pq.area, shapes[o].halfEdge, distance);
             if (bound > kAprioriShare * target) continue;
@@ -242,15 +242,12 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
         }
     }
     int order = 0;
-    // Rules are also tried on pairs whose bounding spheres overlap if their centres are apart by more
-    // than 3/4 of the outer map's size (ρ >= 3) and the polygons are apart by a quarter of it: closer,
-    // two low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests),
-    // and where they touch without sharing a vertex (a shelf's side face on a wall, meeting a wall
+    // The rule pairs on pairs apart, not near (their bounding spheres are then disjoint too): closer, two
+    // low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests), and
+    // where polygons touch without sharing a vertex (a shelf's side face on a wall, meeting a wall
     // patch along part of its edge) the point factor has a log singularity on the contact, where two
     // rules can agree to 4e-6 and be 3.2e-4 off.
-    if (front && (gap > 0.0 || (!sharesVertex(po, pq) && 4.0 * centreDistance >= 3.0 * shapes[o].mapRadius &&
-                                polygonDistance(po.vertices, po.normal, pq.vertices, pq.normal) >=
-                                    kRuleClearance * shapes[o].mapRadius)))
+    if (front && !near)
         order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
     if (order > 0) {
         ++row.rulePairs;
