@@ -16,23 +16,34 @@ namespace ff {
 
 namespace {
 
-// The 2 MiB-aligned interior of [data, data + bytes) marked MADV_HUGEPAGE before anything touches it.
-void adviseHugePages([[maybe_unused]] void* data, [[maybe_unused]] size_t bytes) {
+// Before anything touches [data, data + bytes): its 2 MiB-aligned interior marked MADV_HUGEPAGE
+// (from 4 MiB), and its pages faulted in by one call (MADV_POPULATE_WRITE, Linux 5.14) instead of one
+// trap each: on the 2-core VM a first-touch fault costs ~15 µs, 300 of them a 384-patch matrix's. Both
+// are advice; a kernel without them leaves the pages to fault as before.
+void prepareLarge([[maybe_unused]] void* data, [[maybe_unused]] size_t bytes) {
 #ifdef __linux__
-    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
-    if (bytes < 2 * kHuge) return;
-    const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-    const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+    const uintptr_t start = reinterpret_cast<uintptr_t>(data), stop = start + bytes;
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20, kPage = uintptr_t(4) << 10;
+    if (bytes >= 2 * kHuge) {
+        const uintptr_t begin = (start + kHuge - 1) & ~(kHuge - 1), end = stop & ~(kHuge - 1);
+        if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    }
+#ifdef MADV_POPULATE_WRITE
+    const uintptr_t begin = (start + kPage - 1) & ~(kPage - 1), end = stop & ~(kPage - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
+#endif
 #endif
 }
 
+// From this size on, storage is prepared (prepareLarge) before it is zeroed.
+constexpr size_t kLargeBytes = size_t(256) << 10;
+
 template <class T>
 void zeros(std::vector<T>& v, size_t count) {
-    if (count * sizeof(T) >= (size_t(4) << 20) && v.capacity() < count) {
+    if (count * sizeof(T) >= kLargeBytes && v.capacity() < count) {
         std::vector<T>().swap(v);
         v.reserve(count);
-        adviseHugePages(v.data(), count * sizeof(T));
+        prepareLarge(v.data(), count * sizeof(T));
     }
     v.assign(count, T(0));
 }

@@ -8,9 +8,9 @@
 
 namespace ff {
 
-// Resizes v to `count` zeros. Storage of 4 MiB and more is first offered to transparent huge pages
-// (madvise, where the kernel has them in that mode): on the 2-core VM a 3456-patch matrix (95 MB) is
-// otherwise ~23,000 first-touch page faults, a fifth of a 864-patch room's run.
+// Resizes v to `count` zeros. Storage of 256 KiB and more is faulted in by one call, and from 4 MiB
+// offered to transparent huge pages (madvise), before it is zeroed: on the 2-core VM a first-touch
+// page fault costs ~15 µs, and a 3456-patch matrix (95 MB) has 23,000 pages.
 void assignZeros(std::vector<double>& v, size_t count);
 void assignZeros(std::vector<float>& v, size_t count);
 

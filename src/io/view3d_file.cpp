@@ -112,7 +112,12 @@ void appendLine(std::string& out, const double* v, size_t n, int decimals = -1) 
     out.push_back('\n');
 }
 
-// The text form, row by row into `sink` (whole rows, about 1 MiB at a time).
+// Text is handed to the sink in chunks of whole rows of about this size: one buffer, reused, so it is
+// touched once (a 1 MiB chunk was 256 first-touch page faults on the 2-core VM, a third of the 384-
+// patch cube's write).
+constexpr size_t kTextChunk = size_t(64) << 10;
+
+// The text form, row by row into `sink` (whole rows, about kTextChunk at a time).
 void writeText(const View3DFile& f, const std::function<void(const std::string&)>& sink) {
     View3DFile text;
     text.program = f.program;
@@ -122,13 +127,13 @@ void writeText(const View3DFile& f, const std::function<void(const std::string&)
     text.f.n = f.f.n;
     std::string out;
     // The chunk's room once (a row's worth past it), not by doubling copies.
-    out.reserve((1u << 20) + 26 * (f.f.n + 1));
+    out.reserve(kTextChunk + 26 * (f.f.n + 1));
     out += header(text);
     out.push_back('\n');
     appendLine(out, f.area.data(), f.area.size());
     for (size_t i = 0; i < f.f.n; ++i) {
         appendLine(out, f.f.values.data() + i * f.f.n, f.f.n, f.decimals);
-        if (out.size() >= (1u << 20)) {
+        if (out.size() >= kTextChunk) {
             sink(out);
             out.clear();
         }
