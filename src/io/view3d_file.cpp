@@ -22,13 +22,6 @@ namespace {
 
 constexpr size_t kHeaderWidth = 30;  // View3D pads its header line to 30 characters
 
-void appendNumber(std::string& out, double v) {
-    if (v == 0.0) v = 0.0;  // no "-0"
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    out.append(buf, r.ptr);
-}
-
 std::string header(const View3DFile& f) {
     std::string h = f.program;
     for (const std::string& part :
@@ -47,69 +40,98 @@ void checkShape(const View3DFile& f) {
     FF_CHECK(f.decimals, <=, kMaxDecimals);
 }
 
+// 10^k, k = 0 .. kMaxDecimals.
+constexpr uint64_t kPow10[] = {1ULL,
+                               10ULL,
+                               100ULL,
+                               1000ULL,
+                               10000ULL,
+                               100000ULL,
+                               1000000ULL,
+                               10000000ULL,
+                               100000000ULL,
+                               1000000000ULL,
+                               10000000000ULL,
+                               100000000000ULL,
+                               1000000000000ULL,
+                               10000000000000ULL,
+                               100000000000000ULL,
+                               1000000000000000ULL};
 
-// v rounded to `decimals` places, trailing zeros dropped ("0.25", "0.000123", "0"): integer
-// arithmetic, ~10x faster than to_chars' shortest form, for the factors whose stated error makes
-// further digits noise. Falls back to to_chars (fixed) where the scaled value leaves 2^53.
-void appendFixed(std::string& out, double v, int decimals) {
-    static constexpr uint64_t kPow10[] = {1ULL,
-                                          10ULL,
-                                          100ULL,
-                                          1000ULL,
-                                          10000ULL,
-                                          100000ULL,
-                                          1000000ULL,
-                                          10000000ULL,
-                                          100000000ULL,
-                                          1000000000ULL,
-                                          10000000000ULL,
-                                          100000000000ULL,
-                                          1000000000000ULL,
-                                          10000000000000ULL,
-                                          100000000000000ULL,
-                                          1000000000000000ULL};
+// Longest number either form writes (to_chars' shortest double is 24 characters) and its separator.
+constexpr size_t kNumberRoom = 32;
+
+// v rounded to `decimals` places, trailing zeros dropped ("0.25", "0.000123", "0"), written at p
+// (kNumberRoom characters); returns the end. Integer arithmetic, ~10x faster than to_chars' shortest
+// form, for the factors whose stated error makes further digits noise; the fraction's digits two at a
+// time from a table. Only where |v| 10^decimals < 9e15 (fitsFixed).
+bool fitsFixed(double v, int decimals) {
+    return std::abs(v) * static_cast<double>(kPow10[decimals]) < 9.0e15;
+}
+
+char* fixedChars(char* p, double v, int decimals) {
+    static constexpr char kDigitPairs[] =
+        "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+        "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+        "8081828384858687888990919293949596979899";
     const double scaled = std::abs(v) * static_cast<double>(kPow10[decimals]);
-    if (!(scaled < 9.0e15)) {
-        char buf[400];
-        const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-        out.append(buf, r.ptr);
-        return;
-    }
-    const uint64_t x = static_cast<uint64_t>(std::llround(scaled));
+    // Rounded half away from zero, as llround: the integer part and the remainder are exact below 2^53.
+    uint64_t x = static_cast<uint64_t>(scaled);
+    if (scaled - static_cast<double>(x) >= 0.5) ++x;
     if (x == 0) {
-        out.push_back('0');
-        return;
+        *p = '0';
+        return p + 1;
     }
-    if (v < 0.0) out.push_back('-');
-    const uint64_t whole = x / kPow10[decimals];
-    uint64_t fraction = x % kPow10[decimals];
-    char buf[24];
-    auto r = std::to_chars(buf, buf + sizeof buf, whole);
-    out.append(buf, r.ptr);
-    if (fraction == 0) return;
+    if (v < 0.0) *p++ = '-';
+    const uint64_t unit = kPow10[decimals];
+    const uint64_t whole = x < unit ? 0 : x / unit;  // a factor below 1 needs no division
+    uint64_t fraction = x - whole * unit;
+    p = std::to_chars(p, p + 24, whole).ptr;
+    if (fraction == 0) return p;
     int digits = decimals;
     while (fraction % 10 == 0) {
         fraction /= 10;
         --digits;
     }
-    out.push_back('.');
-    char* end = buf + digits;
-    for (char* c = end; c != buf;) {
-        *--c = static_cast<char>('0' + fraction % 10);
-        fraction /= 10;
+    *p++ = '.';
+    char* const end = p + digits;
+    char* c = end;
+    for (; fraction >= 10; fraction /= 100) {
+        const size_t two = size_t(fraction % 100) * 2;
+        *--c = kDigitPairs[two + 1];
+        *--c = kDigitPairs[two];
     }
-    out.append(buf, end);
+    if (fraction > 0) *--c = char('0' + fraction);
+    while (c != p) *--c = '0';  // the fraction's leading zeros
+    return end;
 }
 
+// A line of n numbers, space-separated, appended to out: written in place into room made for the
+// widest, then cut to what was written (no append per piece).
 void appendLine(std::string& out, const double* v, size_t n, int decimals = -1) {
+    const size_t start = out.size();
+    out.resize(start + n * kNumberRoom + 1);
+    char* p = out.data() + start;
     for (size_t k = 0; k < n; ++k) {
-        if (k) out.push_back(' ');
-        if (decimals >= 0)
-            appendFixed(out, v[k], decimals);
-        else
-            appendNumber(out, v[k]);
+        if (k) *p++ = ' ';
+        if (decimals >= 0 && fitsFixed(v[k], decimals)) {
+            p = fixedChars(p, v[k], decimals);
+        } else if (decimals >= 0) {
+            // Past 2^53 (and NaN): to_chars' fixed form, which may be longer than the room.
+            char buf[400];
+            const auto r = std::to_chars(buf, buf + sizeof buf, v[k], std::chars_format::fixed, decimals);
+            const size_t at = size_t(p - out.data()), len = size_t(r.ptr - buf);
+            out.resize(out.size() + len);
+            p = out.data() + at;
+            std::memcpy(p, buf, len);
+            p += len;
+        } else {
+            const double x = v[k] == 0.0 ? 0.0 : v[k];  // no "-0"
+            p = std::to_chars(p, p + kNumberRoom - 1, x).ptr;
+        }
     }
-    out.push_back('\n');
+    *p++ = '\n';
+    out.resize(size_t(p - out.data()));
 }
 
 // Text is handed to the sink in chunks of whole rows of about this size: one buffer, reused, so it is
@@ -127,7 +149,7 @@ void writeText(const View3DFile& f, const std::function<void(const std::string&)
     text.f.n = f.f.n;
     std::string out;
     // The chunk's room once (a row's worth past it), not by doubling copies.
-    out.reserve(kTextChunk + 26 * (f.f.n + 1));
+    out.reserve(kTextChunk + kNumberRoom * (f.f.n + 1) + 1);
     out += header(text);
     out.push_back('\n');
     appendLine(out, f.area.data(), f.area.size());

@@ -3,6 +3,8 @@
 // and independent formulations.
 #include <gtest/gtest.h>
 
+#include <charconv>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -588,6 +590,16 @@ TEST_F(View3DFileTest, FixedDecimalsRoundAndDropTrailingZeros) {
     EXPECT_EQ(lines[2], "0.25 0 0");
     EXPECT_EQ(lines[3], "0.123457 0.000003 12.5");
     EXPECT_EQ(lines[4], "-0.75 100000000000000000000.000000 0");  // past 2^53: to_chars' fixed form
+    // Longer than any factor: written whole, digit for digit as to_chars writes it.
+    f.f.values[7] = 1e300;
+    {
+        std::istringstream huge(formatView3DText(f));
+        for (int k = 0; k < 5; ++k) std::getline(huge, lines[0]);
+        char buf[400];
+        const auto r = std::to_chars(buf, buf + sizeof buf, 1e300, std::chars_format::fixed, 6);
+        EXPECT_EQ(lines[0], "-0.75 " + std::string(buf, r.ptr) + " 0");
+    }
+    f.f.values[7] = 1e20;
     f.decimals = 0;
     std::istringstream whole(formatView3DText(f));
     for (int k = 0; k < 3; ++k) std::getline(whole, lines[0]);
