@@ -79,6 +79,29 @@ double largestDistanceFromPlane(const Patch& of, const Patch& plane) {
     return d;
 }
 
+// Whether a line through an edge of `a` (or of `b`) has all of its own polygon on one side and all
+// of the other on the other, within `slack`: their interiors are then disjoint, and the overlap area
+// is at most slack times the other's extent. The grid of a room's wall shares its edges (a 384-patch
+// cube: ~1,500 such neighbours), which the triangles' clipping would otherwise measure one by one.
+bool separatedInPlane(const Patch& a, const Patch& b, double slack) {
+    auto byEdgeOf = [slack](const Patch& p, const Patch& other) {
+        const size_t n = p.vertices.size();
+        for (size_t k = 0; k < n; ++k) {
+            const Vec3& v = p.vertices[k];
+            const Vec3 inward = cross(p.normal, p.vertices[(k + 1) % n] - v);
+            const double len = length(inward);
+            if (!(len > 0.0)) continue;
+            const Vec3 u = inward / len;
+            bool supporting = true, apart = true;
+            for (const Vec3& w : p.vertices) supporting = supporting && dot(u, w - v) >= -slack;
+            for (const Vec3& w : other.vertices) apart = apart && dot(u, w - v) <= slack;
+            if (supporting && apart) return true;
+        }
+        return false;
+    };
+    return byEdgeOf(a, b) || byEdgeOf(b, a);
+}
+
 std::string patchName(const Scene& scene, size_t i) {
     const Patch& p = scene.patches[i];
     std::string s = "patch " + std::to_string(i) + " (surface " + scene.surfaces[size_t(p.surface)];
@@ -132,6 +155,9 @@ void resolveCoincidentGeometry(Scene& scene) {
                 std::max(kCoincidentPlaneTolerance * 2.0 * std::max(a.radius, b.radius),
                          planeTolerance(a.radius, coordinate[i], b.radius, coordinate[j]));
             if (largestDistanceFromPlane(b, a) > tolerance || largestDistanceFromPlane(a, b) > tolerance) return false;
+            // Apart but for a strip this wide, the overlap could not reach kOverlapTolerance (a quarter of it).
+            const double slack = 0.25 * kOverlapTolerance * std::min(a.area, b.area) / (2.0 * std::max(a.radius, b.radius));
+            if (separatedInPlane(a, b, slack)) return false;
             const double overlap = coplanarOverlapArea(a, b);
             if (overlap <= kOverlapTolerance * std::min(a.area, b.area)) return false;
             if (dot(a.normal, b.normal) < 0.0) {
