@@ -53,6 +53,14 @@ struct PatchShape {
 // The parameter map's radius and the moments about the centroid (maxCoordinate is left 0).
 PatchShape shapeOf(const Patch& p);
 
+// A lower bound on the distance between polygons a and b: their projections' gap along the best of a
+// few unit directions (between the centres, both normals, their difference); projection shortens no
+// distance. Exact for facing parallel polygons and for perpendicular ones across a corner; 0 when no
+// direction separates them. About 40 flops a direction, against ~200 point-segment distances of the
+// exact polygonDistance.
+double separation(std::span<const Vec3> a, const Vec3& normalA, const Vec3& centreA, std::span<const Vec3> b,
+                  const Vec3& normalB, const Vec3& centreB);
+
 // Everything the pairs share: the scene, the patches' parameter maps, the culler, tolerances.
 struct PairContext {
     const Scene& scene;
@@ -172,6 +180,7 @@ struct ShadowPair {
     // partition plane), by index into `prepared`; the first one's plane stands for all (hiddenByCoplanar).
     std::vector<std::vector<uint32_t>> planes;
     BoundingSphere targetSphere{Vec3{0.0}, 0.0};  // of `target`
+    double targetArea = 0.0;                      // of `target`
     bool targetConvex = false;                    // `target` is convex (its view pyramid bounds it)
     double lengthTolerance;  // absolute, scene units
     // What a settled element's closed form may err by rounding (A_o F_oq units; see settle).
@@ -308,6 +317,9 @@ struct Element {
 struct Refinement {
     std::vector<Element> heap;
     std::vector<uint32_t> active;   // the elements' blocker lists, back to back (activeBlockers)
+    // Elements with no blocker in their shaft (settle) take the centroid's point factor where its
+    // a-priori bound meets this (0: the closed form always).
+    double settleTarget = 0.0;
     double budget = 0.0;            // Σ indicators over heap
     double sum = 0.0, bound = 0.0;  // over the elements at maxDepth
     double worstAtDepth = 0.0;      // the largest indicator of those

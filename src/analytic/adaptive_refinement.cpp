@@ -7,9 +7,11 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "analytic/adaptive_internal.h"
+#include "analytic/point_polygon.h"
 #include "analytic/polygon_polygon.h"
 #include "core/polygon.h"
 #include "core/quadrature.h"
@@ -41,6 +43,12 @@ constexpr double kCornerRuleWeight = 0.5;
 constexpr double kLowerPairShare = 0.25;
 // Stated error of a settled element's closed form, relative (the unobstructed pairs' exact bound).
 constexpr double kSettledRelativeBound = 1e-12;
+// With the element test, a settled element (no blocker in its shaft) takes the exact point factor at
+// its centroid where that rule's a-priori bound is within this share of the target: the closed form of
+// a small element far from q costs ~7 µs (cancellation takes it to extended precision), the point
+// factor 0.13 µs. The 8×8 cube with a box at 1e-4: 227 -> 199 ms; a quarter raised two_zones' max
+// error from 5.4e-5 to 7.3e-5, a twentieth leaves every real file's as it was (or lower).
+constexpr double kSettledRuleShare = 0.05;
 
 // Range of the values seen over an element, and whether one convex set hid q from every point.
 struct Range {
@@ -118,9 +126,47 @@ std::span<const uint32_t> activeOf(const Element& e, const Refinement& r) {
 // Settles e where its blockers allow without rules: none in its shaft (the closed form, exact to
 // kSettledRelativeBound or the pair's exactAllowance) or one convex blocker hiding the target from all
 // of it (exactly 0).
+// The exact point factor at e's centroid times its area, where its bound, 3 A_q J_e / (π d⁴) (the
+// unobstructed pairs' second rule: the midpoint rule's remainder from |D²k| <= 6/(π|r|⁴), d a lower
+// bound on the distance to the target), is within `target`. The element and the target face each
+// other: q is clipped to o's front and o to q's.
+bool centroidRule(Element& e, const ShadowPair& pair, double target) {
+    // Area, centroid and polar moment J = ∫|x - c|² from the element's triangles (a triangle's is
+    // A/12 Σ|v_i - c_t|²), moved to the common centroid.
+    const size_t n = e.corners;
+    double area = 0.0;
+    Vec3 c{0.0};
+    std::array<double, 2> a{};
+    std::array<Vec3, 2> ct{};
+    for (size_t t = 0; t + 2 < n; ++t) {
+        const Vec3 &p0 = e.v[0], &p1 = e.v[t + 1], &p2 = e.v[t + 2];
+        a[t] = 0.5 * length(cross(p1 - p0, p2 - p0));
+        ct[t] = (p0 + p1 + p2) / 3.0;
+        area += a[t];
+        c += a[t] * ct[t];
+    }
+    if (!(area > 0.0)) return false;
+    c /= area;
+    double polar = 0.0;
+    for (size_t t = 0; t + 2 < n; ++t) {
+        const Vec3 d0 = e.v[0] - ct[t], d1 = e.v[t + 1] - ct[t], d2 = e.v[t + 2] - ct[t];
+        polar += a[t] / 12.0 * (dot(d0, d0) + dot(d1, d1) + dot(d2, d2)) + a[t] * dot(ct[t] - c, ct[t] - c);
+    }
+    const Vec3 nq = pair.inner->normal, no = pair.outer->normal;
+    const double d = separation(e.span(), no, c, pair.target, nq, pair.targetSphere.centre);
+    if (!(d > 0.0)) return false;
+    const double bound = 3.0 * pair.targetArea * polar / (std::numbers::pi * d * d * d * d);
+    if (!(bound <= target)) return false;
+    e.high = area * pointToPolygonFormFactor(c, no, pair.target, nq);
+    e.indicator = bound;
+    return true;
+}
+
 bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
     const std::span<const uint32_t> active = activeOf(e, r);
-    if (active.empty()) {
+    if (active.empty() && r.settleTarget > 0.0 && centroidRule(e, pair, r.settleTarget)) {
+        // e.high and e.indicator set
+    } else if (active.empty()) {
         double rounding = 0.0;
         e.high = exactAreaFormFactorWithin(e.span(), pair.outer->normal, pair.target, pair.inner->normal,
                                            pair.exactAllowance, rounding);
@@ -241,6 +287,7 @@ void pushElement(Refinement& r, const Element& e, int maxDepth) {
 void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
                      Scratch& s, ObstructedTally& tally, Refinement& r, double acceptBelow, bool lazyCorners) {
     r.clear();
+    r.settleTarget = kSettledRuleShare * acceptBelow;
     for (const auto& root : roots) {
         Element e;
         std::copy(root.begin(), root.end(), e.v.begin());

@@ -295,6 +295,7 @@ void prepareBlockers(ShadowPair& pair) {
     // The target's bounding sphere, for the per-viewpoint cone test, and its convexity (the pyramid test).
     if (!pair.target.empty()) {
         pair.targetSphere = vertexBoundingSphere(pair.target);
+        pair.targetArea = length(areaVector(pair.target));
         pair.targetConvex = isConvexPolygon(pair.target, q.normal, 1e-12 * q.radius * q.radius);
     }
 }

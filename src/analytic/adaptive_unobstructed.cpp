@@ -78,25 +78,8 @@ int predictedOrder(const Patch& o, const Patch& q, const PatchShape& shape, doub
     return m;
 }
 
-// A lower bound on the distance between o and q: their projections' gap along the best of a few unit
-// directions (the centres' direction, both normals, their difference); projection shortens no
-// distance. Exact for facing parallel polygons and for perpendicular ones across a corner; 0 when no
-// direction separates them. About 40 flops a direction, against ~200 point-segment distances of the
-// exact polygonDistance.
 double separation(const Patch& o, const Patch& q) {
-    double best = 0.0;
-    auto along = [&](const Vec3& u) {
-        double hiO = -std::numeric_limits<double>::infinity(), loQ = std::numeric_limits<double>::infinity();
-        for (const Vec3& v : o.vertices) hiO = std::max(hiO, dot(u, v));
-        for (const Vec3& v : q.vertices) loQ = std::min(loQ, dot(u, v));
-        best = std::max(best, loQ - hiO);
-    };
-    along(normalize(q.centroid - o.centroid));
-    along(o.normal);
-    along(-q.normal);
-    const Vec3 both = o.normal - q.normal;
-    if (dot(both, both) > 1e-6) along(normalize(both));
-    return best;
+    return adaptive_detail::separation(o.vertices, o.normal, o.centroid, q.vertices, q.normal, q.centroid);
 }
 
 // Unobstructed separated pair by Gauss rules of the point factor over o: orders m and m + 1 from the
@@ -130,6 +113,24 @@ int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, double dist
 }
 
 }  // namespace
+
+double separation(std::span<const Vec3> a, const Vec3& normalA, const Vec3& centreA, std::span<const Vec3> b,
+                  const Vec3& normalB, const Vec3& centreB) {
+    double best = 0.0;
+    auto along = [&](const Vec3& u) {
+        double hiA = -std::numeric_limits<double>::infinity(), loB = std::numeric_limits<double>::infinity();
+        for (const Vec3& v : a) hiA = std::max(hiA, dot(u, v));
+        for (const Vec3& v : b) loB = std::min(loB, dot(u, v));
+        best = std::max(best, loB - hiA);
+    };
+    const Vec3 between = centreB - centreA;
+    if (dot(between, between) > 0.0) along(normalize(between));
+    along(normalA);
+    along(-normalB);
+    const Vec3 both = normalA - normalB;
+    if (dot(both, both) > 1e-6) along(normalize(both));
+    return best;
+}
 
 PatchShape shapeOf(const Patch& p) {
     PatchShape shape{2.0 * p.radius, false};
