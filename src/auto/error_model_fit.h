@@ -31,8 +31,8 @@ inline constexpr double kContourVisibilityError[] = {0.0279, 0.0152, 0.00762, 0.
 // of its measured error plus the reference's stated error, and the largest ratio of a run's max error
 // to the max bound it stated.
 inline constexpr double kAdaptiveTolerances[] = {0.1, 0.01, 0.001, 0.0001, 1e-05, 1e-06};
-inline constexpr double kAdaptiveError[] = {0.0137, 0.00639, 0.00012, 4.82e-05, 2.19e-05, 1.24e-05};
-inline constexpr double kAdaptiveOpenError[] = {0.00489, 0.00489, 0.000382, 1.1e-05, 3.83e-07, 3.1e-08};
+inline constexpr double kAdaptiveError[] = {0.0137, 0.00639, 7.88e-05, 1.05e-05, 2.19e-05, 1.24e-05};
+inline constexpr double kAdaptiveOpenError[] = {0.00489, 0.00114, 1.9e-05, 2.2e-06, 8.79e-08, 1.07e-08};
 inline constexpr double kAdaptiveErrorOverBound = 0.984;
 
 // contour, order 1, 2, 4, 8, 16: two unit squares sharing an edge at an included angle (hinge),
@@ -55,7 +55,7 @@ inline constexpr double kParallelSeparatedError[][5] = {
     {0.142, 0.0824, 0.00347, 3.02e-06, 6.49e-08},  // gap 0.141 radii
     {0.195, 0.0524, 0.00258, 3.04e-06, 1.05e-11},  // gap 0.283 radii
     {0.184, 0.0115, 0.000261, 1.84e-07, 1.19e-13},  // gap 0.495 radii
-    {0.139, 0.00092, 6.67e-05, 1.97e-08, 3.34e-16},  // gap 0.707 radii
+    {0.139, 0.00092, 6.67e-05, 1.97e-08, 3.89e-16},  // gap 0.707 radii
     {0.0397, 0.00145, 1.52e-06, 8.12e-12, 2.78e-17},  // gap 1.41 radii
     {0.00489, 8.99e-05, 1.57e-08, 1.56e-15, 1.09e-15},  // gap 2.83 radii
     {0.000382, 2.2e-06, 4.71e-11, 0, 1.39e-17},  // gap 5.66 radii
@@ -66,28 +66,28 @@ inline constexpr double kPerpendicularSeparatedError[][5] = {
     {0.00903, 0.0123, 0.00669, 8.24e-05, 5.52e-06},  // gap 0.0424 radii
     {0.0276, 0.0209, 0.000866, 7.54e-07, 1.63e-08},  // gap 0.141 radii
     {0.0438, 0.0054, 0.000183, 2.55e-07, 3.6e-13},  // gap 0.424 radii
-    {0.00869, 0.00034, 3.83e-07, 2.03e-12, 3.34e-16},  // gap 1.41 radii
-    {0.000939, 1.98e-05, 3.77e-09, 1.22e-16, 3.47e-18},  // gap 2.83 radii
-    {5.53e-05, 3.97e-07, 1.04e-11, 2.39e-18, 8.68e-19},  // gap 5.66 radii
+    {0.00869, 0.00034, 3.83e-07, 2.03e-12, 3.27e-16},  // gap 1.41 radii
+    {0.000939, 1.98e-05, 3.77e-09, 1.22e-16, 6.94e-18},  // gap 2.83 radii
+    {5.53e-05, 3.97e-07, 1.04e-11, 3.69e-18, 6.51e-19},  // gap 5.66 radii
 };
 
 // Costs. exact: per pair, near (closed form) and far (area rule), fitted over the scenes' exact runs;
 // contour: per point evaluation (median over the runs of order >= 4); the point methods per
 // receiver a + b N^2 (a + b rays), fitted; contour+visibility per ray beyond exact (median, K >= 8);
 // set-up: a GL context with the scene uploaded, an Embree scene (median over the scenes).
-inline constexpr double kExactNearPairSeconds = 1.43e-06;
-inline constexpr double kExactFarPairSeconds = 7.41e-06;
-inline constexpr double kContourPointSeconds = 1.23e-07;
-inline constexpr double kHemicubeReceiver[] = {2.23e-05, 3.67e-09};
-inline constexpr double kPlaneReceiver[] = {1.37e-05, 1.21e-09};
-inline constexpr double kMonteCarloReceiver[] = {5.75e-06, 2.43e-08};
-inline constexpr double kVisibilityRaySeconds = 8.1e-08;
+inline constexpr double kExactNearPairSeconds = 1.65e-06;
+inline constexpr double kExactFarPairSeconds = 6.68e-06;
+inline constexpr double kContourPointSeconds = 1.17e-07;
+inline constexpr double kHemicubeReceiver[] = {2.24e-05, 4.05e-09};
+inline constexpr double kPlaneReceiver[] = {1.37e-05, 1.29e-09};
+inline constexpr double kMonteCarloReceiver[] = {5.62e-06, 2.57e-08};
+inline constexpr double kVisibilityRaySeconds = 8.16e-08;
 // adaptive: a + b pairs per tolerance over the scenes nothing can occlude, plus per pair the culler
 // flags (median over the occluded scenes of what is left per flagged pair).
-inline constexpr double kAdaptiveSetupSeconds[] = {1.48e-05, 1.43e-05, 1.43e-05, 1.36e-05, 1.33e-05, 1.3e-05};
-inline constexpr double kAdaptivePairSeconds[] = {3.49e-07, 4.68e-07, 5.71e-07, 9.75e-07, 1.31e-06, 1.66e-06};
-inline constexpr double kAdaptiveObstructedPairSeconds[] = {2.81e-05, 3.66e-05, 0.000169, 0.000994, 0.00218, 0.00202};
-inline constexpr double kGlSetupSeconds = 0.0194;
-inline constexpr double kRaySetupSeconds = 0.000452;
+inline constexpr double kAdaptiveSetupSeconds[] = {1.5e-05, 1.46e-05, 1.44e-05, 1.4e-05, 1.39e-05, 1.37e-05};
+inline constexpr double kAdaptivePairSeconds[] = {1.88e-07, 2.6e-07, 3.71e-07, 5.81e-07, 6.55e-07, 7.74e-07};
+inline constexpr double kAdaptiveObstructedPairSeconds[] = {3.46e-05, 4.37e-05, 0.0002, 0.00118, 0.00238, 0.0024};
+inline constexpr double kGlSetupSeconds = 0.0183;
+inline constexpr double kRaySetupSeconds = 0.000348;
 
 }  // namespace ff::fit
