@@ -193,7 +193,17 @@ struct ShadowPair {
     const Patch* scenePatches = nullptr;
 };
 
+// The cone from a viewpoint around the target's bounding sphere (visiblePointFactor's per-blocker
+// test against it needs it once per viewpoint).
+struct TargetCone {
+    Vec3 direction{0.0};  // sphere centre - viewpoint
+    double distance = 0.0, sine = 0.0, cosine = 1.0;
+    bool outside = false;  // the viewpoint is outside the sphere (else every cone may overlap)
+    static TargetCone from(const Vec3& x, const BoundingSphere& target);
+};
+
 struct Scratch {
+    TargetCone targetCone;  // from the viewpoint of the current visiblePointFactor
     PolygonPool pieces, next;
     PolygonPool hidden;  // what the cones took from q at one viewpoint (visiblePointFactor)
     std::vector<Vec3> current, spare, blocker, clipped;

@@ -28,7 +28,7 @@ void clipSide(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double s
     const size_t m = poly.size();
     for (size_t k = 0; k < m; ++k) {
         const Vec3& a = poly[k];
-        const Vec3& b = poly[(k + 1) % m];
+        const Vec3& b = poly[k + 1 < m ? k + 1 : 0];
         const double da = sign * (dot(n, a - p) - offset), db = sign * (dot(n, b - p) - offset);
         if (da >= 0.0) out.push_back(a);
         if ((da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0)) out.push_back(a + (da / (da - db)) * (b - a));
@@ -41,20 +41,37 @@ void clipBelow(std::span<const Vec3> poly, const Vec3& p, const Vec3& n, double 
     clipSide(poly, p, n, -1.0, hi, out);
 }
 
-// Whether the cones from x around two spheres can share a direction: the angle between the centres
-// against the sum of the half-angles, in cosines (no trigonometry), with 1e-9 of slack.
-bool conesMayOverlap(const Vec3& x, const BoundingSphere& a, const BoundingSphere& b) {
-    const Vec3 u = a.centre - x, w = b.centre - x;
-    const double lu = length(u), lw = length(w);
-    if (!(lu > a.radius) || !(lw > b.radius)) return true;
-    const double s1 = a.radius / lu, s2 = b.radius / lw;
-    const double k1 = std::sqrt(1.0 - s1 * s1), k2 = std::sqrt(1.0 - s2 * s2);
-    const double cosSum = k1 * k2 - s1 * s2;  // cos(β1 + β2), both half-angles below π/2
-    if (cosSum <= -1.0 + 1e-9) return true;
-    return dot(u, w) / (lu * lw) >= cosSum - 1e-9;
+}  // namespace
+
+// The cone from x around the target's sphere: direction, its length and the half-angle's sine and
+// cosine, once per viewpoint for every blocker's test (conesMayOverlap).
+TargetCone TargetCone::from(const Vec3& x, const BoundingSphere& target) {
+    TargetCone t;
+    t.direction = target.centre - x;
+    t.distance = length(t.direction);
+    t.outside = t.distance > target.radius;
+    if (t.outside) {
+        t.sine = target.radius / t.distance;
+        t.cosine = std::sqrt(1.0 - t.sine * t.sine);
+    }
+    return t;
 }
 
+namespace {
 
+// Whether the cone from x around sphere a can share a direction with the target's cone: the angle
+// between the centres against the sum of the half-angles, in cosines (no trigonometry), with 1e-9 of
+// slack.
+bool conesMayOverlap(const Vec3& x, const BoundingSphere& a, const TargetCone& t) {
+    const Vec3 u = a.centre - x;
+    const double lu = length(u);
+    if (!(lu > a.radius) || !t.outside) return true;
+    const double s1 = a.radius / lu;
+    const double k1 = std::sqrt(1.0 - s1 * s1);
+    const double cosSum = k1 * t.cosine - s1 * t.sine;  // cos(β1 + β2), both half-angles below π/2
+    if (cosSum <= -1.0 + 1e-9) return true;
+    return dot(u, t.direction) / (lu * t.distance) >= cosSum - 1e-9;
+}
 
 // Whether every vertex of `poly` lies outside (or within `tolerance` of) one of the cone's planes
 // through `apex`: then the convex piece and the cone share no interior point.
@@ -98,7 +115,7 @@ bool splitByPlane(std::span<const Vec3> poly, const Vec3& apex, const Vec3& norm
         return true;
     }
     for (size_t k = 0; k < n; ++k) {
-        const size_t next = (k + 1) % n;
+        const size_t next = k + 1 < n ? k + 1 : 0;
         const double da = dist[k], db = dist[next];
         if (da >= 0.0) inside.push_back(poly[k]);
         if (da <= 0.0) outside.v.push_back(poly[k]);
@@ -377,7 +394,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
             for (const Vec3& v : t) mid += v;
             mid /= double(t.size());
             for (size_t k = 0; k < t.size(); ++k) {
-                const Vec3 nrm = cross(t[k] - x, t[(k + 1) % t.size()] - x);
+                const Vec3 nrm = cross(t[k] - x, t[k + 1 < t.size() ? k + 1 : 0] - x);
                 const double len = length(nrm);
                 if (!(len > tol * tol)) continue;  // an edge seen end-on: no plane (the test only weakens)
                 const Vec3 unit = nrm * (1.0 / len);
@@ -392,6 +409,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         return false;
     };
     s.groupState.assign(pair.groups.size(), kGroupUnseen);
+    s.targetCone = TargetCone::from(x, pair.targetSphere);
     for (uint32_t index : active) {
         const ShadowPair::Prepared& prep = pair.prepared[index];
         if (s.pieces.size() == 0) break;
@@ -412,7 +430,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         if (std::abs(side) <= tol) continue;
         // Seen from behind, a closed solid's face is never the first it meets (core/closed_solids.h).
         if (prep.skipBackFacing && side < 0.0) continue;
-        if (!conesMayOverlap(x, prep.sphere, pair.targetSphere)) continue;
+        if (!conesMayOverlap(x, prep.sphere, s.targetCone)) continue;
         if (missesPyramid(prep.vertices)) continue;
         if (!clipToView(prep)) continue;
         // The cone's planes through x and each edge, oriented so the blocker's interior is inside.
@@ -423,7 +441,7 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         const size_t m = s.clipped.size();
         double orient = 0.0;
         for (size_t e = 0; e < m; ++e) {
-            const Vec3 nrm = cross(s.clipped[e] - x, s.clipped[(e + 1) % m] - x);
+            const Vec3 nrm = cross(s.clipped[e] - x, s.clipped[e + 1 < m ? e + 1 : 0] - x);  // no modulo (a division)
             const double len = length(nrm);
             if (!(len > tol * tol)) continue;
             const Vec3 unit = nrm * (1.0 / len);
@@ -465,7 +483,7 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
         outside = outside || dot(prep.patch->normal, x - prep.patch->centroid) > tol;
     }
     if (!outside) return false;
-    if (!conesMayOverlap(x, pair.groups[g].sphere, pair.targetSphere)) return true;
+    if (!conesMayOverlap(x, pair.groups[g].sphere, s.targetCone)) return true;
     // The faces' parts between q's plane and x: their convex hull is the hull's part there. With all
     // of them active: their corners below x and where their edges cross the slab's top (each once:
     // the same points as the faces clipped one by one, without the copies a shared edge makes).
