@@ -46,8 +46,9 @@ constexpr double kSettledRelativeBound = 1e-12;
 // With the element test, a settled element (no blocker in its shaft) takes the exact point factor at
 // its centroid where that rule's a-priori bound is within this share of the target: the closed form of
 // a small element far from q costs ~7 µs (cancellation takes it to extended precision), the point
-// factor 0.13 µs. The 8×8 cube with a box at 1e-4: 227 -> 199 ms; a quarter raised two_zones' max
-// error from 5.4e-5 to 7.3e-5, a twentieth leaves every real file's as it was (or lower).
+// factor 0.13 µs. The 8×8 cube with a box at 1e-4 takes 199 ms so, 227 ms with the closed form
+// throughout; at a quarter of the target two_zones' max error would be 7.3e-5 (5.4e-5 with the closed
+// form), at a twentieth no real file's is larger.
 constexpr double kSettledRuleShare = 0.05;
 
 // Range of the values seen over an element, and whether one convex set hid q from every point.

@@ -33,15 +33,15 @@ constexpr double kExactRelativeBound = 1e-12;
 // form of two quads ~3 µs (bench/results/kernels.csv), so beyond it the rules lose.
 constexpr int kMaxRuleOrder = kMaxAdaptiveOrder - 1;
 // Share of the target the a-priori bound of the single Gauss rule must meet. That rule's errors take
-// one sign along a row (a Gauss rule errs the same way on these kernels), so at the whole target the
-// rows of the 864-patch cube at 1e-8 summed to 4.1e-8 off (the rule pairs: 2.9e-9); at half of it
-// 1.1e-8, with a fifth fewer point factors than the rule pairs take at 1e-4 and at 1e-8.
+// one sign along a row (a Gauss rule errs the same way on these kernels): at the whole target the rows
+// of the 864-patch cube at 1e-8 would sum to 4.1e-8 off (the rule pairs alone: 2.9e-9), at half they
+// are 1.1e-8 off, with a fifth fewer point factors than the rule pairs take at 1e-4 and at 1e-8.
 constexpr double kAprioriShare = 0.5;
 // Pairs whose centres are closer than kNearCentres times the sum of their radii are near: there the
 // closed form in double costs about seven point factors (bench_kernels: 0.93 µs a pair on the near
 // pairs of the 8×8 cube, against 0.13 µs a point factor), so no rule of more than kNearRulePoints
-// points is tried on them (nor the rule pairs, 13 points and up). The 4×4 cube at 1e-4: 3.2 ms instead
-// of 4.0; at 1e-8 6.8 ms instead of 10.6, max error 1.0e-10 instead of 9.6e-10.
+// points is tried on them (nor the rule pairs, 13 points and up). The 4×4 cube at 1e-4 computes in 3.2
+// ms so (4.0 with the rules), at 1e-8 in 6.8 ms with a max error of 1.0e-10 (10.6 ms and 9.6e-10).
 constexpr double kNearCentres = 2.5;
 constexpr int kNearRulePoints = 9;
 
@@ -248,8 +248,7 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     // where polygons touch without sharing a vertex (a shelf's side face on a wall, meeting a wall
     // patch along part of its edge) the point factor has a log singularity on the contact, where two
     // rules can agree to 4e-6 and be 3.2e-4 off.
-    if (front && !near)
-        order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
+    if (front && !near) order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
     if (order > 0) {
         ++row.rulePairs;
         ++row.orderCounts[order];
@@ -279,7 +278,8 @@ Facing facingOf(const PairContext& ctx, size_t i, size_t j) {
 }  // namespace adaptive_detail
 
 double gaussDerivativeBound(int order, double outerArea, double innerArea, const double halfEdge[2], double distance) {
-    if (!(distance > 0.0) || !(halfEdge[0] > 0.0) || !(halfEdge[1] > 0.0)) return std::numeric_limits<double>::infinity();
+    if (!(distance > 0.0) || !(halfEdge[0] > 0.0) || !(halfEdge[1] > 0.0))
+        return std::numeric_limits<double>::infinity();
     // K_m = 4^m (m!)^4 / ((2m)!)², by the recurrence K_(m+1) / K_m = 4 (m+1)² / (2m+1)².
     double k = 1.0;
     for (int m = 1; m < order; ++m) k *= 4.0 * double((m + 1) * (m + 1)) / double((2 * m + 1) * (2 * m + 1));

@@ -29,9 +29,9 @@ inline quad atan2(quad y, quad x) { return atan2q(y, x); }
 // the ratio r = min/max in [0, 1] is reduced about the nearest k/8 by atan r = atan(k/8) +
 // atan(t), t = (r - k/8) / (1 + r k/8) = (min - k/8 max) / (max + k/8 min), |t| <= 1/16, where the
 // Taylor series to t¹⁵ leaves t¹⁷/17 < 4e-21 t. k comes from comparisons of min against the
-// midpoints (2j - 1)/16 of max, so the one division left is t's (r's was on the critical path of
-// every edge); the series by Estrin's scheme. NaN and magnitudes past 1e±290 (where the products
-// could leave double's range) go through the quotient r, or std::atan2.
+// midpoints (2j - 1)/16 of max, so the one division is t's (a division for r before it would sit on
+// every edge's critical path); the series by Estrin's scheme. NaN and magnitudes past 1e±290 (where
+// the products could leave double's range) go through the quotient r, or std::atan2.
 inline double angle(double y, double x) {
     // atan(k / 8), k = 0 .. 8, correctly rounded (atanq).
     static constexpr double kAtanEighths[9] = {0x0p+0, 0x1.fd5ba9aac2f6ep-4, 0x1.f5b75f92c80ddp-3,

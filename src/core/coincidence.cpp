@@ -156,7 +156,8 @@ void resolveCoincidentGeometry(Scene& scene) {
                          planeTolerance(a.radius, coordinate[i], b.radius, coordinate[j]));
             if (largestDistanceFromPlane(b, a) > tolerance || largestDistanceFromPlane(a, b) > tolerance) return false;
             // Apart but for a strip this wide, the overlap could not reach kOverlapTolerance (a quarter of it).
-            const double slack = 0.25 * kOverlapTolerance * std::min(a.area, b.area) / (2.0 * std::max(a.radius, b.radius));
+            const double slack =
+                0.25 * kOverlapTolerance * std::min(a.area, b.area) / (2.0 * std::max(a.radius, b.radius));
             if (separatedInPlane(a, b, slack)) return false;
             const double overlap = coplanarOverlapArea(a, b);
             if (overlap <= kOverlapTolerance * std::min(a.area, b.area)) return false;

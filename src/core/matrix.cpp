@@ -50,8 +50,12 @@ void zeros(std::vector<T>& v, size_t count) {
 
 }  // namespace
 
-void assignZeros(std::vector<double>& v, size_t count) { zeros(v, count); }
-void assignZeros(std::vector<float>& v, size_t count) { zeros(v, count); }
+void assignZeros(std::vector<double>& v, size_t count) {
+    zeros(v, count);
+}
+void assignZeros(std::vector<float>& v, size_t count) {
+    zeros(v, count);
+}
 
 namespace {
 

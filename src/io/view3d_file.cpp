@@ -135,8 +135,8 @@ void appendLine(std::string& out, const double* v, size_t n, int decimals = -1) 
 }
 
 // Text is handed to the sink in chunks of whole rows of about this size: one buffer, reused, so it is
-// touched once (a 1 MiB chunk was 256 first-touch page faults on the 2-core VM, a third of the 384-
-// patch cube's write).
+// touched once (a 1 MiB chunk would take 256 first-touch page faults on the 2-core VM, a third of the
+// 384-patch cube's write).
 constexpr size_t kTextChunk = size_t(64) << 10;
 
 // The text form, row by row into `sink` (whole rows, about kTextChunk at a time).

@@ -2,6 +2,8 @@
 // rooms and the stiff pairs, the shadow-clipped point factor against closure and the analytic
 // occluded oracle, obstructed pairs against independent references, invariants (reciprocity, rows,
 // F <= unoccluded, thread independence).
+#include "analytic/adaptive.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "analytic/adaptive.h"
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
 #include "analytic/polygon_polygon.h"

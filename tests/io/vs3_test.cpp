@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <charconv>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -20,11 +19,11 @@
 #include "io/matrix_writer.h"
 #include "io/obj_reader.h"
 #include "io/scene_loader.h"
-#include "view3d/view3d.h"
 #include "io/view3d_file.h"
 #include "io/vs3_reader.h"
 #include "io/vs3_writer.h"
 #include "support/test_support.h"
+#include "view3d/view3d.h"
 
 namespace ff {
 namespace {
