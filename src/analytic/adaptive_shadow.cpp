@@ -515,28 +515,41 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
         }
     }
     if (s.shellPoints.size() < 3) return true;
-    // Central projection from x onto the plane across the mean direction d; the points must all lie
-    // ahead of x along d (else the cone is not within a half-space here: face by face instead).
+    // Central projection from x onto the plane across a direction d inside the cone that every point
+    // lies ahead of (else the cone is not within a half-space here: face by face instead): towards the
+    // points' mean (inside their hull, so inside the cone), with one square root for all; where a point
+    // is not clearly ahead of it (x close to the group), the mean of the directions to the points.
     Vec3 d{0.0};
-    std::vector<double>& lengths = s.shellHeights;  // |v - x| of each point
-    lengths.resize(s.shellPoints.size());
-    for (size_t k = 0; k < s.shellPoints.size(); ++k) {
-        const Vec3 w = s.shellPoints[k] - x;
-        const double len = length(w);
-        if (!(len > tol)) return false;
-        lengths[k] = len;
-        d += w * (1.0 / len);
+    for (const Vec3& v : s.shellPoints) d += v;
+    d = d * (1.0 / double(s.shellPoints.size())) - x;
+    bool ahead = dot(d, d) > tol * tol;
+    if (ahead) {
+        d *= 1.0 / length(d);
+        for (const Vec3& v : s.shellPoints) {
+            const Vec3 w = v - x;
+            const double t = dot(w, d);
+            ahead = ahead && t > 0.0 && t * t > 1e-6 * dot(w, w);
+        }
     }
-    const double dl = length(d);
-    if (!(dl > 1e-6)) return false;
-    d *= 1.0 / dl;
+    if (!ahead) {
+        d = Vec3{0.0};
+        for (const Vec3& v : s.shellPoints) {
+            const Vec3 w = v - x;
+            const double len = length(w);
+            if (!(len > tol)) return false;
+            d += w * (1.0 / len);
+        }
+        const double dl = length(d);
+        if (!(dl > 1e-6)) return false;
+        d *= 1.0 / dl;
+    }
     const Vec3 e1 = normalize(std::abs(d.x) < 0.9 ? cross(d, Vec3{1, 0, 0}) : cross(d, Vec3{0, 1, 0}));
     const Vec3 e2 = cross(d, e1);
     s.shellPlane.clear();
     for (size_t k = 0; k < s.shellPoints.size(); ++k) {
         const Vec3 w = s.shellPoints[k] - x;
         const double t = dot(w, d);
-        if (!(t > 1e-9 * lengths[k])) return false;
+        if (!(t > 0.0 && t * t > 1e-18 * dot(w, w))) return false;
         const double inv = 1.0 / t;
         s.shellPlane.push_back({dot(w, e1) * inv, dot(w, e2) * inv, double(k)});
     }
