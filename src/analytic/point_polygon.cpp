@@ -211,9 +211,12 @@ double onPolygonLimit(const Vec3& point, const Vec3& normal, std::span<const Vec
 
 }  // namespace
 
-double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
-                                const Vec3& polygonNormal) {
-    if (polygon.size() < 3) return 0.0;
+namespace {
+
+// pointToPolygonFormFactor with the polygon's on-polygon tolerance given, and its bounding sphere where
+// known (null: found here when needed, as a clipped polygon's always is).
+double pointFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon, const Vec3& polygonNormal,
+                   double tolerance, const BoundingSphere* polygonSphere) {
     // A point on the polygon (its plane and its outline, within onPolygonTolerance: on an edge, at a
     // vertex, or inside it) gets the limit from the polygon's front side along the receiver's tangent
     // plane, where F is continuous: the value a receiving surface has just beside the edge (1/2 at the
@@ -223,7 +226,6 @@ double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span
     // depending on the rounding of its coordinates. Otherwise the point must be strictly in front of the
     // polygon's plane; on the plane every cosθ_q is 0.
     const double h = dot(polygonNormal, point - polygon[0]);
-    const double tolerance = onPolygonTolerance(polygon);
     if (std::abs(h) <= tolerance && pointPolygonDistance(point, polygon, polygonNormal) <= tolerance)
         return onPolygonLimit(point, normal, polygon, polygonNormal, tolerance);
     if (h <= 0.0) return 0.0;
@@ -231,7 +233,7 @@ double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span
     bool clipped = false;
     if (!clipAbove(polygon, point, normal, buffer, clipped)) return 0.0;
     const std::span<const Vec3> visible = clipped ? buffer.view() : polygon;
-    const BoundingSphere sphere = vertexBoundingSphere(visible);
+    const BoundingSphere sphere = clipped || !polygonSphere ? vertexBoundingSphere(visible) : *polygonSphere;
     const double distance = length(sphere.centre - point);
     if (distance > kFarRatio * sphere.radius) {
         const int order = gaussOrderForSeparation((distance - sphere.radius) / sphere.radius);
@@ -240,32 +242,24 @@ double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span
     return std::max(0.0, lambertContour(point, normal, visible));
 }
 
+}  // namespace
+
+double pointToPolygonFormFactor(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                                const Vec3& polygonNormal) {
+    if (polygon.size() < 3) return 0.0;
+    return pointFactor(point, normal, polygon, polygonNormal, onPolygonTolerance(polygon), nullptr);
+}
+
 PointFactorTarget::PointFactorTarget(std::span<const Vec3> polygon, const Vec3& polygonNormal)
-    : polygon_(polygon), normal_(polygonNormal), tolerance_(0.0), centre_(0.0), radius_(0.0) {
+    : polygon_(polygon), normal_(polygonNormal) {
     if (polygon.size() < 3) return;
     tolerance_ = onPolygonTolerance(polygon);
-    const BoundingSphere sphere = vertexBoundingSphere(polygon);
-    centre_ = sphere.centre;
-    radius_ = sphere.radius;
+    sphere_ = vertexBoundingSphere(polygon);
 }
 
 double PointFactorTarget::operator()(const Vec3& point, const Vec3& normal) const {
     if (polygon_.size() < 3) return 0.0;
-    // pointToPolygonFormFactor's tests in its order; where the polygon is clipped, on it or far from
-    // the point, pointToPolygonFormFactor itself.
-    const double h = dot(normal_, point - polygon_[0]);
-    if (std::abs(h) <= tolerance_) return pointToPolygonFormFactor(point, normal, polygon_, normal_);
-    if (h <= 0.0) return 0.0;
-    bool anyAbove = false, anyBelow = false;
-    for (const Vec3& v : polygon_) {
-        const double d = dot(normal, v - point);
-        anyAbove |= d > 0.0;
-        anyBelow |= d < 0.0;
-    }
-    if (!anyAbove) return 0.0;
-    if (anyBelow || length(centre_ - point) > kFarRatio * radius_)
-        return pointToPolygonFormFactor(point, normal, polygon_, normal_);
-    return std::max(0.0, lambertContour(point, normal, polygon_));
+    return pointFactor(point, normal, polygon_, normal_, tolerance_, &sphere_);
 }
 
 double pointToPolygonQuadrature(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,

@@ -11,6 +11,7 @@
 #pragma once
 #include <span>
 
+#include "core/polygon.h"
 #include "core/vec.h"
 
 namespace ff {
@@ -34,9 +35,8 @@ public:
 private:
     std::span<const Vec3> polygon_;
     Vec3 normal_;
-    double tolerance_;
-    Vec3 centre_;
-    double radius_;
+    double tolerance_ = 0.0;
+    BoundingSphere sphere_{Vec3{0.0}, 0.0};
 };
 
 // The contour sum alone: no clipping, no back-face test. The polygon must lie in the receiver's
