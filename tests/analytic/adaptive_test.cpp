@@ -10,9 +10,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "analytic/adaptive_internal.h"
 #include "analytic/pair_matrix.h"
 #include "analytic/point_polygon.h"
 #include "analytic/polygon_polygon.h"
@@ -305,6 +307,36 @@ TEST(GaussDerivativeBound, BoundsTheRuleError) {
     EXPECT_GT(compared, 200);
     const double half[2] = {0.5, 0.5};
     EXPECT_EQ(gaussDerivativeBound(2, 1.0, 1.0, half, 0.0), std::numeric_limits<double>::infinity());
+}
+
+// The separating-axis distance the a-priori rules take for d never exceeds the polygons' distance
+// (it must be a lower bound), and is exact for facing parallel squares and across a room's corner.
+TEST(GaussDerivativeBound, SeparationIsALowerBoundOnTheDistance) {
+    std::mt19937_64 random(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    auto polygonAt = [&](const Vec3& c) {
+        const Vec3 e1{u(random), u(random), u(random)},
+            e2 = cross(glm::normalize(e1), Vec3{u(random), u(random), u(random)});
+        return std::vector<Vec3>{c - e1 - e2, c + e1 - e2, c + e1 + e2, c - e1 + e2};
+    };
+    auto normalOf = [](const std::vector<Vec3>& p) { return glm::normalize(cross(p[1] - p[0], p[2] - p[0])); };
+    auto centreOf = [](const std::vector<Vec3>& p) { return 0.25 * (p[0] + p[1] + p[2] + p[3]); };
+    int positive = 0;
+    for (int k = 0; k < 300; ++k) {
+        const std::vector<Vec3> a = polygonAt(Vec3{0.0}), b = polygonAt(Vec3{3.0 * u(random), 3.0 * u(random), 3.0});
+        const double lower = adaptive_detail::separation(a, normalOf(a), centreOf(a), b, normalOf(b), centreOf(b));
+        EXPECT_LE(lower, polygonDistance(a, normalOf(a), b, normalOf(b)) * (1.0 + 1e-12) + 1e-15) << k;
+        positive += lower > 0.0;
+    }
+    EXPECT_GT(positive, 100);
+    // Facing unit squares 2 apart; a floor square and a wall square across the corner, 0.25 apart.
+    const std::vector<Vec3> floor = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const std::vector<Vec3> ceiling = {{0, 0, 2}, {0, 1, 2}, {1, 1, 2}, {1, 0, 2}};
+    EXPECT_DOUBLE_EQ(adaptive_detail::separation(floor, {0, 0, 1}, {0.5, 0.5, 0}, ceiling, {0, 0, -1}, {0.5, 0.5, 2}),
+                     2.0);
+    const std::vector<Vec3> wall = {{0, 0, 0.25}, {0, 1, 0.25}, {0, 1, 1.25}, {0, 0, 1.25}};
+    EXPECT_NEAR(adaptive_detail::separation(floor, {0, 0, 1}, {0.5, 0.5, 0}, wall, {1, 0, 0}, {0, 0.5, 0.75}),
+                polygonDistance(floor, {0, 0, 1}, wall, {1, 0, 0}), 1e-15);
 }
 
 TEST(Adaptive, ThreadCountDoesNotChangeABit) {

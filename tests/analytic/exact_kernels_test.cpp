@@ -294,6 +294,33 @@ TEST(ExactPoint, AngleIsAtan2WithinTwoUlp) {
     EXPECT_TRUE(std::isnan(xp::angle(std::nan(""), 1.0)));
 }
 
+// PointFactorTarget (the target's tolerance and sphere kept for many points) gives
+// pointToPolygonFormFactor's value bit for bit: points above, below, beside and on a tilted quad and
+// a triangle, with the quad clipped by the receiver's plane, on its edge and far away.
+TEST(ExactPoint, TargetIsThePointFactorBitForBit) {
+    const Poly quad = {{0, 0, 1}, {2, 0, 1.5}, {2, 1, 1.5}, {0, 1, 1}};
+    const Poly tri = {{0, 0, -0.5}, {1, 0, 0.5}, {0, 1, 0.5}};
+    std::mt19937_64 random(11);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    for (const Poly& poly : {quad, tri}) {
+        const Vec3 n = unitNormal(poly);
+        const PointFactorTarget target(poly, n);
+        std::vector<std::pair<Vec3, Vec3>> cases;
+        for (int k = 0; k < 400; ++k)
+            cases.push_back({{u(random), u(random), u(random)}, glm::normalize(Vec3{u(random), u(random), u(random)})});
+        cases.push_back({poly[0], Vec3{0, 0, 1}});                                 // at a vertex
+        cases.push_back({0.5 * (poly[0] + poly[1]), Vec3{0, 1, 0}});               // on an edge
+        cases.push_back({Vec3{1e4, 2e4, -3e4}, glm::normalize(Vec3{-1, -2, 3})});  // far: quadrature
+        int nonzero = 0;
+        for (const auto& [x, nx] : cases) {
+            const double want = pointToPolygonFormFactor(x, nx, poly, n);
+            EXPECT_EQ(target(x, nx), want) << x.x << " " << x.y << " " << x.z;
+            nonzero += want > 0.0;
+        }
+        EXPECT_GT(nonzero, 50);  // the cases reach the contour sum, not only the early returns
+    }
+}
+
 TEST(ExactPoint, RegularPolygonOnAxis) {
     for (double h : {0.01, 1.0, 100.0}) {
         const Poly poly = ngon(256, 1.0, h, false);
