@@ -4,6 +4,7 @@
 // cannot be run.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,7 @@ TEST(LightCli, RunsWithoutTheModuleWhereItCanAndSaysWhenItCannot) {
     const auto mc = test::runCommand(kExe + " compute 'builtin:cube?n=2' --method montecarlo --rays 64 --quiet --output " +
                                      dir + "/M.csv");
     EXPECT_EQ(mc.exitCode, 0) << mc.err;
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace
