@@ -124,9 +124,6 @@ std::span<const uint32_t> activeOf(const Element& e, const Refinement& r) {
     return {r.active.data() + e.activeBegin, e.activeCount};
 }
 
-// Settles e where its blockers allow without rules: none in its shaft (the closed form, exact to
-// kSettledRelativeBound or the pair's exactAllowance) or one convex blocker hiding the target from all
-// of it (exactly 0).
 // The exact point factor at e's centroid times its area, where its bound, 3 A_q J_e / (π d⁴) (the
 // unobstructed pairs' second rule: the midpoint rule's remainder from |D²k| <= 6/(π|r|⁴), d a lower
 // bound on the distance to the target), is within `target`. The element and the target face each
@@ -163,15 +160,18 @@ bool centroidRule(Element& e, const ShadowPair& pair, double target) {
     return true;
 }
 
+// Settles e where its blockers allow without rules: none in its shaft (the centroid rule where
+// r.settleTarget allows it, else the closed form, exact to kSettledRelativeBound or the pair's
+// exactAllowance) or one convex blocker hiding the target from all of it (exactly 0).
 bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
     const std::span<const uint32_t> active = activeOf(e, r);
-    if (active.empty() && r.settleTarget > 0.0 && centroidRule(e, pair, r.settleTarget)) {
-        // e.high and e.indicator set
-    } else if (active.empty()) {
-        double rounding = 0.0;
-        e.high = exactAreaFormFactorWithin(e.span(), pair.outer->normal, pair.target, pair.inner->normal,
-                                           pair.exactAllowance, rounding);
-        e.indicator = kSettledRelativeBound * std::abs(e.high) + rounding;
+    if (active.empty()) {
+        if (!(r.settleTarget > 0.0 && centroidRule(e, pair, r.settleTarget))) {
+            double rounding = 0.0;
+            e.high = exactAreaFormFactorWithin(e.span(), pair.outer->normal, pair.target, pair.inner->normal,
+                                               pair.exactAllowance, rounding);
+            e.indicator = kSettledRelativeBound * std::abs(e.high) + rounding;
+        }
     } else if (hiddenByOne(e.span(), pair, active) || hiddenByCoplanar(e.span(), pair, active)) {
         e.high = 0.0;
         e.indicator = 0.0;

@@ -86,10 +86,10 @@ double separation(const Patch& o, const Patch& q) {
 // predicted one, keeping the higher while the two differ by more than the target; their difference is
 // the stated error (the rules converge like ρ^(-2m), ρ ≈ 4 d / mapRadius, so the kept rule's error is
 // about ρ^(-2) of it). Returns the order kept, 0 when the closed form would be cheaper.
-int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, double distance, double target, PairOutcome& out,
+int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, int predicted, double target, PairOutcome& out,
             AdaptiveStats& stats) {
     const size_t pieces = shape.convexQuad ? 1 : o.vertices.size() - 2;
-    int m = predictedOrder(o, q, shape, distance, target);
+    int m = predicted;
     const PointFactorTarget toQ(q.vertices, q.normal);
     auto rule = [&](int order) {
         stats.pointEvaluations += uint64_t(order * order) * pieces;
@@ -225,9 +225,9 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     // pair in front and apart, when its m² points cost no more than the rule pair predicted below.
     // Near pairs take at most kNearRulePoints points, then the closed form (which is exact).
     const bool near = centreDistance < kNearCentres * (po.radius + pq.radius);
+    const int predicted = front ? predictedOrder(po, pq, shapes[o], centreDistance, target) : 0;
     if (front && shapes[o].halfEdge[0] > 0.0) {
         const double distance = separation(po, pq);
-        const int predicted = predictedOrder(po, pq, shapes[o], centreDistance, target);
         const int pair = predicted * predicted + (predicted + 1) * (predicted + 1);
         const int cheapest = near ? std::min(kNearRulePoints, pair) : pair;
         for (int m = 1; m <= kMaxAdaptiveOrder && m * m <= cheapest; ++m) {
@@ -248,7 +248,7 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     // where polygons touch without sharing a vertex (a shelf's side face on a wall, meeting a wall
     // patch along part of its edge) the point factor has a log singularity on the contact, where two
     // rules can agree to 4e-6 and be 3.2e-4 off.
-    if (front && !near) order = ruleFor(po, pq, shapes[o], centreDistance, target, un, row);
+    if (front && !near) order = ruleFor(po, pq, shapes[o], predicted, target, un, row);
     if (order > 0) {
         ++row.rulePairs;
         ++row.orderCounts[order];

@@ -38,7 +38,7 @@ int runView3D(const View3DArgs& a) {
     if (a.method == "exact") {
         bool obstructions = false;
         for (const Vs3Surface& s : model.surfaces) obstructions = obstructions || s.type == Vs3Type::Obstruction;
-        if (obstructions || sceneMayOcclude(modelSceneIsComputeScene(model) ? model.scene : view3dComputeScene(model)))
+        if (obstructions || withComputeScene(model, [](const Scene& scene) { return sceneMayOcclude(scene); }))
             std::fprintf(stderr, "warning: %s; --method exact ignores visibility (unoccluded factors)\n",
                          obstructions ? "the model has O (obstruction) surfaces" : "some surfaces may block others");
     }

@@ -93,18 +93,6 @@ bool modelSceneIsComputeScene(const Vs3Model& model) {
     return true;
 }
 
-namespace {
-
-// The compute scene, built only where it differs from the model's (a second build of a 3456-surface
-// room's scene, with its coincidence search, costs more than its integration at 1e-4 takes per row).
-template <class Compute>
-auto withComputeScene(const Vs3Model& model, Compute&& compute) {
-    if (modelSceneIsComputeScene(model)) return compute(model.scene);
-    return compute(view3dComputeScene(model));
-}
-
-}  // namespace
-
 Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, bool adaptive) {
     // The pipeline below gives the model's masks, nulls and subsurfaces their meaning in View3D's
     // order, so the integrator's matrix is taken as computed (computeRaw, computeAdaptiveMatrix),

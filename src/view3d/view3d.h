@@ -49,6 +49,13 @@ Scene view3dComputeScene(const Vs3Model& model);
 // Whether the model's own scene is that scene already: no mask, null or subsurface (whose base the
 // reader sets), so nothing is turned around; the integrators then take model.scene as it is.
 bool modelSceneIsComputeScene(const Vs3Model& model);
+// compute(scene) on the compute scene: the model's own where it is that scene (no second build, with
+// its coincidence search), else view3dComputeScene(model)'s.
+template <class Compute>
+auto withComputeScene(const Vs3Model& model, Compute&& compute) {
+    if (modelSceneIsComputeScene(model)) return compute(model.scene);
+    return compute(view3dComputeScene(model));
+}
 
 // The one place `formfactor view3d` integrates: F over every surface of view3dComputeScene(model)
 // (N×N with N = all surfaces, O included). adaptive: the View3D-class integrator (analytic/adaptive.h)
