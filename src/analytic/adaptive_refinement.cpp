@@ -50,6 +50,9 @@ constexpr double kSettledRelativeBound = 1e-12;
 // throughout; at a quarter of the target two_zones' max error would be 7.3e-5 (5.4e-5 with the closed
 // form), at a twentieth no real file's is larger.
 constexpr double kSettledRuleShare = 0.05;
+// Highest Gauss order a settled parallelogram takes before the closed form: 9 point factors cost ~1.2 µs,
+// the closed form of a small element far from q ~7 µs.
+constexpr int kSettledRuleOrder = 3;
 
 // Range of the values seen over an element, and whether one convex set hid q from every point.
 struct Range {
@@ -124,14 +127,38 @@ std::span<const uint32_t> activeOf(const Element& e, const Refinement& r) {
     return {r.active.data() + e.activeBegin, e.activeCount};
 }
 
-// The exact point factor at e's centroid times its area, where its bound, 3 A_q J_e / (π d⁴) (the
-// unobstructed pairs' second rule: the midpoint rule's remainder from |D²k| <= 6/(π|r|⁴), d a lower
-// bound on the distance to the target), is within `target`. The element and the target face each
-// other: q is clipped to o's front and o to q's.
-bool centroidRule(Element& e, const ShadowPair& pair, double target) {
+// A settled element's integral by a rule of exact point factors with an a-priori bound within `target`
+// (the unobstructed pairs' rules 2 and 3; d a lower bound on the distance to the target, the element
+// and the target facing each other: q is clipped to o's front and o to q's). A parallelogram takes the
+// lowest tensor Gauss order up to kSettledRuleOrder whose gaussDerivativeBound meets it; any other
+// element the centroid's point factor, bound 3 A_q J_e / (π d⁴) (the midpoint rule's remainder from
+// |D²k| <= 6/(π|r|⁴)). False where neither bound is met (then the closed form).
+bool settledRule(Element& e, const ShadowPair& pair, double target) {
+    const size_t n = e.corners;
+    const Vec3 nq = pair.inner->normal, no = pair.outer->normal;
+    if (n == 4) {
+        const Vec3 &v0 = e.v[0], &v1 = e.v[1], &v2 = e.v[2], &v3 = e.v[3];
+        const Vec3 e1 = v1 - v0, e2 = v3 - v0;
+        // A parallelogram (a quad root's children are): its bilinear map is affine, as the bound needs.
+        if (length(v2 - v1 - e2) <= 1e-9 * (length(e1) + length(e2))) {
+            const Vec3 c = 0.25 * (v0 + v1 + v2 + v3);
+            const double d = separation(e.span(), no, c, pair.target, nq, pair.targetSphere.centre);
+            if (!(d > 0.0)) return false;
+            const double area = length(cross(e1, e2));
+            const double halfEdge[2] = {0.5 * length(e1), 0.5 * length(e2)};
+            for (int m = 1; m <= kSettledRuleOrder; ++m) {
+                const double bound = gaussDerivativeBound(m, area, pair.targetArea, halfEdge, d);
+                if (!(bound <= target)) continue;
+                const PointFactorTarget toQ(pair.target, nq);
+                e.high = integrateOverPolygon(e.span(), no, m, [&](const Vec3& x) { return toQ(x, no); });
+                e.indicator = bound;
+                return true;
+            }
+            return false;
+        }
+    }
     // Area, centroid and polar moment J = ∫|x - c|² from the element's triangles (a triangle's is
     // A/12 Σ|v_i - c_t|²), moved to the common centroid.
-    const size_t n = e.corners;
     double area = 0.0;
     Vec3 c{0.0};
     std::array<double, 2> a{};
@@ -150,7 +177,6 @@ bool centroidRule(Element& e, const ShadowPair& pair, double target) {
         const Vec3 d0 = e.v[0] - ct[t], d1 = e.v[t + 1] - ct[t], d2 = e.v[t + 2] - ct[t];
         polar += a[t] / 12.0 * (dot(d0, d0) + dot(d1, d1) + dot(d2, d2)) + a[t] * dot(ct[t] - c, ct[t] - c);
     }
-    const Vec3 nq = pair.inner->normal, no = pair.outer->normal;
     const double d = separation(e.span(), no, c, pair.target, nq, pair.targetSphere.centre);
     if (!(d > 0.0)) return false;
     const double bound = 3.0 * pair.targetArea * polar / (std::numbers::pi * d * d * d * d);
@@ -166,7 +192,7 @@ bool centroidRule(Element& e, const ShadowPair& pair, double target) {
 bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
     const std::span<const uint32_t> active = activeOf(e, r);
     if (active.empty()) {
-        if (!(r.settleTarget > 0.0 && centroidRule(e, pair, r.settleTarget))) {
+        if (!(r.settleTarget > 0.0 && settledRule(e, pair, r.settleTarget))) {
             double rounding = 0.0;
             e.high = exactAreaFormFactorWithin(e.span(), pair.outer->normal, pair.target, pair.inner->normal,
                                                pair.exactAllowance, rounding);
