@@ -308,10 +308,20 @@ struct Corner {
     bool known = true;  // false: not evaluated yet (startRefinement's lazyCorners)
 };
 
-// One element of a pair's viewpoint polygon o (a triangle or a convex quad) with its two rules.
+// How an element of the nested rule (order 1) splits: four ways (a triangle, or a quad at its edge
+// midpoints and centre), or a quad two ways across its long edges' midpoints.
+enum class Split : uint8_t { None, Quad4, QuadAcross01, QuadAcross12, Triangle4 };
+
+// One element of a pair's viewpoint polygon o (a triangle or a convex quad) with its two rules (two
+// Gauss rules, or the nested rule's two levels).
 struct Element {
     std::array<Vec3, 4> v;
     std::array<Corner, 4> corner;
+    // The nested rule's further points (order 1): F_vis at the centre, at the split's new corners on
+    // the edges (mid[k] on edge k to k + 1, pulled in as corners are) and at its children's centres.
+    Corner centre{0.0, kNoHider, 0, false};
+    std::array<Corner, 4> mid{}, sub{};
+    Split split = Split::None;  // set once the nested rule has its children's points
     uint8_t corners = 0;  // 3 or 4
     uint8_t depth = 0;
     bool settled = false;  // exact (no blocker in its shaft: the closed form) or proven hidden: never refined

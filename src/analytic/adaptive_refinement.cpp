@@ -1,8 +1,9 @@
 // Refinement of an obstructed pair's viewpoint polygon o (docs/adaptive.md): A_o F_oq = ∫_o F_vis(x -> q)
-// dA_x over elements of o (triangles and convex quads), each with two Gauss rules (orders m and m + 1;
-// View3D, Walton 1986: fixed 7- and 13-point rules) and its corners, split four ways, the element with
-// the largest indicator first, until the indicators add up to the pair's target. Corners are shared
-// between an element and its children.
+// dA_x over elements of o (triangles and convex quads), each with two rules (from order 2 Gauss rules of
+// orders m and m + 1, View3D, Walton 1986: fixed 7- and 13-point rules; at order 1 the nested
+// corners-and-centre rule over the element and over its children) and its corners, split four ways
+// (or a strip two), the element with the largest indicator first, until the indicators add up to the
+// pair's target. Corners (and the nested rule's points) are shared between an element and its children.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -26,9 +27,10 @@ namespace {
 constexpr double kKinkSafety = 0.25;
 // The same with the element test (View3D's, which takes the rules' difference as it is): there the stated
 // error is the sum of the elements' indicators, which errors that partly cancel stay far below, and no
-// entry is promised eps. Half the difference keeps every entry of the seven real files of
-// bench/real_files.py within eps at 1e-4 (max 6.9e-5 against a 1e-7 reference) for a fifth less time
-// than a quarter; the whole difference (View3D's) lets the building's reach 1.8e-4.
+// entry is promised eps. With half the difference the entries of the seven real files of
+// bench/real_files.py stay within 1.2e-4 at 1e-4 against a 1e-7 reference (View3D's: 3.3e-5 to 4.6e-2);
+// a quarter costs a fifth more time there, and the whole difference (View3D's) let the building's
+// reach 1.8e-4 with the Gauss rules.
 constexpr double kElementKinkSafety = 0.5;
 // Levels of refinement before an element seen hidden at every point, by several blockers together,
 // counts as hidden (one convex blocker or shell proves it at any level).
@@ -50,6 +52,26 @@ constexpr double kSettledRelativeBound = 1e-12;
 // throughout; at a quarter of the target two_zones' max error would be 7.3e-5 (5.4e-5 with the closed
 // form), at a twentieth no real file's is larger.
 constexpr double kSettledRuleShare = 0.05;
+// The nested rule (order 1, evaluateNested): a quad whose long edges are more than this times its
+// short ones is split two ways across them instead of four, where its corners change less across the
+// strip than along it (kBisectChange): a thin strip's points then spread along it, where its integrand
+// varies (the cuts along a table's legs leave strips 0.05 m wide and 1.4 m long; split four ways, the
+// floor-ceiling entry of two_zones.vs3 is 2.1e-4 off at 1e-4, two ways 1.2e-4). Across a strip
+// along the foot of a blocker standing on o the integrand changes most: there four ways (a wall strip
+// of the 372-surface building beside a partition, halved along its length, was 9% off and made its
+// largest error 1.3e-4 instead of 5.6e-5).
+constexpr double kBisectAspect = 2.0;
+constexpr double kBisectChange = 0.5;
+// The nested rule's difference: the largest of its two levels' difference, the finer level's against a
+// rule of its grid points alone (corners, edge midpoints, centre: no children's centres) and a share of
+// the finer level's trapezoid rule against its centres' rule, which share no point. The two levels share
+// their coarse points and can agree by chance (two_zones.vs3: 2.3e-4 apart, 2.2e-3 off); the grid rule
+// and the levels can too, across a shadow's edge (the 3×3 room with a block at 1e-3: an entry 8.4e-5
+// off with a stated 6.5e-5, within it with the trapezoid term at a fifth). A strip split two ways has
+// no grid: there a third of the trapezoid term, as tuned on two_zones.vs3 (its largest error at 1e-4
+// 2.1e-4 without the bisections, 6.0e-4 with the levels' difference alone).
+constexpr double kNestedGridCrossShare = 0.2;
+constexpr double kNestedCrossShare = 0.33;
 // Highest Gauss order a settled parallelogram takes before the closed form: 9 point factors cost ~1.2 µs,
 // the closed form of a small element far from q ~7 µs.
 constexpr int kSettledRuleOrder = 3;
@@ -209,12 +231,29 @@ bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
     return true;
 }
 
-// e's rules and indicator (its corners and blockers set), unless it settles. With acceptBelow > 0 (the
-// element test) and order >= 2, the rules of orders order - 1 and order first: an element whose
-// indicator from those is at most kLowerPairShare · acceptBelow keeps the order-`order` rule, without
-// the order-(order + 1) rule's points (after the event cuts most pieces of o are small and smooth).
+Element evaluateNested(Element e, const ShadowPair& pair, Scratch& s, const Refinement& r, ObstructedTally& tally,
+                       double acceptBelow);
+
+// Whether a corner of e lies on q's plane (within the margin): where o meets q the integrand's
+// derivatives grow without bound towards the contact (a log singularity along a shared edge), which
+// the nested rule's corners sit on and the Gauss rules stay clear of.
+bool touchesTargetPlane(const Element& e, const ShadowPair& pair) {
+    const Patch& q = *pair.inner;
+    const double margin = 1e3 * pair.lengthTolerance;
+    for (size_t k = 0; k < e.corners; ++k)
+        if (dot(q.normal, e.v[k] - q.centroid) <= margin) return true;
+    return false;
+}
+
+// e's rules and indicator (its corners and blockers set), unless it settles. At order 1 the nested rule
+// (evaluateNested), except where e touches q's plane; else the Gauss rules of orders order and
+// order + 1. With acceptBelow > 0 (the element test) and order >= 2, the rules of orders order - 1
+// and order first: an element whose indicator from those is at most kLowerPairShare · acceptBelow
+// keeps the order-`order` rule, without the order-(order + 1) rule's points (after the event cuts
+// most pieces of o are small and smooth).
 Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s, const Refinement& r,
                         ObstructedTally& tally, double acceptBelow = 0.0) {
+    if (order == 1 && !touchesTargetPlane(e, pair)) return evaluateNested(e, pair, s, r, tally, acceptBelow);
     if (settle(e, pair, r)) return e;
     const std::span<const uint32_t> active = activeOf(e, r);
     const size_t corners = e.corners;
@@ -292,6 +331,196 @@ Element evaluateElement(Element e, int order, const ShadowPair& pair, Scratch& s
     return e;
 }
 
+// The corners-and-centre rule over a triangle or a convex quad (corners v, values f, centre value fc):
+// for a quad (T + 2M)/3 of f·J over its bilinear map's unit square (exact to degree 3), for a
+// triangle (T + 3M)/4 (exact to degree 2), T the corners' trapezoid rule and M the centre's, which go
+// to t and m.
+double nestedRule(std::span<const Vec3> v, const std::array<double, 4>& f, double fc, double& t, double& m) {
+    if (v.size() == 4) {
+        const Vec3 &a = v[0], &b = v[1], &c = v[2], &d = v[3];
+        // The bilinear map's Jacobian at the corners and at the centre.
+        const double j0 = length(cross(b - a, d - a)), j1 = length(cross(c - b, a - b)),
+                     j2 = length(cross(d - c, b - c)), j3 = length(cross(a - d, c - d));
+        const double jc = length(cross(0.5 * ((b - a) + (c - d)), 0.5 * ((d - a) + (c - b))));
+        t = 0.25 * (j0 * f[0] + j1 * f[1] + j2 * f[2] + j3 * f[3]);
+        m = jc * fc;
+        return (t + 2.0 * m) / 3.0;
+    }
+    const double area = length(areaVector(v));
+    t = area * (f[0] + f[1] + f[2]) / 3.0;
+    m = area * fc;
+    return 0.25 * t + 0.75 * m;
+}
+
+// The children of a split: their corners as indices into the parent's points (0-3 its corners, 4 + k
+// the new point on edge k, 8 its centre).
+struct SplitPlan {
+    size_t count = 0;
+    std::array<std::array<uint8_t, 4>, 4> at{};
+};
+
+SplitPlan planOf(Split split) {
+    switch (split) {
+        case Split::Quad4:
+            return {4, {{{0, 4, 8, 7}, {4, 1, 5, 8}, {8, 5, 2, 6}, {7, 8, 6, 3}}}};
+        case Split::QuadAcross01:
+            return {2, {{{0, 4, 6, 3}, {4, 1, 2, 6}}}};
+        case Split::QuadAcross12:
+            return {2, {{{0, 1, 5, 7}, {7, 5, 2, 3}}}};
+        case Split::Triangle4:
+            return {4, {{{0, 4, 6}, {4, 1, 5}, {6, 5, 2}, {4, 5, 6}}}};
+        case Split::None:
+            break;
+    }
+    return {};
+}
+
+Split splitFor(const Element& e) {
+    if (e.corners == 3) return Split::Triangle4;
+    const double across01 = length(e.v[1] - e.v[0]) + length(e.v[3] - e.v[2]);
+    const double across12 = length(e.v[2] - e.v[1]) + length(e.v[0] - e.v[3]);
+    // The change along each pair of opposite edges (the corners' values): where the short direction
+    // changes more than the long one (a strip along the foot of a blocker standing on o), four ways.
+    const double along01 = std::abs(e.corner[0].f - e.corner[1].f) + std::abs(e.corner[3].f - e.corner[2].f);
+    const double along12 = std::abs(e.corner[1].f - e.corner[2].f) + std::abs(e.corner[0].f - e.corner[3].f);
+    if (across01 > kBisectAspect * across12 && along12 <= kBisectChange * along01) return Split::QuadAcross01;
+    if (across12 > kBisectAspect * across01 && along01 <= kBisectChange * along12) return Split::QuadAcross12;
+    return Split::Quad4;
+}
+
+Vec3 pointOf(const Element& e, uint8_t k) {
+    if (k < 4) return e.v[k];
+    if (k < 8) return 0.5 * (e.v[k - 4] + e.v[(k - 4 + 1) % e.corners]);
+    Vec3 c{0.0};
+    for (size_t j = 0; j < e.corners; ++j) c += e.v[j];
+    return c / double(e.corners);
+}
+
+const Corner& valueOf(const Element& e, uint8_t k) {
+    return k < 4 ? e.corner[k] : k < 8 ? e.mid[k - 4] : e.centre;
+}
+
+// The nested rule over e (order 1): the corners-and-centre rule over e and over the children of its
+// split (the split's new edge points and the children's centres evaluated here, once: the children
+// inherit them, so a split costs only their own children's points), the finer level kept. The
+// difference is the levels', or kNestedCrossShare of the finer level's trapezoid against its centres'
+// rule where larger. The indicator is that difference where no point saw a shadow, 1/kink of it where
+// a shadow boundary crosses, the element's area times the range of its values where a point on its
+// edges sees what no point inside it sees (a shadow or a sliver of q near the edge, which the rules
+// weigh little), and for elements hidden at every point 0 or infinity as evaluateElement's.
+Element evaluateNested(Element e, const ShadowPair& pair, Scratch& s, const Refinement& r, ObstructedTally& tally,
+                       double acceptBelow) {
+    if (settle(e, pair, r)) return e;
+    const std::span<const uint32_t> active = activeOf(e, r);
+    fillCorners(e, pair, active, s, tally);
+    // Hidden at every corner by one convex set: hidden everywhere (the viewpoints a convex blocker
+    // hides q from form a convex set), exactly 0 without the rules' points.
+    bool hidden = true;
+    for (size_t k = 0; k < e.corners; ++k)
+        hidden = hidden && e.corner[k].hider >= 0 && e.corner[k].hider == e.corner[0].hider;
+    if (hidden) {
+        e.high = e.difference = e.indicator = 0.0;
+        e.settled = true;
+        return e;
+    }
+    const Vec3 centre = pointOf(e, 8);
+    auto at = [&](const Vec3& x) {
+        Corner c;
+        c.f = visiblePointFactor(x, pair, active, s, c.seen);
+        c.hider = s.lastHider;
+        ++tally.evaluations;
+        return c;
+    };
+    if (!e.centre.known) e.centre = at(centre);
+    e.split = splitFor(e);
+    const SplitPlan plan = planOf(e.split);
+    std::array<bool, 4> midUsed{};
+    for (size_t c = 0; c < plan.count; ++c)
+        for (size_t k = 0; k < e.corners; ++k)
+            if (plan.at[c][k] >= 4 && plan.at[c][k] < 8) midUsed[plan.at[c][k] - 4] = true;
+    for (uint8_t k = 0; k < e.corners; ++k)
+        if (midUsed[k]) e.mid[k] = cornerAt(pointOf(e, uint8_t(4 + k)), centre, pair, active, s, tally);
+    Range range;
+    unsigned seen = 0;
+    unsigned edgeSeen = 0, insideSeen = e.centre.seen;
+    auto see = [&](const Corner& c) {
+        range.add(c.f, c.hider);
+        seen |= c.seen;
+    };
+    for (size_t k = 0; k < e.corners; ++k) {
+        see(e.corner[k]);
+        edgeSeen |= e.corner[k].seen;
+        if (midUsed[k]) {
+            see(e.mid[k]);
+            edgeSeen |= e.mid[k].seen;
+        }
+    }
+    see(e.centre);
+    std::array<double, 4> f{};
+    double t = 0.0, m = 0.0;
+    for (size_t k = 0; k < e.corners; ++k) f[k] = e.corner[k].f;
+    const double coarse = nestedRule(e.span(), f, e.centre.f, t, m);
+    double fine = 0.0, fineT = 0.0, fineM = 0.0;
+    for (size_t c = 0; c < plan.count; ++c) {
+        std::array<Vec3, 4> child{};
+        Vec3 mean{0.0};
+        for (size_t k = 0; k < e.corners; ++k) {
+            child[k] = pointOf(e, plan.at[c][k]);
+            f[k] = valueOf(e, plan.at[c][k]).f;
+            mean += child[k];
+        }
+        // A triangle's middle child has its parent's centroid.
+        e.sub[c] = e.split == Split::Triangle4 && c == 3 ? e.centre : at(mean / double(e.corners));
+        if (!(e.split == Split::Triangle4 && c == 3)) see(e.sub[c]);
+        insideSeen |= e.sub[c].seen;
+        fine += nestedRule(std::span<const Vec3>(child.data(), e.corners), f, e.sub[c].f, t, m);
+        fineT += t;
+        fineM += m;
+    }
+    const double kink = acceptBelow > 0.0 ? kElementKinkSafety : kKinkSafety;
+    e.high = fine;
+    // A rule of the finer level's grid alone (no children's centres): the tensor Simpson rule over the
+    // quad's 3×3 grid of corners, edge midpoints and centre, of f·J; for a triangle the 7-point rule of
+    // its vertices, edge midpoints and centroid (weights 3, 8 and 27 sixtieths, exact to degree 3). A
+    // strip split two ways has no such grid: there the finer level's trapezoid against its centres.
+    double grid = 0.0;
+    const bool gridded = e.split == Split::Quad4 || e.split == Split::Triangle4;
+    if (e.split == Split::Quad4) {
+        const Vec3 &a = e.v[0], &b = e.v[1], &c = e.v[2], &d = e.v[3];
+        auto jacobian = [&](double u, double v) {
+            return length(cross((1.0 - v) * (b - a) + v * (c - d), (1.0 - u) * (d - a) + u * (c - b)));
+        };
+        grid = (jacobian(0, 0) * e.corner[0].f + jacobian(1, 0) * e.corner[1].f + jacobian(1, 1) * e.corner[2].f +
+                jacobian(0, 1) * e.corner[3].f) /
+                   36.0 +
+               (jacobian(0.5, 0) * e.mid[0].f + jacobian(1, 0.5) * e.mid[1].f + jacobian(0.5, 1) * e.mid[2].f +
+                jacobian(0, 0.5) * e.mid[3].f) *
+                   (4.0 / 36.0) +
+               jacobian(0.5, 0.5) * e.centre.f * (16.0 / 36.0);
+    } else if (e.split == Split::Triangle4) {
+        grid = length(areaVector(e.span())) *
+               ((e.corner[0].f + e.corner[1].f + e.corner[2].f) * (3.0 / 60.0) +
+                (e.mid[0].f + e.mid[1].f + e.mid[2].f) * (8.0 / 60.0) + e.centre.f * (27.0 / 60.0));
+    }
+    const double cross = std::abs(fineT - fineM);
+    e.difference = gridded ? std::max({std::abs(fine - coarse), std::abs(fine - grid), kNestedGridCrossShare * cross})
+                           : std::max(std::abs(fine - coarse), kNestedCrossShare * cross);
+    if (edgeSeen & ~insideSeen & kVisible) {
+        const double area = length(areaVector(e.span()));
+        e.indicator = std::max(e.difference / kink, area * (range.hi - range.lo));
+    } else if (!(seen & kShadowed)) {
+        e.indicator = e.difference;
+    } else if (!(seen & kVisible)) {
+        // Hidden at every point: by one convex set at all corners, hidden everywhere (exactly 0). Its
+        // points are its children's corners and centres, so it counts as hidden a level sooner.
+        e.indicator =
+            range.hider >= 0 || e.depth + 1 >= kUnprovenHiddenDepth ? 0.0 : std::numeric_limits<double>::infinity();
+    } else {
+        e.indicator = e.difference / kink;
+    }
+    return e;
+}
+
 bool lessIndicator(const Element& a, const Element& b) {
     return a.indicator < b.indicator;
 }
@@ -353,6 +582,12 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
         if (heap.empty()) return false;
         return elementTest ? heap.front().indicator > target : r.budget + r.bound > target && r.bound < target;
     };
+    // An infinite indicator subtracted from an infinite budget leaves NaN: recount then.
+    auto recount = [&] {
+        if (std::isfinite(r.budget)) return;
+        r.budget = 0.0;
+        for (const Element& x : heap) r.budget += x.indicator;
+    };
     while (more()) {
         if (!(heap.front().indicator > 0.0)) break;  // nothing left worth refining
         if (evaluationLimit != 0 && tally.evaluations > evaluationLimit) {
@@ -365,6 +600,24 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
         // Its children share its corners: a root that has none yet gets them now.
         fillCorners(e, pair, activeOf(e, r), s, tally);
         r.budget -= e.indicator;
+        // The nested rule's children: their corners and centres are known.
+        if (e.split != Split::None) {
+            const SplitPlan plan = planOf(e.split);
+            for (size_t k = 0; k < plan.count; ++k) {
+                Element c;
+                for (size_t j = 0; j < e.corners; ++j) {
+                    c.v[j] = pointOf(e, plan.at[k][j]);
+                    c.corner[j] = valueOf(e, plan.at[k][j]);
+                }
+                c.centre = e.sub[k];
+                c.corners = e.corners;
+                c.depth = uint8_t(e.depth + 1);
+                filterBlockers(c, activeOf(e, r), pair, s, r);
+                pushElement(r, evaluateElement(c, order, pair, s, r, tally, elementTest ? target : 0.0), maxDepth);
+            }
+            recount();
+            continue;
+        }
         // Four children; their corners are the parent's and the edge midpoints (and, for a quad, its
         // centre), each evaluated once.
         std::array<std::array<Vec3, 4>, 4> child{};
@@ -401,11 +654,7 @@ double refine(Refinement& r, double target, int order, int maxDepth, const Shado
             filterBlockers(c, activeOf(e, r), pair, s, r);
             pushElement(r, evaluateElement(c, order, pair, s, r, tally, elementTest ? target : 0.0), maxDepth);
         }
-        // An infinite indicator subtracted from an infinite budget leaves NaN: recount then.
-        if (!std::isfinite(r.budget)) {
-            r.budget = 0.0;
-            for (const Element& x : heap) r.budget += x.indicator;
-        }
+        recount();
     }
     double sum = r.sum, bound = r.bound;
     for (const Element& e : heap) {

@@ -23,8 +23,11 @@ namespace {
 // error is measured here with the exact point oracle (visiblePointFactor, the shadow-clipped point
 // factor) at the same receivers and weights. Every obstructed entry of adaptive at T = 1e-4 lies within
 // 4σ of Monte Carlo plus that rule error plus T; of the ~800 obstructed entries at most 0.5%
-// are beyond 4σ plus the rule error alone (normal tails: 6e-5 each). The box's own rows and
-// columns are left out (one patch per face: gauss:8 cannot integrate their shadows).
+// are beyond 4σ plus the rule error alone (normal tails: 6e-5 each). An entry no ray hit has a
+// stated σ of 0, which says only that F is below about one hit's worth: there σ is taken as one hit
+// (1 / (rays × receivers of the patch)), else the count would demand that adaptive be under half the
+// oracle's value on every entry a sliver of which is seen. The box's own rows and columns are left
+// out (one patch per face: gauss:8 cannot integrate their shadows).
 TEST(AdaptiveAgainstMonteCarlo, ObstructedEntriesWithinFourSigma) {
     const Scene s = makeBuiltinScene("builtin:cube?n=3&box=0.3");
     const size_t n = s.patches.size(), room = 54;
@@ -63,13 +66,18 @@ TEST(AdaptiveAgainstMonteCarlo, ObstructedEntriesWithinFourSigma) {
             }
         }
     }
+    std::vector<double> receiversOf(n, 0.0);
+    for (const Receiver& r : receivers)
+        for (const auto& [row, weight] : r.uses) receiversOf[size_t(row)] += 1.0;
     size_t checked = 0, beyond = 0;
     double worst = 0.0, largestRuleError = 0.0, largestSigma = 0.0;
     for (size_t i = 0; i < room; ++i) {
         for (size_t j = 0; j < room; ++j) {
             if (!obstructed[i * n + j]) continue;
             ++checked;
-            const double sigma = mc.sigma(i, j), ruleError = std::abs(rule(i, j) - ad.f(i, j));
+            const double oneHit = 1.0 / (double(mo.rays) * receiversOf[i]);
+            const double sigma = mc.f(i, j) > 0.0 ? mc.sigma(i, j) : oneHit;
+            const double ruleError = std::abs(rule(i, j) - ad.f(i, j));
             const double diff = std::abs(ad.f(i, j) - mc.f(i, j));
             EXPECT_LE(diff, 4.0 * sigma + ruleError + ao.tolerance) << i << " -> " << j;
             beyond += diff > 4.0 * sigma + ruleError;
