@@ -84,6 +84,7 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
         total.pairs += row.pairs;
         total.centroidPairs += row.centroidPairs;
         total.centroidPointPairs += row.centroidPointPairs;
+        total.doubleRulePairs += row.doubleRulePairs;
         total.rulePairs += row.rulePairs;
         total.exactPairs += row.exactPairs;
         total.obstructedPairs += row.obstructedPairs;

@@ -53,6 +53,7 @@ struct AdaptiveStats {
     size_t pairs = 0;             // unordered pairs in front of each other (the rest exchange nothing)
     size_t centroidPairs = 0;       // unobstructed, by the kernel at the two centroids (a-priori bound)
     size_t centroidPointPairs = 0;  // unobstructed, by the exact point factor at one centroid (a-priori bound)
+    size_t doubleRulePairs = 0;     // unobstructed, by a double Gauss rule of the kernel (a-priori bound)
     size_t rulePairs = 0;         // unobstructed, by a Gauss rule of the point factor
     size_t exactPairs = 0;        // unobstructed, by the closed form
     size_t obstructedPairs = 0;   // with candidate blockers, by shadow clipping

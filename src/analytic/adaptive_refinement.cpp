@@ -150,7 +150,7 @@ std::span<const uint32_t> activeOf(const Element& e, const Refinement& r) {
 }
 
 // A settled element's integral by a rule of exact point factors with an a-priori bound within `target`
-// (the unobstructed pairs' rules 2 and 3; d a lower bound on the distance to the target, the element
+// (the unobstructed pairs' rules 3 and 4; d a lower bound on the distance to the target, the element
 // and the target facing each other: q is clipped to o's front and o to q's). A parallelogram takes the
 // lowest tensor Gauss order up to kSettledRuleOrder whose gaussDerivativeBound meets it; any other
 // element the centroid's point factor, bound 3 A_q J_e / (π d⁴) (the midpoint rule's remainder from

@@ -5,13 +5,13 @@
 // between its rules by relative-separation thresholds; here each pair's error bound against the
 // target decides. Also the patches' shapes (parameter maps, moments) and how pairs face each other.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 #include <limits>
 #include <numbers>
 #include <vector>
-
-#include <glm/mat3x3.hpp>
-#include <glm/matrix.hpp>
 
 #include "analytic/adaptive.h"
 #include "analytic/adaptive_internal.h"
@@ -44,6 +44,12 @@ constexpr double kAprioriShare = 0.5;
 // ms so (4.0 with the rules), at 1e-8 in 6.8 ms with a max error of 1.0e-10 (10.6 ms and 9.6e-10).
 constexpr double kNearCentres = 2.5;
 constexpr int kNearRulePoints = 9;
+// Kernel evaluations of the double Gauss rule that cost one exact point factor (a quad's contour): a
+// kernel costs ~1.4 ns here, a point factor 0.13 µs, the rule's two quadratures some 20 kernels'
+// worth (the 4×4 to 12×12 cubes take the same time to 5% from 20 to 100). And the closed form's cost on
+// near pairs in point factors (above).
+constexpr double kKernelsPerPointFactor = 60.0;
+constexpr double kNearExactPoints = 7.0;
 
 // M, J and Q exactly: Gauss order 3 is exact for degree 5 per direction on the triangles' collapsed
 // squares, and |x - c|⁴ times the Duffy Jacobian has degree 5.
@@ -112,6 +118,32 @@ int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, int predict
     return 0;
 }
 
+// The cheapest orders (mo over o, mq over q) of the double tensor Gauss rule of the point-to-point
+// kernel over two parallelograms whose bound, gaussDerivativeBound over o plus over q (the inner rule's
+// error at each of o's points, |D^n_y k| <= (n+1)!/(π|r|^(n+2)), times A_o), meets `allowed`; its cost
+// in kernel evaluations (mo² mq²), or 0 where none of orders up to kMaxDoubleOrder does.
+constexpr int kMaxDoubleOrder = 5;
+int doubleGaussOrders(const Patch& o, const PatchShape& so, const Patch& q, const PatchShape& sq, double distance,
+                      double allowed, int& mo, int& mq, double& bound) {
+    std::array<double, kMaxDoubleOrder + 1> bo{}, bq{};
+    for (int m = 1; m <= kMaxDoubleOrder; ++m) {
+        bo[m] = gaussDerivativeBound(m, o.area, q.area, so.halfEdge, distance);
+        bq[m] = gaussDerivativeBound(m, q.area, o.area, sq.halfEdge, distance);
+    }
+    int best = 0;
+    for (int a = 1; a <= kMaxDoubleOrder; ++a)
+        for (int b = 1; b <= kMaxDoubleOrder; ++b) {
+            const int cost = a * a * b * b;
+            if (bo[a] + bq[b] <= allowed && (best == 0 || cost < best)) {
+                best = cost;
+                mo = a;
+                mq = b;
+                bound = bo[a] + bq[b];
+            }
+        }
+    return best;
+}
+
 }  // namespace
 
 double separation(std::span<const Vec3> a, const Vec3& normalA, const Vec3& centreA, std::span<const Vec3> b,
@@ -171,6 +203,29 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     const Patch& po = p[o];
     const Patch& pq = p[q];
     PairOutcome un;
+    // The double Gauss rule where both are parallelograms in front of each other: its cheapest orders,
+    // once the centroid's Taylor rule has not done.
+    const bool parallelograms = front && shapes[o].halfEdge[0] > 0.0 && shapes[q].halfEdge[0] > 0.0;
+    double distance = -1.0;  // separation(po, pq), once needed
+    auto separated = [&] {
+        if (distance < 0.0) distance = separation(po, pq);
+        return distance;
+    };
+    int mo = 0, mq = 0, doubleCost = -1;
+    double doubleBound = 0.0;
+    auto doubleRule = [&] {
+        if (doubleCost < 0)
+            doubleCost = parallelograms && separated() > 0.0
+                             ? doubleGaussOrders(po, shapes[o], pq, shapes[q], distance, kAprioriShare * target, mo, mq,
+                                                 doubleBound)
+                             : 0;
+        return doubleCost;
+    };
+    auto useDouble = [&]() -> PairOutcome {
+        ++row.doubleRulePairs;
+        return {std::max(0.0, quadratureAreaFormFactor(po.vertices, po.normal, mo, pq.vertices, pq.normal, mq)),
+                doubleBound};
+    };
     const Vec3 r = pq.centroid - po.centroid;
     const double rr = dot(r, r);
     const double centreDistance = std::sqrt(rr);
@@ -209,6 +264,7 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
             ++row.centroidPairs;
             return {std::max(0.0, value + correction), byCentroids};
         }
+        if (doubleRule() > 0 && doubleCost < kKernelsPerPointFactor) return useDouble();
         // The exact contour from the centroid of the polygon whose J weighs less.
         const bool outerO = pq.area * shapes[o].polarMoment <= po.area * shapes[q].polarMoment;
         const Patch& from = outerO ? po : pq;
@@ -226,11 +282,14 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     // Near pairs take at most kNearRulePoints points, then the closed form (which is exact).
     const bool near = centreDistance < kNearCentres * (po.radius + pq.radius);
     const int predicted = front ? predictedOrder(po, pq, shapes[o], centreDistance, target) : 0;
+    // The double rule's cost in point factors.
+    const double doublePoints = doubleRule() > 0 ? double(doubleCost) / kKernelsPerPointFactor : 1e300;
     if (front && shapes[o].halfEdge[0] > 0.0) {
-        const double distance = separation(po, pq);
+        separated();
         const int pair = predicted * predicted + (predicted + 1) * (predicted + 1);
         const int cheapest = near ? std::min(kNearRulePoints, pair) : pair;
         for (int m = 1; m <= kMaxAdaptiveOrder && m * m <= cheapest; ++m) {
+            if (double(m * m) >= doublePoints) return useDouble();
             const double bound = gaussDerivativeBound(m, po.area, pq.area, shapes[o].halfEdge, distance);
             if (bound > kAprioriShare * target) continue;
             row.pointEvaluations += uint64_t(m * m);
@@ -242,6 +301,8 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
             return {std::max(0.0, g), bound};
         }
     }
+    if (doublePoints <= (near ? kNearExactPoints : double(predicted * predicted + (predicted + 1) * (predicted + 1))))
+        return useDouble();
     int order = 0;
     // The rule pairs on pairs apart, not near (their bounding spheres are then disjoint too): closer, two
     // low orders can agree by chance (parallel squares 1e-6 apart, strips of aspect 1e3: tests), and

@@ -107,12 +107,14 @@ nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
             {"obstructed_test", o.obstructedTest == ObstructedTest::Element ? "element" : "sum"},
             {"achieved_bound", s.maxBound},
             {"achieved_row_bound", s.maxRowBound},
-            {"bound_meaning", "max over entries of the stated |F_ij error| bound: the centroid rules' a-priori Taylor "
-                              "bound, the Gauss rules' difference or the closed form's 1e-12 relative (unobstructed), "
-                              "the refinement's difference (obstructed)"},
+            {"bound_meaning",
+             "max over entries of the stated |F_ij error| bound: the centroid rules' a-priori Taylor "
+             "bound, the Gauss rules' difference or the closed form's 1e-12 relative (unobstructed), "
+             "the refinement's difference (obstructed)"},
             {"pairs", s.pairs},
             {"centroid_pairs", s.centroidPairs},
             {"centroid_point_pairs", s.centroidPointPairs},
+            {"double_rule_pairs", s.doubleRulePairs},
             {"rule_pairs", s.rulePairs},
             {"rule_orders", orders},
             {"exact_pairs", s.exactPairs},

@@ -425,20 +425,30 @@ double contourAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI
 
 double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI,
                                 std::span<const Vec3> polygonJ, const Vec3& normalJ, int order) {
+    return quadratureAreaFormFactor(polygonI, normalI, order, polygonJ, normalJ, order);
+}
+
+double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI, int orderI,
+                                std::span<const Vec3> polygonJ, const Vec3& normalJ, int orderJ) {
     if (polygonI.size() < 3 || polygonJ.size() < 3) return 0.0;
-    std::vector<AreaSample> si, sj;
-    polygonQuadrature(polygonI, normalI, order, si);
-    polygonQuadrature(polygonJ, normalJ, order, sj);
+    // Reused from call to call on a thread (the adaptive integrator calls this per pair).
+    thread_local std::vector<AreaSample> si, sj;
+    si.clear();
+    sj.clear();
+    polygonQuadrature(polygonI, normalI, orderI, si);
+    polygonQuadrature(polygonJ, normalJ, orderJ, sj);
     double sum = 0.0;
     for (const AreaSample& a : si) {
+        double inner = 0.0;
         for (const AreaSample& b : sj) {
             const Vec3 r = b.point - a.point;
             const double r2 = dot(r, r);
-            if (r2 == 0.0) continue;  // coincident nodes of touching patches: the kernel is singular
             const double ci = dot(normalI, r), cj = -dot(normalJ, r);
-            if (ci <= 0.0 || cj <= 0.0) continue;
-            sum += a.weight * b.weight * ci * cj / (r2 * r2);
+            // Coincident nodes of touching patches (the kernel is singular) and nodes behind either
+            // plane contribute nothing.
+            if (r2 > 0.0 && ci > 0.0 && cj > 0.0) inner += b.weight * ci * cj / (r2 * r2);
         }
+        sum += a.weight * inner;
     }
     return sum * std::numbers::inv_pi;
 }

@@ -48,6 +48,9 @@ double contourAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI
 // kernel (the numeric-integration baseline).
 double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI,
                                 std::span<const Vec3> polygonJ, const Vec3& normalJ, int order);
+// The same with `orderI` points per direction over i and `orderJ` over j.
+double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI, int orderI,
+                                std::span<const Vec3> polygonJ, const Vec3& normalJ, int orderJ);
 
 // (1/2π) Σ_e Σ_f (d_e·d_f) ∫∫ ln r over the boundaries: equals A_i F_ij when every point of i sees all
 // of j (the caller clips).

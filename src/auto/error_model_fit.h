@@ -31,8 +31,8 @@ inline constexpr double kContourVisibilityError[] = {0.0279, 0.0152, 0.00762, 0.
 // of its measured error plus the reference's stated error, and the largest ratio of a run's max error
 // to the max bound it stated.
 inline constexpr double kAdaptiveTolerances[] = {0.1, 0.01, 0.001, 0.0001, 1e-05, 1e-06};
-inline constexpr double kAdaptiveError[] = {0.0137, 0.00639, 7.88e-05, 1.05e-05, 2.19e-05, 1.24e-05};
-inline constexpr double kAdaptiveOpenError[] = {0.00489, 0.00114, 1.9e-05, 2.2e-06, 8.79e-08, 1.07e-08};
+inline constexpr double kAdaptiveError[] = {0.0137, 0.00639, 0.000125, 2.82e-05, 2.19e-05, 1.24e-05};
+inline constexpr double kAdaptiveOpenError[] = {0.011, 0.0024, 2.18e-05, 4.39e-06, 8.72e-08, 1.07e-08};
 inline constexpr double kAdaptiveErrorOverBound = 0.984;
 
 // contour, order 1, 2, 4, 8, 16: two unit squares sharing an edge at an included angle (hinge),
@@ -75,19 +75,19 @@ inline constexpr double kPerpendicularSeparatedError[][5] = {
 // contour: per point evaluation (median over the runs of order >= 4); the point methods per
 // receiver a + b N^2 (a + b rays), fitted; contour+visibility per ray beyond exact (median, K >= 8);
 // set-up: a GL context with the scene uploaded, an Embree scene (median over the scenes).
-inline constexpr double kExactNearPairSeconds = 1.65e-06;
-inline constexpr double kExactFarPairSeconds = 6.68e-06;
-inline constexpr double kContourPointSeconds = 1.17e-07;
-inline constexpr double kHemicubeReceiver[] = {2.24e-05, 4.05e-09};
-inline constexpr double kPlaneReceiver[] = {1.37e-05, 1.29e-09};
-inline constexpr double kMonteCarloReceiver[] = {5.62e-06, 2.57e-08};
-inline constexpr double kVisibilityRaySeconds = 8.16e-08;
+inline constexpr double kExactNearPairSeconds = 1.43e-06;
+inline constexpr double kExactFarPairSeconds = 5.62e-06;
+inline constexpr double kContourPointSeconds = 1.15e-07;
+inline constexpr double kHemicubeReceiver[] = {2.16e-05, 3.02e-09};
+inline constexpr double kPlaneReceiver[] = {1.24e-05, 1.32e-09};
+inline constexpr double kMonteCarloReceiver[] = {4.54e-06, 2.06e-08};
+inline constexpr double kVisibilityRaySeconds = 8.08e-08;
 // adaptive: a + b pairs per tolerance over the scenes nothing can occlude, plus per pair the culler
 // flags (median over the occluded scenes of what is left per flagged pair).
-inline constexpr double kAdaptiveSetupSeconds[] = {1.5e-05, 1.46e-05, 1.44e-05, 1.4e-05, 1.39e-05, 1.37e-05};
-inline constexpr double kAdaptivePairSeconds[] = {1.88e-07, 2.6e-07, 3.71e-07, 5.81e-07, 6.55e-07, 7.74e-07};
-inline constexpr double kAdaptiveObstructedPairSeconds[] = {3.46e-05, 4.37e-05, 0.0002, 0.00118, 0.00238, 0.0024};
-inline constexpr double kGlSetupSeconds = 0.0183;
-inline constexpr double kRaySetupSeconds = 0.000348;
+inline constexpr double kAdaptiveSetupSeconds[] = {1.52e-05, 1.46e-05, 1.44e-05, 1.42e-05, 1.41e-05, 1.4e-05};
+inline constexpr double kAdaptivePairSeconds[] = {1.75e-07, 1.93e-07, 2.75e-07, 4.08e-07, 5.04e-07, 5.62e-07};
+inline constexpr double kAdaptiveObstructedPairSeconds[] = {2.79e-05, 3.18e-05, 5.66e-05, 0.000242, 0.00124, 0.00199};
+inline constexpr double kGlSetupSeconds = 0.0159;
+inline constexpr double kRaySetupSeconds = 0.000285;
 
 }  // namespace ff::fit

@@ -162,7 +162,8 @@ TEST(Adaptive, UnobstructedCubeMeetsTheToleranceAndItsBounds) {
             EXPECT_NEAR(sum, 1.0, t) << "row " << i << " T=" << t;
         }
         EXPECT_LE(r.stats.maxBound, t);
-        EXPECT_GT(r.stats.rulePairs, 0u);  // the cheap rules are used, not the closed form everywhere
+        EXPECT_GT(r.stats.rulePairs + r.stats.doubleRulePairs, 0u);  // the cheap rules, not the closed form everywhere
+        EXPECT_GT(r.stats.doubleRulePairs, 0u) << "T=" << t;         // the kernel's double rule among them
     }
 }
 
@@ -311,6 +312,56 @@ TEST(GaussDerivativeBound, BoundsTheRuleError) {
 
 // The separating-axis distance the a-priori rules take for d never exceeds the polygons' distance
 // (it must be a lower bound), and is exact for facing parallel squares and across a room's corner.
+// The double Gauss rule of the point-to-point kernel (orders mo over o, mq over q) errs at most the sum
+// of the two single rules' a-priori bounds: gaussDerivativeBound over o with q's area, and over q with
+// o's (the inner rule's error at each of o's points, from the kernel's own derivative bound, times
+// A_o). On the configurations above, every pair of orders up to 4, against the closed form.
+TEST(GaussDerivativeBound, BoundsTheDoubleRuleError) {
+    auto parallelogram = [](const Vec3& c, const Vec3& e1, const Vec3& e2) {
+        return std::vector<Vec3>{c - e1 - e2, c + e1 - e2, c + e1 + e2, c - e1 + e2};
+    };
+    int compared = 0;
+    double tightest = std::numeric_limits<double>::infinity();  // smallest bound / error at orders (1, 1)
+    for (const Vec3& skew : {Vec3{0, 0.5, 0}, Vec3{0.3, 0.5, 0}, Vec3{0, 2.0, 0}}) {
+        for (double h : {0.7, 1.5, 4.0, 10.0}) {
+            for (const Vec3& tilt : {Vec3{0, 0, 0}, Vec3{0.4, 0, 0}, Vec3{0.3, -0.6, 0}}) {
+                const std::vector<Vec3> o = parallelogram(Vec3{0.0}, Vec3{0.5, 0, 0}, skew);
+                const Vec3 no{0, 0, 1};
+                Vec3 nq = normalize(Vec3{tilt.x, tilt.y, -1.0});
+                const Vec3 u = normalize(cross(nq, Vec3{0, 1, 0}));
+                const Vec3 v = cross(nq, u);
+                const Vec3 qc{0.2 * h, -0.1 * h, h};
+                std::vector<Vec3> q = parallelogram(qc, 0.4 * u, 0.3 * v + 0.1 * u);
+                if (dot(cross(q[1] - q[0], q[2] - q[0]), nq) < 0.0) std::reverse(q.begin(), q.end());
+                bool front = true;
+                for (const Vec3& w : q) front = front && dot(no, w) > 0.0;
+                for (const Vec3& w : o) front = front && dot(nq, w - qc) > 0.0;
+                if (!front) continue;
+                const double areaO = length(cross(o[1] - o[0], o[3] - o[0]));
+                const double areaQ = length(cross(q[1] - q[0], q[3] - q[0]));
+                const double distance = polygonDistance(o, no, q, nq);
+                const double exact = exactAreaFormFactor(o, no, q, nq);
+                const double halfO[2] = {0.5 * length(o[1] - o[0]), 0.5 * length(o[3] - o[0])};
+                const double halfQ[2] = {0.5 * length(q[1] - q[0]), 0.5 * length(q[3] - q[0])};
+                for (int mo = 1; mo <= 4; ++mo) {
+                    for (int mq = 1; mq <= 4; ++mq) {
+                        const double rule = quadratureAreaFormFactor(o, no, mo, q, nq, mq);
+                        const double bound = gaussDerivativeBound(mo, areaO, areaQ, halfO, distance) +
+                                             gaussDerivativeBound(mq, areaQ, areaO, halfQ, distance);
+                        EXPECT_LE(std::abs(rule - exact), bound * (1.0 + 1e-3))
+                            << "h=" << h << " mo=" << mo << " mq=" << mq << " skew " << skew.y;
+                        if (mo == 1 && mq == 1) tightest = std::min(tightest, bound / std::abs(rule - exact));
+                        ++compared;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(compared, 300);
+    // Not vacuous: at one point each way the bound comes within a small factor of the error somewhere.
+    EXPECT_LT(tightest, 4.0);
+}
+
 TEST(GaussDerivativeBound, SeparationIsALowerBoundOnTheDistance) {
     std::mt19937_64 random(5);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
