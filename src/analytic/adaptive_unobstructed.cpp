@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 #include <limits>
@@ -144,6 +145,37 @@ int doubleGaussOrders(const Patch& o, const PatchShape& so, const Patch& q, cons
     return best;
 }
 
+// The double Gauss rule of orders mo over parallelogram o (patch index io) and mq over q (iq): the
+// kernel's quadrature over their product rules. A thread keeps the last two patches' samples (a row's
+// patch is in every pair of it).
+double doubleGauss(size_t io, const Patch& o, int mo, size_t iq, const Patch& q, int mq) {
+    struct Cached {
+        size_t patch = SIZE_MAX;
+        int order = 0;
+        std::vector<AreaSample> samples;
+    };
+    thread_local std::array<Cached, 2> cache;
+    thread_local size_t next = 0;
+    auto samplesOf = [](size_t index, const Patch& p, int order) -> const std::vector<AreaSample>& {
+        for (size_t k = 0; k < cache.size(); ++k)
+            if (cache[k].patch == index && cache[k].order == order) {
+                next = 1 - k;  // the other slot goes first: this one is in use
+                return cache[k].samples;
+            }
+        Cached& c = cache[next];
+        next = 1 - next;
+        c.patch = index;
+        c.order = order;
+        c.samples.clear();
+        parallelogramQuadrature(p.vertices[0], p.vertices[1] - p.vertices[0], p.vertices[3] - p.vertices[0], order,
+                                c.samples);
+        return c.samples;
+    };
+    const std::vector<AreaSample>& xs = samplesOf(io, o, mo);
+    const std::vector<AreaSample>& ys = samplesOf(iq, q, mq);
+    return kernelQuadrature(xs, o.normal, ys, q.normal);
+}
+
 }  // namespace
 
 double separation(std::span<const Vec3> a, const Vec3& normalA, const Vec3& centreA, std::span<const Vec3> b,
@@ -223,8 +255,7 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     };
     auto useDouble = [&]() -> PairOutcome {
         ++row.doubleRulePairs;
-        return {std::max(0.0, quadratureAreaFormFactor(po.vertices, po.normal, mo, pq.vertices, pq.normal, mq)),
-                doubleBound};
+        return {std::max(0.0, doubleGauss(o, po, mo, q, pq, mq)), doubleBound};
     };
     const Vec3 r = pq.centroid - po.centroid;
     const double rr = dot(r, r);

@@ -437,6 +437,11 @@ double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& norm
     sj.clear();
     polygonQuadrature(polygonI, normalI, orderI, si);
     polygonQuadrature(polygonJ, normalJ, orderJ, sj);
+    return kernelQuadrature(si, normalI, sj, normalJ);
+}
+
+double kernelQuadrature(std::span<const AreaSample> si, const Vec3& normalI, std::span<const AreaSample> sj,
+                        const Vec3& normalJ) {
     double sum = 0.0;
     for (const AreaSample& a : si) {
         double inner = 0.0;

@@ -22,6 +22,7 @@
 #pragma once
 #include <span>
 
+#include "core/quadrature.h"
 #include "core/vec.h"
 
 namespace ff {
@@ -48,6 +49,11 @@ double contourAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI
 // kernel (the numeric-integration baseline).
 double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI,
                                 std::span<const Vec3> polygonJ, const Vec3& normalJ, int order);
+// Σ_a Σ_b w_a w_b (n_i·r)(-n_j·r) / (π |r|⁴), r = b - a, over the samples of i and j: the
+// point-to-point kernel's double quadrature (pairs of coincident nodes, or with a node behind the
+// other's plane, add nothing).
+double kernelQuadrature(std::span<const AreaSample> samplesI, const Vec3& normalI, std::span<const AreaSample> samplesJ,
+                        const Vec3& normalJ);
 // The same with `orderI` points per direction over i and `orderJ` over j.
 double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& normalI, int orderI,
                                 std::span<const Vec3> polygonJ, const Vec3& normalJ, int orderJ);

@@ -109,6 +109,17 @@ void polygonQuadrature(std::span<const Vec3> polygon, const Vec3& normal, int or
     }
 }
 
+void parallelogramQuadrature(const Vec3& origin, const Vec3& e1, const Vec3& e2, int order,
+                             std::vector<AreaSample>& out) {
+    const GaussRule& g = gaussLegendre(order);
+    const double area = length(cross(e1, e2));
+    for (int i = 0; i < order; ++i) {
+        const double u = 0.5 * (g.nodes[i] + 1.0), wu = 0.5 * g.weights[i] * area;
+        const Vec3 x = origin + u * e1;
+        for (int j = 0; j < order; ++j) out.push_back({x + (0.5 * (g.nodes[j] + 1.0)) * e2, wu * 0.5 * g.weights[j]});
+    }
+}
+
 void polygonMidpointSamples(std::span<const Vec3> polygon, const Vec3& normal, int order,
                             std::vector<AreaSample>& out) {
     FF_CHECK(order, >=, 1);

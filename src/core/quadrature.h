@@ -38,6 +38,12 @@ void polygonQuadrature(std::span<const Vec3> polygon, const Vec3& normal, int or
 void polygonMidpointSamples(std::span<const Vec3> polygon, const Vec3& normal, int order,
                             std::vector<AreaSample>& out);
 
+// Product Gauss rule of `order` points per direction over the parallelogram with corner `origin` and
+// edges e1, e2 (its affine map: the same points and weights as polygonQuadrature's on it, without the
+// convexity test or a Jacobian per point). Appends to `out`.
+void parallelogramQuadrature(const Vec3& origin, const Vec3& e1, const Vec3& e2, int order,
+                             std::vector<AreaSample>& out);
+
 // ∫ f over the polygon with polygonQuadrature's rule: Σ weight · f(point).
 template <class F>
 double integrateOverPolygon(std::span<const Vec3> polygon, const Vec3& normal, int order, F&& f) {
