@@ -28,8 +28,8 @@ namespace {
 // planes: there the rules are of order 2 and up, whose convergence between the cuts pays for the cells
 // (uncut, such pairs refine to maxDepth); with order 1 the cells cost more than they save.
 constexpr double kEventCutTolerance = 1e-5;
-// Fewer pairs than this are computed on one thread (see unobstructedPass).
-constexpr size_t kPairsForThreads = 64;
+// Where nothing can occlude, fewer pairs than this are computed on one thread (see unobstructedPass).
+constexpr size_t kPairsForThreads = 2000;
 
 // The patches' shapes, the culler and closed solids (where the scene may occlude), the obstructed
 // pairs' rules and cuts, the length tolerance.
@@ -100,8 +100,12 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
     // pairs): unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests), obstructed rows are
     // the row repair's.
     std::vector<std::vector<ObstructedPair>> rowObstructed(n);
-    // A second thread costs its start and join (~50 µs), more than a few pairs' rules.
-    const int rowThreads = n * (n - 1) / 2 < kPairsForThreads ? 1 : options.threads;
+    // A second thread costs its start and join, and on the 2-core VM the second core's wake-up (a
+    // convex room of 12 surfaces, 74 pairs: 3.1 ms start to exit with two threads, 2.6 with one), more
+    // than a few thousand unobstructed pairs' rules save. Where pairs may be obstructed the threads
+    // start here all the same: the obstructed pass that follows then finds the second core awake (the
+    // office zone model: 7.5 ms start to exit so, 8.6 ms with this pass on one thread).
+    const int rowThreads = !ctx.culler && n * (n - 1) / 2 < kPairsForThreads ? 1 : options.threads;
     forEachRowParallel(n, rowThreads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;
         AdaptiveStats row;
