@@ -11,7 +11,7 @@ PairStore::PairStore(size_t n, bool sparse) : n_(n), sparse_(sparse) {
         rows_.resize(n);
     else {
         dense_ = Matrix(n);
-        assignZeros(bounds_, n > 1 ? n * (n - 1) / 2 : 0);
+        bounds_.assign(n > 1 ? n * (n - 1) / 2 : 0, 0.0f);
     }
 }
 

@@ -101,7 +101,7 @@ private:
     size_t n_;
     bool sparse_;
     Matrix dense_;
-    std::vector<float> bounds_;
+    LargeVector<float> bounds_;
     std::vector<std::vector<Entry>> rows_;
 };
 

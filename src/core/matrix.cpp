@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <new>
 
 #include "core/error.h"
 
@@ -16,45 +17,43 @@ namespace ff {
 
 namespace {
 
-// Before anything touches [data, data + bytes): its 2 MiB-aligned interior marked MADV_HUGEPAGE
-// (from 4 MiB), and its pages faulted in by one call (MADV_POPULATE_WRITE, Linux 5.14) instead of one
-// trap each: on the 2-core VM a first-touch fault costs ~15 µs, 300 of them a 384-patch matrix's. Both
-// are advice; a kernel without them leaves the pages to fault as before.
-void prepareLarge([[maybe_unused]] void* data, [[maybe_unused]] size_t bytes) {
-#ifdef __linux__
-    const uintptr_t start = reinterpret_cast<uintptr_t>(data), stop = start + bytes;
-    constexpr uintptr_t kHuge = uintptr_t(2) << 20, kPage = uintptr_t(4) << 10;
-    if (bytes >= 2 * kHuge) {
-        const uintptr_t begin = (start + kHuge - 1) & ~(kHuge - 1), end = stop & ~(kHuge - 1);
-        if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-    }
-#ifdef MADV_POPULATE_WRITE
-    const uintptr_t begin = (start + kPage - 1) & ~(kPage - 1), end = stop & ~(kPage - 1);
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
-#endif
-#endif
-}
-
-// From this size on, storage is prepared (prepareLarge) before it is zeroed.
+// From this size on, storage has huge pages of its own (allocateLarge).
 constexpr size_t kLargeBytes = size_t(256) << 10;
+constexpr size_t kHugePage = size_t(2) << 20;
 
-template <class T>
-void zeros(std::vector<T>& v, size_t count) {
-    if (count * sizeof(T) >= kLargeBytes && v.capacity() < count) {
-        std::vector<T>().swap(v);
-        v.reserve(count);
-        prepareLarge(v.data(), count * sizeof(T));
-    }
-    v.assign(count, T(0));
+size_t largeMapping(size_t bytes) {
+    return (bytes + kHugePage - 1) & ~(kHugePage - 1);
 }
 
 }  // namespace
 
-void assignZeros(std::vector<double>& v, size_t count) {
-    zeros(v, count);
+void* allocateLarge(size_t bytes) {
+#ifdef __linux__
+    if (bytes >= kLargeBytes) {
+        // Over-map by one huge page and trim to a 2 MiB-aligned span of whole huge pages.
+        const size_t length = largeMapping(bytes);
+        void* raw = mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (raw == MAP_FAILED) throw std::bad_alloc();
+        const uintptr_t start = reinterpret_cast<uintptr_t>(raw);
+        const uintptr_t aligned = (start + kHugePage - 1) & ~(kHugePage - 1);
+        if (aligned > start) munmap(raw, aligned - start);
+        const uintptr_t end = start + length + kHugePage, used = aligned + length;
+        if (end > used) munmap(reinterpret_cast<void*>(used), end - used);
+        madvise(reinterpret_cast<void*>(aligned), length, MADV_HUGEPAGE);
+        return reinterpret_cast<void*>(aligned);
+    }
+#endif
+    return ::operator new(bytes);
 }
-void assignZeros(std::vector<float>& v, size_t count) {
-    zeros(v, count);
+
+void deallocateLarge(void* p, size_t bytes) noexcept {
+#ifdef __linux__
+    if (bytes >= kLargeBytes) {
+        munmap(p, largeMapping(bytes));
+        return;
+    }
+#endif
+    ::operator delete(p);
 }
 
 namespace {

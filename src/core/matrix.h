@@ -8,17 +8,34 @@
 
 namespace ff {
 
-// Resizes v to `count` zeros. Storage of 256 KiB and more is faulted in by one call, and from 4 MiB
-// offered to transparent huge pages (madvise), before it is zeroed: on the 2-core VM a first-touch
-// page fault costs ~15 µs, and a 3456-patch matrix (95 MB) has 23,000 pages.
-void assignZeros(std::vector<double>& v, size_t count);
-void assignZeros(std::vector<float>& v, size_t count);
+// Storage for large arrays: from 256 KiB whole 2 MiB pages of their own, mapped 2 MiB-aligned and
+// offered to transparent huge pages (madvise), so a first touch faults in 2 MiB at once. On the 2-core
+// VM a 4 KiB page's first touch costs ~3 µs even after MADV_POPULATE_WRITE (1.2 MB zeroed in ~1 ms),
+// on huge pages 1.2 MB in ~0.06 ms. Below 256 KiB, operator new. Stateless: any two compare equal.
+void* allocateLarge(size_t bytes);
+void deallocateLarge(void* p, size_t bytes) noexcept;
+
+template <class T>
+struct LargeAllocator {
+    using value_type = T;
+    LargeAllocator() = default;
+    template <class U>
+    LargeAllocator(const LargeAllocator<U>&) noexcept {}
+    T* allocate(size_t count) { return static_cast<T*>(allocateLarge(count * sizeof(T))); }
+    void deallocate(T* p, size_t count) noexcept { deallocateLarge(p, count * sizeof(T)); }
+    template <class U>
+    bool operator==(const LargeAllocator<U>&) const noexcept {
+        return true;
+    }
+};
+template <class T>
+using LargeVector = std::vector<T, LargeAllocator<T>>;
 
 struct Matrix {
     size_t n = 0;
-    std::vector<double> values;  // n*n, row-major
+    LargeVector<double> values;  // n*n, row-major
 
-    explicit Matrix(size_t size = 0) : n(size) { assignZeros(values, size * size); }
+    explicit Matrix(size_t size = 0) : n(size), values(size * size, 0.0) {}
     double& operator()(size_t i, size_t j) { return values[i * n + j]; }
     double operator()(size_t i, size_t j) const { return values[i * n + j]; }
     std::span<const double> row(size_t i) const { return {values.data() + i * n, n}; }

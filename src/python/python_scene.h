@@ -21,10 +21,11 @@ namespace py = pybind11;
 std::shared_ptr<const Scene> sceneFrom(const py::handle& source, const py::object& surfaces, bool strictPlanarity);
 
 // A C-order array of `shape` over `values`, which it keeps alive.
-template <class T>
-py::array_t<T> ownedArray(std::vector<T>&& values, const std::vector<py::ssize_t>& shape) {
-    auto* kept = new std::vector<T>(std::move(values));
-    const py::capsule owner(kept, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+template <class T, class Allocator>
+py::array_t<T> ownedArray(std::vector<T, Allocator>&& values, const std::vector<py::ssize_t>& shape) {
+    using Kept = std::vector<T, Allocator>;
+    auto* kept = new Kept(std::move(values));
+    const py::capsule owner(kept, [](void* p) { delete static_cast<Kept*>(p); });
     return py::array_t<T>(shape, kept->data(), owner);
 }
 

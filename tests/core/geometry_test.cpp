@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -131,6 +132,30 @@ TEST(Receivers, RulesAndTheirWeights) {
     EXPECT_THROW(parseReceiverRule("corners"), InputError);
     EXPECT_EQ(parseIndexList("3,0,1-2,2", "--list"), (std::vector<size_t>{0, 1, 2, 3}));
     EXPECT_THROW(parseIndexList("2-", "--list"), InputError);
+}
+
+// Large storage (LargeAllocator): from 256 KiB its own 2 MiB-aligned mapping, zeroed by assign, kept
+// through growth, copies and moves; small storage from operator new.
+TEST(Matrix, LargeStorageIsHugePageAlignedAndBehavesAsAVector) {
+    Matrix big(300);  // 720,000 bytes
+    ASSERT_EQ(big.values.size(), 90000u);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(big.values.data()) % (uintptr_t(2) << 20), 0u);
+    double sum = 0.0;
+    for (double v : big.values) sum += std::abs(v);
+    EXPECT_EQ(sum, 0.0);
+    big(299, 299) = 7.0;
+    Matrix copy = big;
+    EXPECT_EQ(copy(299, 299), 7.0);
+    EXPECT_NE(copy.values.data(), big.values.data());
+    const double* before = big.values.data();
+    Matrix moved = std::move(big);
+    EXPECT_EQ(moved.values.data(), before);
+    LargeVector<float> grown;
+    for (int k = 0; k < 200000; ++k) grown.push_back(float(k));  // through small and large capacities
+    EXPECT_EQ(grown[123456], 123456.0f);
+    Matrix small(4);
+    EXPECT_EQ(small.values.size(), 16u);
+    EXPECT_EQ(small(3, 3), 0.0);
 }
 
 TEST(Matrix, StatsGroupsAndSparseAgree) {
