@@ -211,6 +211,14 @@ bool settledRule(Element& e, const ShadowPair& pair, double target) {
 // Settles e where its blockers allow without rules: none in its shaft (the centroid rule where
 // r.settleTarget allows it, else the closed form, exact to kSettledRelativeBound or the pair's
 // exactAllowance) or one convex blocker hiding the target from all of it (exactly 0).
+// Whether a corner already evaluated sees some of q: then e is not hidden, and the proofs need not run
+// (a child's corners are its parent's points).
+bool cornerSees(const Element& e) {
+    for (size_t k = 0; k < e.corners; ++k)
+        if (e.corner[k].known && (e.corner[k].seen & kVisible)) return true;
+    return false;
+}
+
 bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
     const std::span<const uint32_t> active = activeOf(e, r);
     if (active.empty()) {
@@ -220,7 +228,7 @@ bool settle(Element& e, const ShadowPair& pair, const Refinement& r) {
                                                pair.exactAllowance, rounding);
             e.indicator = kSettledRelativeBound * std::abs(e.high) + rounding;
         }
-    } else if (hiddenByOne(e.span(), pair, active) || hiddenByCoplanar(e.span(), pair, active)) {
+    } else if (!cornerSees(e) && (hiddenByOne(e.span(), pair, active) || hiddenByCoplanar(e.span(), pair, active))) {
         e.high = 0.0;
         e.indicator = 0.0;
     } else {
