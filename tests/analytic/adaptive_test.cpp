@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -264,104 +265,102 @@ TEST(GaussRuleBound, BoundsTheRuleError) {
     }
 }
 
-// The a-priori bound that picks the unobstructed pairs' single Gauss rule: above the actual error of
-// the order-m rule on parallelograms (rectangles, skewed, stretched 4:1) facing each other at
-// distances from a third of o's size to ten times it, tilted up to ~60 degrees. The closed form is
-// good to 1e-13 relative, well below the smallest bound compared (1e-3 of it is added as slack).
-TEST(GaussDerivativeBound, BoundsTheRuleError) {
+// Parallelogram pairs facing each other: o in z = 0 facing up (a rectangle, skewed, stretched 4:1), q
+// above it facing down at each height, turned by each tilt (a rotation about x then y, small-angle style
+// through the normalised frame); visit(pair) for those wholly in front of each other, with the closed
+// form (good to 1e-13 relative) as the truth.
+struct FacingPair {
+    std::vector<Vec3> o, q;
+    Vec3 no{0, 0, 1}, nq{0.0};
+    double areaO = 0.0, areaQ = 0.0, distance = 0.0, exact = 0.0;
+    double halfO[2] = {0.0, 0.0}, halfQ[2] = {0.0, 0.0};
+    std::string label;
+};
+
+template <class Visit>
+void forFacingParallelograms(std::initializer_list<double> heights, std::initializer_list<Vec3> tilts, Visit&& visit) {
     auto parallelogram = [](const Vec3& c, const Vec3& e1, const Vec3& e2) {
         return std::vector<Vec3>{c - e1 - e2, c + e1 - e2, c + e1 + e2, c - e1 + e2};
     };
-    int compared = 0;
     for (const Vec3& skew : {Vec3{0, 0.5, 0}, Vec3{0.3, 0.5, 0}, Vec3{0, 2.0, 0}}) {
-        for (double h : {0.35, 0.7, 1.5, 4.0, 10.0}) {
-            for (const Vec3& tilt : {Vec3{0, 0, 0}, Vec3{0.4, 0, 0}, Vec3{0.3, -0.6, 0}, Vec3{-1.2, 0.5, 0}}) {
-                const std::vector<Vec3> o = parallelogram(Vec3{0.0}, Vec3{0.5, 0, 0}, skew);
-                const Vec3 no{0, 0, 1};
-                // q above o, facing down, turned by `tilt` (a rotation about x then y, small-angle style
-                // through the normalised frame).
-                Vec3 nq = normalize(Vec3{tilt.x, tilt.y, -1.0});
-                const Vec3 u = normalize(cross(nq, Vec3{0, 1, 0}));
-                const Vec3 v = cross(nq, u);
+        for (double h : heights) {
+            for (const Vec3& tilt : tilts) {
+                FacingPair p;
+                p.o = parallelogram(Vec3{0.0}, Vec3{0.5, 0, 0}, skew);
+                p.nq = normalize(Vec3{tilt.x, tilt.y, -1.0});
+                const Vec3 u = normalize(cross(p.nq, Vec3{0, 1, 0}));
+                const Vec3 v = cross(p.nq, u);
                 const Vec3 qc{0.2 * h, -0.1 * h, h};
-                std::vector<Vec3> q = parallelogram(qc, 0.4 * u, 0.3 * v + 0.1 * u);
-                if (dot(cross(q[1] - q[0], q[2] - q[0]), nq) < 0.0) std::reverse(q.begin(), q.end());
+                p.q = parallelogram(qc, 0.4 * u, 0.3 * v + 0.1 * u);
+                if (dot(cross(p.q[1] - p.q[0], p.q[2] - p.q[0]), p.nq) < 0.0) std::reverse(p.q.begin(), p.q.end());
                 bool front = true;
-                for (const Vec3& w : q) front = front && dot(no, w) > 0.0;
-                for (const Vec3& w : o) front = front && dot(nq, w - qc) > 0.0;
+                for (const Vec3& w : p.q) front = front && dot(p.no, w) > 0.0;
+                for (const Vec3& w : p.o) front = front && dot(p.nq, w - qc) > 0.0;
                 if (!front) continue;
-                const double areaO = length(cross(o[1] - o[0], o[3] - o[0]));
-                const double areaQ = length(cross(q[1] - q[0], q[3] - q[0]));
-                const double distance = polygonDistance(o, no, q, nq);
-                const double exact = exactAreaFormFactor(o, no, q, nq);
-                const double half[2] = {0.5 * length(o[1] - o[0]), 0.5 * length(o[3] - o[0])};
-                for (int m = 1; m <= kMaxAdaptiveOrder; ++m) {
-                    const double rule = contourAreaFormFactor(o, no, q, nq, m);
-                    const double bound = gaussDerivativeBound(m, areaO, areaQ, half, distance);
-                    EXPECT_LE(std::abs(rule - exact), bound * (1.0 + 1e-3))
-                        << "h=" << h << " m=" << m << " skew " << skew.y << " tilt " << tilt.x << "," << tilt.y;
-                    ++compared;
-                }
+                p.areaO = length(cross(p.o[1] - p.o[0], p.o[3] - p.o[0]));
+                p.areaQ = length(cross(p.q[1] - p.q[0], p.q[3] - p.q[0]));
+                p.distance = polygonDistance(p.o, p.no, p.q, p.nq);
+                p.exact = exactAreaFormFactor(p.o, p.no, p.q, p.nq);
+                p.halfO[0] = 0.5 * length(p.o[1] - p.o[0]);
+                p.halfO[1] = 0.5 * length(p.o[3] - p.o[0]);
+                p.halfQ[0] = 0.5 * length(p.q[1] - p.q[0]);
+                p.halfQ[1] = 0.5 * length(p.q[3] - p.q[0]);
+                p.label = "h=" + std::to_string(h) + " skew " + std::to_string(skew.y) + " tilt " +
+                          std::to_string(tilt.x) + "," + std::to_string(tilt.y);
+                visit(p);
             }
         }
     }
+}
+
+// The a-priori bound that picks the unobstructed pairs' single Gauss rule: above the actual error of
+// the order-m rule at distances from a third of o's size to ten times it, tilted up to ~60 degrees
+// (1e-3 of the bound is added as slack, far above the closed form's error).
+TEST(GaussDerivativeBound, BoundsTheRuleError) {
+    int compared = 0;
+    forFacingParallelograms({0.35, 0.7, 1.5, 4.0, 10.0},
+                            {Vec3{0, 0, 0}, Vec3{0.4, 0, 0}, Vec3{0.3, -0.6, 0}, Vec3{-1.2, 0.5, 0}},
+                            [&](const FacingPair& p) {
+                                for (int m = 1; m <= kMaxAdaptiveOrder; ++m) {
+                                    const double rule = contourAreaFormFactor(p.o, p.no, p.q, p.nq, m);
+                                    const double bound = gaussDerivativeBound(m, p.areaO, p.areaQ, p.halfO, p.distance);
+                                    EXPECT_LE(std::abs(rule - p.exact), bound * (1.0 + 1e-3)) << p.label << " m=" << m;
+                                    ++compared;
+                                }
+                            });
     EXPECT_GT(compared, 200);
     const double half[2] = {0.5, 0.5};
     EXPECT_EQ(gaussDerivativeBound(2, 1.0, 1.0, half, 0.0), std::numeric_limits<double>::infinity());
 }
 
-// The separating-axis distance the a-priori rules take for d never exceeds the polygons' distance
-// (it must be a lower bound), and is exact for facing parallel squares and across a room's corner.
 // The double Gauss rule of the point-to-point kernel (orders mo over o, mq over q) errs at most the sum
 // of the two single rules' a-priori bounds: gaussDerivativeBound over o with q's area, and over q with
 // o's (the inner rule's error at each of o's points, from the kernel's own derivative bound, times
-// A_o). On the configurations above, every pair of orders up to 4, against the closed form.
+// A_o). On the configurations above, every pair of orders up to 4.
 TEST(GaussDerivativeBound, BoundsTheDoubleRuleError) {
-    auto parallelogram = [](const Vec3& c, const Vec3& e1, const Vec3& e2) {
-        return std::vector<Vec3>{c - e1 - e2, c + e1 - e2, c + e1 + e2, c - e1 + e2};
-    };
     int compared = 0;
     double tightest = std::numeric_limits<double>::infinity();  // smallest bound / error at orders (1, 1)
-    for (const Vec3& skew : {Vec3{0, 0.5, 0}, Vec3{0.3, 0.5, 0}, Vec3{0, 2.0, 0}}) {
-        for (double h : {0.7, 1.5, 4.0, 10.0}) {
-            for (const Vec3& tilt : {Vec3{0, 0, 0}, Vec3{0.4, 0, 0}, Vec3{0.3, -0.6, 0}}) {
-                const std::vector<Vec3> o = parallelogram(Vec3{0.0}, Vec3{0.5, 0, 0}, skew);
-                const Vec3 no{0, 0, 1};
-                Vec3 nq = normalize(Vec3{tilt.x, tilt.y, -1.0});
-                const Vec3 u = normalize(cross(nq, Vec3{0, 1, 0}));
-                const Vec3 v = cross(nq, u);
-                const Vec3 qc{0.2 * h, -0.1 * h, h};
-                std::vector<Vec3> q = parallelogram(qc, 0.4 * u, 0.3 * v + 0.1 * u);
-                if (dot(cross(q[1] - q[0], q[2] - q[0]), nq) < 0.0) std::reverse(q.begin(), q.end());
-                bool front = true;
-                for (const Vec3& w : q) front = front && dot(no, w) > 0.0;
-                for (const Vec3& w : o) front = front && dot(nq, w - qc) > 0.0;
-                if (!front) continue;
-                const double areaO = length(cross(o[1] - o[0], o[3] - o[0]));
-                const double areaQ = length(cross(q[1] - q[0], q[3] - q[0]));
-                const double distance = polygonDistance(o, no, q, nq);
-                const double exact = exactAreaFormFactor(o, no, q, nq);
-                const double halfO[2] = {0.5 * length(o[1] - o[0]), 0.5 * length(o[3] - o[0])};
-                const double halfQ[2] = {0.5 * length(q[1] - q[0]), 0.5 * length(q[3] - q[0])};
-                for (int mo = 1; mo <= 4; ++mo) {
-                    for (int mq = 1; mq <= 4; ++mq) {
-                        const double rule = quadratureAreaFormFactor(o, no, mo, q, nq, mq);
-                        const double bound = gaussDerivativeBound(mo, areaO, areaQ, halfO, distance) +
-                                             gaussDerivativeBound(mq, areaQ, areaO, halfQ, distance);
-                        EXPECT_LE(std::abs(rule - exact), bound * (1.0 + 1e-3))
-                            << "h=" << h << " mo=" << mo << " mq=" << mq << " skew " << skew.y;
-                        if (mo == 1 && mq == 1) tightest = std::min(tightest, bound / std::abs(rule - exact));
-                        ++compared;
-                    }
+    forFacingParallelograms(
+        {0.7, 1.5, 4.0, 10.0}, {Vec3{0, 0, 0}, Vec3{0.4, 0, 0}, Vec3{0.3, -0.6, 0}}, [&](const FacingPair& p) {
+            for (int mo = 1; mo <= 4; ++mo) {
+                for (int mq = 1; mq <= 4; ++mq) {
+                    const double rule = quadratureAreaFormFactor(p.o, p.no, mo, p.q, p.nq, mq);
+                    const double bound = gaussDerivativeBound(mo, p.areaO, p.areaQ, p.halfO, p.distance) +
+                                         gaussDerivativeBound(mq, p.areaQ, p.areaO, p.halfQ, p.distance);
+                    EXPECT_LE(std::abs(rule - p.exact), bound * (1.0 + 1e-3))
+                        << p.label << " mo=" << mo << " mq=" << mq;
+                    if (mo == 1 && mq == 1) tightest = std::min(tightest, bound / std::abs(rule - p.exact));
+                    ++compared;
                 }
             }
-        }
-    }
+        });
     EXPECT_GT(compared, 300);
     // Not vacuous: at one point each way the bound comes within a small factor of the error somewhere.
     EXPECT_LT(tightest, 4.0);
 }
 
+// The separating-axis distance the a-priori rules take for d never exceeds the polygons' distance
+// (it must be a lower bound), and is exact for facing parallel squares and across a room's corner.
 TEST(GaussDerivativeBound, SeparationIsALowerBoundOnTheDistance) {
     std::mt19937_64 random(5);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
