@@ -145,34 +145,39 @@ int doubleGaussOrders(const Patch& o, const PatchShape& so, const Patch& q, cons
     return best;
 }
 
-// The double Gauss rule of orders mo over parallelogram o (patch index io) and mq over q (iq): the
-// kernel's quadrature over their product rules. A thread keeps the last two patches' samples (a row's
-// patch is in every pair of it).
-double doubleGauss(size_t io, const Patch& o, int mo, size_t iq, const Patch& q, int mq) {
+// The double Gauss rule of orders mo over parallelogram o and mq over q: the kernel's quadrature over
+// their product rules. A thread keeps the last two parallelograms' samples, known by their corner and
+// edges (a row's patch is in every pair of it; a patch index would name another patch in the next
+// scene a thread computes).
+double doubleGauss(const Patch& o, int mo, const Patch& q, int mq) {
     struct Cached {
-        size_t patch = SIZE_MAX;
+        Vec3 origin{0.0}, e1{0.0}, e2{0.0};
         int order = 0;
         std::vector<AreaSample> samples;
     };
     thread_local std::array<Cached, 2> cache;
     thread_local size_t next = 0;
-    auto samplesOf = [](size_t index, const Patch& p, int order) -> const std::vector<AreaSample>& {
-        for (size_t k = 0; k < cache.size(); ++k)
-            if (cache[k].patch == index && cache[k].order == order) {
+    auto samplesOf = [](const Patch& p, int order) -> const std::vector<AreaSample>& {
+        const Vec3 origin = p.vertices[0], e1 = p.vertices[1] - origin, e2 = p.vertices[3] - origin;
+        for (size_t k = 0; k < cache.size(); ++k) {
+            const Cached& c = cache[k];
+            if (c.order == order && c.origin == origin && c.e1 == e1 && c.e2 == e2) {
                 next = 1 - k;  // the other slot goes first: this one is in use
-                return cache[k].samples;
+                return c.samples;
             }
+        }
         Cached& c = cache[next];
         next = 1 - next;
-        c.patch = index;
+        c.origin = origin;
+        c.e1 = e1;
+        c.e2 = e2;
         c.order = order;
         c.samples.clear();
-        parallelogramQuadrature(p.vertices[0], p.vertices[1] - p.vertices[0], p.vertices[3] - p.vertices[0], order,
-                                c.samples);
+        parallelogramQuadrature(origin, e1, e2, order, c.samples);
         return c.samples;
     };
-    const std::vector<AreaSample>& xs = samplesOf(io, o, mo);
-    const std::vector<AreaSample>& ys = samplesOf(iq, q, mq);
+    const std::vector<AreaSample>& xs = samplesOf(o, mo);
+    const std::vector<AreaSample>& ys = samplesOf(q, mq);
     return kernelQuadrature(xs, o.normal, ys, q.normal);
 }
 
@@ -255,7 +260,7 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     };
     auto useDouble = [&]() -> PairOutcome {
         ++row.doubleRulePairs;
-        return {std::max(0.0, doubleGauss(o, po, mo, q, pq, mq)), doubleBound};
+        return {std::max(0.0, doubleGauss(po, mo, pq, mq)), doubleBound};
     };
     const Vec3 r = pq.centroid - po.centroid;
     const double rr = dot(r, r);
