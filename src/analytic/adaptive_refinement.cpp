@@ -411,11 +411,13 @@ const Corner& valueOf(const Element& e, uint8_t k) {
 // The nested rule over e (order 1): the corners-and-centre rule over e and over the children of its
 // split (the split's new edge points and the children's centres evaluated here, once: the children
 // inherit them, so a split costs only their own children's points), the finer level kept. The
-// difference is the levels', or kNestedCrossShare of the finer level's trapezoid against its centres'
-// rule where larger. The indicator is that difference where no point saw a shadow, 1/kink of it where
-// a shadow boundary crosses, the element's area times the range of its values where a point on its
-// edges sees what no point inside it sees (a shadow or a sliver of q near the edge, which the rules
-// weigh little), and for elements hidden at every point 0 or infinity as evaluateElement's.
+// difference is the largest of the levels', the finer level's against its grid rule and a share of its
+// trapezoid against its centres' rule (kNestedGridCrossShare, kNestedCrossShare). The indicator is that
+// difference where no point saw a shadow, 1/kink of it where a shadow boundary crosses, the element's
+// area times the range of its values where a point on its edges sees q and no point inside it does (a
+// sliver of q near the edge, which the rules weigh little), 0 where one convex set hides q at every
+// corner (found before any other point), and for elements hidden at every point by several blockers
+// infinity until kUnprovenHiddenDepth, as evaluateElement's.
 Element evaluateNested(Element e, const ShadowPair& pair, Scratch& s, const Refinement& r, ObstructedTally& tally,
                        double acceptBelow) {
     if (settle(e, pair, r)) return e;
@@ -432,13 +434,8 @@ Element evaluateNested(Element e, const ShadowPair& pair, Scratch& s, const Refi
         return e;
     }
     const Vec3 centre = pointOf(e, 8);
-    auto at = [&](const Vec3& x) {
-        Corner c;
-        c.f = visiblePointFactor(x, pair, active, s, c.seen);
-        c.hider = s.lastHider;
-        ++tally.evaluations;
-        return c;
-    };
+    // F_vis at an interior point, exactly there (a corner pulled towards itself).
+    auto at = [&](const Vec3& x) { return cornerAt(x, x, pair, active, s, tally); };
     if (!e.centre.known) e.centre = at(centre);
     e.split = splitFor(e);
     const SplitPlan plan = planOf(e.split);
@@ -519,10 +516,10 @@ Element evaluateNested(Element e, const ShadowPair& pair, Scratch& s, const Refi
     } else if (!(seen & kShadowed)) {
         e.indicator = e.difference;
     } else if (!(seen & kVisible)) {
-        // Hidden at every point: by one convex set at all corners, hidden everywhere (exactly 0). Its
-        // points are its children's corners and centres, so it counts as hidden a level sooner.
-        e.indicator =
-            range.hider >= 0 || e.depth + 1 >= kUnprovenHiddenDepth ? 0.0 : std::numeric_limits<double>::infinity();
+        // Hidden at every point by several blockers together (one convex set at every corner settled
+        // above). Its points are its children's corners and centres, so it counts as hidden a level
+        // sooner than evaluateElement's.
+        e.indicator = e.depth + 1 >= kUnprovenHiddenDepth ? 0.0 : std::numeric_limits<double>::infinity();
     } else {
         e.indicator = e.difference / kink;
     }
