@@ -117,6 +117,14 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
             if (facing == Facing::None) continue;
             ++row.pairs;
             const bool front = facing == Facing::Front;
+            // Under the element test a pair that may be occluded is only the obstructed pass's: its
+            // unoccluded value would only cap the result, a closed form of ~9 us on the skew walls of an
+            // irregular room (gunter1.vs3: 147 of its 214 pairs). The sum test keeps the cap, which the
+            // row repair's recomputations need.
+            if (ctx.elementTest && ctx.culler && ctx.culler->mayBeOccluded(i, j)) {
+                rowObstructed[i].push_back({uint32_t(i), uint32_t(j), store.add(i, j, kUncapped, 0.0)});
+                continue;
+            }
             const PairOutcome un = unobstructedPair(ctx, i, j, front, tolerance * std::min(pi.area, pj.area), row);
             const uint32_t slot = store.add(i, j, un.g, un.bound);
             if (ctx.culler && un.g > 0.0 && ctx.culler->mayBeOccluded(i, j))

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -86,6 +87,10 @@ struct PairOutcome {
     double g = 0.0;      // A_i F_ij
     double bound = 0.0;  // on |g - exact|
 };
+
+// The unoccluded value an obstructed pair has under the element test: none, so no cap (see
+// unobstructedPass).
+constexpr double kUncapped = std::numeric_limits<double>::infinity();
 
 // How patches i and j face each other: not at all (one wholly behind the other's plane: they exchange
 // nothing), in part, or in front (neither polygon reaches behind the other's plane). patchEntirelyBehind

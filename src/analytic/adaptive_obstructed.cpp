@@ -1,8 +1,9 @@
 // The adaptive integrator's obstructed pairs (docs/adaptive.md): A_o F_oq as the integral over the
 // viewpoint polygon o of the visible point factor (adaptive_shadow.cpp), o first cut along the planes
 // of blockers standing on it and, where asked, along the shadows' critical planes, then refined
-// (adaptive_refinement.cpp). The result is clamped to [0, unobstructed]. View3D (Walton 1986, NISTIR
-// 6925) integrates o with fixed 7- and 13-point rules and projects the shadows onto q's plane.
+// (adaptive_refinement.cpp). The result is clamped to [0, unobstructed] (under the element test the
+// unobstructed value is kUncapped). View3D (Walton 1986, NISTIR 6925) integrates o with fixed 7- and
+// 13-point rules and projects the shadows onto q's plane.
 #include <algorithm>
 #include <cmath>
 #include <mutex>
