@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -60,6 +61,8 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
                           : tolerance >= 1e-5         ? 1
                           : tolerance >= 1e-6         ? 2
                                                       : 3;
+    if (const char* e = std::getenv("FF_ORDER")) ctx.obstructedOrder = std::atoi(e);
+    ctx.fewRootsOrderThree = options.obstructedOrder <= 0 && ctx.obstructedOrder == 2;
     ctx.maxDepth = options.maxDepth;
     ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);
     ctx.elementTest = options.obstructedTest == ObstructedTest::Element;

@@ -69,6 +69,9 @@ struct PairContext {
     std::unique_ptr<OcclusionCuller> culler;
     std::unique_ptr<ClosedSolids> solids;
     int obstructedOrder = 1;
+    // Order 2 chosen by the tolerance (not asked for): a pair whose event cuts leave few pieces of o
+    // takes order 3 (see obstructedIntegral).
+    bool fewRootsOrderThree = false;
     int maxDepth = 8;
     double lengthTolerance = 0.0;
     bool eventCuts = false;  // cut o along the shadows' critical planes (see obstructedPair)

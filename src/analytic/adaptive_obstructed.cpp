@@ -23,6 +23,15 @@ namespace {
 // again with them at order 2 (see obstructedPair).
 constexpr uint64_t kOrderOneEvaluations = 4096;
 
+// With the order chosen by the tolerance at 2 (1e-6 <= T < 1e-5), a pair whose event cuts leave fewer
+// pieces of o than this takes order 3: between few cuts the pieces are large and smooth, where the
+// higher rule needs far fewer elements; among many they are small, and order 2 suffices. Visible
+// point factors at 1e-6, order 2 -> 3, pairs under 64 pieces: test4.vs3 11,361 -> 6,530, gunter1.vs3
+// 100,456 -> 73,217, the building's 296,738 -> 190,806; pairs of 64 pieces and more: gunter1's 10,618
+// -> 15,447, the building's 1.49 M -> 2.16 M. One core at 1e-6: test4 9.1 -> 5.7 ms, gunter1 59.8 -> 46.7,
+// office 61.6 -> 58.5, the building 2.19 -> 2.07 s, two_zones and the classroom unchanged; max errors
+// against the 1e-7 references unchanged to two digits.
+constexpr size_t kFewRoots = 64;
 // Blockers smaller than this share of the pair's smaller patch cut no critical planes: their shadows'
 // kinks are weak and meet few elements, which the refinement takes. A table's four legs (16 faces of
 // 0.035 m² against a 20 m² floor) made the floor-ceiling pair of two_zones.vs3 4,233 roots at 1e-6:
@@ -167,6 +176,7 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
             for (const auto& t : triangulatePolygon(piece, po.normal))
                 roots.push_back({piece[size_t(t[0])], piece[size_t(t[1])], piece[size_t(t[2])]});
     }
+    if (ctx.fewRootsOrderThree && order == 2 && eventCuts && roots.size() < kFewRoots) order = 3;
     startRefinement(roots, order, ctx.maxDepth, pair, scratch, tally, refinement, ctx.elementTest ? target : 0.0,
                     eventCuts && order >= 2);
     return refine(refinement, target, order, ctx.maxDepth, pair, scratch, tally, evaluationLimit, ctx.elementTest);
