@@ -146,7 +146,8 @@ bool splitByPlane(std::span<const Vec3> poly, const Vec3& apex, const Vec3& norm
 
 // One plane of a shadow cone: inside is dot(normal, y - apex) > 0, normal unit.
 struct ConePlane {
-    Vec3 normal;
+    Vec3 normal;       // not normalised: the cross product of two edge directions from the apex
+    double tolerance;  // the length tolerance times |normal|: a distance within it counts as on the plane
 };
 
 // What a pair's obstructed integration needs: the target polygon q (clipped to the front of o), its
@@ -189,6 +190,7 @@ struct ShadowPair {
     std::vector<std::vector<uint32_t>> planes;
     BoundingSphere targetSphere{Vec3{0.0}, 0.0};  // of `target`
     double targetArea = 0.0;                      // of `target`
+    double pieceMargin = 0.0;  // twice `target`'s onPolygonTolerance: at least each piece's (lambertContourSum)
     bool targetConvex = false;                    // `target` is convex (its view pyramid bounds it)
     double lengthTolerance;  // absolute, scene units
     // What a settled element's closed form may err by rounding (A_o F_oq units; see settle).

@@ -73,12 +73,12 @@ bool conesMayOverlap(const Vec3& x, const BoundingSphere& a, const TargetCone& t
     return dot(u, t.direction) / (lu * t.distance) >= cosSum - 1e-9;
 }
 
-// Whether every vertex of `poly` lies outside (or within `tolerance` of) one of the cone's planes
-// through `apex`: then the convex piece and the cone share no interior point.
-bool outsideSomePlane(std::span<const Vec3> poly, const Vec3& apex, std::span<const ConePlane> cone, double tolerance) {
+// Whether every vertex of `poly` lies outside (or within the plane's tolerance of) one of the cone's
+// planes through `apex`: then the convex piece and the cone share no interior point.
+bool outsideSomePlane(std::span<const Vec3> poly, const Vec3& apex, std::span<const ConePlane> cone) {
     for (const ConePlane& c : cone) {
         bool anyIn = false;
-        for (const Vec3& v : poly) anyIn = anyIn || dot(c.normal, v - apex) > tolerance;
+        for (const Vec3& v : poly) anyIn = anyIn || dot(c.normal, v - apex) > c.tolerance;
         if (!anyIn) return true;
     }
     return false;
@@ -313,6 +313,7 @@ void prepareBlockers(ShadowPair& pair) {
     if (!pair.target.empty()) {
         pair.targetSphere = vertexBoundingSphere(pair.target);
         pair.targetArea = length(areaVector(pair.target));
+        pair.pieceMargin = 2.0 * onPolygonTolerance(pair.target);
         pair.targetConvex = isConvexPolygon(pair.target, q.normal, 1e-12 * q.radius * q.radius);
     }
 }
@@ -343,14 +344,14 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
             const std::span<const Vec3> piece = s.pieces.piece(k);
             // A piece wholly outside one of the planes is missed by the cone: kept whole, not split
             // along the planes before that one into fragments that are all visible anyway.
-            if (outsideSomePlane(piece, x, s.cone, tol)) {
+            if (outsideSomePlane(piece, x, s.cone)) {
                 s.next.v.insert(s.next.v.end(), piece.begin(), piece.end());
                 s.next.close();
                 continue;
             }
             s.current.assign(piece.begin(), piece.end());
             for (const ConePlane& c : s.cone) {
-                if (!splitByPlane(s.current, x, c.normal, tol, s.next, s.spare)) {
+                if (!splitByPlane(s.current, x, c.normal, c.tolerance, s.next, s.spare)) {
                     s.current.clear();
                     break;
                 }
@@ -397,13 +398,12 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
                 const Vec3 nrm = cross(t[k] - x, t[k + 1 < t.size() ? k + 1 : 0] - x);
                 const double len = length(nrm);
                 if (!(len > tol * tol)) continue;  // an edge seen end-on: no plane (the test only weakens)
-                const Vec3 unit = nrm * (1.0 / len);
-                s.pyramid.push_back({dot(unit, mid - x) >= 0.0 ? unit : -unit});
+                s.pyramid.push_back({dot(nrm, mid - x) >= 0.0 ? nrm : -nrm, tol * len});
             }
         }
         for (const ConePlane& c : s.pyramid) {
             bool anyIn = false;
-            for (const Vec3& v : poly) anyIn = anyIn || dot(c.normal, v - x) > tol;
+            for (const Vec3& v : poly) anyIn = anyIn || dot(c.normal, v - x) > c.tolerance;
             if (!anyIn) return true;
         }
         return false;
@@ -433,21 +433,24 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         if (!conesMayOverlap(x, prep.sphere, s.targetCone)) continue;
         if (missesPyramid(prep.vertices)) continue;
         if (!clipToView(prep)) continue;
-        // The cone's planes through x and each edge, oriented so the blocker's interior is inside.
+        // The cone's planes through x and each edge, oriented so the blocker's interior is inside: by
+        // the plane the centroid is farthest from (|t| / len compared without the division).
         s.cone.clear();
         Vec3 mid{0.0};
         for (const Vec3& w : s.clipped) mid += w;
         mid /= double(s.clipped.size());
         const size_t m = s.clipped.size();
-        double orient = 0.0;
+        double orient = 0.0, orientLength = 1.0;
         for (size_t e = 0; e < m; ++e) {
             const Vec3 nrm = cross(s.clipped[e] - x, s.clipped[e + 1 < m ? e + 1 : 0] - x);  // no modulo (a division)
             const double len = length(nrm);
             if (!(len > tol * tol)) continue;
-            const Vec3 unit = nrm * (1.0 / len);
-            const double t = dot(unit, mid - x);
-            if (std::abs(t) > std::abs(orient)) orient = t;
-            s.cone.push_back({unit});
+            const double t = dot(nrm, mid - x);
+            if (std::abs(t) * orientLength > std::abs(orient) * len) {
+                orient = t;
+                orientLength = len;
+            }
+            s.cone.push_back({nrm, tol * len});
         }
         if (s.cone.size() < 3 || orient == 0.0) continue;
         if (orient < 0.0)
@@ -460,9 +463,10 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
     // q less what was hidden where that has fewer edges than what is left (a small shadow splits q
     // into up to one piece per cone plane, and their shared edges cost as much as the others).
     if (s.pieces.size() > 0 && s.hidden.size() > 0 && pair.target.size() + s.hidden.v.size() < s.pieces.v.size() &&
-        lambertContourDifference(x, pair.viewNormal, pair.target, s.hidden.v, s.hidden.start, nq, sum))
+        lambertContourDifference(x, pair.viewNormal, pair.target, s.hidden.v, s.hidden.start, nq, pair.pieceMargin,
+                                 sum))
         return sum;
-    if (lambertContourSum(x, pair.viewNormal, s.pieces.v, s.pieces.start, nq, sum)) return sum;
+    if (lambertContourSum(x, pair.viewNormal, s.pieces.v, s.pieces.start, nq, pair.pieceMargin, sum)) return sum;
     sum = 0.0;
     for (size_t k = 0; k < s.pieces.size(); ++k)
         sum += pointToPolygonFormFactor(x, pair.viewNormal, s.pieces.piece(k), nq);
@@ -566,7 +570,7 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
         // slab, differ by rounding) span no plane worth the name: its normal would be rounding noise.
         // Leaving it out widens the cone by that hair (1e-10 radians).
         if (!(len > 1e-10 * length(a) * length(b))) continue;
-        s.cone.push_back({nrm * ((dot(nrm, d) >= 0.0 ? 1.0 : -1.0) / len)});
+        s.cone.push_back({dot(nrm, d) >= 0.0 ? nrm : -nrm, tol * len});
     }
     if (s.cone.size() < 3) s.cone.clear();
     return true;

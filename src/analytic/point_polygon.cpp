@@ -130,9 +130,9 @@ namespace {
 // is on or above the receiver's tangent plane and the point strictly in front of the pieces' plane;
 // false otherwise.
 bool addContourSums(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
-                    std::span<const uint32_t> start, const Vec3& polygonNormal, double& sum, double& absSum) {
+                    std::span<const uint32_t> start, const Vec3& polygonNormal, double margin, double& sum,
+                    double& absSum) {
     if (vertices.empty() || start.size() < 2) return true;
-    const double margin = onPolygonTolerance(vertices);
     for (const Vec3& v : vertices)
         if (!(dot(normal, v - point) >= 0.0) || !(dot(polygonNormal, point - v) > margin)) return false;
     for (size_t k = 0; k + 1 < start.size(); ++k) {
@@ -148,8 +148,13 @@ bool addContourSums(const Vec3& point, const Vec3& normal, std::span<const Vec3>
 
 bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
                        std::span<const uint32_t> start, const Vec3& polygonNormal, double& value) {
+    return lambertContourSum(point, normal, vertices, start, polygonNormal, onPolygonTolerance(vertices), value);
+}
+
+bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
+                       std::span<const uint32_t> start, const Vec3& polygonNormal, double margin, double& value) {
     double sum = 0.0, absSum = 0.0;
-    if (!addContourSums(point, normal, vertices, start, polygonNormal, sum, absSum)) return false;
+    if (!addContourSums(point, normal, vertices, start, polygonNormal, margin, sum, absSum)) return false;
     if (!xp::Conditioned{sum, absSum}.accurateTo<double>(kContourTarget)) return false;
     value = std::max(0.0, sum);
     return true;
@@ -158,10 +163,17 @@ bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Ve
 bool lambertContourDifference(const Vec3& point, const Vec3& normal, std::span<const Vec3> whole,
                               std::span<const Vec3> vertices, std::span<const uint32_t> start,
                               const Vec3& polygonNormal, double& value) {
+    return lambertContourDifference(point, normal, whole, vertices, start, polygonNormal,
+                                    std::max(onPolygonTolerance(whole), onPolygonTolerance(vertices)), value);
+}
+
+bool lambertContourDifference(const Vec3& point, const Vec3& normal, std::span<const Vec3> whole,
+                              std::span<const Vec3> vertices, std::span<const uint32_t> start,
+                              const Vec3& polygonNormal, double margin, double& value) {
     const uint32_t one[2] = {0, uint32_t(whole.size())};
     double plus = 0.0, minus = 0.0, absSum = 0.0;
-    if (!addContourSums(point, normal, whole, one, polygonNormal, plus, absSum) ||
-        !addContourSums(point, normal, vertices, start, polygonNormal, minus, absSum))
+    if (!addContourSums(point, normal, whole, one, polygonNormal, margin, plus, absSum) ||
+        !addContourSums(point, normal, vertices, start, polygonNormal, margin, minus, absSum))
         return false;
     if (!xp::Conditioned{plus - minus, absSum}.accurateTo<double>(kContourTarget)) return false;
     value = std::max(0.0, plus - minus);

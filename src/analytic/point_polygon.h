@@ -51,6 +51,11 @@ double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec
 // two pieces cancel, so the pieces' own conditioning does not matter, only the union's.
 bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
                        std::span<const uint32_t> start, const Vec3& polygonNormal, double& value);
+// The same with the margin in front of the plane given: at least the pieces' onPolygonTolerance (for
+// pieces of a polygon P, twice P's bounds every piece's: their extent is within P's diameter, their
+// coordinates within P's).
+bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Vec3> vertices,
+                       std::span<const uint32_t> start, const Vec3& polygonNormal, double margin, double& value);
 
 // F from the point to `whole` less its pieces `vertices[start[k] .. start[k + 1])` (disjoint convex parts
 // of it: what shadows hide), as lambertContourSum: false where a vertex is out of place or the
@@ -58,6 +63,10 @@ bool lambertContourSum(const Vec3& point, const Vec3& normal, std::span<const Ve
 bool lambertContourDifference(const Vec3& point, const Vec3& normal, std::span<const Vec3> whole,
                               std::span<const Vec3> vertices, std::span<const uint32_t> start,
                               const Vec3& polygonNormal, double& value);
+// The same with one margin for `whole` and its pieces, as lambertContourSum's.
+bool lambertContourDifference(const Vec3& point, const Vec3& normal, std::span<const Vec3> whole,
+                              std::span<const Vec3> vertices, std::span<const uint32_t> start,
+                              const Vec3& polygonNormal, double margin, double& value);
 
 // The point-to-point kernel cosθ_p cosθ_q / (π r²) integrated over the polygon (clipped to the
 // receiver's tangent plane) with a Gauss rule of `order` points per direction.
