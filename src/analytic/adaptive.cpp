@@ -29,8 +29,9 @@ namespace {
 // planes: there the rules are of order 2 and up, whose convergence between the cuts pays for the cells
 // (uncut, such pairs refine to maxDepth); with order 1 the cells cost more than they save.
 constexpr double kEventCutTolerance = 1e-5;
-// Where nothing can occlude, fewer pairs than this are computed on one thread (see unobstructedPass).
-constexpr size_t kPairsForThreads = 2000;
+// Where nothing can occlude, fewer pairs than this are computed on one thread (see unobstructedPass):
+// at T >= 1e-5, and below (where a pair's rules cost several times more).
+constexpr size_t kPairsForThreads = 150000, kTightPairsForThreads = 20000;
 
 // The patches' shapes, the culler and closed solids (where the scene may occlude), the obstructed
 // pairs' rules and cuts, the length tolerance.
@@ -103,12 +104,16 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
     // pairs): unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests), obstructed rows are
     // the row repair's.
     std::vector<std::vector<ObstructedPair>> rowObstructed(n);
-    // A second thread costs its start and join, and on the 2-core VM the second core's wake-up (a
-    // convex room of 12 surfaces, 74 pairs: 3.1 ms start to exit with two threads, 2.6 with one), more
-    // than a few thousand unobstructed pairs' rules save. Where pairs may be obstructed the threads
-    // start here all the same: the obstructed pass that follows then finds the second core awake (the
-    // office zone model: 7.5 ms start to exit so, 8.6 ms with this pass on one thread).
-    const int rowThreads = !ctx.culler && n * (n - 1) / 2 < kPairsForThreads ? 1 : options.threads;
+    // A second thread costs its start and join and the second core's wake-up, and on the 2-core VM
+    // its rows stall whenever the host takes that core away (k=8 cube at 1e-4, in process: 8.3 ms on
+    // one thread, 5.4 to 14.9 ms on two). Start to exit, medians, one thread against two at 1e-4:
+    // cubes of 4,560 to 117,855 pairs (k = 4 to 9) 0.1-0.5 ms faster on one, 179,700 pairs (k = 10)
+    // 25.3 against 21.1 ms; at 1e-8 the k = 4 cube (4,560 pairs) 9.0 against 9.3 ms, k = 8 (73,536)
+    // 52.4 against 36.9 ms. Where pairs may be obstructed the threads start here all the same: the
+    // obstructed pass that follows then finds the second core awake (the office zone model: 7.5 ms
+    // start to exit so, 8.6 ms with this pass on one thread).
+    const size_t forThreads = tolerance >= 1e-5 ? kPairsForThreads : kTightPairsForThreads;
+    const int rowThreads = !ctx.culler && n * (n - 1) / 2 < forThreads ? 1 : options.threads;
     forEachRowParallel(n, rowThreads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;
         AdaptiveStats row;

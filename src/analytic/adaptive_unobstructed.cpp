@@ -126,11 +126,29 @@ int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, int predict
 constexpr int kMaxDoubleOrder = 5;
 int doubleGaussOrders(const Patch& o, const PatchShape& so, const Patch& q, const PatchShape& sq, double distance,
                       double allowed, int& mo, int& mq, double& bound) {
+    // gaussDerivativeBound for orders 1 .. kMaxDoubleOrder by its own recurrences, one step an order
+    // (the same products in the same order: the same values).
     std::array<double, kMaxDoubleOrder + 1> bo{}, bq{};
-    for (int m = 1; m <= kMaxDoubleOrder; ++m) {
-        bo[m] = gaussDerivativeBound(m, o.area, q.area, so.halfEdge, distance);
-        bq[m] = gaussDerivativeBound(m, q.area, o.area, sq.halfEdge, distance);
-    }
+    auto bounds = [&](double outerArea, double innerArea, const double halfEdge[2],
+                      std::array<double, kMaxDoubleOrder + 1>& b) {
+        const double a = (halfEdge[0] / distance) * (halfEdge[0] / distance);
+        const double c = (halfEdge[1] / distance) * (halfEdge[1] / distance);
+        const double denominator = std::numbers::pi * distance * distance;
+        double k = 1.0, pa = a, pc = c;
+        for (int m = 1; m <= kMaxDoubleOrder; ++m) {
+            if (m > 1) {
+                k *= 4.0 * double(m * m) / double((2 * m - 1) * (2 * m - 1));
+                pa *= a;
+                pc *= c;
+            }
+            b[m] = k * outerArea * innerArea * (pa + pc) / denominator;
+        }
+    };
+    if (!(distance > 0.0) || !(so.halfEdge[0] > 0.0) || !(so.halfEdge[1] > 0.0) || !(sq.halfEdge[0] > 0.0) ||
+        !(sq.halfEdge[1] > 0.0))
+        return 0;
+    bounds(o.area, q.area, so.halfEdge, bo);
+    bounds(q.area, o.area, sq.halfEdge, bq);
     int best = 0;
     for (int a = 1; a <= kMaxDoubleOrder; ++a)
         for (int b = 1; b <= kMaxDoubleOrder; ++b) {
