@@ -5,13 +5,20 @@
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
-#include <vector>
 
 namespace ff {
 
 // threads: 0 = all hardware threads. progress(rows done, n) is called serialised after each row.
+//
+// The helper threads are detached, and the caller waits for the rows they took, not for them: on the
+// 2-core VM a thread started on the idle core often runs only a millisecond or more later, when the
+// caller has done every row of a small pass itself, and waiting for it to start and end cost up to
+// 1 ms start to exit (the office zone model: 9.5 ms with the helpers joined, 6.9 ms so, after 50 ms of
+// idle; as fast as before where the core is awake). A helper that starts after the last row was taken
+// finds the job withdrawn and ends; only `state` outlives the call.
 template <class RowFn>
 void forEachRowParallel(size_t n, int threads, const std::function<void(size_t, size_t)>& progress, RowFn&& rowFn) {
     // Asked once: glibc reads sysfs for it on every call (a few µs, as much as a small row's work).
@@ -32,10 +39,38 @@ void forEachRowParallel(size_t n, int threads, const std::function<void(size_t, 
             }
         }
     };
-    std::vector<std::thread> pool;
-    for (size_t t = 1; t < workers; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    if (workers <= 1) {
+        work();
+        return;
+    }
+    struct State {
+        std::atomic<void*> job{nullptr};  // &work while the caller's frame holds it, then null
+        void (*run)(void*) = nullptr;
+        std::atomic<int> inside{0};  // helpers that may be using the job
+    };
+    auto state = std::make_shared<State>();
+    state->run = [](void* job) { (*static_cast<decltype(work)*>(job))(); };
+    state->job.store(&work);
+    auto withdraw = [&] {
+        state->job.store(nullptr);
+        for (int k = state->inside.load(); k != 0; k = state->inside.load()) state->inside.wait(k);
+    };
+    try {
+        for (size_t t = 1; t < workers; ++t)
+            std::thread([state] {
+                // inside before job, and the caller's job = null before its inside test (both
+                // sequentially consistent): a helper either is waited for or finds no job.
+                state->inside.fetch_add(1);
+                if (void* job = state->job.load()) state->run(job);
+                if (state->inside.fetch_sub(1) == 1) state->inside.notify_all();
+            }).detach();
+        work();
+    } catch (...) {     // a row's exception, or no thread to be had
+        next.store(n);  // the helpers take no further row
+        withdraw();
+        throw;
+    }
+    withdraw();
 }
 
 }  // namespace ff
