@@ -14,7 +14,8 @@
 //     choices favour View3D. View3D is serial; formfactor uses every core (--threads 0).
 // Both run with encl=0 (no row normalisation), as subprocesses in a scratch folder (View3D writes
 // VIEW3D.LOG into its working directory). Wall time from fork to wait4, median of 3 when the first
-// run takes under 1 s; peak RSS of the child from wait4's rusage.
+// run takes under 1 s, of 11 under 0.1 s (a few milliseconds' run varies by tens of percent on the
+// 2-core VM); peak RSS of the child from wait4's rusage.
 // Errors against a reference, over all N^2 entries: max |F - R|, RMS, and max over rows of
 // |sum_j F_ij - sum_j R_ij|. Two measures need no reference: the closure, max over rows of
 // |sum_j F_ij - S_i| with S_i the exact row sum of these closed rooms (1, less the part of a room
@@ -244,18 +245,20 @@ Run runOnce(const std::vector<std::string>& args, const fs::path& cwd, const std
     return r;
 }
 
-// Median of 3 when the first run is under 1 s; the peak RSS is the largest of the runs.
+// Median of 3 when the first run is under 1 s, of 11 under 0.1 s; the peak RSS is the largest of the runs.
 Run runTimed(const std::vector<std::string>& args, const fs::path& cwd, const std::string& logStem, double timeout,
              int* runs) {
     Run first = runOnce(args, cwd, logStem, timeout);
     *runs = 1;
     if (first.status != 0 || first.seconds >= 1.0) return first;
-    std::vector<Run> all{first, runOnce(args, cwd, logStem, timeout), runOnce(args, cwd, logStem, timeout)};
-    *runs = 3;
+    std::vector<Run> all{first};
+    const size_t count = first.seconds < 0.1 ? 11 : 3;
+    while (all.size() < count) all.push_back(runOnce(args, cwd, logStem, timeout));
+    *runs = int(count);
     for (const Run& r : all)
         if (r.status != 0) return r;
     std::sort(all.begin(), all.end(), [](const Run& a, const Run& b) { return a.seconds < b.seconds; });
-    Run median = all[1];
+    Run median = all[count / 2];
     for (const Run& r : all) median.peakRssMiB = std::max(median.peakRssMiB, r.peakRssMiB);
     return median;
 }

@@ -8,7 +8,8 @@ For each file, copies that differ only in the C record's eps (and out=0: the tex
 write) run through `View3D copy.vs3 out.txt` and `formfactor view3d copy.vs3 out.txt` at eps 1e-4 and
 1e-6 (formfactor as users run it: View3D's own stopping test per element; and at 1e-4 also with
 --obstructed-test sum, eps a bound on every entry), in a scratch folder, wall time from start to exit
-(the median of 3 where a run takes under 1 s, of 11 under 0.1 s). The reference is `formfactor view3d --obstructed-test
+(the median of 3 where a run takes under 1 s, of 11 under 0.1 s; a file's runs take turns, one of each
+per round). The reference is `formfactor view3d --obstructed-test
 sum` at --ref-eps; each run's error is max |F - R| over the entries of
 the written matrix (View3D's post-processing applied by both: combined surfaces, subsurfaces, encl).
 Writes one CSV row per run and prints a Markdown table. Needs numpy. Not a test: no asserts.
@@ -57,8 +58,8 @@ def timed(cmd, cwd, timeout):
     return time.perf_counter() - t0, p.returncode, p.stderr.decode(errors="replace")[-300:]
 
 
-def run(tool, exe, src, eps, work, timeout, extra=()):
-    """(seconds, matrix or None, status) of one tool on src at eps (extra: formfactor's options)."""
+def prepare(tool, exe, src, eps, work, extra=()):
+    """A scratch folder with src at eps, and the command that runs the tool there."""
     name = os.path.basename(src)
     d = tempfile.mkdtemp(prefix=f"{tool}-{eps:g}-", dir=work)
     vs3 = os.path.join(d, name)
@@ -67,20 +68,46 @@ def run(tool, exe, src, eps, work, timeout, extra=()):
     with open(vs3, "w") as f:
         f.write(with_eps(text, eps))
     cmd = [exe, vs3, "out.txt"] if tool == "View3D" else [exe, "view3d", vs3, "out.txt", "--quiet", *extra]
-    times = []
-    try:
-        # 3 runs under 1 s, 11 under 0.1 s (a few milliseconds' run varies by tens of percent).
-        while True:
-            t, rc, err = timed(cmd, d, timeout)
+    return cmd, d
+
+
+def run_all(specs, work, timeout):
+    """(seconds, matrix or None, status) of each (tool, exe, src, eps, extra) in specs. The runs take
+    turns, one of each per round, so that all see the machine as it is then (on the 2-core VM a few
+    milliseconds' run varies by tens of percent from one minute to the next): 3 runs where the first
+    takes under 1 s, 11 under 0.1 s."""
+    jobs = [prepare(tool, exe, src, eps, work, extra) for tool, exe, src, eps, extra in specs]
+    times = [[] for _ in jobs]
+    failed = [None] * len(jobs)
+    wanted = [1] * len(jobs)
+    while True:
+        pending = [k for k in range(len(jobs)) if failed[k] is None and len(times[k]) < wanted[k]]
+        if not pending:
+            break
+        for k in pending:
+            cmd, d = jobs[k]
+            try:
+                t, rc, err = timed(cmd, d, timeout)
+            except subprocess.TimeoutExpired:
+                failed[k] = (timeout, f"timed out after {timeout} s")
+                continue
             if rc != 0:
-                return t, None, f"exit {rc}: {err.strip().splitlines()[-1] if err.strip() else ''}"
-            times.append(t)
-            wanted = 1 if times[0] >= 1.0 else 3 if times[0] >= 0.1 else 11
-            if len(times) >= wanted:
-                break
-    except subprocess.TimeoutExpired:
-        return timeout, None, f"timed out after {timeout} s"
-    return statistics.median(times), read_output(os.path.join(d, "out.txt")), "ok"
+                failed[k] = (t, f"exit {rc}: {err.strip().splitlines()[-1] if err.strip() else ''}")
+                continue
+            times[k].append(t)
+            wanted[k] = 1 if times[k][0] >= 1.0 else 3 if times[k][0] >= 0.1 else 11
+    results = []
+    for k, (cmd, d) in enumerate(jobs):
+        if failed[k] is not None:
+            results.append((failed[k][0], None, failed[k][1]))
+        else:
+            results.append((statistics.median(times[k]), read_output(os.path.join(d, "out.txt")), "ok"))
+    return results
+
+
+def run(tool, exe, src, eps, work, timeout, extra=()):
+    """run_all of one run."""
+    return run_all([(tool, exe, src, eps, extra)], work, timeout)[0]
 
 
 SUM = ("--obstructed-test", "sum")
@@ -111,8 +138,8 @@ def main():
         runs = [("View3D", a.view3d, eps, ()) for eps in (1e-4, 1e-6)]
         runs += [("formfactor", a.formfactor, eps, ()) for eps in (1e-4, 1e-6)]
         runs += [("formfactor sum", a.formfactor, 1e-4, SUM)]
-        for tool, exe, eps, extra in runs:
-            s, f, status = run(tool, exe, src, eps, work, a.timeout, extra)
+        results = run_all([(tool, exe, src, eps, extra) for tool, exe, eps, extra in runs], work, a.timeout)
+        for (tool, exe, eps, extra), (s, f, status) in zip(runs, results):
             err = float(np.abs(f - ref).max()) if f is not None and ref is not None and f.shape == ref.shape else None
             if f is not None and ref is not None and f.shape != ref.shape:
                 status = f"shape {f.shape} vs reference {ref.shape}"

@@ -11,7 +11,8 @@
 
 namespace ff {
 
-// threads: 0 = all hardware threads. progress(rows done, n) is called serialised after each row.
+// threads: 0 = all hardware threads. progress(rows done, n) is called serialised after each row, with
+// counts that only grow.
 //
 // The helper threads are detached, and the caller waits for the rows they took, not for them: on the
 // 2-core VM a thread started on the idle core often runs only a millisecond or more later, when the
@@ -25,17 +26,17 @@ void forEachRowParallel(size_t n, int threads, const std::function<void(size_t, 
     static const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     const size_t workers = std::min<size_t>(threads > 0 ? size_t(threads) : hw, std::max<size_t>(n, 1));
     std::atomic<size_t> next{0};
-    std::atomic<size_t> done{0};
+    size_t done = 0;  // rows finished, under progressMutex (only with progress)
     std::mutex progressMutex;
     auto work = [&] {
         for (;;) {
             const size_t i = next.fetch_add(1);
             if (i >= n) return;
             rowFn(i);
-            const size_t d = done.fetch_add(1) + 1;
             if (progress) {
+                // Counted under the lock, so the counts it reports only grow.
                 std::lock_guard<std::mutex> lock(progressMutex);
-                progress(d, n);
+                progress(++done, n);
             }
         }
     };
