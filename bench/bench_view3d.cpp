@@ -15,7 +15,7 @@
 // Both run with encl=0 (no row normalisation), as subprocesses in a scratch folder (View3D writes
 // VIEW3D.LOG into its working directory). Wall time from fork to wait4, median of 3 when the first
 // run takes under 1 s, of 11 under 0.1 s (a few milliseconds' run varies by tens of percent on the
-// 2-core VM); peak RSS of the child from wait4's rusage.
+// 2-core VM), a room's four runs taking turns (runInTurns); peak RSS of the child from wait4's rusage.
 // Errors against a reference, over all N^2 entries: max |F - R|, RMS, and max over rows of
 // |sum_j F_ij - sum_j R_ij|. Two measures need no reference: the closure, max over rows of
 // |sum_j F_ij - S_i| with S_i the exact row sum of these closed rooms (1, less the part of a room
@@ -245,22 +245,51 @@ Run runOnce(const std::vector<std::string>& args, const fs::path& cwd, const std
     return r;
 }
 
-// Median of 3 when the first run is under 1 s, of 11 under 0.1 s; the peak RSS is the largest of the runs.
-Run runTimed(const std::vector<std::string>& args, const fs::path& cwd, const std::string& logStem, double timeout,
-             int* runs) {
-    Run first = runOnce(args, cwd, logStem, timeout);
-    *runs = 1;
-    if (first.status != 0 || first.seconds >= 1.0) return first;
-    std::vector<Run> all{first};
-    const size_t count = first.seconds < 0.1 ? 11 : 3;
-    while (all.size() < count) all.push_back(runOnce(args, cwd, logStem, timeout));
-    *runs = int(count);
-    for (const Run& r : all)
-        if (r.status != 0) return r;
-    std::sort(all.begin(), all.end(), [](const Run& a, const Run& b) { return a.seconds < b.seconds; });
-    Run median = all[count / 2];
-    for (const Run& r : all) median.peakRssMiB = std::max(median.peakRssMiB, r.peakRssMiB);
-    return median;
+// One command of runInTurns: its arguments, working folder and log stem.
+struct Timed {
+    std::vector<std::string> args;
+    fs::path cwd;
+    std::string logStem;
+};
+
+// Each command's median wall time: 3 runs when its first is under 1 s, 11 under 0.1 s, the commands
+// taking turns, one run of each per round, so that all see the machine as it is then (on the 2-core VM a
+// few milliseconds' run varies by tens of percent from one minute to the next). A failed run ends its
+// command's runs; the peak RSS is the largest of its runs. runs[k]: how many command k made.
+std::vector<Run> runInTurns(const std::vector<Timed>& commands, double timeout, std::vector<int>& runs) {
+    const size_t m = commands.size();
+    std::vector<std::vector<Run>> all(m);
+    std::vector<size_t> wanted(m, 1);
+    std::vector<bool> failed(m, false);
+    for (bool pending = true; pending;) {
+        pending = false;
+        for (size_t k = 0; k < m; ++k) {
+            if (failed[k] || all[k].size() >= wanted[k]) continue;
+            const Timed& c = commands[k];
+            all[k].push_back(runOnce(c.args, c.cwd, c.logStem, timeout));
+            if (all[k].back().status != 0) {
+                failed[k] = true;
+                continue;
+            }
+            const double first = all[k].front().seconds;
+            wanted[k] = first >= 1.0 ? 1 : first >= 0.1 ? 3 : 11;
+            pending = pending || all[k].size() < wanted[k];
+        }
+    }
+    std::vector<Run> medians(m);
+    runs.assign(m, 0);
+    for (size_t k = 0; k < m; ++k) {
+        runs[k] = int(all[k].size());
+        if (failed[k]) {
+            medians[k] = all[k].back();
+            continue;
+        }
+        std::vector<Run> sorted = all[k];
+        std::sort(sorted.begin(), sorted.end(), [](const Run& a, const Run& b) { return a.seconds < b.seconds; });
+        medians[k] = sorted[sorted.size() / 2];
+        for (const Run& r : sorted) medians[k].peakRssMiB = std::max(medians[k].peakRssMiB, r.peakRssMiB);
+    }
+    return medians;
 }
 
 std::string readFile(const fs::path& path) {
@@ -674,47 +703,80 @@ private:
         const Reference& ref;
     };
 
-    ToolRun runTool(const std::string& tool, double eps, const RoomContext& c) {
+    // A tool's run at eps: its input written, its command (runInTurns times it with the room's others).
+    struct Planned {
         ToolRun t;
+        std::string stem;
+        fs::path out;
+        Timed command;
+    };
+
+    Planned plan(const std::string& tool, double eps, const RoomContext& c) {
+        Planned p;
+        ToolRun& t = p.t;
         t.tool = tool;
         t.eps = eps;
         const bool ours = tool == "formfactor";
         t.threads = ours ? std::to_string(std::thread::hardware_concurrency()) : "1";
         char stem[64];
         std::snprintf(stem, sizeof stem, "%s_%.0e", ours ? "formfactor" : "view3d", eps);
-        const fs::path in = c.dir / (std::string(stem) + ".vs3");
-        const fs::path out = c.dir / (std::string(stem) + (ours ? ".txt" : ".bin"));
+        p.stem = stem;
+        const fs::path in = c.dir / (p.stem + ".vs3");
+        p.out = c.dir / (p.stem + (ours ? ".txt" : ".bin"));
         writeVs3WithControls(c.vs3, in, eps, ours ? 0 : 1);
-        fs::remove(out);
-        const std::vector<std::string> args =
-            ours ? std::vector<std::string>{o_.formfactor, "view3d", in.string(), out.string(), "--threads", "0"}
-                 : std::vector<std::string>{o_.view3d, in.string(), out.string()};
-        t.load = loadAverage();
-        t.run = runTimed(args, c.dir, (c.dir / stem).string(), o_.timeout, &t.runs);
-        std::optional<Matrix> f;
-        if (t.run.status == 0) {
-            f = readView3DOutput(out, c.n, &t.problem);
-        } else {
-            t.problem = t.run.timedOut ? "timed out after " + fmt(o_.timeout) + " s"
-                                       : "exit " + std::to_string(t.run.status) + ": " +
-                                             lastLine(c.dir / (std::string(stem) + ".err"));
+        fs::remove(p.out);
+        p.command.args = ours ? std::vector<std::string>{o_.formfactor, "view3d", in.string(), p.out.string(), "--threads", "0"}
+                              : std::vector<std::string>{o_.view3d, in.string(), p.out.string()};
+        p.command.cwd = c.dir;
+        p.command.logStem = (c.dir / p.stem).string();
+        return p;
+    }
+
+    // The room's runs, taking turns (runInTurns), each read back and compared.
+    std::vector<ToolRun> runTools(const std::vector<std::pair<std::string, double>>& tools, const RoomContext& c) {
+        std::vector<Planned> planned;
+        std::vector<Timed> commands;
+        for (const auto& [tool, eps] : tools) {
+            planned.push_back(plan(tool, eps, c));
+            commands.push_back(planned.back().command);
         }
-        if (f) {
-            t.ok = true;
-            t.errors = compare(*f, c.ref.f, c.exact);
-            t.closure = closureError(*f, c.expected);
+        const double load = loadAverage();
+        std::vector<int> runs;
+        const std::vector<Run> medians = runInTurns(commands, o_.timeout, runs);
+        std::vector<ToolRun> out;
+        for (size_t k = 0; k < planned.size(); ++k) {
+            Planned& p = planned[k];
+            ToolRun& t = p.t;
+            t.load = load;
+            t.run = medians[k];
+            t.runs = runs[k];
+            std::optional<Matrix> f;
+            if (t.run.status == 0) {
+                f = readView3DOutput(p.out, c.n, &t.problem);
+            } else {
+                t.problem = t.run.timedOut ? "timed out after " + fmt(o_.timeout) + " s"
+                                           : "exit " + std::to_string(t.run.status) + ": " +
+                                                 lastLine(c.dir / (p.stem + ".err"));
+            }
+            if (f) {
+                t.ok = true;
+                t.errors = compare(*f, c.ref.f, c.exact);
+                t.closure = closureError(*f, c.expected);
+            }
+            std::string result = t.problem;
+            if (t.ok) {
+                result = "closure " + fmt(t.closure) + ", above unobstructed " + fmt(t.errors.overUnobstructed);
+                if (c.ref.trusted)
+                    result = "max err " + fmt(t.errors.maxAbs) + ", rms " + fmt(t.errors.rms) + ", row sum " +
+                             fmt(t.errors.maxRowSum) + ", " + result;
+            }
+            std::printf("   %-10s eps %-6s %8.3f s (%d run%s, %.0f MiB, load %.1f) %s\n", t.tool.c_str(),
+                        fmt(t.eps).c_str(), t.run.seconds, t.runs, t.runs > 1 ? "s, median" : "", t.run.peakRssMiB,
+                        t.load, result.c_str());
+            std::fflush(stdout);
+            out.push_back(t);
         }
-        std::string result = t.problem;
-        if (t.ok) {
-            result = "closure " + fmt(t.closure) + ", above unobstructed " + fmt(t.errors.overUnobstructed);
-            if (c.ref.trusted)
-                result = "max err " + fmt(t.errors.maxAbs) + ", rms " + fmt(t.errors.rms) + ", row sum " +
-                         fmt(t.errors.maxRowSum) + ", " + result;
-        }
-        std::printf("   %-10s eps %-6s %8.3f s (%d run%s, %.0f MiB, load %.1f) %s\n", tool.c_str(), fmt(eps).c_str(),
-                    t.run.seconds, t.runs, t.runs > 1 ? "s, median" : "", t.run.peakRssMiB, t.load, result.c_str());
-        std::fflush(stdout);
-        return t;
+        return out;
     }
 
     void writeCsvRow(std::FILE* csv, const RoomContext& c, bool obstructed, const ToolRun& t, unsigned cores) {
@@ -794,11 +856,12 @@ private:
         std::printf("   reference: %s\n   %s\n", ref.source.c_str(), ref.status.c_str());
 
         const RoomContext c{room, n, dir, vs3, exact, expected, ref};
-        std::vector<ToolRun> runs;
-        if (!o_.view3d.empty()) runs.push_back(runTool("View3D", 1e-4, c));
-        runs.push_back(runTool("formfactor", 1e-4, c));
-        if (!o_.view3d.empty()) runs.push_back(runTool("View3D", 1e-6, c));
-        runs.push_back(runTool("formfactor", 1e-8, c));
+        std::vector<std::pair<std::string, double>> tools;
+        if (!o_.view3d.empty()) tools.emplace_back("View3D", 1e-4);
+        tools.emplace_back("formfactor", 1e-4);
+        if (!o_.view3d.empty()) tools.emplace_back("View3D", 1e-6);
+        tools.emplace_back("formfactor", 1e-8);
+        const std::vector<ToolRun> runs = runTools(tools, c);
         for (const ToolRun& t : runs) writeCsvRow(csv, c, obstructed, t, cores);
         table.push_back(tableRow(room, n, ref, runs));
     }
