@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -62,7 +61,6 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
                           : tolerance >= 1e-5         ? 1
                           : tolerance >= 1e-6         ? 2
                                                       : 3;
-    if (const char* e = std::getenv("FF_ORDER")) ctx.obstructedOrder = std::atoi(e);
     ctx.fewRootsOrderThree = options.obstructedOrder <= 0 && ctx.obstructedOrder == 2;
     ctx.maxDepth = options.maxDepth;
     ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);

@@ -144,7 +144,7 @@ using PolygonPool = PiecePool<Vec3>;
 bool splitByPlane(std::span<const Vec3> poly, const Vec3& apex, const Vec3& normal, double tolerance,
                   PolygonPool& outside, std::vector<Vec3>& inside);
 
-// One plane of a shadow cone: inside is dot(normal, y - apex) > 0, normal unit.
+// One plane of a shadow cone: inside is dot(normal, y - apex) > 0.
 struct ConePlane {
     Vec3 normal;       // not normalised: the cross product of two edge directions from the apex
     double tolerance;  // the length tolerance times |normal|: a distance within it counts as on the plane
