@@ -31,6 +31,29 @@ constexpr double kEventCutTolerance = 1e-5;
 // Where nothing can occlude, fewer pairs than this are computed on one thread (see unobstructedPass):
 // at T >= 1e-5, and below (where a pair's rules cost several times more).
 constexpr size_t kPairsForThreads = 150000, kTightPairsForThreads = 20000;
+// At T >= 1e-5 (order 1: an obstructed pair takes ~0.1 ms), a scene of at most kCountedPairs pairs
+// whose culler finds fewer pairs that may be occluded than kFewObstructedPairs runs both passes on one
+// thread; so does any obstructed pass of fewer pairs. (At 1e-6 test4.vs3's 14 obstructed pairs take
+// 3.5 ms, and two threads win.)
+constexpr size_t kCountedPairs = 2000, kFewObstructedPairs = 16;
+constexpr double kFewObstructedTolerance = 1e-5;
+
+// Whether the scene is small and its culler finds fewer than kFewObstructedPairs facing pairs that may
+// be occluded, at T >= kFewObstructedTolerance (then neither pass has the work a second thread pays for).
+bool fewObstructed(const PairContext& ctx, double tolerance) {
+    const size_t n = ctx.scene.patches.size();
+    if (!ctx.culler || tolerance < kFewObstructedTolerance || n * (n - 1) / 2 > kCountedPairs) return false;
+    const auto& p = ctx.scene.patches;
+    size_t count = 0;
+    for (size_t i = 0; i < n; ++i) {
+        if (p[i].obstruction) continue;
+        for (size_t j = i + 1; j < n; ++j)
+            if (!p[j].obstruction && facingOf(ctx, i, j) != Facing::None && ctx.culler->mayBeOccluded(i, j) &&
+                ++count >= kFewObstructedPairs)
+                return false;
+    }
+    return true;
+}
 
 // The patches' shapes, the culler and closed solids (where the scene may occlude), the obstructed
 // pairs' rules and cuts, the length tolerance.
@@ -109,9 +132,12 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
     // 25.3 against 21.1 ms; at 1e-8 the k = 4 cube (4,560 pairs) 9.0 against 9.3 ms, k = 8 (73,536)
     // 52.4 against 36.9 ms. Where pairs may be obstructed the threads start here all the same: the
     // obstructed pass that follows then finds the second core awake (the office zone model: 7.5 ms
-    // start to exit so, 8.6 ms with this pass on one thread).
+    // start to exit so, 8.6 ms with this pass on one thread), except in a small scene with a few such
+    // pairs: there the helper costs more than it saves (after 50 ms of idle, start to exit: test4.vs3,
+    // 14 obstructed pairs, 5.4 ms with two threads, 4.7 with one; wdwdoor.vs3, none, 3.8 and 3.1 ms).
     const size_t forThreads = tolerance >= 1e-5 ? kPairsForThreads : kTightPairsForThreads;
-    const int rowThreads = !ctx.culler && n * (n - 1) / 2 < forThreads ? 1 : options.threads;
+    const int rowThreads =
+        (!ctx.culler && n * (n - 1) / 2 < forThreads) || fewObstructed(ctx, tolerance) ? 1 : options.threads;
     forEachRowParallel(n, rowThreads, options.progress, [&](size_t i) {
         if (p[i].obstruction) return;
         AdaptiveStats row;
@@ -159,9 +185,10 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     std::mutex tallyMutex;
     AdaptiveStats& total = result.stats;
     ObstructedPairs obstructed(unobstructedPass(ctx, options, store, total, tallyMutex), store);
-    forEachRowParallel(obstructed.pairs.size(), options.threads, options.progress, [&](size_t k) {
-        solveObstructed(ctx, tolerance, obstructed, k, store, total, tallyMutex);
-    });
+    const int obstructedThreads =
+        tolerance >= kFewObstructedTolerance && obstructed.pairs.size() < kFewObstructedPairs ? 1 : options.threads;
+    forEachRowParallel(obstructed.pairs.size(), obstructedThreads, options.progress,
+                       [&](size_t k) { solveObstructed(ctx, tolerance, obstructed, k, store, total, tallyMutex); });
     // The row repair keeps rows within the sum test's promise (every entry within T). The element test
     // (View3D's) makes none for rows, and the repair would spend most of a tight run on them: a 3462-
     // patch room with a box at 1e-8, 36.5 s instead of 11.9 s, recomputing 8.2 M pairs, rows up to
