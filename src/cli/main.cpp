@@ -5,9 +5,11 @@
 // flags show they need the full build go there at once; any other that finds it needs it
 // (NeedsFullBuild, core/error.h) before doing anything is handed over then.
 #include <malloc.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -50,6 +52,9 @@ int main(int argc, char** argv) {
 
 #else
 
+// The start of the executable's image and the end of its code (GNU ld's default linker script).
+extern "C" char __executable_start, etext;
+
 namespace {
 
 bool endsWith(const std::string& s, const char* suffix) {
@@ -84,6 +89,21 @@ bool fitsLight(int argc, char** argv) {
     return true;
 }
 
+// The executable's code mapped at once (MADV_POPULATE_READ, Linux 5.14 on; an older kernel refuses it
+// and nothing changes): on this VM each first touch of a code page is a fault of its own, a few µs
+// each, where one call maps every page of the text (read from disk where the page cache lacks it:
+// once after a boot, 3.8 MB). A small run's faults 106 -> 81;
+// start to exit after 50 ms of idle, the 2-surface file 3.12 -> 2.69 ms, test4.vs3 4.85 -> 4.60 ms,
+// the k=4 cube 6.06 -> 5.38 ms (run back to back 0.04-0.36 ms faster).
+void mapCode() {
+#ifdef MADV_POPULATE_READ
+    const uintptr_t page = uintptr_t(sysconf(_SC_PAGESIZE));
+    const uintptr_t begin = reinterpret_cast<uintptr_t>(&__executable_start) & ~(page - 1);
+    const uintptr_t end = (reinterpret_cast<uintptr_t>(&etext) + page - 1) & ~(page - 1);
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_READ);
+#endif
+}
+
 // Runs the full CLI beside this executable in this process's place (FF_FULL_CLI names another); returns
 // only when it cannot.
 int runFull(char** argv) {
@@ -111,6 +131,7 @@ int runFull(char** argv) {
 
 int main(int argc, char** argv) {
     tuneMalloc();
+    mapCode();
     if (!fitsLight(argc, argv)) return runFull(argv);
     try {
         return ff::cli::run(argc, argv);
