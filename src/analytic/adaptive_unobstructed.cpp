@@ -119,6 +119,26 @@ int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, int predict
     return 0;
 }
 
+// gaussDerivativeBound of orders 1 .. maxOrder, each to bound(m, value), by one recurrence (distance and
+// half-edges positive).
+template <class Bound>
+void gaussDerivativeBounds(int maxOrder, double outerArea, double innerArea, const double halfEdge[2], double distance,
+                           Bound&& bound) {
+    // K_m = 4^m (m!)^4 / ((2m)!)², by the recurrence K_(m+1) / K_m = 4 (m+1)² / (2m+1)²; (h1^2m + h2^2m) /
+    // d^(2m+2) as ((h1/d)²)^m + ((h2/d)²)^m over d², by multiplication (pow costs more than the rest).
+    const double a = (halfEdge[0] / distance) * (halfEdge[0] / distance);
+    const double b = (halfEdge[1] / distance) * (halfEdge[1] / distance);
+    double k = 1.0, pa = a, pb = b;
+    for (int m = 1; m <= maxOrder; ++m) {
+        if (m > 1) {
+            k *= 4.0 * double(m * m) / double((2 * m - 1) * (2 * m - 1));
+            pa *= a;
+            pb *= b;
+        }
+        bound(m, k * outerArea * innerArea * (pa + pb) / (std::numbers::pi * distance * distance));
+    }
+}
+
 // The cheapest orders (mo over o, mq over q) of the double tensor Gauss rule of the point-to-point
 // kernel over two parallelograms whose bound, gaussDerivativeBound over o plus over q (the inner rule's
 // error at each of o's points, |D^n_y k| <= (n+1)!/(π|r|^(n+2)), times A_o), meets `allowed`; its cost
@@ -126,29 +146,14 @@ int ruleFor(const Patch& o, const Patch& q, const PatchShape& shape, int predict
 constexpr int kMaxDoubleOrder = 5;
 int doubleGaussOrders(const Patch& o, const PatchShape& so, const Patch& q, const PatchShape& sq, double distance,
                       double allowed, int& mo, int& mq, double& bound) {
-    // gaussDerivativeBound for orders 1 .. kMaxDoubleOrder by its own recurrences, one step an order
-    // (the same products in the same order: the same values).
-    std::array<double, kMaxDoubleOrder + 1> bo{}, bq{};
-    auto bounds = [&](double outerArea, double innerArea, const double halfEdge[2],
-                      std::array<double, kMaxDoubleOrder + 1>& b) {
-        const double a = (halfEdge[0] / distance) * (halfEdge[0] / distance);
-        const double c = (halfEdge[1] / distance) * (halfEdge[1] / distance);
-        const double denominator = std::numbers::pi * distance * distance;
-        double k = 1.0, pa = a, pc = c;
-        for (int m = 1; m <= kMaxDoubleOrder; ++m) {
-            if (m > 1) {
-                k *= 4.0 * double(m * m) / double((2 * m - 1) * (2 * m - 1));
-                pa *= a;
-                pc *= c;
-            }
-            b[m] = k * outerArea * innerArea * (pa + pc) / denominator;
-        }
-    };
     if (!(distance > 0.0) || !(so.halfEdge[0] > 0.0) || !(so.halfEdge[1] > 0.0) || !(sq.halfEdge[0] > 0.0) ||
         !(sq.halfEdge[1] > 0.0))
         return 0;
-    bounds(o.area, q.area, so.halfEdge, bo);
-    bounds(q.area, o.area, sq.halfEdge, bq);
+    std::array<double, kMaxDoubleOrder + 1> bo{}, bq{};
+    gaussDerivativeBounds(kMaxDoubleOrder, o.area, q.area, so.halfEdge, distance,
+                          [&](int m, double b) { bo[size_t(m)] = b; });
+    gaussDerivativeBounds(kMaxDoubleOrder, q.area, o.area, sq.halfEdge, distance,
+                          [&](int m, double b) { bq[size_t(m)] = b; });
     int best = 0;
     for (int a = 1; a <= kMaxDoubleOrder; ++a)
         for (int b = 1; b <= kMaxDoubleOrder; ++b) {
@@ -395,19 +400,11 @@ Facing facingOf(const PairContext& ctx, size_t i, size_t j) {
 double gaussDerivativeBound(int order, double outerArea, double innerArea, const double halfEdge[2], double distance) {
     if (!(distance > 0.0) || !(halfEdge[0] > 0.0) || !(halfEdge[1] > 0.0))
         return std::numeric_limits<double>::infinity();
-    // K_m = 4^m (m!)^4 / ((2m)!)², by the recurrence K_(m+1) / K_m = 4 (m+1)² / (2m+1)².
-    double k = 1.0;
-    for (int m = 1; m < order; ++m) k *= 4.0 * double((m + 1) * (m + 1)) / double((2 * m + 1) * (2 * m + 1));
-    // (h1^2m + h2^2m) / d^(2m+2) as ((h1/d)²)^m + ((h2/d)²)^m over d², by multiplication (pow costs more
-    // than the rest of the bound).
-    const double a = (halfEdge[0] / distance) * (halfEdge[0] / distance);
-    const double b = (halfEdge[1] / distance) * (halfEdge[1] / distance);
-    double pa = 1.0, pb = 1.0;
-    for (int m = 0; m < order; ++m) {
-        pa *= a;
-        pb *= b;
-    }
-    return k * outerArea * innerArea * (pa + pb) / (std::numbers::pi * distance * distance);
+    // Below order 1 the recurrence's m = 0 term.
+    double last = outerArea * innerArea * 2.0 / (std::numbers::pi * distance * distance);
+    adaptive_detail::gaussDerivativeBounds(order, outerArea, innerArea, halfEdge, distance,
+                                           [&](int, double b) { last = b; });
+    return last;
 }
 
 double gaussRuleBound(double mapRadius, bool convexQuad, double outerArea, double innerArea, double gap, double span,
