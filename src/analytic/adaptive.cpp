@@ -28,21 +28,22 @@ namespace {
 // planes: there the rules are of order 2 and up, whose convergence between the cuts pays for the cells
 // (uncut, such pairs refine to maxDepth); with order 1 the cells cost more than they save.
 constexpr double kEventCutTolerance = 1e-5;
+// From this tolerance up (order 1) pairs cost least: the thread thresholds below are set apart for it.
+constexpr double kCheapPairsTolerance = 1e-5;
 // Where nothing can occlude, fewer pairs than this are computed on one thread (see unobstructedPass):
-// at T >= 1e-5, and below (where a pair's rules cost several times more).
+// from kCheapPairsTolerance up, and below it (where a pair's rules cost several times more).
 constexpr size_t kPairsForThreads = 150000, kTightPairsForThreads = 20000;
-// At T >= 1e-5 (order 1: an obstructed pair takes ~0.1 ms), a scene of at most kCountedPairs pairs
-// whose culler finds fewer pairs that may be occluded than kFewObstructedPairs runs both passes on one
-// thread; so does any obstructed pass of fewer pairs. (At 1e-6 test4.vs3's 14 obstructed pairs take
+// From kCheapPairsTolerance up (an obstructed pair takes ~0.1 ms), a scene of at most kCountedPairs
+// pairs whose culler finds fewer pairs that may be occluded than kFewObstructedPairs runs both passes on
+// one thread; so does any obstructed pass of fewer pairs. (At 1e-6 test4.vs3's 14 obstructed pairs take
 // 3.5 ms, and two threads win.)
 constexpr size_t kCountedPairs = 2000, kFewObstructedPairs = 16;
-constexpr double kFewObstructedTolerance = 1e-5;
 
 // Whether the scene is small and its culler finds fewer than kFewObstructedPairs facing pairs that may
-// be occluded, at T >= kFewObstructedTolerance (then neither pass has the work a second thread pays for).
+// be occluded, at T >= kCheapPairsTolerance (then neither pass has the work a second thread pays for).
 bool fewObstructed(const PairContext& ctx, double tolerance) {
     const size_t n = ctx.scene.patches.size();
-    if (!ctx.culler || tolerance < kFewObstructedTolerance || n * (n - 1) / 2 > kCountedPairs) return false;
+    if (!ctx.culler || tolerance < kCheapPairsTolerance || n * (n - 1) / 2 > kCountedPairs) return false;
     const auto& p = ctx.scene.patches;
     size_t count = 0;
     for (size_t i = 0; i < n; ++i) {
@@ -135,7 +136,7 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
     // start to exit so, 8.6 ms with this pass on one thread), except in a small scene with a few such
     // pairs: there the helper costs more than it saves (after 50 ms of idle, start to exit: test4.vs3,
     // 14 obstructed pairs, 5.4 ms with two threads, 4.7 with one; wdwdoor.vs3, none, 3.8 and 3.1 ms).
-    const size_t forThreads = tolerance >= 1e-5 ? kPairsForThreads : kTightPairsForThreads;
+    const size_t forThreads = tolerance >= kCheapPairsTolerance ? kPairsForThreads : kTightPairsForThreads;
     const int rowThreads =
         (!ctx.culler && n * (n - 1) / 2 < forThreads) || fewObstructed(ctx, tolerance) ? 1 : options.threads;
     forEachRowParallel(n, rowThreads, options.progress, [&](size_t i) {
@@ -186,7 +187,7 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     AdaptiveStats& total = result.stats;
     ObstructedPairs obstructed(unobstructedPass(ctx, options, store, total, tallyMutex), store);
     const int obstructedThreads =
-        tolerance >= kFewObstructedTolerance && obstructed.pairs.size() < kFewObstructedPairs ? 1 : options.threads;
+        tolerance >= kCheapPairsTolerance && obstructed.pairs.size() < kFewObstructedPairs ? 1 : options.threads;
     forEachRowParallel(obstructed.pairs.size(), obstructedThreads, options.progress,
                        [&](size_t k) { solveObstructed(ctx, tolerance, obstructed, k, store, total, tallyMutex); });
     // The row repair keeps rows within the sum test's promise (every entry within T). The element test
