@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <type_traits>
 #include <vector>
@@ -440,22 +441,87 @@ double quadratureAreaFormFactor(std::span<const Vec3> polygonI, const Vec3& norm
     return kernelQuadrature(si, normalI, sj, normalJ);
 }
 
-double kernelQuadrature(std::span<const AreaSample> si, const Vec3& normalI, std::span<const AreaSample> sj,
-                        const Vec3& normalJ) {
+namespace {
+
+// kernelQuadrature in lanes of L doubles (GCC/Clang vector extensions), four lanes of sums in all
+// whatever L is: j's samples in groups of four, lane k of a group summing the kernel at its k-th
+// sample, the four lanes added in one fixed order per sample of i. So the two instruction sets below
+// give the same bits, and either gives the same as any thread count. The mask takes the terms of
+// coincident nodes and nodes behind a plane out after the fact (their quotients may be inf or NaN).
+template <class Lanes, class Mask, int L>
+[[gnu::always_inline]] inline double kernelQuadratureIn(std::span<const AreaSample> si, const Vec3& normalI,
+                                                        std::span<const AreaSample> sj, const Vec3& normalJ) {
+    constexpr size_t kGroup = 4 / L;  // vectors per group of four samples
+    const size_t groups = (sj.size() + 3) / 4, vectors = groups * kGroup;
+    // j's samples by coordinate (zero weight past the end), reused on the thread; loaded L at a time
+    // by memcpy (a std::vector of lane types would need operator new to align them to 32 bytes).
+    thread_local std::vector<double> x, y, z, w;
+    x.resize(groups * 4);
+    y.resize(groups * 4);
+    z.resize(groups * 4);
+    w.resize(groups * 4);
+    for (size_t k = 0; k < groups * 4; ++k) {
+        const bool in = k < sj.size();
+        x[k] = in ? sj[k].point.x : 0.0;
+        y[k] = in ? sj[k].point.y : 0.0;
+        z[k] = in ? sj[k].point.z : 0.0;
+        w[k] = in ? sj[k].weight : 0.0;
+    }
     double sum = 0.0;
     for (const AreaSample& a : si) {
-        double inner = 0.0;
-        for (const AreaSample& b : sj) {
-            const Vec3 r = b.point - a.point;
-            const double r2 = dot(r, r);
-            const double ci = dot(normalI, r), cj = -dot(normalJ, r);
-            // Coincident nodes of touching patches (the kernel is singular) and nodes behind either
-            // plane contribute nothing.
-            if (r2 > 0.0 && ci > 0.0 && cj > 0.0) inner += b.weight * ci * cj / (r2 * r2);
+        Lanes inner[kGroup] = {};
+        for (size_t v = 0; v < vectors; ++v) {
+            Lanes rx, ry, rz, weight;
+            std::memcpy(&rx, x.data() + v * L, sizeof rx);
+            std::memcpy(&ry, y.data() + v * L, sizeof ry);
+            std::memcpy(&rz, z.data() + v * L, sizeof rz);
+            std::memcpy(&weight, w.data() + v * L, sizeof weight);
+            rx -= a.point.x;
+            ry -= a.point.y;
+            rz -= a.point.z;
+            const Lanes r2 = rx * rx + ry * ry + rz * rz;
+            const Lanes ci = normalI.x * rx + normalI.y * ry + normalI.z * rz;
+            const Lanes cj = -(normalJ.x * rx + normalJ.y * ry + normalJ.z * rz);
+            const Lanes term = weight * ci * cj / (r2 * r2);
+            const Mask keep = (r2 > 0.0) & (ci > 0.0) & (cj > 0.0);
+            inner[v % kGroup] += reinterpret_cast<Lanes>(reinterpret_cast<Mask>(term) & keep);
         }
-        sum += a.weight * inner;
+        double lane[4];
+        for (size_t g = 0; g < kGroup; ++g)
+            for (int l = 0; l < L; ++l) lane[g * L + size_t(l)] = inner[g][l];
+        sum += a.weight * ((lane[0] + lane[1]) + (lane[2] + lane[3]));
     }
     return sum * std::numbers::inv_pi;
+}
+
+using Lanes2 = double __attribute__((vector_size(16)));
+using Mask2 = long long __attribute__((vector_size(16)));
+using Lanes4 = double __attribute__((vector_size(32)));
+using Mask4 = long long __attribute__((vector_size(32)));
+
+double kernelQuadrature2(std::span<const AreaSample> si, const Vec3& normalI, std::span<const AreaSample> sj,
+                         const Vec3& normalJ) {
+    return kernelQuadratureIn<Lanes2, Mask2, 2>(si, normalI, sj, normalJ);
+}
+
+#if defined(__x86_64__)
+// AVX2's four lanes: some 3x the two lanes' speed at the double rule's orders 3 to 5 (0.8 against 2.0
+// ns a kernel here). No FMA: it would round differently from the two lanes.
+[[gnu::target("avx2")]] double kernelQuadrature4(std::span<const AreaSample> si, const Vec3& normalI,
+                                                 std::span<const AreaSample> sj, const Vec3& normalJ) {
+    return kernelQuadratureIn<Lanes4, Mask4, 4>(si, normalI, sj, normalJ);
+}
+#endif
+
+}  // namespace
+
+double kernelQuadrature(std::span<const AreaSample> si, const Vec3& normalI, std::span<const AreaSample> sj,
+                        const Vec3& normalJ) {
+#if defined(__x86_64__)
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) return kernelQuadrature4(si, normalI, sj, normalJ);
+#endif
+    return kernelQuadrature2(si, normalI, sj, normalJ);
 }
 
 }  // namespace ff

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <span>
 #include <sstream>
 #include <string_view>
 
@@ -170,16 +171,21 @@ std::string binary(const View3DFile& f) {
     if (h.size() > kHeaderWidth)
         throw InputError("", 0, "the binary header has room for 30 characters: too many surfaces");
     h += "\r\n";
-    std::string out = h;
-    auto put = [&out](double v) {
-        const float x = static_cast<float>(v);
-        char b[4];
-        std::memcpy(b, &x, 4);
-        out.append(b, 4);
+    // Sized once and filled in place (an append per float grows and copies the buffer ~20 times).
+    const size_t count = f.area.size() + f.f.values.size() + f.emissivity.size();
+    std::string out(h.size() + 4 * count, '\0');
+    std::memcpy(out.data(), h.data(), h.size());
+    char* p = out.data() + h.size();
+    auto put = [&p](std::span<const double> values) {
+        for (double v : values) {
+            const float x = static_cast<float>(v);
+            std::memcpy(p, &x, 4);
+            p += 4;
+        }
     };
-    for (double a : f.area) put(a);
-    for (double v : f.f.values) put(v);
-    for (double e : f.emissivity) put(e);
+    put(f.area);
+    put(f.f.values);
+    put(f.emissivity);
     return out;
 }
 

@@ -14,6 +14,7 @@
 #include "analytic/point_polygon.h"
 #include "analytic/polygon_polygon.h"
 #include "core/polygon.h"
+#include "core/quadrature.h"
 #include "support/test_support.h"
 
 namespace ff {
@@ -405,6 +406,40 @@ TEST(ExactPoint, ContourDifferenceIsWhatThePiecesLeave) {
     double refused = 0.0;
     EXPECT_FALSE(lambertContourDifference({0.7, 0.3, 0.0}, {0, 0, 1}, whole, all, allStart, nq, refused));
     EXPECT_FALSE(lambertContourDifference({0.5, 0.5, 2.0}, {0, 0, -1}, whole, hidden, hiddenStart, nq, refused));
+}
+
+// kernelQuadrature sums in four lanes (and in vector instructions where the CPU has them): against the
+// plain double sum of every term, for sample counts that fill no, some and several groups of four, with
+// terms it must leave out: a coincident pair of nodes (r = 0) and nodes behind either plane.
+TEST(KernelQuadrature, IsThePlainSumOfItsTerms) {
+    const Vec3 ni{0, 0, 1}, nj{0.3, -0.2, -1.0};
+    const Vec3 njUnit = nj / length(nj);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (size_t ci : {1u, 3u, 4u, 9u}) {
+        for (size_t cj : {1u, 2u, 5u, 8u, 25u, 37u}) {
+            std::vector<AreaSample> si, sj;
+            for (size_t k = 0; k < ci; ++k) si.push_back({{u(rng), u(rng), 0.0}, 0.1 + 0.05 * u(rng)});
+            for (size_t k = 0; k < cj; ++k) sj.push_back({{u(rng), u(rng), 1.0 + 0.5 * u(rng)}, 0.1 + 0.05 * u(rng)});
+            sj[0].point = si[0].point;                             // coincident: no term
+            if (cj > 1) sj[1].point.z = -0.5;                      // behind i's plane: no term
+            if (cj > 2) sj[2].point = si[0].point + 2.0 * njUnit;  // behind j's plane as seen from si[0]
+            double plain = 0.0;
+            for (const AreaSample& a : si)
+                for (const AreaSample& b : sj) {
+                    const Vec3 r = b.point - a.point;
+                    const double r2 = dot(r, r), c1 = dot(ni, r), c2 = -dot(njUnit, r);
+                    if (r2 > 0.0 && c1 > 0.0 && c2 > 0.0) plain += a.weight * b.weight * c1 * c2 / (r2 * r2);
+                }
+            plain *= std::numbers::inv_pi;
+            const double lanes = kernelQuadrature(si, ni, sj, njUnit);
+            // Sums of at most 333 positive terms in another order agree within ~333 ulp (7e-14) relative;
+            // 1e-13 allows that and fails for any wrongly dropped or kept term above 1e-13 of the sum
+            // (the masked ones would be inf, NaN or negative).
+            EXPECT_NEAR(lanes, plain, 1e-13 * plain) << ci << " x " << cj;
+            EXPECT_TRUE(std::isfinite(lanes));
+        }
+    }
 }
 
 }  // namespace
