@@ -32,12 +32,18 @@ inline quad atan2(quad y, quad x) { return atan2q(y, x); }
 // midpoints (2j - 1)/16 of max, so the one division is t's (a division for r before it would sit on
 // every edge's critical path); the series by Estrin's scheme. NaN and magnitudes past 1e±290 (where
 // the products could leave double's range) go through the quotient r, or std::atan2.
+// atan(k / 8), k = 0 .. 8, correctly rounded (atanq); π/2 = kHalfPi + kHalfPiLow.
+inline constexpr double kAtanEighths[9] = {0x0p+0,
+                                           0x1.fd5ba9aac2f6ep-4,
+                                           0x1.f5b75f92c80ddp-3,
+                                           0x1.6f61941e4def1p-2,
+                                           0x1.dac670561bb4fp-2,
+                                           0x1.1e00babdefeb4p-1,
+                                           0x1.4978fa3269ee1p-1,
+                                           0x1.700a7c5784634p-1,
+                                           0x1.921fb54442d18p-1};
+inline constexpr double kHalfPi = 0x1.921fb54442d18p+0, kHalfPiLow = 0x1.1a62633145c07p-54;
 inline double angle(double y, double x) {
-    // atan(k / 8), k = 0 .. 8, correctly rounded (atanq).
-    static constexpr double kAtanEighths[9] = {0x0p+0, 0x1.fd5ba9aac2f6ep-4, 0x1.f5b75f92c80ddp-3,
-                                               0x1.6f61941e4def1p-2, 0x1.dac670561bb4fp-2, 0x1.1e00babdefeb4p-1,
-                                               0x1.4978fa3269ee1p-1, 0x1.700a7c5784634p-1, 0x1.921fb54442d18p-1};
-    constexpr double kHalfPi = 0x1.921fb54442d18p+0, kHalfPiLow = 0x1.1a62633145c07p-54;  // π/2 = high + low
     const double ax = std::abs(x);
     const bool steep = y > ax;  // past π/4 from the x axis: atan(ax / y) from π/2
     const double num = steep ? ax : y, den = steep ? y : ax;

@@ -6,6 +6,10 @@
 #include <numbers>
 #include <vector>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "analytic/extended.h"
 #include "core/polygon.h"
 #include "core/quadrature.h"
@@ -111,13 +115,97 @@ xp::Conditioned lambertContourIn(const Vec3& point, const Vec3& normal, std::spa
     return {double(sum * scale), double(absSum * -scale)};
 }
 
+#if defined(__x86_64__)
+// The double contour sum four edges at a time (AVX2, chosen at run time): each lane computes its
+// edge's term with lambertContourIn<double>'s operations in its order, xp::angle's included, and the
+// terms are added edge by edge as there, so the sums are the same bits. No FMA: it would round
+// differently.
+using Lanes4 = __m256d;
+using Mask4 = __m256i;
+
+[[gnu::target("avx2")]] inline Lanes4 select4(Mask4 m, Lanes4 a, Lanes4 b) {
+    return reinterpret_cast<Lanes4>((m & reinterpret_cast<Mask4>(a)) | (~m & reinterpret_cast<Mask4>(b)));
+}
+
+// xp::angle(y, x) in four lanes, for the lanes `fast` sets (den within [1e-290, 1e290], num >= 0:
+// xp::angle's own test for its quotient-free path); the caller takes xp::angle for the others.
+[[gnu::target("avx2")]] inline Lanes4 angle4(Lanes4 y, Lanes4 x, Mask4& fast) {
+    const Lanes4 zero = {0.0, 0.0, 0.0, 0.0}, one = {1.0, 1.0, 1.0, 1.0};
+    const Lanes4 ax = reinterpret_cast<Lanes4>(reinterpret_cast<Mask4>(x) & 0x7fffffffffffffffLL);
+    const Mask4 steep = y > ax;
+    const Lanes4 num = select4(steep, ax, y), den = select4(steep, y, ax);
+    fast = (den >= 1e-290) & (den <= 1e290) & (num >= 0.0);
+    Lanes4 k = zero;
+    for (int j = 1; j <= 8; ++j) k += select4(num >= double(2 * j - 1) * 0.0625 * den, one, zero);
+    const Lanes4 c = 0.125 * k;
+    const Lanes4 t = (num - c * den) / (den + c * num);
+    const Lanes4 z = t * t, z2 = z * z, z4 = z2 * z2;
+    const Lanes4 series = ((-1.0 / 3 + z * (1.0 / 5)) + z2 * (-1.0 / 7 + z * (1.0 / 9))) +
+                          z4 * ((-1.0 / 11 + z * (1.0 / 13)) + z2 * (-1.0 / 15));
+    Lanes4 eighths;
+    for (int l = 0; l < 4; ++l) eighths[l] = xp::kAtanEighths[size_t(k[l])];
+    Lanes4 phi = eighths + (t + t * z * series);
+    phi = select4(steep, (xp::kHalfPi - phi) + xp::kHalfPiLow, phi);
+    phi = select4(x < 0.0, (2.0 * xp::kHalfPi - phi) + 2.0 * xp::kHalfPiLow, phi);
+    return phi;
+}
+
+[[gnu::target("avx2")]] xp::Conditioned lambertContour4(const Vec3& point, const Vec3& normal,
+                                                        std::span<const Vec3> polygon) {
+    const size_t n = polygon.size();
+    double sum = 0.0, absSum = 0.0;
+    for (size_t first = 0; first < n; first += 4) {
+        // a = v - p, b = next - p, e = next - v for edges first .. first + 3 (past the end: the last
+        // edge again, left out of the sums).
+        Lanes4 ax, ay, az, bx, by, bz, ex, ey, ez;
+        for (size_t l = 0; l < 4; ++l) {
+            const size_t k = std::min(first + l, n - 1);
+            const Vec3& v = polygon[k];
+            const Vec3& w = polygon[k + 1 < n ? k + 1 : 0];
+            ax[l] = v.x - point.x;
+            ay[l] = v.y - point.y;
+            az[l] = v.z - point.z;
+            bx[l] = w.x - point.x;
+            by[l] = w.y - point.y;
+            bz[l] = w.z - point.z;
+            ex[l] = w.x - v.x;
+            ey[l] = w.y - v.y;
+            ez[l] = w.z - v.z;
+        }
+        const Lanes4 cx = ay * ez - az * ey, cy = az * ex - ax * ez, cz = ax * ey - ay * ex;
+        const Lanes4 cLen = _mm256_sqrt_pd(cx * cx + cy * cy + cz * cz);
+        const Lanes4 ab = ax * bx + ay * by + az * bz;
+        const Lanes4 cosine = (normal.x * cx + normal.y * cy + normal.z * cz) / cLen;
+        Mask4 fast;
+        const Lanes4 term = angle4(cLen, ab, fast) * cosine;
+        for (size_t l = 0; l < 4 && first + l < n; ++l) {
+            if (!(cLen[l] > 0.0)) continue;  // an edge through the point spans no solid angle
+            const double t = fast[l] ? term[l] : xp::angle(cLen[l], ab[l]) * cosine[l];
+            sum += t;
+            absSum += std::abs(t);
+        }
+    }
+    const double scale = -0.5 * std::numbers::inv_pi;
+    return {sum * scale, absSum * -scale};
+}
+#endif
+
+// lambertContourIn<double>, in four lanes where the CPU has AVX2 (the same bits).
+xp::Conditioned lambertContourDouble(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
+#if defined(__x86_64__)
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) return lambertContour4(point, normal, polygon);
+#endif
+    return lambertContourIn<double>(point, normal, polygon);
+}
+
 }  // namespace
 
 // Relative accuracy asked of a contour sum in each precision before the next is tried.
 constexpr double kContourTarget = 1e-13;
 
 double lambertContour(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
-    const xp::Conditioned d = lambertContourIn<double>(point, normal, polygon);
+    const xp::Conditioned d = lambertContourDouble(point, normal, polygon);
     if (d.accurateTo<double>(kContourTarget)) return d.value;
     const xp::Conditioned l = lambertContourIn<long double>(point, normal, polygon);
     if (l.accurateTo<long double>(kContourTarget)) return l.value;
@@ -137,7 +225,7 @@ bool addContourSums(const Vec3& point, const Vec3& normal, std::span<const Vec3>
         if (!(dot(normal, v - point) >= 0.0) || !(dot(polygonNormal, point - v) > margin)) return false;
     for (size_t k = 0; k + 1 < start.size(); ++k) {
         const xp::Conditioned c =
-            lambertContourIn<double>(point, normal, vertices.subspan(start[k], start[k + 1] - start[k]));
+            lambertContourDouble(point, normal, vertices.subspan(start[k], start[k + 1] - start[k]));
         sum += c.value;
         absSum += c.absSum;
     }
