@@ -370,14 +370,17 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         shadowed |= cut;
         std::swap(s.pieces, s.next);
     };
-    // Only the part between q's plane and x can block a ray from x to q: prep clipped to that slab
-    // into s.clipped; false when nothing of it is left.
+    // Only the part between q's plane and x can block a ray from x to q: prep clipped to that slab,
+    // as `view` (prep's own vertices where all of it is there, else s.clipped); false when nothing
+    // of it is left.
+    std::span<const Vec3> view;
     auto clipToView = [&](const ShadowPair::Prepared& prep) {
         if (prep.maxHeight < height - tol) {
-            s.clipped.assign(prep.vertices.begin(), prep.vertices.end());
+            view = prep.vertices;
             return true;
         }
         clipBelow(prep.vertices, q.centroid, nq, height - tol, s.clipped);
+        view = s.clipped;
         return s.clipped.size() >= 3;
     };
     // q's view pyramid from x (a plane through x and each edge of convex q, facing in), made when the
@@ -437,12 +440,12 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         // the plane the centroid is farthest from (|t| / len compared without the division).
         s.cone.clear();
         Vec3 mid{0.0};
-        for (const Vec3& w : s.clipped) mid += w;
-        mid /= double(s.clipped.size());
-        const size_t m = s.clipped.size();
+        for (const Vec3& w : view) mid += w;
+        mid /= double(view.size());
+        const size_t m = view.size();
         double orient = 0.0, orientLength = 1.0;
         for (size_t e = 0; e < m; ++e) {
-            const Vec3 nrm = cross(s.clipped[e] - x, s.clipped[e + 1 < m ? e + 1 : 0] - x);  // no modulo (a division)
+            const Vec3 nrm = cross(view[e] - x, view[e + 1 < m ? e + 1 : 0] - x);  // no modulo (a division)
             const double len = length(nrm);
             if (!(len > tol * tol)) continue;
             const double t = dot(nrm, mid - x);
