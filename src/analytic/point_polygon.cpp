@@ -10,6 +10,7 @@
 #include <immintrin.h>
 #endif
 
+#include "analytic/cpu_features.h"
 #include "analytic/extended.h"
 #include "core/polygon.h"
 #include "core/quadrature.h"
@@ -193,8 +194,7 @@ using Mask4 = __m256i;
 // lambertContourIn<double>, in four lanes where the CPU has AVX2 (the same bits).
 xp::Conditioned lambertContourDouble(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon) {
 #if defined(__x86_64__)
-    static const bool avx2 = __builtin_cpu_supports("avx2");
-    if (avx2) return lambertContour4(point, normal, polygon);
+    if (hasAvx2()) return lambertContour4(point, normal, polygon);
 #endif
     return lambertContourIn<double>(point, normal, polygon);
 }

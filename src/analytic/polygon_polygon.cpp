@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "analytic/cpu_features.h"
 #include "analytic/extended.h"
 #include "analytic/point_polygon.h"
 #include "core/polygon.h"
@@ -518,8 +519,7 @@ double kernelQuadrature2(std::span<const AreaSample> si, const Vec3& normalI, st
 double kernelQuadrature(std::span<const AreaSample> si, const Vec3& normalI, std::span<const AreaSample> sj,
                         const Vec3& normalJ) {
 #if defined(__x86_64__)
-    static const bool avx2 = __builtin_cpu_supports("avx2");
-    if (avx2) return kernelQuadrature4(si, normalI, sj, normalJ);
+    if (hasAvx2()) return kernelQuadrature4(si, normalI, sj, normalJ);
 #endif
     return kernelQuadrature2(si, normalI, sj, normalJ);
 }
