@@ -1,8 +1,8 @@
 #include "core/matrix_method.h"
 
 #include <algorithm>
-#include <thread>
 
+#include "core/parallel_rows.h"
 #include "core/scene_hash.h"
 
 namespace ff {
@@ -25,7 +25,7 @@ MethodMatrix MatrixMethod::computeRaw(const Scene& scene) {
 }
 
 int MatrixMethod::threadsUsed(int threads) {
-    return threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    return threads > 0 ? threads : int(hardwareThreads());
 }
 
 size_t MatrixMethod::defaultRowBlock(size_t patches) {

@@ -11,6 +11,13 @@
 
 namespace ff {
 
+// std::thread::hardware_concurrency, asked once per process: glibc opens and reads sysfs for it on
+// every call (tens of µs, as much as a small file's rows).
+inline unsigned hardwareThreads() {
+    static const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    return hw;
+}
+
 // threads: 0 = all hardware threads. progress(rows done, n) is called serialised after each row, with
 // counts that only grow.
 //
@@ -22,9 +29,7 @@ namespace ff {
 // finds the job withdrawn and ends; only `state` outlives the call.
 template <class RowFn>
 void forEachRowParallel(size_t n, int threads, const std::function<void(size_t, size_t)>& progress, RowFn&& rowFn) {
-    // Asked once: glibc reads sysfs for it on every call (a few µs, as much as a small row's work).
-    static const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-    const size_t workers = std::min<size_t>(threads > 0 ? size_t(threads) : hw, std::max<size_t>(n, 1));
+    const size_t workers = std::min<size_t>(threads > 0 ? size_t(threads) : hardwareThreads(), std::max<size_t>(n, 1));
     std::atomic<size_t> next{0};
     size_t done = 0;  // rows finished, under progressMutex (only with progress)
     std::mutex progressMutex;
