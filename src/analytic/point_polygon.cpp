@@ -201,6 +201,25 @@ xp::Conditioned lambertContourDouble(const Vec3& point, const Vec3& normal, std:
 
 }  // namespace
 
+std::array<double, 2> detail::lambertContourScalar(const Vec3& point, const Vec3& normal,
+                                                   std::span<const Vec3> polygon) {
+    const xp::Conditioned c = lambertContourIn<double>(point, normal, polygon);
+    return {c.value, c.absSum};
+}
+
+bool detail::lambertContourFourLanes(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                                     std::array<double, 2>& out) {
+#if defined(__x86_64__)
+    if (!hasAvx2()) return false;
+    const xp::Conditioned c = lambertContour4(point, normal, polygon);
+    out = {c.value, c.absSum};
+    return true;
+#else
+    (void)point, (void)normal, (void)polygon, (void)out;
+    return false;
+#endif
+}
+
 // Relative accuracy asked of a contour sum in each precision before the next is tried.
 constexpr double kContourTarget = 1e-13;
 

@@ -9,6 +9,7 @@
 // point-to-point kernel integrated by a Gauss rule whose order is chosen from the separation so that
 // its error is below 1e-16 relative.
 #pragma once
+#include <array>
 #include <span>
 
 #include "core/polygon.h"
@@ -80,5 +81,14 @@ int gaussOrderForSeparation(double gapOverRadius);
 // Beyond this distance (in bounding radii of the polygon) the point-to-polygon kernel switches from
 // the contour sum to quadrature.
 inline constexpr double kFarRatio = 1000.0;
+
+namespace detail {
+// The double contour sum's two paths, whichever this CPU takes, as (sum, sum of |terms|): edge by edge
+// (everywhere) and four edges at a time (AVX2; false where the CPU lacks it). For the tests, which hold
+// them to the same bits.
+std::array<double, 2> lambertContourScalar(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon);
+bool lambertContourFourLanes(const Vec3& point, const Vec3& normal, std::span<const Vec3> polygon,
+                             std::array<double, 2>& out);
+}  // namespace detail
 
 }  // namespace ff

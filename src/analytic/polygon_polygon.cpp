@@ -516,6 +516,23 @@ double kernelQuadrature2(std::span<const AreaSample> si, const Vec3& normalI, st
 
 }  // namespace
 
+double detail::kernelQuadratureTwoLanes(std::span<const AreaSample> si, const Vec3& normalI,
+                                        std::span<const AreaSample> sj, const Vec3& normalJ) {
+    return kernelQuadrature2(si, normalI, sj, normalJ);
+}
+
+bool detail::kernelQuadratureFourLanes(std::span<const AreaSample> si, const Vec3& normalI,
+                                       std::span<const AreaSample> sj, const Vec3& normalJ, double& value) {
+#if defined(__x86_64__)
+    if (!hasAvx2()) return false;
+    value = kernelQuadrature4(si, normalI, sj, normalJ);
+    return true;
+#else
+    (void)si, (void)normalI, (void)sj, (void)normalJ, (void)value;
+    return false;
+#endif
+}
+
 double kernelQuadrature(std::span<const AreaSample> si, const Vec3& normalI, std::span<const AreaSample> sj,
                         const Vec3& normalJ) {
 #if defined(__x86_64__)

@@ -69,4 +69,13 @@ double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec
 // Separation (in radii of the smaller polygon) from which exactAreaFormFactor uses the area rule.
 inline constexpr double kFarGap = 4.0;
 
+namespace detail {
+// kernelQuadrature's two paths, whichever this CPU takes: two lanes (SSE2, everywhere) and four (AVX2;
+// false where the CPU lacks it). For the tests, which hold them to the same bits.
+double kernelQuadratureTwoLanes(std::span<const AreaSample> samplesI, const Vec3& normalI,
+                                std::span<const AreaSample> samplesJ, const Vec3& normalJ);
+bool kernelQuadratureFourLanes(std::span<const AreaSample> samplesI, const Vec3& normalI,
+                               std::span<const AreaSample> samplesJ, const Vec3& normalJ, double& value);
+}  // namespace detail
+
 }  // namespace ff

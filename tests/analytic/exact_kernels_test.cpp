@@ -2,7 +2,9 @@
 // far better than the tolerance). Every configuration is run as given and again translated by ~1e6.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <numbers>
 #include <random>
@@ -440,6 +442,68 @@ TEST(KernelQuadrature, IsThePlainSumOfItsTerms) {
             EXPECT_TRUE(std::isfinite(lanes));
         }
     }
+}
+
+// Both vector paths of kernelQuadrature give the same bits (their lanes' sums are the same in the same
+// order; an FMA or a reordering in one of them breaks it).
+TEST(KernelQuadrature, TwoAndFourLanesAgreeBitForBit) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const Vec3 ni{0, 0, 1}, nj = normalize(Vec3{0.2, 0.1, -1.0});
+    bool four = true;
+    for (size_t ci = 1; ci <= 9 && four; ++ci)
+        for (size_t cj = 1; cj <= 40; ++cj) {
+            std::vector<AreaSample> si, sj;
+            for (size_t k = 0; k < ci; ++k) si.push_back({{u(rng), u(rng), 0.0}, 0.1 + 0.05 * u(rng)});
+            for (size_t k = 0; k < cj; ++k) sj.push_back({{u(rng), u(rng), 0.8 + u(rng)}, 0.1 + 0.05 * u(rng)});
+            const double two = detail::kernelQuadratureTwoLanes(si, ni, sj, nj);
+            double lanes = 0.0;
+            four = detail::kernelQuadratureFourLanes(si, ni, sj, nj, lanes);
+            if (!four) break;
+            EXPECT_EQ(std::bit_cast<uint64_t>(two), std::bit_cast<uint64_t>(lanes)) << ci << " x " << cj;
+            EXPECT_EQ(std::bit_cast<uint64_t>(kernelQuadrature(si, ni, sj, nj)), std::bit_cast<uint64_t>(two));
+        }
+    if (!four) GTEST_SKIP() << "this CPU has no AVX2: only the two-lane path runs here";
+}
+
+// The contour sum four edges at a time gives the scalar sum's bits, value and sum of |terms|, on
+// polygons of 3 to 11 vertices (whole, partial and several groups of four edges), convex or not, from
+// points in front, on an edge's line (a zero term), far off, at coordinates of 1e7 and at scales of
+// 1e-60 and 1e60; and from a NaN point, where every edge's term is left out (no |a × b| > 0), both
+// give the same empty sum.
+TEST(ExactPoint, ContourSumFourLanesIsTheScalarSumBitForBit) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    size_t checked = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const size_t n = 3 + size_t(trial % 9);
+        const double scale = trial % 7 == 0 ? 1e-60 : trial % 7 == 1 ? 1e6 : trial % 7 == 2 ? 1e60 : 1.0;
+        const Vec3 offset = trial % 7 == 1 ? Vec3{3e7, -2e7, 1e7} : Vec3{0.0};
+        Poly polygon;
+        for (size_t k = 0; k < n; ++k) {
+            const double a = 2.0 * std::numbers::pi * (double(k) + 0.3 * u(rng)) / double(n);
+            const double r = trial % 2 ? 1.0 : 0.4 + 0.6 * u(rng);  // odd trials convex, even ones star-shaped
+            polygon.push_back(offset + scale * Vec3{r * std::cos(a), r * std::sin(a), 0.0});
+        }
+        Vec3 point = offset + scale * Vec3{0.6 * (u(rng) - 0.5), 0.6 * (u(rng) - 0.5), 0.05 + 3.0 * u(rng)};
+        if (trial % 5 == 0) point = polygon[0] + 2.0 * (polygon[1] - polygon[0]);  // on edge 0's line
+        if (trial % 11 == 0) point = offset + scale * Vec3{40.0, -30.0, 0.5};
+        const Vec3 normal = normalize(Vec3{u(rng) - 0.5, u(rng) - 0.5, -1.0});
+        std::array<double, 2> lanes{};
+        if (!detail::lambertContourFourLanes(point, normal, polygon, lanes))
+            GTEST_SKIP() << "this CPU has no AVX2: only the scalar path runs here";
+        const std::array<double, 2> scalar = detail::lambertContourScalar(point, normal, polygon);
+        EXPECT_EQ(std::bit_cast<uint64_t>(scalar[0]), std::bit_cast<uint64_t>(lanes[0])) << "trial " << trial;
+        EXPECT_EQ(std::bit_cast<uint64_t>(scalar[1]), std::bit_cast<uint64_t>(lanes[1])) << "trial " << trial;
+        ++checked;
+    }
+    EXPECT_EQ(checked, 400u);
+    const Poly square{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    std::array<double, 2> lanes{};
+    ASSERT_TRUE(detail::lambertContourFourLanes({0.5, std::nan(""), 1.0}, {0, 0, -1}, square, lanes));
+    const std::array<double, 2> scalar = detail::lambertContourScalar({0.5, std::nan(""), 1.0}, {0, 0, -1}, square);
+    EXPECT_EQ(std::bit_cast<uint64_t>(scalar[0]), std::bit_cast<uint64_t>(lanes[0]));
+    EXPECT_EQ(std::bit_cast<uint64_t>(scalar[1]), std::bit_cast<uint64_t>(lanes[1]));
 }
 
 }  // namespace
