@@ -30,7 +30,7 @@ namespace {
 // (tests/analytic); 1e-12 leaves room for the conditioning guard's 1e-13 target.
 constexpr double kExactRelativeBound = 1e-12;
 // Highest lower order m of the Gauss rule pair (m, m + 1) before the closed form, so the order kept is
-// at most kMaxAdaptiveOrder: an order-m rule costs m² point factors (~0.14 µs each here), the closed
+// at most kMaxAdaptiveOrder: an order-m rule costs m² point factors (~0.08-0.14 µs each here), the closed
 // form of two quads ~3 µs (bench/results/kernels.csv), so beyond it the rules lose.
 constexpr int kMaxRuleOrder = kMaxAdaptiveOrder - 1;
 // Share of the target the a-priori bound of the single Gauss rule must meet. That rule's errors take
@@ -39,16 +39,17 @@ constexpr int kMaxRuleOrder = kMaxAdaptiveOrder - 1;
 // are 1.1e-8 off, with a fifth fewer point factors than the rule pairs take at 1e-4 and at 1e-8.
 constexpr double kAprioriShare = 0.5;
 // Pairs whose centres are closer than kNearCentres times the sum of their radii are near: there the
-// closed form in double costs about seven point factors (bench_kernels: 0.93 µs a pair on the near
-// pairs of the 8×8 cube, against 0.13 µs a point factor), so no rule of more than kNearRulePoints
-// points is tried on them (nor the rule pairs, 13 points and up). The 4×4 cube at 1e-4 computes in 3.2
+// closed form in double costs about seven to eleven point factors (bench_kernels: 0.92 µs a pair on
+// the near pairs of the 8×8 cube, against 0.08-0.13 µs a point factor with and without AVX2), so no
+// rule of more than kNearRulePoints points is tried on them (nor the rule pairs, 13 points and up). The 4×4 cube at 1e-4 computes in 3.2
 // ms so (4.0 with the rules), at 1e-8 in 6.8 ms with a max error of 1.0e-10 (10.6 ms and 9.6e-10).
 constexpr double kNearCentres = 2.5;
 constexpr int kNearRulePoints = 9;
 // Kernel evaluations of the double Gauss rule that cost one exact point factor (a quad's contour): a
-// kernel costs ~1.4 ns here, a point factor 0.13 µs, the rule's two quadratures some 20 kernels'
-// worth (the 4×4 to 12×12 cubes take the same time to 5% from 20 to 100). And the closed form's cost on
-// near pairs in point factors (above).
+// kernel costs ~0.8 ns in AVX2's lanes (2 ns in two), a point factor 0.08 µs (0.13), the rule's two
+// quadratures some 20 kernels' worth. The 4×4 to 12×12 cubes take the same time to noise from 20 to
+// 150, and with kNearExactPoints 7 or 11, at 1e-4 and at 1e-8. And the closed form's cost on near
+// pairs in point factors (above).
 constexpr double kKernelsPerPointFactor = 60.0;
 constexpr double kNearExactPoints = 7.0;
 
