@@ -433,7 +433,11 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         if (std::abs(side) <= tol) continue;
         // Seen from behind, a closed solid's face is never the first it meets (core/closed_solids.h).
         if (prep.skipBackFacing && side < 0.0) continue;
-        if (!conesMayOverlap(x, prep.sphere, s.targetCone)) continue;
+        // The bounding spheres' cones only where q has no view pyramid: with one, they reject few
+        // blockers that the pyramid's test keeps (at 1e-4 at most 0.35% of those tested, the
+        // furnished room; fewer on gunter2.vs3, the 8×8 cube with a box and the building), and
+        // those cut nothing (the outputs are the same bits).
+        if (!pair.targetConvex && !conesMayOverlap(x, prep.sphere, s.targetCone)) continue;
         if (missesPyramid(prep.vertices)) continue;
         if (!clipToView(prep)) continue;
         // The cone's planes through x and each edge, oriented so the blocker's interior is inside: by
