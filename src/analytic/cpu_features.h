@@ -1,4 +1,5 @@
-// Whether the vector paths of the analytic kernels may run (kernelQuadrature, the contour sum).
+// The vector paths of the analytic kernels (kernelQuadrature, the contour sum): their lanes and
+// whether they may run.
 #pragma once
 
 #if defined(__x86_64__) && __has_include(<sys/platform/x86.h>)
@@ -7,6 +8,13 @@
 #endif
 
 namespace ff {
+
+// Lanes of doubles (GCC/Clang vector extensions: arithmetic and comparisons lane by lane, a
+// comparison giving a mask of all-ones or zero per lane), two (SSE2) or four (AVX2).
+using Lanes2 = double __attribute__((vector_size(16)));
+using Mask2 = long long __attribute__((vector_size(16)));
+using Lanes4 = double __attribute__((vector_size(32)));
+using Mask4 = long long __attribute__((vector_size(32)));
 
 // AVX2 usable here (the CPU has it and the OS saves its registers). From glibc's record of the
 // features where there is one: __builtin_cpu_supports would link libgcc's start-up probe, a dozen

@@ -121,9 +121,6 @@ xp::Conditioned lambertContourIn(const Vec3& point, const Vec3& normal, std::spa
 // edge's term with lambertContourIn<double>'s operations in its order, xp::angle's included, and the
 // terms are added edge by edge as there, so the sums are the same bits. No FMA: it would round
 // differently.
-using Lanes4 = __m256d;
-using Mask4 = __m256i;
-
 [[gnu::target("avx2")]] inline Lanes4 select4(Mask4 m, Lanes4 a, Lanes4 b) {
     return reinterpret_cast<Lanes4>((m & reinterpret_cast<Mask4>(a)) | (~m & reinterpret_cast<Mask4>(b)));
 }

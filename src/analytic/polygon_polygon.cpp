@@ -495,11 +495,6 @@ template <class Lanes, class Mask, int L>
     return sum * std::numbers::inv_pi;
 }
 
-using Lanes2 = double __attribute__((vector_size(16)));
-using Mask2 = long long __attribute__((vector_size(16)));
-using Lanes4 = double __attribute__((vector_size(32)));
-using Mask4 = long long __attribute__((vector_size(32)));
-
 double kernelQuadrature2(std::span<const AreaSample> si, const Vec3& normalI, std::span<const AreaSample> sj,
                          const Vec3& normalJ) {
     return kernelQuadratureIn<Lanes2, Mask2, 2>(si, normalI, sj, normalJ);
