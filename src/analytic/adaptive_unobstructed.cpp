@@ -30,8 +30,8 @@ namespace {
 // (tests/analytic); 1e-12 leaves room for the conditioning guard's 1e-13 target.
 constexpr double kExactRelativeBound = 1e-12;
 // Highest lower order m of the Gauss rule pair (m, m + 1) before the closed form, so the order kept is
-// at most kMaxAdaptiveOrder: an order-m rule costs m² point factors (~0.08-0.14 µs each here), the closed
-// form of two quads ~3 µs (bench/results/kernels.csv), so beyond it the rules lose.
+// at most kMaxAdaptiveOrder: an order-m rule costs m² point factors (~0.08-0.14 µs each here), the
+// closed form of two quads ~3 µs (bench/results/kernels.csv), so beyond it the rules lose.
 constexpr int kMaxRuleOrder = kMaxAdaptiveOrder - 1;
 // Share of the target the a-priori bound of the single Gauss rule must meet. That rule's errors take
 // one sign along a row (a Gauss rule errs the same way on these kernels): at the whole target the rows
@@ -41,8 +41,9 @@ constexpr double kAprioriShare = 0.5;
 // Pairs whose centres are closer than kNearCentres times the sum of their radii are near: there the
 // closed form in double costs about seven to eleven point factors (bench_kernels: 0.92 µs a pair on
 // the near pairs of the 8×8 cube, against 0.08-0.13 µs a point factor with and without AVX2), so no
-// rule of more than kNearRulePoints points is tried on them (nor the rule pairs, 13 points and up). The 4×4 cube at 1e-4 computes in 3.2
-// ms so (4.0 with the rules), at 1e-8 in 6.8 ms with a max error of 1.0e-10 (10.6 ms and 9.6e-10).
+// rule of more than kNearRulePoints points is tried on them (nor the rule pairs, 13 points and up).
+// The 4×4 cube at 1e-4 computes in 3.2 ms so (4.0 with the rules), at 1e-8 in 6.8 ms with a max
+// error of 1.0e-10 (10.6 ms and 9.6e-10).
 constexpr double kNearCentres = 2.5;
 constexpr int kNearRulePoints = 9;
 // Kernel evaluations of the double Gauss rule that cost one exact point factor (a quad's contour): a

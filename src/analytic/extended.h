@@ -24,6 +24,13 @@ inline double atan2(double y, double x) { return std::atan2(y, x); }
 inline long double atan2(long double y, long double x) { return atan2l(y, x); }
 inline quad atan2(quad y, quad x) { return atan2q(y, x); }
 
+// atan(k / 8), k = 0 .. 8, correctly rounded (atanq), and π/2 = kHalfPi + kHalfPiLow: angle's
+// constants, which the contour sum's four lanes (point_polygon.cpp) share.
+inline constexpr double kAtanEighths[9] = {
+    0x0p+0,               0x1.fd5ba9aac2f6ep-4, 0x1.f5b75f92c80ddp-3, 0x1.6f61941e4def1p-2, 0x1.dac670561bb4fp-2,
+    0x1.1e00babdefeb4p-1, 0x1.4978fa3269ee1p-1, 0x1.700a7c5784634p-1, 0x1.921fb54442d18p-1};
+inline constexpr double kHalfPi = 0x1.921fb54442d18p+0, kHalfPiLow = 0x1.1a62633145c07p-54;
+
 // atan2(y, x) for y >= 0, the angle in [0, π] between two vectors from |a × b| and a · b (Lambert's
 // contour sums take one per edge). In double, within about 1 ulp of atan2 and under half its cost:
 // the ratio r = min/max in [0, 1] is reduced about the nearest k/8 by atan r = atan(k/8) +
@@ -32,17 +39,6 @@ inline quad atan2(quad y, quad x) { return atan2q(y, x); }
 // midpoints (2j - 1)/16 of max, so the one division is t's (a division for r before it would sit on
 // every edge's critical path); the series by Estrin's scheme. NaN and magnitudes past 1e±290 (where
 // the products could leave double's range) go through the quotient r, or std::atan2.
-// atan(k / 8), k = 0 .. 8, correctly rounded (atanq); π/2 = kHalfPi + kHalfPiLow.
-inline constexpr double kAtanEighths[9] = {0x0p+0,
-                                           0x1.fd5ba9aac2f6ep-4,
-                                           0x1.f5b75f92c80ddp-3,
-                                           0x1.6f61941e4def1p-2,
-                                           0x1.dac670561bb4fp-2,
-                                           0x1.1e00babdefeb4p-1,
-                                           0x1.4978fa3269ee1p-1,
-                                           0x1.700a7c5784634p-1,
-                                           0x1.921fb54442d18p-1};
-inline constexpr double kHalfPi = 0x1.921fb54442d18p+0, kHalfPiLow = 0x1.1a62633145c07p-54;
 inline double angle(double y, double x) {
     const double ax = std::abs(x);
     const bool steep = y > ax;  // past π/4 from the x axis: atan(ax / y) from π/2
