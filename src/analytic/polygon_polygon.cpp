@@ -260,15 +260,15 @@ struct Edge {
     double length;
 };
 
-std::vector<Edge> edgesOf(std::span<const Vec3> polygon) {
-    std::vector<Edge> edges;
+// The polygon's edges of positive length into `edges` (emptied first).
+void edgesOf(std::span<const Vec3> polygon, std::vector<Edge>& edges) {
+    edges.clear();
     for (size_t k = 0; k < polygon.size(); ++k) {
         const Vec3& a = polygon[k];
         const Vec3& b = polygon[(k + 1) % polygon.size()];
         const double len = length(b - a);
         if (len > 0.0) edges.push_back({a, b, (b - a) / len, len});
     }
-    return edges;
 }
 
 // An edge's start, unit direction and length formed in precision T from its endpoints: nearly
@@ -291,8 +291,8 @@ xp::Conditioned contourSumIn(const std::vector<Edge>& ei, const std::vector<Edge
                              const std::vector<EdgePairKind>& kinds) {
     T sum = 0, absSum = 0;
     size_t k = 0;
-    std::vector<EdgeIn<T>> fj;
-    fj.reserve(ej.size());
+    thread_local std::vector<EdgeIn<T>> fj;  // reused: a pair's closed form allocates nothing
+    fj.clear();
     for (const Edge& f : ej) fj.emplace_back(f);
     for (const Edge& edge : ei) {
         const EdgeIn<T> e(edge);
@@ -338,15 +338,18 @@ double exactCanonical(std::span<const Vec3> polygonI, const Vec3& normalI, std::
     if (!(scale > 0.0)) return 0.0;
     // Coplanar or touching-plane vertices within this distance count as on the plane.
     const double tolerance = planeTolerance(polygonI, si.radius, polygonJ, sj.radius);
-    const std::vector<Vec3> clippedJ = clipToHalfSpace(polygonJ, polygonI[0], normalI, tolerance);
+    // Reused on the thread (the rules and contour sums below do not call back into this function).
+    thread_local std::vector<Vec3> clippedI, clippedJ, ni, nj;
+    clipToHalfSpace(polygonJ, polygonI[0], normalI, tolerance, clippedJ);
     if (clippedJ.size() < 3) return 0.0;
-    const std::vector<Vec3> clippedI = clipToHalfSpace(polygonI, polygonJ[0], normalJ, tolerance);
+    clipToHalfSpace(polygonI, polygonJ[0], normalJ, tolerance, clippedI);
     if (clippedI.size() < 3) return 0.0;
 
     // Pair-normalised coordinates: centred between the polygons, unit = the larger radius.
     const Vec3 centre = 0.5 * (si.centre + sj.centre);
     const double inv = 1.0 / scale;
-    std::vector<Vec3> ni(clippedI.size()), nj(clippedJ.size());
+    ni.resize(clippedI.size());
+    nj.resize(clippedJ.size());
     for (size_t k = 0; k < clippedI.size(); ++k) ni[k] = (clippedI[k] - centre) * inv;
     for (size_t k = 0; k < clippedJ.size(); ++k) nj[k] = (clippedJ[k] - centre) * inv;
 
@@ -378,9 +381,12 @@ double doubleContourIntegral(std::span<const Vec3> polygonI, std::span<const Vec
     // Relative accuracy asked of each precision before the next is tried.
     constexpr double kTarget = 1e-13;
     roundingBound = 0.0;
-    const std::vector<Edge> ei = edgesOf(polygonI), ej = edgesOf(polygonJ);
-    std::vector<EdgePairKind> kinds;
-    kinds.reserve(ei.size() * ej.size());
+    // Reused on the thread (nothing here calls back into this function).
+    thread_local std::vector<Edge> ei, ej;
+    thread_local std::vector<EdgePairKind> kinds;
+    edgesOf(polygonI, ei);
+    edgesOf(polygonJ, ej);
+    kinds.clear();
     for (const Edge& e : ei)
         for (const Edge& f : ej) kinds.push_back(classifyEdgePair(e.start, e.dir, e.length, f.start, f.dir, f.length));
     // The rounding estimate of xp::Conditioned, 4 ε Σ|terms| (absSum is scaled as the value is).

@@ -285,8 +285,22 @@ double onPolygonTolerance(std::span<const Vec3> polygon) {
 
 std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal,
                                   double tolerance) {
+    std::vector<Vec3> out;
+    clipToHalfSpace(polygon, point, normal, tolerance, out);
+    return out;
+}
+
+void clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal, double tolerance,
+                     std::vector<Vec3>& out) {
     const size_t n = polygon.size();
-    std::vector<double> dist(n);
+    out.clear();
+    double fixed[64];  // the heights, on the stack for the common small polygon
+    std::vector<double> heap;
+    double* dist = fixed;
+    if (n > 64) {
+        heap.resize(n);
+        dist = heap.data();
+    }
     bool anyAbove = false, anyBelow = false;
     for (size_t k = 0; k < n; ++k) {
         double d = dot(normal, polygon[k] - point);
@@ -295,9 +309,11 @@ std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& poi
         anyAbove |= d > 0.0;
         anyBelow |= d < 0.0;
     }
-    if (!anyAbove) return {};
-    if (!anyBelow) return {polygon.begin(), polygon.end()};
-    std::vector<Vec3> out;
+    if (!anyAbove) return;
+    if (!anyBelow) {
+        out.assign(polygon.begin(), polygon.end());
+        return;
+    }
     out.reserve(n + 2);
     for (size_t k = 0; k < n; ++k) {
         const size_t next = (k + 1) % n;
@@ -310,7 +326,6 @@ std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& poi
             out.push_back(polygon[k] + t * (polygon[next] - polygon[k]));
         }
     }
-    return out;
 }
 
 // Whether polygon v turns the same way about `normal` at every vertex (no reflex corner), up to

@@ -34,6 +34,9 @@ double boundingRadius(std::span<const Vec3> polygon, const Vec3& centre);
 // Returns an empty vector when nothing (of positive area) is left.
 std::vector<Vec3> clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal,
                                   double tolerance = 0.0);
+// The same into `out` (emptied first; its capacity reused), for callers that clip per pair.
+void clipToHalfSpace(std::span<const Vec3> polygon, const Vec3& point, const Vec3& normal, double tolerance,
+                     std::vector<Vec3>& out);
 
 // Triangles (indices into the polygon) covering a simple planar polygon, convex or concave, counter-
 // clockwise about `normal`: ear clipping in the polygon's plane (a fan when the polygon is convex).
