@@ -1,7 +1,9 @@
 #include "analytic/adaptive_pair_store.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace ff::adaptive_detail {
@@ -46,9 +48,13 @@ bool PairStore::find(size_t i, size_t j, uint32_t& slot) const {
 }
 
 float PairStore::roundedUp(double b) {
-    float f = static_cast<float>(b);
-    if (double(f) < b) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-    return f;
+    const float f = static_cast<float>(b);
+    if (!(double(f) < b)) return f;
+    // std::nextafter(f, +inf) by the bits (the library call costs ~2% of a small cube's run): away
+    // from zero above it, towards zero below, and from either zero to the least subnormal.
+    if (f == 0.0f) return std::numeric_limits<float>::denorm_min();
+    const uint32_t bits = std::bit_cast<uint32_t>(f);
+    return std::bit_cast<float>(f > 0.0f ? bits + 1 : bits - 1);
 }
 
 }  // namespace ff::adaptive_detail
