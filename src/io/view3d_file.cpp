@@ -63,9 +63,9 @@ constexpr uint64_t kPow10[] = {1ULL,
 constexpr size_t kNumberRoom = 32;
 
 // v rounded to `decimals` places, trailing zeros dropped ("0.25", "0.000123", "0"), written at p
-// (kNumberRoom characters); returns the end. Integer arithmetic, ~10x faster than to_chars' shortest
-// form, for the factors whose stated error makes further digits noise; the fraction's digits two at a
-// time from a table. Only where |v| 10^decimals < 9e15 (fitsFixed).
+// (kNumberRoom characters); returns the end. Integer arithmetic, ~5x faster than to_chars' shortest
+// form (7 ns a factor at 6 places), for the factors whose stated error makes further digits noise;
+// the fraction's digits two at a time from a table. Only where |v| 10^decimals < 9e15 (fitsFixed).
 bool fitsFixed(double v, int decimals) {
     return std::abs(v) * static_cast<double>(kPow10[decimals]) < 9.0e15;
 }
@@ -75,7 +75,8 @@ char* fixedChars(char* p, double v, int decimals) {
         "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
         "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
         "8081828384858687888990919293949596979899";
-    const double scaled = std::abs(v) * static_cast<double>(kPow10[decimals]);
+    const uint64_t unit = kPow10[decimals];
+    const double scaled = std::abs(v) * static_cast<double>(unit);
     // Rounded half away from zero, as llround: the integer part and the remainder are exact below 2^53.
     uint64_t x = static_cast<uint64_t>(scaled);
     if (scaled - static_cast<double>(x) >= 0.5) ++x;
@@ -84,27 +85,30 @@ char* fixedChars(char* p, double v, int decimals) {
         return p + 1;
     }
     if (v < 0.0) *p++ = '-';
-    const uint64_t unit = kPow10[decimals];
-    const uint64_t whole = x < unit ? 0 : x / unit;  // a factor below 1 needs no division
-    uint64_t fraction = x - whole * unit;
-    p = std::to_chars(p, p + 24, whole).ptr;
-    if (fraction == 0) return p;
-    int digits = decimals;
-    while (fraction % 10 == 0) {
-        fraction /= 10;
-        --digits;
+    uint64_t fraction = x;
+    if (x < unit) {  // a factor below 1 needs no division
+        *p++ = '0';
+    } else {
+        const uint64_t whole = x / unit;
+        fraction = x - whole * unit;
+        p = std::to_chars(p, p + 24, whole).ptr;
+        if (fraction == 0) return p;
     }
-    *p++ = '.';
-    char* const end = p + digits;
+    // Every one of the fraction's digits, two at a time from the right, then its trailing zeros
+    // dropped by looking at the characters (the fraction is not 0: a digit stops it before the point).
+    *p = '.';
+    char* const end = p + 1 + decimals;
     char* c = end;
-    for (; fraction >= 10; fraction /= 100) {
-        const size_t two = size_t(fraction % 100) * 2;
-        *--c = kDigitPairs[two + 1];
-        *--c = kDigitPairs[two];
+    int d = decimals;
+    for (; d >= 2; d -= 2) {
+        c -= 2;
+        std::memcpy(c, kDigitPairs + size_t(fraction % 100) * 2, 2);
+        fraction /= 100;
     }
-    if (fraction > 0) *--c = char('0' + fraction);
-    while (c != p) *--c = '0';  // the fraction's leading zeros
-    return end;
+    if (d == 1) *--c = char('0' + fraction);
+    char* last = end;
+    while (last[-1] == '0') --last;
+    return last;
 }
 
 // A line of n numbers, space-separated, appended to out: written in place into room made for the
