@@ -28,7 +28,8 @@ namespace {
 // planes: there the rules are of order 2 and up, whose convergence between the cuts pays for the cells
 // (uncut, such pairs refine to maxDepth); with order 1 the cells cost more than they save.
 constexpr double kEventCutTolerance = 1e-5;
-// From this tolerance up (order 1) pairs cost least: the thread thresholds below are set apart for it.
+// From this tolerance up obstructed pairs take order 1 (contextOf) and pairs cost least: the thread
+// thresholds below are set apart for it.
 constexpr double kCheapPairsTolerance = 1e-5;
 // Where nothing can occlude, fewer pairs than this are computed on one thread (see unobstructedPass):
 // from kCheapPairsTolerance up, and below it (where a pair's rules cost several times more).
@@ -81,10 +82,10 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
     // Obstructed pairs: rules m, m+1 (View3D's 7 and 13 points are degree 5 and 7 triangles).
     // Between the event cuts the integrand is smooth, so tighter targets take higher rules, which need
     // fewer elements: orders 3 and 4 below 1e-6.
-    ctx.obstructedOrder = options.obstructedOrder > 0 ? options.obstructedOrder
-                          : tolerance >= 1e-5         ? 1
-                          : tolerance >= 1e-6         ? 2
-                                                      : 3;
+    ctx.obstructedOrder = options.obstructedOrder > 0         ? options.obstructedOrder
+                          : tolerance >= kCheapPairsTolerance ? 1
+                          : tolerance >= 1e-6                 ? 2
+                                                              : 3;
     ctx.fewRootsOrderThree = options.obstructedOrder <= 0 && ctx.obstructedOrder == 2;
     ctx.maxDepth = options.maxDepth;
     ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);
