@@ -78,8 +78,8 @@ int runView3D(const View3DArgs& a) {
         std::printf("input      %s (%s; %zu surfaces)\n", a.input.c_str(), model.title.c_str(), model.surfaces.size());
         if (a.method == "adaptive")
             std::printf("method     adaptive, eps %.3g, obstructed test %s: stated error max %.3g per entry%s\n", c.eps,
-                        a.obstructedTest.c_str(), computed.maxBound,
-                        computed.unconvergedPairs ? " (some pairs reached maxO above the test)" : "");
+                        a.obstructedTest.c_str(), computed.stats.maxBound,
+                        computed.stats.unconvergedPairs ? " (some pairs reached maxO above the test)" : "");
         else
             std::printf("method     %s\n", a.method.c_str());
         std::printf("output     %s (%zu surfaces, %s%s%s)\n", a.output.c_str(), f.n, c.out ? "binary" : "text",
@@ -87,6 +87,15 @@ int runView3D(const View3DArgs& a) {
         if (c.encl)
             std::printf("normalise  %d sweeps, max row error before the last %.3g\n", r.normalization.iterations,
                         r.normalization.maxRowError);
+        if (a.method == "adaptive") {
+            const AdaptiveStats& s = computed.stats;
+            std::printf(
+                "pairs      %zu in view: %zu unobstructed (closed form %zu), %zu obstructed (%zu hidden, %zu "
+                "escalated); %llu point factors, %llu visible point factors\n",
+                s.pairs, s.pairs - s.obstructedPairs, s.exactPairs, s.obstructedPairs, s.hiddenPairs, s.escalatedPairs,
+                static_cast<unsigned long long>(s.pointEvaluations),
+                static_cast<unsigned long long>(s.shadowEvaluations));
+        }
         std::printf("row sums   min %.17g  max %.17g\n", lo, hi);
         std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
     }

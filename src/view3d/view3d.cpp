@@ -111,7 +111,7 @@ View3DMatrix computeView3DMatrix(const Vs3Model& model, double tolerance, int th
     options.obstructedTest = test;
     AdaptiveResult r =
         withComputeScene(model, [&](const Scene& scene) { return computeAdaptiveMatrix(scene, options); });
-    return {std::move(r.f), r.stats.maxBound, r.stats.unconvergedPairs};
+    return {std::move(r.f), r.stats};
 }
 
 View3DResult view3dPostProcess(const Vs3Model& model, Matrix raw) {

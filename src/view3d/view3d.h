@@ -65,11 +65,11 @@ Matrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads,
 
 // computeView3DMatrix with the adaptive integrator's obstructed test (`formfactor view3d` uses
 // ObstructedTest::Element by default: View3D's own test, so that the file's eps means what it means to
-// View3D) and the largest stated error of an entry (F units; 0 for the exact method).
+// View3D) and the integrator's counts (stats.maxBound: the largest stated error of an entry, F units;
+// all 0 for the exact method).
 struct View3DMatrix {
     Matrix f;
-    double maxBound = 0.0;
-    size_t unconvergedPairs = 0;
+    AdaptiveStats stats;
 };
 View3DMatrix computeView3DMatrix(const Vs3Model& model, double tolerance, int threads, ObstructedTest test);
 
