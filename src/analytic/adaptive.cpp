@@ -28,6 +28,13 @@ namespace {
 // planes: there the rules are of order 2 and up, whose convergence between the cuts pays for the cells
 // (uncut, such pairs refine to maxDepth); with order 1 the cells cost more than they save.
 constexpr double kEventCutTolerance = 1e-5;
+// Below this tolerance the event cuts include those between two blockers' shadows (a blocker vertex
+// and another's edge: obstructedIntegral). Their kinks hold errors of ~1e-6 where the rules agree to
+// 1e-10 (the furnished room at 1e-8: a wall patch's row 3.5e-6 above 1, one entry 2.5e-6 off; with
+// them the rows stay within 8.4e-8 of their exact sums, in 4.6 s instead of 4.1 s), but at 1e-6 the
+// cells they add cost more than the error they remove (gunter1.vs3, the office zone, two_zones.vs3 and
+// the classroom model 1.4-3.3x slower, max errors within 0.3-1.7x of those without).
+constexpr double kCrossEventTolerance = 1e-7;
 // From this tolerance up obstructed pairs take order 1 (contextOf) and pairs cost least: the thread
 // thresholds below are set apart for it.
 constexpr double kCheapPairsTolerance = 1e-5;
@@ -89,6 +96,7 @@ PairContext contextOf(const Scene& scene, const AdaptiveOptions& options) {
     ctx.fewRootsOrderThree = options.obstructedOrder <= 0 && ctx.obstructedOrder == 2;
     ctx.maxDepth = options.maxDepth;
     ctx.eventCuts = options.eventCuts > 0 || (options.eventCuts < 0 && tolerance < kEventCutTolerance);
+    ctx.crossEvents = ctx.eventCuts && tolerance < kCrossEventTolerance;
     ctx.elementTest = options.obstructedTest == ObstructedTest::Element;
     ctx.lengthTolerance = 1e-12 * std::max(sceneSize, 1e-300);
     if (!ctx.convex.empty()) {

@@ -75,6 +75,8 @@ struct PairContext {
     int maxDepth = 8;
     double lengthTolerance = 0.0;
     bool eventCuts = false;  // cut o along the shadows' critical planes (see obstructedPair)
+    // With eventCuts, also along those between two blockers' shadows (see obstructedIntegral).
+    bool crossEvents = false;
     bool elementTest = false;  // ObstructedTest::Element: each element to the pair's target, not their sum
     std::vector<uint8_t> convex{};  // per patch, with the culler: a convex polygon (plateHides may use it)
     // Per patch, with the culler: the convex patches of one plane share an id (coplanarGroups), others -1.

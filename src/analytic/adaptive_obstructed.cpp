@@ -39,16 +39,33 @@ constexpr size_t kFewRoots = 64;
 // 2.1e-4); the other real files unchanged to two digits.
 constexpr double kEventBlockerShare = 0.005;
 
-// Where the rays from `apex` through a and b meet o's plane (point c, normal n): the segment of o's
-// plane on which a critical plane through apex, a and b is a real event. False where a ray runs
-// parallel to the plane or away from it: then the event reaches infinitely far, and the caller cuts.
-bool eventSegment(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, Vec3& pa, Vec3& pb) {
-    const double h = dot(n, c - apex);
-    const double da = dot(n, a - apex), db = dot(n, b - apex);
-    if (!(h * da > 0.0) || !(h * db > 0.0)) return false;
-    pa = apex + (h / da) * (a - apex);
-    pb = apex + (h / db) * (b - apex);
-    return true;
+// Whether the critical plane through blocker or target point w and the edge ab can be a real event for
+// viewpoints on o: whether the viewpoints where w and a point of the edge line up with q behind them
+// (on o's plane: point c, normal n) come within o's bounding radius of c. Along a ray from o to q the
+// height over q's plane (point qc, normal qn) falls, so the edge lies beyond w from the viewpoint
+// where it is higher over q than w (the viewpoints are where the rays from w through the edge meet
+// o's plane), and before it where it is lower (the rays from the edge through w). True, to be cut,
+// where the edge straddles w's height or a ray runs parallel to o's plane or away from it (then the
+// event reaches infinitely far).
+bool eventMayMeet(const Vec3& w, const Vec3& a, const Vec3& b, const Vec3& qc, const Vec3& qn, const Vec3& c,
+                  const Vec3& n, double radius) {
+    const double hw = dot(qn, w - qc), ha = dot(qn, a - qc), hb = dot(qn, b - qc);
+    // Where the ray from `from` through `through` meets o's plane.
+    auto meet = [&](const Vec3& from, const Vec3& through, Vec3& at) {
+        const double h = dot(n, c - from), d = dot(n, through - from);
+        if (!(h * d > 0.0)) return false;
+        at = from + (h / d) * (through - from);
+        return true;
+    };
+    Vec3 pa, pb;
+    if (ha >= hw && hb >= hw) {
+        if (!meet(w, a, pa) || !meet(w, b, pb)) return true;
+    } else if (ha <= hw && hb <= hw) {
+        if (!meet(a, w, pa) || !meet(b, w, pb)) return true;
+    } else {
+        return true;
+    }
+    return pointSegmentDistance(c, pa, pb) <= radius;
 }
 
 // The visible part of A_o F_oq over o's part `viewpoints` in front of q: o cut along the blockers
@@ -91,17 +108,18 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
         // vertex), through a blocker vertex and a target edge (a shadow vertex crosses the edge),
         // and a blocker's own plane (it turns edge-on): there F_vis has kinks, which refinement
         // meets only at O(h³) per element; between them it is smooth. Only planes whose event
-        // segment on o's plane comes near o. (Events between two blockers' shadows, and those of
-        // blockers under kEventBlockerShare, are left to the refinement.)
+        // segment on o's plane comes near o. (Events between two blockers' shadows from
+        // kCrossEventTolerance up, and those of blockers under kEventBlockerShare, are left to the
+        // refinement.)
         const Vec3 c = po.centroid, nrm = po.normal;
         const std::vector<Vec3>& t = pair.target;
         auto consider = [&](const Vec3& apex, const Vec3& a, const Vec3& b) {
             Vec3 normal = cross(a - apex, b - apex);
             const double len = length(normal);
-            if (!(len > 0.0)) return;
-            Vec3 pa, pb;
+            // apex on the line through a and b (a vertex on another's edge): no plane.
+            if (!(len > 1e-9 * length(a - apex) * length(b - apex))) return;
             // A segment that stays outside o's bounding ball cannot meet o.
-            if (eventSegment(apex, a, b, c, nrm, pa, pb) && pointSegmentDistance(c, pa, pb) > po.radius) return;
+            if (!eventMayMeet(apex, a, b, pair.inner->centroid, pair.inner->normal, c, nrm, po.radius)) return;
             cutAlong(apex, normal / len);
         };
         // Each plane once: the blockers' planes (twin walls share one), their edges (a solid's faces
@@ -166,6 +184,23 @@ double obstructedIntegral(const Patch& po, const std::vector<Vec3>& viewpoints, 
                 if (!interior(edge, v)) consider(v, edge.a, edge.b);
         for (const Vec3& w : corners)
             for (size_t e = 0; e < t.size(); ++e) consider(w, t[e], t[(e + 1) % t.size()]);
+        // Between two blockers' shadows: through a blocker vertex w and an edge of another face (a
+        // cabinet's top edge sweeping over a table's corner, or over a table's foot on the floor q, a
+        // fixed corner of what is seen, like q's own), where the plane crosses q (else the two shadows
+        // do not meet on it).
+        if (ctx.crossEvents)
+            for (const Edge& edge : edges)
+                for (const Vec3& w : corners) {
+                    if (same(w, edge.a) || same(w, edge.b)) continue;
+                    const Vec3 across = cross(edge.a - w, edge.b - w);
+                    bool above = false, below = false;
+                    for (const Vec3& v : t) {
+                        const double h = dot(across, v - w);
+                        above = above || h > 0.0;
+                        below = below || h < 0.0;
+                    }
+                    if (above && below) consider(w, edge.a, edge.b);
+                }
     }
     std::vector<std::vector<Vec3>> roots;
     for (size_t k = 0; k < cut.size(); ++k) {

@@ -573,5 +573,42 @@ TEST(Adaptive, ShelfOnAWall) {
     }
 }
 
+// Wall patch 25 of builtin:furnished-room?n=8 and floor patch 276 beside the table's foot, with all the
+// furniture as blockers: F_vis over the wall patch kinks where a blocker's vertex lines up with
+// another's edge (a table's corner on the floor behind the cabinet's edge), on no critical plane of
+// one blocker and q. Without cuts along those planes the element test's rules agreed to 1e-10 there
+// and the entry was 2.5e-6 off at T = 1e-8 (the room's wall row 3.5e-6 above 1). Within 2T of the sum
+// test at 1e-11 (2T: the element test bounds each element, not their sum), which in turn agrees with
+// a 256×256 midpoint oracle within 1e-7 (they differ by 3e-9: the oracle's h² error on the kinks).
+TEST(Adaptive, ShadowsOfTwoBlockersCrossing) {
+    const Scene room = makeBuiltinScene("builtin:furnished-room?n=8");
+    Scene s = room;
+    s.patches.clear();
+    for (size_t k : {25, 276}) s.patches.push_back(room.patches[k]);
+    ASSERT_EQ(s.patches[0].normal.x, 1.0);  // wall_x0
+    ASSERT_EQ(s.patches[1].normal.z, 1.0);  // floor
+    for (size_t k = 384; k < room.patches.size(); ++k) {
+        s.patches.push_back(room.patches[k]);
+        s.patches.back().obstruction = true;
+    }
+    AdaptiveOptions element;
+    element.tolerance = 1e-8;
+    element.obstructedTest = ObstructedTest::Element;
+    const double f = computeAdaptiveMatrix(s, element).f(0, 1);
+    AdaptiveOptions sum;
+    sum.tolerance = 1e-11;
+    sum.obstructedTest = ObstructedTest::Sum;
+    const double reference = computeAdaptiveMatrix(s, sum).f(0, 1);
+    EXPECT_NEAR(f, reference, 2e-8);
+    std::vector<const Patch*> blockers;
+    for (size_t k = 2; k < s.patches.size(); ++k) blockers.push_back(&s.patches[k]);
+    std::vector<AreaSample> pts;
+    polygonMidpointSamples(s.patches[0].vertices, s.patches[0].normal, 256, pts);
+    double g = 0.0;
+    for (const AreaSample& a : pts)
+        g += a.weight * visiblePointFactor(a.point, s.patches[0].normal, s.patches[1], blockers, 1e-12);
+    EXPECT_NEAR(reference, g / s.patches[0].area, 1e-7);
+}
+
 }  // namespace
 }  // namespace ff
