@@ -56,10 +56,13 @@ constexpr double kNearExactPoints = 7.0;
 
 // M, J and Q exactly: Gauss order 3 is exact for degree 5 per direction on the triangles' collapsed
 // squares, and |x - c|⁴ times the Duffy Jacobian has degree 5.
+// The triangles are the fan from the first vertex: their signed areas add up to the polygon's, concave
+// or not, so the moments are exact either way (a convex polygon's fan is triangulatePolygon's).
 void momentsOf(const Patch& p, PatchShape& shape) {
-    std::vector<AreaSample> samples;
-    for (const auto& t : triangulatePolygon(p.vertices, p.normal)) {
-        const Vec3 tri[3] = {p.vertices[size_t(t[0])], p.vertices[size_t(t[1])], p.vertices[size_t(t[2])]};
+    thread_local std::vector<AreaSample> samples;  // reused from patch to patch
+    samples.clear();
+    for (size_t k = 1; k + 1 < p.vertices.size(); ++k) {
+        const Vec3 tri[3] = {p.vertices[0], p.vertices[k], p.vertices[k + 1]};
         polygonQuadrature(tri, p.normal, 3, samples);
     }
     for (const AreaSample& a : samples) {

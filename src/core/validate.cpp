@@ -138,7 +138,8 @@ void validatePolygon(std::span<const Vec3> vertices, const std::string& source, 
     // Self-intersection, in the polygon's plane with an orthonormal basis (so distances keep their
     // meaning and the coincidence tolerance applies as in 3-D).
     const Vec3 u = perpendicular(normal), w = cross(normal, u);
-    std::vector<Vec2> p(n);
+    thread_local std::vector<Vec2> p;  // reused from polygon to polygon
+    p.resize(n);
     for (size_t k = 0; k < n; ++k) p[k] = {dot(vertices[k] - mean, u), dot(vertices[k] - mean, w)};
 
     // Adjacent edges share a vertex; they overlap only when the angle there is zero, i.e. one edge

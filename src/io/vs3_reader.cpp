@@ -97,10 +97,13 @@ char upper(char c) {
 
 // One record being read: its first line, how to name it in messages, what it takes.
 struct Record {
-    std::string self;   // "S 3", "V 12"
-    std::string usage;  // "S takes n v1 v2 v3 v4 base cmb emit name"
+    std::string self;  // "S 3", "V 12"
+    // What the record takes ("n v1 v2 v3 v4 base cmb emit name"), for usage(): composed only for an error.
+    const char* takes = "";
     int line = 0;
     bool continued = false;  // a field came from a later line (warned once)
+    // "S takes n v1 v2 v3 v4 base cmb emit name"
+    std::string usage() const { return self.substr(0, 1) + " takes " + takes; }
 };
 
 class Vs3Parser {
@@ -182,7 +185,7 @@ private:
                 return true;
             case 'F':
                 words.next();  // the format, read by findFormat
-                ignoreRest(words, "the F record");
+                ignoreRest(words, [] { return "the F record"; });
                 return true;
             case 'X':
                 words.restOfLine();  // coordinate transformation: View3D's reader skips it too
@@ -220,17 +223,19 @@ private:
     static unsigned char uchar(char c) { return static_cast<unsigned char>(c); }
 
     // View3D reads nothing more on the line where a record ends.
-    void ignoreRest(Vs3Words& words, const std::string& after) {
+    // Warns of words left on the line after the record; `after` names what they follow (called only then).
+    template <class After>
+    void ignoreRest(Vs3Words& words, After&& after) {
         const std::vector<Vs3Word> rest = words.restOfLineWords();
         if (rest.empty()) return;
-        warn(rest.front().line, inQuotes(joined(rest)) + " after " + after +
+        warn(rest.front().line, inQuotes(joined(rest)) + " after " + std::string(after()) +
                                     " ignored, as View3D ignores it (comments start with ! or /)");
     }
 
     // The next field of a record, on its line or a later one (View3D's NxtWord flag 0).
-    Vs3Word field(Vs3Words& words, Record& r, const std::string& what, bool warnContinued = true) {
+    Vs3Word field(Vs3Words& words, Record& r, std::string_view what, bool warnContinued = true) {
         const std::optional<Vs3Word> w = words.next();
-        if (!w) fail(r.line, r.usage + ": the data ends before " + what + glued_);
+        if (!w) fail(r.line, r.usage() + ": the data ends before " + std::string(what) + glued_);
         if (w->line != r.line && warnContinued && !r.continued) {
             warn(w->line, r.self + " continues on this line, as View3D reads a record's fields across lines");
             r.continued = true;
@@ -238,14 +243,14 @@ private:
         return *w;
     }
 
-    double real(const Vs3Word& w, const std::string& what) const { return vs3Real(w.text, what, source_, w.line); }
-    long long integer(const Vs3Word& w, const std::string& what) const {
+    double real(const Vs3Word& w, std::string_view what) const { return vs3Real(w.text, what, source_, w.line); }
+    long long integer(const Vs3Word& w, std::string_view what) const {
         return vs3Integer(w.text, what, source_, w.line);
     }
 
     void parseVertex(Vs3Words& words, const Vs3Word& key) {
         const long long expected = static_cast<long long>(model_.vertices.size()) + 1;
-        Record r{"V " + std::to_string(expected), "V takes a vertex number and x y z", key.line};
+        Record r{"V " + std::to_string(expected), "a vertex number and x y z", key.line};
         const long long n = integer(field(words, r, "the vertex number"), "the vertex number");
         if (n != expected)
             fail(key.line, "vertex number " + std::to_string(n) + " is out of sequence: expected " +
@@ -255,7 +260,7 @@ private:
             const std::string what(1, char('x' + k));
             p[k] = real(field(words, r, what), what);
         }
-        ignoreRest(words, r.self);
+        ignoreRest(words, [&] { return r.self; });
         addVertex(p, key.line);
     }
 
@@ -269,11 +274,12 @@ private:
         const bool blast = format_ == Format::F3a;
         const char letter = vs3TypeLetter(type);
         const long long expected = static_cast<long long>(model_.surfaces.size()) + 1;
-        Record r{std::string(1, letter) + " " + std::to_string(expected), std::string(1, letter) + " takes ", key.line};
-        r.usage += blast ? (obstruction ? "n shape, then x y z azimuth tilt and the shape's dimensions"
-                                        : "n shape base cmb emit name, then x y z azimuth tilt and the shape's "
-                                          "dimensions")
-                         : (obstruction ? "n v1 v2 v3 v4 [base cmb emit name]" : "n v1 v2 v3 v4 base cmb emit name");
+        Record r{std::string(1, letter) + " " + std::to_string(expected),
+                 blast ? (obstruction ? "n shape, then x y z azimuth tilt and the shape's dimensions"
+                                      : "n shape base cmb emit name, then x y z azimuth tilt and the shape's "
+                                        "dimensions")
+                       : (obstruction ? "n v1 v2 v3 v4 [base cmb emit name]" : "n v1 v2 v3 v4 base cmb emit name"),
+                 key.line};
         const long long n = integer(field(words, r, "the surface number", !blast), "the surface number");
         if (n != expected)
             fail(key.line, "surface number " + std::to_string(n) + " is out of sequence: expected " +
@@ -309,6 +315,7 @@ private:
     // F 3: v1 v2 v3 v4 as 0-based vertex ids (v4 = 0: a triangle).
     std::vector<int> vertexIds(Vs3Words& words, Record& r) {
         std::vector<int> ids;
+        ids.reserve(4);
         const long long defined = static_cast<long long>(model_.vertices.size());
         for (int k = 0; k < 4; ++k) {
             std::string what = "v";  // piecewise: GCC 12's false -Wrestrict on "literal" + std::string
@@ -338,7 +345,7 @@ private:
         s.base = static_cast<int>(base);
         s.cmb = static_cast<int>(cmb);
         s.name = name(words, r, blast);
-        ignoreRest(words, "the name of " + r.self + " (a name is one word)");
+        ignoreRest(words, [&] { return "the name of " + r.self + " (a name is one word)"; });
     }
 
     // The name: the next word, unless the data ends first or the name would be the first word of a
@@ -384,7 +391,7 @@ private:
     // (io/vs3_blast.h).
     std::vector<int> readBlastGeometry(Vs3Words& words, Record& r, char shape) {
         const std::optional<Vs3Word> first = words.nextLine();
-        if (!first) fail(r.line, r.usage + ": the data ends before the surface's x y z" + glued_);
+        if (!first) fail(r.line, r.usage() + ": the data ends before the surface's x y z" + glued_);
         const Vec3 origin{real(*first, "x"), real(field(words, r, "y", false), "y"),
                           real(field(words, r, "z", false), "z")};
         const double azimuth = real(field(words, r, "the azimuth", false), "the azimuth");
@@ -400,7 +407,7 @@ private:
                 plane.push_back({pu, real(field(words, r, v, false), v)});
             }
         }
-        ignoreRest(words, "the geometry of " + r.self);
+        ignoreRest(words, [&] { return "the geometry of " + r.self; });
         std::vector<int> ids;
         for (const Vec3& p : blastCorners(origin, azimuth, tilt, plane)) {
             ids.push_back(static_cast<int>(model_.vertices.size()));
@@ -412,6 +419,7 @@ private:
     void addSurface(const Vs3Surface& s, const std::vector<int>& ids, int n) {
         checkLinks(s, n, s.line);
         std::vector<Vec3> polygon;
+        polygon.reserve(ids.size());
         for (const int id : ids) polygon.push_back(model_.vertices[size_t(id)]);
         // The checks see what the scene will hold: a non-planar polygon projected (SceneBuilder::build
         // projects it again and warns with the distance), unless planarity is strict.

@@ -23,9 +23,10 @@ bool isSeparator(char c) {
     return c == ' ' || c == '\t' || c == ',' || c == '\f' || c == '\v' || c == '\0';
 }
 
-// A line's words up to a comment (a word starting with ! or /; inside a word both are plain characters).
-std::vector<std::string_view> splitWords(std::string_view line) {
-    std::vector<std::string_view> out;
+// A line's words up to a comment (a word starting with ! or /; inside a word both are plain
+// characters), into `out` (cleared first; its capacity is kept from line to line).
+void splitWords(std::string_view line, std::vector<std::string_view>& out) {
+    out.clear();
     size_t i = 0;
     while (i < line.size()) {
         while (i < line.size() && isSeparator(line[i])) ++i;
@@ -34,7 +35,16 @@ std::vector<std::string_view> splitWords(std::string_view line) {
         while (i < line.size() && !isSeparator(line[i])) ++i;
         out.push_back(line.substr(start, i - start));
     }
-    return out;
+}
+
+// The first word of a line as splitWords finds it; empty where the line has none.
+std::string_view firstWord(std::string_view line) {
+    size_t i = 0;
+    while (i < line.size() && isSeparator(line[i])) ++i;
+    if (i >= line.size() || line[i] == '!' || line[i] == '/') return {};
+    const size_t start = i;
+    while (i < line.size() && !isSeparator(line[i])) ++i;
+    return line.substr(start, i - start);
 }
 
 }  // namespace
@@ -52,8 +62,9 @@ std::optional<double> tryVs3Real(std::string_view word) {
     return value;
 }
 
-double vs3Real(std::string_view word, const std::string& what, const std::string& source, int line) {
+double vs3Real(std::string_view word, std::string_view whatView, const std::string& source, int line) {
     if (const std::optional<double> v = tryVs3Real(word)) return *v;
+    const std::string what(whatView);
     const std::string_view t = withoutPlus(word);
     double value = 0.0;
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
@@ -65,15 +76,15 @@ double vs3Real(std::string_view word, const std::string& what, const std::string
     throw InputError(source, line, what + " " + inQuotes(word) + " is infinite");
 }
 
-long long vs3Integer(std::string_view word, const std::string& what, const std::string& source, int line) {
+long long vs3Integer(std::string_view word, std::string_view whatView, const std::string& source, int line) {
     const std::string_view t = withoutPlus(word);
     long long value = 0;
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
+    if (ec == std::errc{} && end == t.data() + t.size()) return value;
+    const std::string what(whatView);
     if (ec == std::errc::result_out_of_range)
         throw InputError(source, line, what + " " + inQuotes(word) + " is too large");
-    if (ec != std::errc{} || end != t.data() + t.size())
-        throw InputError(source, line, "expected an integer for " + what + ", got " + inQuotes(word));
-    return value;
+    throw InputError(source, line, "expected an integer for " + what + ", got " + inQuotes(word));
 }
 
 Vs3Words::Vs3Words(std::string_view text) {
@@ -90,7 +101,7 @@ Vs3Words::Vs3Words(std::string_view text) {
 
 bool Vs3Words::enterLine(size_t line) {
     line_ = line;
-    words_ = splitWords(lines_[line]);
+    splitWords(lines_[line], words_);
     word_ = 0;
     started_ = true;
     return !words_.empty();
@@ -127,8 +138,8 @@ std::optional<Vs3Word> Vs3Words::peek() const {
     };
     if (started_ && word_ < words_.size()) return first(words_[word_], line_);
     for (size_t k = started_ ? line_ + 1 : 0; k < lines_.size(); ++k) {
-        const std::vector<std::string_view> w = splitWords(lines_[k]);
-        if (!w.empty()) return first(w.front(), k);
+        const std::string_view w = firstWord(lines_[k]);
+        if (!w.empty()) return first(w, k);
     }
     return std::nullopt;
 }

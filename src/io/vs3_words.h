@@ -62,8 +62,8 @@ private:
 // vs3Real throws InputError(source, line, ...) naming `what` for anything else, NaN and infinities
 // included (View3D takes "nan" and then computes nothing meaningful); vs3Integer for anything but an
 // integer within long long.
-double vs3Real(std::string_view word, const std::string& what, const std::string& source, int line);
-long long vs3Integer(std::string_view word, const std::string& what, const std::string& source, int line);
+double vs3Real(std::string_view word, std::string_view what, const std::string& source, int line);
+long long vs3Integer(std::string_view word, std::string_view what, const std::string& source, int line);
 // The same as vs3Real without throwing: empty for anything that is not a finite number.
 std::optional<double> tryVs3Real(std::string_view word);
 
