@@ -169,28 +169,31 @@ void writeText(const View3DFile& f, const std::function<void(const std::string&)
     sink(out);
 }
 
-std::string binary(const View3DFile& f) {
+// View3D's binary file in chunks of kTextChunk bytes to `sink`: the header, then area, F and
+// emissivity as float32 (a whole N×N copy at once would double a large run's memory: 48 MB at N = 3456).
+template <class Sink>
+void writeBinary(const View3DFile& f, Sink&& sink) {
     static_assert(std::endian::native == std::endian::little, "View3D's binary file is written little-endian");
-    std::string h = header(f);
-    if (h.size() > kHeaderWidth)
-        throw InputError("", 0, "the binary header has room for 30 characters: too many surfaces");
-    h += "\r\n";
-    // Sized once and filled in place (an append per float grows and copies the buffer ~20 times).
-    const size_t count = f.area.size() + f.f.values.size() + f.emissivity.size();
-    std::string out(h.size() + 4 * count, '\0');
-    std::memcpy(out.data(), h.data(), h.size());
-    char* p = out.data() + h.size();
-    auto put = [&p](std::span<const double> values) {
+    std::string out = header(f);  // at most kHeaderWidth characters (writeView3DFile checks)
+    out += "\r\n";
+    const size_t headerSize = out.size();
+    out.resize(kTextChunk);
+    size_t used = headerSize;
+    auto put = [&](std::span<const double> values) {
         for (double v : values) {
+            if (used + 4 > out.size()) {
+                sink(std::string_view(out.data(), used));
+                used = 0;
+            }
             const float x = static_cast<float>(v);
-            std::memcpy(p, &x, 4);
-            p += 4;
+            std::memcpy(out.data() + used, &x, 4);
+            used += 4;
         }
     };
     put(f.area);
     put(f.f.values);
     put(f.emissivity);
-    return out;
+    sink(std::string_view(out.data(), used));
 }
 
 View3DFile parseHeader(const std::string& line, const std::string& path) {
@@ -219,13 +222,11 @@ std::string formatView3DText(const View3DFile& f) {
 void writeView3DFile(const std::string& path, const View3DFile& f) {
     checkShape(f);
     if (f.format == 1) {
-        std::string data;
-        try {
-            data = binary(f);
-        } catch (const InputError& e) {
-            throw InputError(path, 0, e.message());
-        }
-        writeFileAtomically(path, data);
+        if (header(f).size() > kHeaderWidth)
+            throw InputError(path, 0, "the binary header has room for 30 characters: too many surfaces");
+        writeFileAtomically(path, [&f](std::ostream& out) {
+            writeBinary(f, [&out](std::string_view part) { out.write(part.data(), std::streamsize(part.size())); });
+        });
     } else {
         writeFileAtomically(path, [&f](std::ostream& out) {
             writeText(f, [&out](const std::string& part) { out.write(part.data(), std::streamsize(part.size())); });
