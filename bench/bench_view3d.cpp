@@ -8,10 +8,11 @@
 // centred box of side S inside, its 6 faces ordinary surfaces), for every k of --sizes, and one
 // builtin:furnished-room?n=N (five boxes on the floor and against walls: the adjacent obstruction).
 // Each room goes through `formfactor convert` to a .vs3; copies differ only in the C record:
-//   - `formfactor view3d room.vs3 out.txt --threads 0` at eps 1e-4 and 1e-8 (View3D's text output);
 //   - `View3D room.vs3 out.bin` at eps 1e-4 and 1e-6 with out=1: View3D's binary output, float32 F,
-//     so its error is not inflated by the text output's 6 decimals (5e-7) and it writes faster. Both
-//     choices favour View3D. View3D is serial; formfactor uses every core (--threads 0).
+//     so its error is not inflated by the text output's 6 decimals (5e-7);
+//   - `formfactor view3d room.vs3 out.bin --threads 0` at eps 1e-4 on the same file (out=1), and at
+//     eps 1e-8 with out=0 (View3D's text output, 10 decimals there: float32 would hide its errors).
+//     View3D is serial; formfactor uses every core (--threads 0).
 // Both run with encl=0 (no row normalisation), as subprocesses in a scratch folder (View3D writes
 // VIEW3D.LOG into its working directory). Wall time from fork to wait4, median of 3 when the first
 // run takes under 1 s, of 11 under 0.1 s (a few milliseconds' run varies by tens of percent on the
@@ -722,8 +723,11 @@ private:
         std::snprintf(stem, sizeof stem, "%s_%.0e", ours ? "formfactor" : "view3d", eps);
         p.stem = stem;
         const fs::path in = c.dir / (p.stem + ".vs3");
-        p.out = c.dir / (p.stem + (ours ? ".txt" : ".bin"));
-        writeVs3WithControls(c.vs3, in, eps, ours ? 0 : 1);
+        // At 1e-4 formfactor reads the file View3D reads (out=1, binary); at 1e-8 it writes text, whose
+        // decimals (10 at that eps) keep errors of 1e-10 that float32 would hide.
+        const bool binary = !ours || eps >= 1e-6;
+        p.out = c.dir / (p.stem + (binary ? ".bin" : ".txt"));
+        writeVs3WithControls(c.vs3, in, eps, binary ? 1 : 0);
         fs::remove(p.out);
         p.command.args = ours ? std::vector<std::string>{o_.formfactor, "view3d", in.string(), p.out.string(), "--threads", "0"}
                               : std::vector<std::string>{o_.view3d, in.string(), p.out.string()};
