@@ -43,6 +43,7 @@ int runView3D(const View3DArgs& a) {
                          obstructions ? "the model has O (obstruction) surfaces" : "some surfaces may block others");
     }
     const auto t1 = Clock::now();
+    const double tRead = std::chrono::duration<double>(t1 - t0).count();
     View3DMatrix computed;
     if (a.method == "adaptive")
         computed = computeView3DMatrix(model, c.eps, a.threads,
@@ -65,7 +66,9 @@ int runView3D(const View3DArgs& a) {
         r.file.decimals = std::clamp(int(std::ceil(-std::log10(std::clamp(c.eps, 1e-13, 0.1)) - 1e-9)) + 2, 0,
                                      kMaxDecimals);
     for (const std::string& w : r.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const auto t2 = Clock::now();
     writeView3DFile(a.output, r.file);
+    const double tWrite = secondsSince(t2);
     if (!a.quiet) {
         const Matrix& f = r.file.f;
         double lo = 0.0, hi = 0.0;
@@ -97,7 +100,8 @@ int runView3D(const View3DArgs& a) {
                 static_cast<unsigned long long>(s.shadowEvaluations));
         }
         std::printf("row sums   min %.17g  max %.17g\n", lo, hi);
-        std::printf("time       %.3f s (compute %.3f s)\n", secondsSince(t0), tCompute);
+        std::printf("time       %.3g s (read %.3g s, compute %.3g s, write %.3g s)\n", secondsSince(t0), tRead,
+                    tCompute, tWrite);
     }
     return 0;
 }

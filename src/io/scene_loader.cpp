@@ -7,6 +7,7 @@
 
 #include "core/builtin_scenes.h"
 #include "core/error.h"
+#include "io/file_io.h"
 #include "io/obj_reader.h"
 #include "io/stl_reader.h"
 #include "io/vs3_reader.h"
@@ -32,16 +33,13 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
             throw InputError(path, 0, "error while writing file");
         }
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::filesystem::remove(tmp);
-        throw InputError(path, 0, "cannot move file into place: " + ec.message());
-    }
+    moveIntoPlace(tmp, path);
 }
 
 void writeFileAtomically(const std::string& path, const std::string& content) {
-    writeFileAtomically(path, [&](std::ostream& out) { out << content; });
+    AtomicFile file(path);
+    file.write(content);
+    file.commit();
 }
 
 }  // namespace ff

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "io/file_io.h"
 #include "io/scene_loader.h"
 
 namespace ff {
@@ -224,13 +225,13 @@ void writeView3DFile(const std::string& path, const View3DFile& f) {
     if (f.format == 1) {
         if (header(f).size() > kHeaderWidth)
             throw InputError(path, 0, "the binary header has room for 30 characters: too many surfaces");
-        writeFileAtomically(path, [&f](std::ostream& out) {
-            writeBinary(f, [&out](std::string_view part) { out.write(part.data(), std::streamsize(part.size())); });
-        });
+        AtomicFile file(path);
+        writeBinary(f, [&file](std::string_view part) { file.write(part); });
+        file.commit();
     } else {
-        writeFileAtomically(path, [&f](std::ostream& out) {
-            writeText(f, [&out](const std::string& part) { out.write(part.data(), std::streamsize(part.size())); });
-        });
+        AtomicFile file(path);
+        writeText(f, [&file](const std::string& part) { file.write(part); });
+        file.commit();
     }
 }
 

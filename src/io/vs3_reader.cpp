@@ -10,23 +10,21 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <optional>
 #include <sstream>
 #include <string_view>
 
 #include "core/error.h"
+#include "core/message_text.h"
 #include "core/polygon.h"
 #include "core/validate.h"
+#include "io/file_io.h"
 #include "io/vs3_blast.h"
 #include "io/vs3_controls.h"
 #include "io/vs3_words.h"
-#include "core/message_text.h"
 
 namespace ff {
 
@@ -116,6 +114,10 @@ public:
     Vs3Model parse(std::istream& in) {
         const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
         if (in.bad()) throw InputError(source_, 0, "cannot read file");
+        return parse(text);
+    }
+
+    Vs3Model parse(const std::string& text) {
         format_ = findFormat(text);
         Vs3Words words(text);
         while (const std::optional<Vs3Word> key = words.nextLine())
@@ -576,11 +578,7 @@ Vs3Model parseVs3(std::istream& in, const std::string& source, const ReadOptions
 }
 
 Vs3Model readVs3(const std::string& path, const ReadOptions& options) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, "cannot open file: it is a directory");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
-    return parseVs3(in, path, options);
+    return Vs3Parser(path, options).parse(readWholeFile(path));
 }
 
 }  // namespace ff
