@@ -127,16 +127,24 @@ int runFull(char** argv) {
     return 2;
 }
 
+// The command's exit status, then the process ends without running the static destructors (the
+// Gauss rule cache's 257 rules, the threads' scratch buffers, the locale's facets: ~0.7% of a small
+// file's run, all memory the kernel takes back anyway): every output is closed by then.
+[[noreturn]] void exitNow(int rc) {
+    std::fflush(nullptr);
+    std::_Exit(rc);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     tuneMalloc();
     mapCode();
-    if (!fitsLight(argc, argv)) return runFull(argv);
+    if (!fitsLight(argc, argv)) exitNow(runFull(argv));
     try {
-        return ff::cli::run(argc, argv);
+        exitNow(ff::cli::run(argc, argv));
     } catch (const ff::NeedsFullBuild&) {
-        return runFull(argv);
+        exitNow(runFull(argv));
     }
 }
 
