@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <random>
@@ -15,8 +16,8 @@
 #include <vector>
 
 #include "core/error.h"
-#include "exr/minimal_exr.h"
 #include "exr/item_buffer_exr.h"
+#include "exr/minimal_exr.h"
 #include "raster/reduce.h"
 #include "support/test_support.h"
 
@@ -86,14 +87,8 @@ protected:
 };
 
 // The error a call raises: the path it names and its message.
-template <class F>
-std::string errorOf(F&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+std::string errorOf(const std::function<void()>& f) {
+    return test::inputErrorOf(f);
 }
 
 TEST_F(ExrDump, RoundTripsEveryFieldBitForBit) {

@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <sstream>
 #include <string>
 
@@ -24,15 +23,6 @@ std::string contents(const fs::path& path) {
     return s.str();
 }
 
-std::string messageOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
-}
-
 TEST(FileIo, ReadsWholeFilesAndNamesWhatItCannotRead) {
     const fs::path dir = test::makeTempDir("ff-file-io");
     const std::string big(200000, 'x');  // more than one read of the 64 KB buffer
@@ -40,10 +30,10 @@ TEST(FileIo, ReadsWholeFilesAndNamesWhatItCannotRead) {
     EXPECT_EQ(readWholeFile((dir / "big.txt").string()), big + "end");
     { std::ofstream(dir / "empty.txt"); }
     EXPECT_EQ(readWholeFile((dir / "empty.txt").string()), "");
-    const std::string missing = messageOf([&] { readWholeFile((dir / "none.vs3").string()); });
+    const std::string missing = test::inputErrorOf([&] { readWholeFile((dir / "none.vs3").string()); });
     EXPECT_NE(missing.find("none.vs3"), std::string::npos) << missing;
     EXPECT_NE(missing.find("cannot open file"), std::string::npos) << missing;
-    const std::string directory = messageOf([&] { readWholeFile(dir.string()); });
+    const std::string directory = test::inputErrorOf([&] { readWholeFile(dir.string()); });
     EXPECT_NE(directory.find("it is a directory"), std::string::npos) << directory;
     fs::remove_all(dir);
 }
@@ -70,7 +60,7 @@ TEST(FileIo, AtomicFileReplacesOnlyOnCommit) {
     // A directory where the output should go: an error naming it, no temporary left behind.
     fs::create_directory(dir / "taken");
     const std::string taken = (dir / "taken").string();
-    const std::string message = messageOf([&] {
+    const std::string message = test::inputErrorOf([&] {
         AtomicFile file(taken);
         file.write("x");
         file.commit();
@@ -79,7 +69,7 @@ TEST(FileIo, AtomicFileReplacesOnlyOnCommit) {
     EXPECT_TRUE(fs::is_directory(taken));
     EXPECT_FALSE(fs::exists(taken + ".tmp"));
     // A folder that does not exist: the error comes at once.
-    EXPECT_NE(messageOf([&] { AtomicFile file((dir / "no" / "out.txt").string()); }).find("cannot write file"),
+    EXPECT_NE(test::inputErrorOf([&] { AtomicFile file((dir / "no" / "out.txt").string()); }).find("cannot write file"),
               std::string::npos);
     fs::remove_all(dir);
 }

@@ -10,7 +10,18 @@
 #include <random>
 #include <sstream>
 
+#include "core/error.h"
+
 namespace ff::test {
+
+std::string inputErrorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
 
 double relativeError(double a, double b) {
     const double d = std::abs(a - b);

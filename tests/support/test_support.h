@@ -1,5 +1,6 @@
 // Small helpers shared by the test suites.
 #pragma once
+#include <functional>
 #include <string>
 
 namespace ff::test {
@@ -14,6 +15,9 @@ struct CommandResult {
 };
 // Runs `command` through /bin/sh with stdin closed; captures stdout and stderr.
 CommandResult runCommand(const std::string& command);
+
+// The message of the InputError `f` throws ("(no error)" where it throws none).
+std::string inputErrorOf(const std::function<void()>& f);
 
 // A fresh, empty directory under the system temp dir.
 std::string makeTempDir(const std::string& prefix);
