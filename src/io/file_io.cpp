@@ -42,15 +42,23 @@ std::string readWholeFile(const std::string& path) {
     return data;
 }
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
-    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+bool writesInPlace(const std::string& path) {
+    struct stat st {};
+    if (::lstat(path.c_str(), &st) != 0) return false;
+    if (S_ISLNK(st.st_mode)) return true;
+    return !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode);
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+    if (!writesInPlace(path_)) tmp_ = path_ + ".tmp";
+    fd_ = ::open((tmp_.empty() ? path_ : tmp_).c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd_ < 0) throw InputError(path_, 0, std::string("cannot write file: ") + std::strerror(errno));
 }
 
 AtomicFile::~AtomicFile() {
     if (fd_ < 0) return;
     ::close(fd_);
-    ::unlink(tmp_.c_str());
+    if (!tmp_.empty()) ::unlink(tmp_.c_str());
 }
 
 void AtomicFile::write(std::string_view bytes) {
@@ -69,10 +77,10 @@ void AtomicFile::commit() {
     fd_ = -1;
     if (::close(fd) != 0) {
         const int error = errno;
-        ::unlink(tmp_.c_str());
+        if (!tmp_.empty()) ::unlink(tmp_.c_str());
         throw InputError(path_, 0, std::string("error while writing file: ") + std::strerror(error));
     }
-    moveIntoPlace(tmp_, path_);
+    if (!tmp_.empty()) moveIntoPlace(tmp_, path_);
 }
 
 void moveIntoPlace(const std::string& tmp, const std::string& path) {

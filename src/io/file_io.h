@@ -11,9 +11,15 @@ namespace ff {
 // read.
 std::string readWholeFile(const std::string& path);
 
+// Whether `path` is written in place rather than through a temporary and a rename: a symbolic link
+// (/dev/stdout, or a link the user made: written through, not replaced) and an existing device, FIFO
+// or socket (/dev/null, a named pipe). A rename over those would replace the link or the device with a
+// regular file.
+bool writesInPlace(const std::string& path);
+
 // A file written beside `path` (path + ".tmp") and renamed into place by commit(), so a failed or
-// interrupted write leaves no output file (the destructor removes the temporary). Throws InputError
-// naming `path`.
+// interrupted write leaves no output file (the destructor removes the temporary); where
+// writesInPlace(path), `path` itself. Throws InputError naming `path`.
 class AtomicFile {
 public:
     explicit AtomicFile(std::string path);
@@ -25,7 +31,7 @@ public:
     void commit();
 
 private:
-    std::string path_, tmp_;
+    std::string path_, tmp_;  // tmp_ empty where the file is written in place
     int fd_ = -1;
 };
 

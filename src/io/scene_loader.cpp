@@ -22,18 +22,20 @@ Scene loadScene(const std::string& spec, const ReadOptions& options) {
 }
 
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-    const std::string tmp = path + ".tmp";
+    // A link or a device (/dev/stdout, /dev/null) in place: a rename would replace it (io/file_io.h).
+    const bool inPlace = writesInPlace(path);
+    const std::string tmp = inPlace ? path : path + ".tmp";
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) throw InputError(path, 0, std::string("cannot write file: ") + std::strerror(errno));
         write(out);
         out.flush();
         if (!out) {
-            std::filesystem::remove(tmp);
+            if (!inPlace) std::filesystem::remove(tmp);
             throw InputError(path, 0, "error while writing file");
         }
     }
-    moveIntoPlace(tmp, path);
+    if (!inPlace) moveIntoPlace(tmp, path);
 }
 
 void writeFileAtomically(const std::string& path, const std::string& content) {

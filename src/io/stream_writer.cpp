@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "io/file_io.h"
 #include "io/matrix_writer.h"
 
 namespace ff {
@@ -233,7 +234,9 @@ void StreamWriter::end() {
     FF_CHECK(nextRow_, ==, parts_.n);
     closeFiles();
     if (parts_.n == 0) parts_.minRowSum = parts_.maxRowSum = parts_.minEntry = 0.0;
-    const std::string tmp = parts_.path + ".tmp";
+    // A link or a device (/dev/stdout) is written in place: a rename would replace it (io/file_io.h).
+    const bool inPlace = writesInPlace(parts_.path);
+    const std::string tmp = inPlace ? parts_.path : parts_.path + ".tmp";
     if (format_ == StreamFormat::MatrixMarket) {
         const int out = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         if (out < 0) ioError(tmp, "cannot write file");
@@ -253,9 +256,10 @@ void StreamWriter::end() {
             writeAll(out, tmp, chunk.data(), size_t(k));
         }
         ::close(in);
-        if (::fsync(out) != 0) ioError(tmp, "cannot sync");
+        if (!inPlace && ::fsync(out) != 0) ioError(tmp, "cannot sync");  // a pipe cannot be synced
         ::close(out);
-        if (std::rename(tmp.c_str(), parts_.path.c_str()) != 0) ioError(parts_.path, "cannot move file into place");
+        if (!inPlace && std::rename(tmp.c_str(), parts_.path.c_str()) != 0)
+            ioError(parts_.path, "cannot move file into place");
     } else {
         FF_CHECK(bool(finishHdf5_), ==, true);
         finishHdf5_(parts_);

@@ -2,13 +2,16 @@
 #include "io/file_io.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "core/error.h"
+#include "io/scene_loader.h"
 #include "support/test_support.h"
 
 namespace ff {
@@ -71,6 +74,42 @@ TEST(FileIo, AtomicFileReplacesOnlyOnCommit) {
     // A folder that does not exist: the error comes at once.
     EXPECT_NE(test::inputErrorOf([&] { AtomicFile file((dir / "no" / "out.txt").string()); }).find("cannot write file"),
               std::string::npos);
+    fs::remove_all(dir);
+}
+
+// A symbolic link (/dev/stdout is one) and a FIFO are written through, not replaced by a regular file:
+// a rename over them would break the link or the pipe (as root, /dev/stdout itself).
+TEST(FileIo, LinksAndPipesAreWrittenInPlace) {
+    const fs::path dir = test::makeTempDir("ff-file-io");
+    const std::string target = (dir / "target.txt").string(), link = (dir / "link.txt").string();
+    fs::create_symlink(target, link);
+    EXPECT_TRUE(writesInPlace(link));
+    EXPECT_FALSE(writesInPlace(target));  // not there yet: written through a temporary
+    {
+        AtomicFile file(link);
+        file.write("through the link");
+        file.commit();
+    }
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_EQ(contents(target), "through the link");
+    writeFileAtomically(link, [](std::ostream& out) { out << "by a stream"; });
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_EQ(contents(target), "by a stream");
+    EXPECT_FALSE(fs::exists(link + ".tmp"));
+
+    const std::string fifo = (dir / "pipe").string();
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_TRUE(writesInPlace(fifo));
+    std::string got;
+    std::thread reader([&] { got = contents(fifo); });  // opening either end waits for the other
+    {
+        AtomicFile file(fifo);
+        file.write("down the pipe");
+        file.commit();
+    }
+    reader.join();
+    EXPECT_EQ(got, "down the pipe");
+    EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
     fs::remove_all(dir);
 }
 
