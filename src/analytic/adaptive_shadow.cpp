@@ -572,12 +572,12 @@ bool mergedShellCone(const Vec3& x, const ShadowPair& pair, size_t g, std::span<
         const Vec3 a = s.shellPoints[size_t(hull[k][2])] - x;
         const Vec3 b = s.shellPoints[size_t(hull[(k + 1) % hull.size()][2])] - x;
         const Vec3 nrm = cross(a, b);
-        const double len = length(nrm);
+        const double len2 = dot(nrm, nrm);
         // Hull vertices a hair apart in direction (the faces' shared corners, clipped once each to the
         // slab, differ by rounding) span no plane worth the name: its normal would be rounding noise.
-        // Leaving it out widens the cone by that hair (1e-10 radians).
-        if (!(len > 1e-10 * length(a) * length(b))) continue;
-        s.cone.push_back({dot(nrm, d) >= 0.0 ? nrm : -nrm, tol * len});
+        // Leaving it out widens the cone by that hair (1e-10 radians). Squared: one root, not three.
+        if (!(len2 > 1e-20 * dot(a, a) * dot(b, b))) continue;
+        s.cone.push_back({dot(nrm, d) >= 0.0 ? nrm : -nrm, tol * std::sqrt(len2)});
     }
     if (s.cone.size() < 3) s.cone.clear();
     return true;
