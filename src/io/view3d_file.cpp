@@ -222,17 +222,15 @@ std::string formatView3DText(const View3DFile& f) {
 
 void writeView3DFile(const std::string& path, const View3DFile& f) {
     checkShape(f);
-    if (f.format == 1) {
-        if (header(f).size() > kHeaderWidth)
-            throw InputError(path, 0, "the binary header has room for 30 characters: too many surfaces");
-        AtomicFile file(path);
-        writeBinary(f, [&file](std::string_view part) { file.write(part); });
-        file.commit();
-    } else {
-        AtomicFile file(path);
-        writeText(f, [&file](const std::string& part) { file.write(part); });
-        file.commit();
-    }
+    if (f.format == 1 && header(f).size() > kHeaderWidth)
+        throw InputError(path, 0, "the binary header has room for 30 characters: too many surfaces");
+    AtomicFile file(path);
+    const auto sink = [&file](std::string_view part) { file.write(part); };
+    if (f.format == 1)
+        writeBinary(f, sink);
+    else
+        writeText(f, sink);
+    file.commit();
 }
 
 View3DFile readView3DFile(const std::string& path) {
