@@ -197,8 +197,19 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     ObstructedPairs obstructed(unobstructedPass(ctx, options, store, total, tallyMutex), store);
     const int obstructedThreads =
         tolerance >= kCheapPairsTolerance && obstructed.pairs.size() < kFewObstructedPairs ? 1 : options.threads;
-    forEachRowParallel(obstructed.pairs.size(), obstructedThreads, options.progress,
-                       [&](size_t k) { solveObstructed(ctx, tolerance, obstructed, k, store, total, tallyMutex); });
+    // Each class of congruent pairs once; the others take its value, bound and flags.
+    const CongruentPairs congruent = congruentPairs(ctx, obstructed, obstructedThreads, options.congruentPairs);
+    forEachRowParallel(congruent.computed.size(), obstructedThreads, options.progress, [&](size_t r) {
+        solveObstructed(ctx, tolerance, obstructed, congruent.computed[r], store, total, tallyMutex);
+    });
+    for (size_t k = 0; k < obstructed.pairs.size(); ++k) {
+        const uint32_t r = congruent.representative[k];
+        if (r == k) continue;
+        const ObstructedPair &from = obstructed.pairs[r], &to = obstructed.pairs[k];
+        store.set(to.i, to.j, to.slot, store.g(from.i, from.j, from.slot), store.bound(from.i, from.j, from.slot));
+        obstructed.flags[k] = obstructed.flags[r];
+        ++total.congruentPairs;
+    }
     // The row repair keeps rows within the sum test's promise (every entry within T). The element test
     // (View3D's) makes none for rows, and the repair would spend most of a tight run on them: a 3462-
     // patch room with a box at 1e-8, 36.5 s instead of 11.9 s, recomputing 8.2 M pairs, rows up to

@@ -44,6 +44,9 @@ struct AdaptiveOptions {
     int obstructedOrder = 0;  // lower Gauss order of the obstructed pairs' rule pair; 0: by T (1, 2 below 1e-5, 3 below 1e-6)
     int eventCuts = -1;       // cut along the shadows' critical planes: 1 yes, 0 no, -1 below T = 1e-5
     ObstructedTest obstructedTest = ObstructedTest::Sum;
+    // Obstructed pairs congruent to an earlier one (their patches and blockers map onto its by a rigid
+    // motion or a reflection) take its value instead of their own integration (docs/adaptive.md).
+    bool congruentPairs = true;
     // From worker threads, serialised: (done, total) of each pass in turn: the rows, then the
     // obstructed pairs, then each round of the row repair (its pairs); a pass starts again from 0.
     std::function<void(size_t, size_t)> progress;
@@ -61,6 +64,7 @@ struct AdaptiveStats {
     size_t unconvergedPairs = 0;  // obstructed pairs that reached maxDepth above their share of the target
     size_t repairedPairs = 0;     // obstructed pair recomputations by the row repair (all rounds)
     size_t escalatedPairs = 0;    // obstructed pairs that gave up on order 1 and started again with the event cuts
+    size_t congruentPairs = 0;    // obstructed pairs that took the value of a congruent one (not integrated)
     uint64_t pointEvaluations = 0;     // point-to-polygon factors (unobstructed rules)
     uint64_t shadowEvaluations = 0;    // visible point factors (obstructed viewpoints)
     size_t orderCounts[kMaxAdaptiveOrder + 1] = {};  // rule pairs by the order kept (index; 2..kMaxAdaptiveOrder)

@@ -6,6 +6,7 @@
 //   adaptive_shadow.cpp        shadow cones and the visible point factor
 //   adaptive_refinement.cpp    elements of o, their indicators and refinement
 //   adaptive_obstructed.cpp    obstructed pairs: cuts of o, the cheap-first escalation, the cap
+//   adaptive_congruence.cpp    obstructed pairs congruent to an earlier one, which take its value
 //   adaptive_row_repair.cpp    recomputation of the pairs of rows off 1
 //   adaptive_pair_store.cpp    the pairs' values and bounds, dense or by sparse rows
 #pragma once
@@ -412,6 +413,18 @@ struct ObstructedPairs {
 // under `tallyMutex`. Called from worker threads, one k at a time each.
 void solveObstructed(const PairContext& ctx, double tolerance, ObstructedPairs& obstructed, size_t k,
                      PairStore& store, AdaptiveStats& total, std::mutex& tallyMutex);
+
+// ---- Congruent pairs (adaptive_congruence.cpp)
+
+// The obstructed pairs that are the same problem as an earlier one: their two patches and the culler's
+// candidate blockers map onto that pair's by one rotation or reflection and a translation (within 16
+// length tolerances), so the visible point factor integrated over one is that over the other.
+struct CongruentPairs {
+    std::vector<uint32_t> representative;  // per pair: itself, or the earlier pair whose value it takes
+    std::vector<uint32_t> computed;        // the pairs that are their own representative, in order
+};
+// With `enabled` false (or no culler) every pair is its own representative.
+CongruentPairs congruentPairs(const PairContext& ctx, const ObstructedPairs& obstructed, int threads, bool enabled);
 
 // ---- Row repair (adaptive_row_repair.cpp)
 

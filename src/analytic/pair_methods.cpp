@@ -123,6 +123,7 @@ nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
             {"unconverged_pairs", s.unconvergedPairs},
             {"repaired_pairs", s.repairedPairs},
             {"escalated_pairs", s.escalatedPairs},
+            {"congruent_pairs", s.congruentPairs},
             {"point_evaluations", s.pointEvaluations},
             {"shadow_evaluations", s.shadowEvaluations},
             {"max_depth", o.maxDepth},
