@@ -107,17 +107,62 @@ int guarded(Command&& command) {
 
 }  // namespace
 
+// `view3d INPUT OUTPUT` with only --quiet and --threads N (or --threads=N) besides: the form EnergyPlus
+// and scripts use. Anything else (help, other options, a stray dash, a bad count) is CLI11's.
+bool parseView3DQuick(int argc, char** argv, View3DArgs& a) {
+    if (argc < 4 || std::strcmp(argv[1], "view3d") != 0) return false;
+    View3DArgs parsed;
+    int positionals = 0;
+    bool threadsGiven = false;  // a repeated option is CLI11's to judge
+    auto threadsFrom = [&](const char* text) {
+        const char* end = text + std::strlen(text);
+        int n = -1;
+        const auto [at, ec] = std::from_chars(text, end, n);
+        if (ec != std::errc{} || at != end || n < 0 || n > 1024) return false;
+        parsed.threads = n;
+        return true;
+    };
+    for (int k = 2; k < argc; ++k) {
+        const char* arg = argv[k];
+        if (arg[0] != '-') {
+            if (positionals == 2) return false;
+            (positionals++ == 0 ? parsed.input : parsed.output) = arg;
+        } else if (std::strcmp(arg, "--quiet") == 0) {
+            if (parsed.quiet) return false;
+            parsed.quiet = true;
+        } else if (std::strcmp(arg, "--threads") == 0 && k + 1 < argc) {
+            if (threadsGiven || !threadsFrom(argv[++k])) return false;
+            threadsGiven = true;
+        } else if (std::strncmp(arg, "--threads=", 10) == 0) {
+            if (threadsGiven || !threadsFrom(arg + 10)) return false;
+            threadsGiven = true;
+        } else {
+            return false;
+        }
+    }
+    if (positionals != 2 || parsed.input.empty() || parsed.output.empty()) return false;
+    a = std::move(parsed);
+    return true;
+}
+
+int parseView3DWithCli11(int argc, char** argv, View3DArgs& a) {
+    CLI::App app{kDescription};
+    app.require_subcommand(1);
+    addView3D(app, a);
+    return parseArguments(app, argc, argv);
+}
+
 int run(int argc, char** argv) {
+    // The drop-in's common form skips CLI11: building its parser is ~0.4 ms of the 2.3 ms a 2-surface
+    // file takes in CPU start to exit on the 2-core VM (parseView3DQuick parses it as CLI11 does).
+    if (View3DArgs quick; parseView3DQuick(argc, argv, quick)) return guarded([&] { return runView3D(quick); });
 #ifdef FF_LIGHT_BUILD
     // The light executable runs the command named first (main.cpp's fitsLight: help, --version and
     // unknown commands go to the full module). view3d, the drop-in EnergyPlus runs once per zone,
     // registers only its own options: building every command's is most of a small file's start-up.
     if (argc > 1 && std::strcmp(argv[1], "view3d") == 0) {
-        CLI::App app{kDescription};
-        app.require_subcommand(1);
         View3DArgs view3d;
-        addView3D(app, view3d);
-        if (const int rc = parseArguments(app, argc, argv); rc >= 0) return rc;
+        if (const int rc = parseView3DWithCli11(argc, argv, view3d); rc >= 0) return rc;
         return guarded([&] { return runView3D(view3d); });
     }
 #endif

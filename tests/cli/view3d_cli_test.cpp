@@ -252,5 +252,35 @@ TEST_F(View3DCli, BadInputNamesFileAndLineAndLeavesNoOutput) {
     EXPECT_EQ(m.exitCode, 2);
 }
 
+// The drop-in's common command lines (INPUT OUTPUT with --quiet and --threads) skip CLI11 (cli/commands.h
+// parseView3DQuick); they must mean what CLI11 makes of them, and every other form stays CLI11's, errors
+// included.
+TEST_F(View3DCli, CommonCommandLinesParseAsCli11Does) {
+    const std::string in = kVs3 + "/view3d/test4.vs3";
+    const auto quick = ff("view3d " + in + " " + path("quick.out"));
+    ASSERT_EQ(quick.exitCode, 0) << quick.err;
+    EXPECT_NE(quick.out.find("pairs "), std::string::npos) << quick.out;
+    const auto quiet = ff("view3d --quiet " + in + " " + path("quiet.out") + " --threads=1");
+    ASSERT_EQ(quiet.exitCode, 0) << quiet.err;
+    EXPECT_EQ(quiet.out, "");
+    const auto spaced = ff("view3d " + in + " --threads 2 " + path("spaced.out") + " --quiet");
+    ASSERT_EQ(spaced.exitCode, 0) << spaced.err;
+    EXPECT_EQ(spaced.out, "");
+    // Through CLI11 (an option the quick form does not take), the same bytes.
+    const auto full = ff("view3d " + in + " " + path("full.out") + " --method adaptive --quiet");
+    ASSERT_EQ(full.exitCode, 0) << full.err;
+    for (const char* name : {"quick.out", "quiet.out", "spaced.out"})
+        EXPECT_EQ(slurp(path(name)), slurp(path("full.out"))) << name;
+    // CLI11's errors: a count out of range, a repeated option, a missing or an extra positional.
+    for (const std::string& args :
+         {in + " " + path("x.out") + " --threads 2000", in + " " + path("x.out") + " --threads 1 --threads 2",
+          in + " " + path("x.out") + " --threads", in, in + " " + path("x.out") + " " + path("y.out")}) {
+        const auto r = ff("view3d " + args);
+        EXPECT_EQ(r.exitCode, 2) << args;
+        EXPECT_NE(r.err.find("Run with --help"), std::string::npos) << args << ": " << r.err;
+        EXPECT_FALSE(std::filesystem::exists(path("x.out"))) << args;
+    }
+}
+
 }  // namespace
 }  // namespace ff
