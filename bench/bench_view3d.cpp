@@ -15,8 +15,8 @@
 //     View3D is serial; formfactor uses every core (--threads 0).
 // Both run with encl=0 (no row normalisation), as subprocesses in a scratch folder (View3D writes
 // VIEW3D.LOG into its working directory). Wall time from fork to wait4, median of 3 when the first
-// run takes under 1 s, of 11 under 0.1 s (a few milliseconds' run varies by tens of percent on the
-// 2-core VM), a room's four runs taking turns (runInTurns); peak RSS of the child from wait4's rusage.
+// run takes under 1 s, of 11 under 0.1 s, of 31 under 20 ms (a few milliseconds' run varies by tens
+// of percent on the 2-core VM), a room's four runs taking turns (runInTurns); peak RSS of the child from wait4's rusage.
 // Errors against a reference, over all N^2 entries: max |F - R|, RMS, and max over rows of
 // |sum_j F_ij - sum_j R_ij|. Two measures need no reference: the closure, max over rows of
 // |sum_j F_ij - S_i| with S_i the exact row sum of these closed rooms (1, less the part of a room
@@ -253,7 +253,9 @@ struct Timed {
     std::string logStem;
 };
 
-// Each command's median wall time: 3 runs when its first is under 1 s, 11 under 0.1 s, the commands
+// Each command's median wall time: 3 runs when its first is under 1 s, 11 under 0.1 s, 31 under 20 ms
+// (where the host's share of the second core moves a run by 10-20%, 11 runs' medians still moved
+// ~5% from one bench run to the next), the commands
 // taking turns, one run of each per round, so that all see the machine as it is then (on the 2-core VM a
 // few milliseconds' run varies by tens of percent from one minute to the next). A failed run ends its
 // command's runs; the peak RSS is the largest of its runs. runs[k]: how many command k made.
@@ -273,7 +275,7 @@ std::vector<Run> runInTurns(const std::vector<Timed>& commands, double timeout, 
                 continue;
             }
             const double first = all[k].front().seconds;
-            wanted[k] = first >= 1.0 ? 1 : first >= 0.1 ? 3 : 11;
+            wanted[k] = first >= 1.0 ? 1 : first >= 0.1 ? 3 : first >= 0.02 ? 11 : 31;
             pending = pending || all[k].size() < wanted[k];
         }
     }

@@ -8,7 +8,7 @@ For each file, copies that differ only in the C record's eps (and out=0: the tex
 write) run through `View3D copy.vs3 out.txt` and `formfactor view3d copy.vs3 out.txt` at eps 1e-4 and
 1e-6 (formfactor as users run it: View3D's own stopping test per element; and at 1e-4 also with
 --obstructed-test sum, eps a bound on every entry), in a scratch folder, wall time from start to exit
-(the median of 3 where a run takes under 1 s, of 11 under 0.1 s; a file's runs take turns, one of each
+(the median of 3 where a run takes under 1 s, of 11 under 0.1 s, of 31 under 20 ms; a file's runs take turns, one of each
 per round). The reference is `formfactor view3d --obstructed-test
 sum` at --ref-eps; each run's error is max |F - R| over the entries of
 the written matrix (View3D's post-processing applied by both: combined surfaces, subsurfaces, encl).
@@ -75,7 +75,8 @@ def run_all(specs, work, timeout):
     """(seconds, matrix or None, status) of each (tool, exe, src, eps, extra) in specs. The runs take
     turns, one of each per round, so that all see the machine as it is then (on the 2-core VM a few
     milliseconds' run varies by tens of percent from one minute to the next): 3 runs where the first
-    takes under 1 s, 11 under 0.1 s."""
+    takes under 1 s, 11 under 0.1 s, 31 under 20 ms (there 11 runs' medians still moved ~5% from one
+    bench run to the next)."""
     jobs = [prepare(tool, exe, src, eps, work, extra) for tool, exe, src, eps, extra in specs]
     times = [[] for _ in jobs]
     failed = [None] * len(jobs)
@@ -95,7 +96,7 @@ def run_all(specs, work, timeout):
                 failed[k] = (t, f"exit {rc}: {err.strip().splitlines()[-1] if err.strip() else ''}")
                 continue
             times[k].append(t)
-            wanted[k] = 1 if times[k][0] >= 1.0 else 3 if times[k][0] >= 0.1 else 11
+            wanted[k] = 1 if times[k][0] >= 1.0 else 3 if times[k][0] >= 0.1 else 11 if times[k][0] >= 0.02 else 31
     results = []
     for k, (cmd, d) in enumerate(jobs):
         if failed[k] is not None:
