@@ -441,23 +441,26 @@ double visiblePointFactor(const Vec3& x, const ShadowPair& pair, std::span<const
         if (missesPyramid(prep.vertices)) continue;
         if (!clipToView(prep)) continue;
         // The cone's planes through x and each edge, oriented so the blocker's interior is inside: by
-        // the plane the centroid is farthest from (|t| / len compared without the division).
+        // the plane the centroid is farthest from (|t| / len compared without the division; t taken
+        // m times over, towards the vertices' sum less m x, which scales every t alike).
         s.cone.clear();
-        Vec3 mid{0.0};
-        for (const Vec3& w : view) mid += w;
-        mid /= double(view.size());
         const size_t m = view.size();
+        Vec3 toMid = -double(m) * x;
+        for (const Vec3& w : view) toMid += w;
         double orient = 0.0, orientLength = 1.0;
         for (size_t e = 0; e < m; ++e) {
             const Vec3 nrm = cross(view[e] - x, view[e + 1 < m ? e + 1 : 0] - x);  // no modulo (a division)
             const double len = length(nrm);
             if (!(len > tol * tol)) continue;
-            const double t = dot(nrm, mid - x);
+            const double t = dot(nrm, toMid);
             if (std::abs(t) * orientLength > std::abs(orient) * len) {
                 orient = t;
                 orientLength = len;
             }
-            s.cone.push_back({nrm, tol * len});
+            // Filled in place: a ConePlane built on the stack and copied stalled on its reload.
+            ConePlane& c = s.cone.emplace_back();
+            c.normal = nrm;
+            c.tolerance = tol * len;
         }
         if (s.cone.size() < 3 || orient == 0.0) continue;
         if (orient < 0.0)
