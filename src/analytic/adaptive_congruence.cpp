@@ -141,7 +141,7 @@ bool sidesMatch(const PairContext& ctx, const PairSide& a, const PairSide& b, st
         return false;
     frameDirections(a, da);
     frameDirections(b, db);
-    if (da.empty() || db.size() > a.first->vertices.size() || db.size() != da.size()) return false;
+    if (da.empty() || db.size() != da.size()) return false;
     const Vec3 n = a.first->normal, e1 = da.front(), e2 = cross(n, e1);
     const glm::dmat3 fa(e1, e2, n);
     for (const Vec3& f1 : db) {

@@ -105,10 +105,9 @@ int guarded(Command&& command) {
     }
 }
 
-}  // namespace
-
 // `view3d INPUT OUTPUT` with only --quiet and --threads N (or --threads=N) besides: the form EnergyPlus
-// and scripts use. Anything else (help, other options, a stray dash, a bad count) is CLI11's.
+// and scripts use, into `a` without CLI11; false (`a` untouched) for anything else (help, other options,
+// a stray dash, a bad count), which is CLI11's.
 bool parseView3DQuick(int argc, char** argv, View3DArgs& a) {
     if (argc < 4 || std::strcmp(argv[1], "view3d") != 0) return false;
     View3DArgs parsed;
@@ -145,12 +144,7 @@ bool parseView3DQuick(int argc, char** argv, View3DArgs& a) {
     return true;
 }
 
-int parseView3DWithCli11(int argc, char** argv, View3DArgs& a) {
-    CLI::App app{kDescription};
-    app.require_subcommand(1);
-    addView3D(app, a);
-    return parseArguments(app, argc, argv);
-}
+}  // namespace
 
 int run(int argc, char** argv) {
     // The drop-in's common form skips CLI11: building its parser is ~0.4 ms of the 2.3 ms a 2-surface
@@ -161,8 +155,11 @@ int run(int argc, char** argv) {
     // unknown commands go to the full module). view3d, the drop-in EnergyPlus runs once per zone,
     // registers only its own options: building every command's is most of a small file's start-up.
     if (argc > 1 && std::strcmp(argv[1], "view3d") == 0) {
+        CLI::App app{kDescription};
+        app.require_subcommand(1);
         View3DArgs view3d;
-        if (const int rc = parseView3DWithCli11(argc, argv, view3d); rc >= 0) return rc;
+        addView3D(app, view3d);
+        if (const int rc = parseArguments(app, argc, argv); rc >= 0) return rc;
         return guarded([&] { return runView3D(view3d); });
     }
 #endif

@@ -138,12 +138,6 @@ struct View3DArgs {
     bool strictPlanarity = false;
 };
 
-// `view3d INPUT OUTPUT` with at most --quiet and --threads N (--threads=N) besides, into `a` without
-// CLI11; false (and `a` untouched) for any other command line, which CLI11 parses.
-bool parseView3DQuick(int argc, char** argv, View3DArgs& a);
-// The same command line through CLI11: -1 once parsed, else the exit status (help: 0, an error: 2).
-int parseView3DWithCli11(int argc, char** argv, View3DArgs& a);
-
 int runCompute(const ComputeArgs& a);    // compute_command.cpp
 int runPoint(const PointArgs& a);        // point_command.cpp
 int runDump(const DumpArgs& a);          // point_command.cpp
