@@ -103,5 +103,23 @@ TEST(CongruentPairs, SymmetricRoomWithABlock) {
         }
 }
 
+// From 4,096 obstructed pairs the signatures and the bins' comparisons run over threads: the classes,
+// and so every bit of the result, stay those of one thread (the 8×8 room with a block: 14,064
+// obstructed pairs, all but a few hundred in classes with another).
+TEST(CongruentPairs, ClassesOverThreadsAreThoseOfOne) {
+    const Scene s = test::roomWithBlock(8, 0.3);
+    AdaptiveOptions o;
+    o.tolerance = 1e-4;
+    o.obstructedTest = ObstructedTest::Element;
+    o.threads = 1;
+    const AdaptiveResult one = computeAdaptiveMatrix(s, o);
+    o.threads = 2;
+    const AdaptiveResult two = computeAdaptiveMatrix(s, o);
+    ASSERT_GE(one.stats.obstructedPairs, 4096u);
+    EXPECT_GT(one.stats.congruentPairs, one.stats.obstructedPairs * 9 / 10);
+    EXPECT_EQ(one.stats.congruentPairs, two.stats.congruentPairs);
+    EXPECT_EQ(one.f.values, two.f.values);
+}
+
 }  // namespace
 }  // namespace ff
