@@ -135,6 +135,7 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
     // pairs): unobstructed rows stay within 1e-5 at T = 1e-4 without them (tests), obstructed rows are
     // the row repair's.
     std::vector<std::vector<ObstructedPair>> rowObstructed(n);
+    std::vector<std::vector<ObstructedPair>> rowClosedForm(n);  // pairs whose closed form waits for its class
     // A second thread costs its start and join and the second core's wake-up, and on the 2-core VM
     // its rows stall whenever the host takes that core away (k=8 cube at 1e-4, in process: 8.3 ms on
     // one thread, 5.4 to 14.9 ms on two). Start to exit, medians, one thread against two at 1e-4:
@@ -167,13 +168,46 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
                 rowObstructed[i].push_back({uint32_t(i), uint32_t(j), store.add(i, j, kUncapped, 0.0)});
                 continue;
             }
-            const PairOutcome un = unobstructedPair(ctx, i, j, front, tolerance * std::min(pi.area, pj.area), row);
+            bool closedForm = false;
+            const PairOutcome un = unobstructedPair(ctx, i, j, front, tolerance * std::min(pi.area, pj.area), row,
+                                                    options.congruentPairs ? &closedForm : nullptr);
             const uint32_t slot = store.add(i, j, un.g, un.bound);
-            if (ctx.culler && un.g > 0.0 && ctx.culler->mayBeOccluded(i, j))
+            if (closedForm)
+                rowClosedForm[i].push_back({uint32_t(i), uint32_t(j), slot});
+            else if (ctx.culler && un.g > 0.0 && ctx.culler->mayBeOccluded(i, j))
                 rowObstructed[i].push_back({uint32_t(i), uint32_t(j), slot});
         }
         merge(row);
     });
+    // The closed forms (~1-10 us a pair), once per class of congruent pairs: a meshed room's near pairs
+    // repeat along its walls and across its symmetries. Then the ones that may be obstructed join
+    // their rows' lists, in column order.
+    std::vector<ObstructedPair> closed;
+    for (const auto& r : rowClosedForm) closed.insert(closed.end(), r.begin(), r.end());
+    if (!closed.empty()) {
+        const CongruentPairs classes = congruentPairs(ctx, closed, false, rowThreads, true);
+        forEachRowParallel(classes.computed.size(), rowThreads, {}, [&](size_t r) {
+            const ObstructedPair& c = closed[classes.computed[r]];
+            AdaptiveStats row;
+            const PairOutcome un = closedFormPair(ctx, c.i, c.j, tolerance * std::min(p[c.i].area, p[c.j].area), row);
+            store.set(c.i, c.j, c.slot, un.g, un.bound);
+            merge(row);
+        });
+        for (size_t k = 0; k < closed.size(); ++k) {
+            const ObstructedPair& c = closed[k];
+            if (const uint32_t r = classes.representative[k]; r != k) {
+                const ObstructedPair& from = closed[r];
+                store.set(c.i, c.j, c.slot, store.g(from.i, from.j, from.slot), store.bound(from.i, from.j, from.slot));
+                ++total.congruentClosedForms;
+            }
+            if (ctx.culler && store.g(c.i, c.j, c.slot) > 0.0 && ctx.culler->mayBeOccluded(c.i, c.j)) {
+                auto& list = rowObstructed[c.i];
+                list.insert(std::upper_bound(list.begin(), list.end(), c.j,
+                                             [](uint32_t j, const ObstructedPair& e) { return j < e.j; }),
+                            c);
+            }
+        }
+    }
     std::vector<ObstructedPair> obstructed;
     for (const auto& r : rowObstructed) obstructed.insert(obstructed.end(), r.begin(), r.end());
     return obstructed;
@@ -198,7 +232,8 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     const int obstructedThreads =
         tolerance >= kCheapPairsTolerance && obstructed.pairs.size() < kFewObstructedPairs ? 1 : options.threads;
     // Each class of congruent pairs once; the others take its value, bound and flags.
-    const CongruentPairs congruent = congruentPairs(ctx, obstructed, obstructedThreads, options.congruentPairs);
+    const CongruentPairs congruent =
+        congruentPairs(ctx, obstructed.pairs, true, obstructedThreads, options.congruentPairs);
     forEachRowParallel(congruent.computed.size(), obstructedThreads, options.progress, [&](size_t r) {
         solveObstructed(ctx, tolerance, obstructed, congruent.computed[r], store, total, tallyMutex);
     });

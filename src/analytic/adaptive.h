@@ -45,7 +45,8 @@ struct AdaptiveOptions {
     int eventCuts = -1;       // cut along the shadows' critical planes: 1 yes, 0 no, -1 below T = 1e-5
     ObstructedTest obstructedTest = ObstructedTest::Sum;
     // Obstructed pairs congruent to an earlier one (their patches and blockers map onto its by a rigid
-    // motion or a reflection) take its value instead of their own integration (docs/adaptive.md).
+    // motion or a reflection) take its value instead of their own integration, and so do unobstructed
+    // pairs that take the closed form (docs/adaptive.md).
     bool congruentPairs = true;
     // From worker threads, serialised: (done, total) of each pass in turn: the rows, then the
     // obstructed pairs, then each round of the row repair (its pairs); a pass starts again from 0.
@@ -58,13 +59,14 @@ struct AdaptiveStats {
     size_t centroidPointPairs = 0;  // unobstructed, by the exact point factor at one centroid (a-priori bound)
     size_t doubleRulePairs = 0;     // unobstructed, by a double Gauss rule of the kernel (a-priori bound)
     size_t rulePairs = 0;         // unobstructed, by a Gauss rule of the point factor
-    size_t exactPairs = 0;        // unobstructed, by the closed form
+    size_t exactPairs = 0;        // unobstructed, by the closed form (computed: not those congruentClosedForms counts)
     size_t obstructedPairs = 0;   // with candidate blockers, by shadow clipping
     size_t hiddenPairs = 0;       // of those, found wholly hidden (0)
     size_t unconvergedPairs = 0;  // obstructed pairs that reached maxDepth above their share of the target
     size_t repairedPairs = 0;     // obstructed pair recomputations by the row repair (all rounds)
     size_t escalatedPairs = 0;    // obstructed pairs that gave up on order 1 and started again with the event cuts
     size_t congruentPairs = 0;    // obstructed pairs that took the value of a congruent one (not integrated)
+    size_t congruentClosedForms = 0;   // unobstructed pairs that took a congruent pair's closed form
     uint64_t pointEvaluations = 0;     // point-to-polygon factors (unobstructed rules)
     uint64_t shadowEvaluations = 0;    // visible point factors (obstructed viewpoints)
     size_t orderCounts[kMaxAdaptiveOrder + 1] = {};  // rule pairs by the order kept (index; 2..kMaxAdaptiveOrder)

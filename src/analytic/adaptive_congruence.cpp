@@ -178,12 +178,13 @@ bool sidesMatch(const PairContext& ctx, const PairSide& a, const PairSide& b, st
 
 }  // namespace
 
-CongruentPairs congruentPairs(const PairContext& ctx, const ObstructedPairs& obstructed, int threads, bool enabled) {
-    const size_t n = obstructed.pairs.size();
+CongruentPairs congruentPairs(const PairContext& ctx, std::span<const ObstructedPair> pairs, bool withBlockers,
+                              int threads, bool enabled) {
+    const size_t n = pairs.size();
     CongruentPairs out;
     out.representative.resize(n);
     std::iota(out.representative.begin(), out.representative.end(), uint32_t(0));
-    if (n < 2 || !ctx.culler || !enabled) {
+    if (n < 2 || (withBlockers && !ctx.culler) || !enabled) {
         out.computed = out.representative;
         return out;
     }
@@ -191,8 +192,9 @@ CongruentPairs congruentPairs(const PairContext& ctx, const ObstructedPairs& obs
     std::vector<std::pair<uint64_t, uint32_t>> keys(n);
     forEachRowParallel(n, threads, {}, [&](size_t k) {
         thread_local std::vector<uint32_t> candidates;
-        const ObstructedPair& pair = obstructed.pairs[k];
-        ctx.culler->candidateBlockers(pair.i, pair.j, candidates);
+        const ObstructedPair& pair = pairs[k];
+        candidates.clear();
+        if (withBlockers) ctx.culler->candidateBlockers(pair.i, pair.j, candidates);
         keys[k] = {signatureOf(ctx, pair.i, pair.j, candidates), uint32_t(k)};
     });
     std::sort(keys.begin(), keys.end());
@@ -214,11 +216,12 @@ CongruentPairs congruentPairs(const PairContext& ctx, const ObstructedPairs& obs
         const auto& p = ctx.scene.patches;
         for (size_t e = begin; e < end; ++e) {
             const uint32_t k = keys[e].second;
-            const ObstructedPair& pair = obstructed.pairs[k];
-            ctx.culler->candidateBlockers(pair.i, pair.j, candidates);
+            const ObstructedPair& pair = pairs[k];
+            candidates.clear();
+            if (withBlockers) ctx.culler->candidateBlockers(pair.i, pair.j, candidates);
             bool found = false;
             for (size_t r = 0; r < representatives.size() && !found; ++r) {
-                const ObstructedPair& rp = obstructed.pairs[representativeOf[r]];
+                const ObstructedPair& rp = pairs[representativeOf[r]];
                 const PairSide a{&p[rp.i], &p[rp.j], representatives[r]};
                 found = sidesMatch(ctx, a, {&p[pair.i], &p[pair.j], candidates}, da, db, used) ||
                         sidesMatch(ctx, a, {&p[pair.j], &p[pair.i], candidates}, da, db, used);

@@ -109,8 +109,13 @@ Facing facingOf(const PairContext& ctx, size_t i, size_t j);
 // Unoccluded A_i F_ij (i < j) to `target` (absolute, on A_i F_ij), tallying into `row`. front: no
 // vertex of either polygon behind the other's plane (then the kernel has no clipping kink). Cheapest
 // first: the centroid rules, the Gauss rules of the point factor, the closed form.
-PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool front, double target,
-                             AdaptiveStats& row);
+// needsClosedForm: where the pair would take the closed form, it is not computed but this set (the
+// caller computes it with closedFormPair, once per congruent class).
+PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool front, double target, AdaptiveStats& row,
+                             bool* needsClosedForm = nullptr);
+
+// The closed form of A_i F_ij to `target` (unobstructedPair's last rule), tallied into `row`.
+PairOutcome closedFormPair(const PairContext& ctx, size_t i, size_t j, double target, AdaptiveStats& row);
 
 // ---- Shadow clipping (adaptive_shadow.cpp)
 
@@ -416,15 +421,16 @@ void solveObstructed(const PairContext& ctx, double tolerance, ObstructedPairs& 
 
 // ---- Congruent pairs (adaptive_congruence.cpp)
 
-// The obstructed pairs that are the same problem as an earlier one: their two patches and the culler's
-// candidate blockers map onto that pair's by one rotation or reflection and a translation (within 16
-// length tolerances), so the visible point factor integrated over one is that over the other.
+// The pairs that are the same problem as an earlier one: their two patches (withBlockers: and the
+// culler's candidate blockers) map onto that pair's by one rotation or reflection and a translation
+// (within 16 length tolerances), so whatever integrates one gives the other's value.
 struct CongruentPairs {
     std::vector<uint32_t> representative;  // per pair: itself, or the earlier pair whose value it takes
     std::vector<uint32_t> computed;        // the pairs that are their own representative, in order
 };
-// With `enabled` false (or no culler) every pair is its own representative.
-CongruentPairs congruentPairs(const PairContext& ctx, const ObstructedPairs& obstructed, int threads, bool enabled);
+// With `enabled` false (or withBlockers and no culler) every pair is its own representative.
+CongruentPairs congruentPairs(const PairContext& ctx, std::span<const ObstructedPair> pairs, bool withBlockers,
+                              int threads, bool enabled);
 
 // ---- Row repair (adaptive_row_repair.cpp)
 

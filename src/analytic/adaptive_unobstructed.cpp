@@ -260,8 +260,8 @@ PatchShape shapeOf(const Patch& p) {
 //   centroid × centroid:           |A_o A_q k(c_q - c_o) - g| <= 3 (A_q J_o + A_o J_q) / (π d⁴);
 //   centroid × the exact contour:  |A_o F(c_o -> q) - g|      <= 3 A_q J_o / (π d⁴)  (the point factor's
 //                                   Hessian is bounded by A_q times the kernel's).
-PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool front, double target,
-                             AdaptiveStats& row) {
+PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool front, double target, AdaptiveStats& row,
+                             bool* needsClosedForm) {
     const auto& p = ctx.scene.patches;
     const auto& shapes = ctx.shapes;
     const size_t o = outerOf(ctx, i, j), q = o == i ? j : i;
@@ -377,15 +377,23 @@ PairOutcome unobstructedPair(const PairContext& ctx, size_t i, size_t j, bool fr
     if (order > 0) {
         ++row.rulePairs;
         ++row.orderCounts[order];
+    } else if (needsClosedForm) {
+        *needsClosedForm = true;
     } else {
-        // Extended precision only where the entry's target asks for it: a grazing crease's contour
-        // sum cancels to ~1e-10 in double, within any target here, and binary128 costs ~12 ms a pair.
-        double rounding = 0.0;
-        un.g = exactAreaFormFactorWithin(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal, 0.5 * target,
-                                         rounding);
-        un.bound = kExactRelativeBound * un.g + rounding;
-        ++row.exactPairs;
+        return closedFormPair(ctx, i, j, target, row);
     }
+    return un;
+}
+
+PairOutcome closedFormPair(const PairContext& ctx, size_t i, size_t j, double target, AdaptiveStats& row) {
+    const auto& p = ctx.scene.patches;
+    // Extended precision only where the entry's target asks for it: a grazing crease's contour sum
+    // cancels to ~1e-10 in double, within any target here, and binary128 costs ~12 ms a pair.
+    double rounding = 0.0;
+    PairOutcome un;
+    un.g = exactAreaFormFactorWithin(p[i].vertices, p[i].normal, p[j].vertices, p[j].normal, 0.5 * target, rounding);
+    un.bound = kExactRelativeBound * un.g + rounding;
+    ++row.exactPairs;
     return un;
 }
 

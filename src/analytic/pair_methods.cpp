@@ -124,6 +124,7 @@ nlohmann::json adaptiveJson(const AdaptiveStats& s, const AdaptiveOptions& o) {
             {"repaired_pairs", s.repairedPairs},
             {"escalated_pairs", s.escalatedPairs},
             {"congruent_pairs", s.congruentPairs},
+            {"congruent_closed_forms", s.congruentClosedForms},
             {"point_evaluations", s.pointEvaluations},
             {"shadow_evaluations", s.shadowEvaluations},
             {"max_depth", o.maxDepth},

@@ -93,10 +93,10 @@ int runView3D(const View3DArgs& a) {
         if (a.method == "adaptive") {
             const AdaptiveStats& s = computed.stats;
             std::printf(
-                "pairs      %zu in view: %zu unobstructed (closed form %zu), %zu obstructed (%zu hidden, %zu "
-                "escalated, %zu congruent); %llu point factors, %llu visible point factors\n",
-                s.pairs, s.pairs - s.obstructedPairs, s.exactPairs, s.obstructedPairs, s.hiddenPairs, s.escalatedPairs,
-                s.congruentPairs, static_cast<unsigned long long>(s.pointEvaluations),
+                "pairs      %zu in view: %zu unobstructed (closed form %zu, %zu congruent), %zu obstructed (%zu "
+                "hidden, %zu escalated, %zu congruent); %llu point factors, %llu visible point factors\n",
+                s.pairs, s.pairs - s.obstructedPairs, s.exactPairs, s.congruentClosedForms, s.obstructedPairs,
+                s.hiddenPairs, s.escalatedPairs, s.congruentPairs, static_cast<unsigned long long>(s.pointEvaluations),
                 static_cast<unsigned long long>(s.shadowEvaluations));
         }
         std::printf("row sums   min %.17g  max %.17g\n", lo, hi);

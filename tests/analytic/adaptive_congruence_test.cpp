@@ -103,6 +103,20 @@ TEST(CongruentPairs, SymmetricRoomWithABlock) {
         }
 }
 
+// Unobstructed pairs that take the closed form are classed the same way (without blockers): in the
+// meshed cube room most near pairs are a translate, rotation or mirror image of another, and the
+// copies agree with their own closed forms to its rounding (the closed form is exact to ~1e-14 here).
+TEST(CongruentPairs, ClosedFormsOfCongruentPairs) {
+    const Scene s = makeBuiltinScene("builtin:cube?n=4");
+    const double t = 1e-4;
+    const AdaptiveResult on = elementTest(s, t, true), off = elementTest(s, t, false);
+    EXPECT_EQ(off.stats.congruentClosedForms, 0u);
+    EXPECT_GT(on.stats.congruentClosedForms, 10 * on.stats.exactPairs);
+    EXPECT_EQ(on.stats.exactPairs + on.stats.congruentClosedForms, off.stats.exactPairs);
+    for (size_t k = 0; k < on.f.values.size(); ++k)
+        ASSERT_NEAR(on.f.values[k], off.f.values[k], 1e-14) << "entry " << k;
+}
+
 // From 4,096 obstructed pairs the signatures and the bins' comparisons run over threads: the classes,
 // and so every bit of the result, stay those of one thread (the 8×8 room with a block: 14,064
 // obstructed pairs, all but a few hundred in classes with another).
