@@ -1,10 +1,11 @@
-// Congruent obstructed pairs (docs/adaptive.md): two pairs whose patches and candidate blockers map
+// Congruent pairs (docs/adaptive.md): two obstructed pairs whose patches and candidate blockers map
 // onto each other's by one rigid motion or reflection integrate the same visible point factor over
-// congruent viewpoint polygons, so one is computed and the other takes its value and bound. Symmetric
-// rooms are full of them: the L-shaped room of IEA Task 22's test 4 has 14 obstructed pairs in 5
-// classes, View3D's facet.vs3 19 in 5, a box centred in a meshed cube room up to 8 per class. A pair
-// whose blockers map but whose closed solids or plane ids differ takes the same value too: those only
-// choose how F_vis is computed, not what it is.
+// congruent viewpoint polygons, so one is computed and the other takes its value and bound; so do two
+// unobstructed pairs that come to the closed form, without blockers. Symmetric rooms are full of them:
+// the L-shaped room of IEA Task 22's test 4 has 14 obstructed pairs in 6 classes, View3D's facet.vs3
+// 15 in 5, a block centred in a meshed cube room has the cube's 48 symmetries. A pair whose blockers
+// map but whose closed solids or plane ids differ takes the same value too: those only choose how
+// F_vis is computed, not what it is.
 #include <algorithm>
 #include <array>
 #include <bit>
