@@ -193,13 +193,8 @@ std::vector<ObstructedPair> unobstructedPass(const PairContext& ctx, const Adapt
             store.set(c.i, c.j, c.slot, un.g, un.bound);
             merge(row);
         });
-        for (size_t k = 0; k < closed.size(); ++k) {
-            const ObstructedPair& c = closed[k];
-            if (const uint32_t r = classes.representative[k]; r != k) {
-                const ObstructedPair& from = closed[r];
-                store.set(c.i, c.j, c.slot, store.g(from.i, from.j, from.slot), store.bound(from.i, from.j, from.slot));
-                ++total.congruentClosedForms;
-            }
+        total.congruentClosedForms += copyFromRepresentatives(classes, closed, store);
+        for (const ObstructedPair& c : closed) {
             if (ctx.culler && store.g(c.i, c.j, c.slot) > 0.0 && ctx.culler->mayBeOccluded(c.i, c.j)) {
                 auto& list = rowObstructed[c.i];
                 list.insert(std::upper_bound(list.begin(), list.end(), c.j,
@@ -237,14 +232,9 @@ AdaptiveResult computeAdaptiveMatrix(const Scene& scene, const AdaptiveOptions& 
     forEachRowParallel(congruent.computed.size(), obstructedThreads, options.progress, [&](size_t r) {
         solveObstructed(ctx, tolerance, obstructed, congruent.computed[r], store, total, tallyMutex);
     });
-    for (size_t k = 0; k < obstructed.pairs.size(); ++k) {
-        const uint32_t r = congruent.representative[k];
-        if (r == k) continue;
-        const ObstructedPair &from = obstructed.pairs[r], &to = obstructed.pairs[k];
-        store.set(to.i, to.j, to.slot, store.g(from.i, from.j, from.slot), store.bound(from.i, from.j, from.slot));
-        obstructed.flags[k] = obstructed.flags[r];
-        ++total.congruentPairs;
-    }
+    total.congruentPairs += copyFromRepresentatives(congruent, obstructed.pairs, store);
+    for (size_t k = 0; k < obstructed.pairs.size(); ++k)
+        obstructed.flags[k] = obstructed.flags[congruent.representative[k]];
     // The row repair keeps rows within the sum test's promise (every entry within T). The element test
     // (View3D's) makes none for rows, and the repair would spend most of a tight run on them: a 3462-
     // patch room with a box at 1e-8, 36.5 s instead of 11.9 s, recomputing 8.2 M pairs, rows up to

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "analytic/adaptive_internal.h"
+#include "analytic/adaptive_pair_store.h"
 #include "core/parallel_rows.h"
 
 namespace ff::adaptive_detail {
@@ -32,7 +33,7 @@ constexpr double kSignatureLengthUnits = 1e5;
 constexpr double kSignatureCosineUnit = 1e-9;
 // Representatives a pair is compared with within one signature bin before it becomes one itself.
 constexpr size_t kRepresentativesPerBin = 4;
-// Fewer obstructed pairs than this are classed on the calling thread: a signature and a comparison
+// Fewer pairs than this are classed on the calling thread: a signature and a comparison
 // take a few µs, and a helper thread started for them delays the next pass's (the office zone model's
 // 25 pairs: 7.6 ms start to exit with the helper, 5.9 ms without).
 constexpr size_t kPairsForThreads = 4096;
@@ -237,6 +238,18 @@ CongruentPairs congruentPairs(const PairContext& ctx, std::span<const Obstructed
     for (uint32_t k = 0; k < n; ++k)
         if (out.representative[k] == k) out.computed.push_back(k);
     return out;
+}
+
+size_t copyFromRepresentatives(const CongruentPairs& classes, std::span<const ObstructedPair> pairs, PairStore& store) {
+    size_t copied = 0;
+    for (size_t k = 0; k < pairs.size(); ++k) {
+        const uint32_t r = classes.representative[k];
+        if (r == k) continue;
+        const ObstructedPair &from = pairs[r], &to = pairs[k];
+        store.set(to.i, to.j, to.slot, store.g(from.i, from.j, from.slot), store.bound(from.i, from.j, from.slot));
+        ++copied;
+    }
+    return copied;
 }
 
 }  // namespace ff::adaptive_detail

@@ -6,7 +6,7 @@
 //   adaptive_shadow.cpp        shadow cones and the visible point factor
 //   adaptive_refinement.cpp    elements of o, their indicators and refinement
 //   adaptive_obstructed.cpp    obstructed pairs: cuts of o, the cheap-first escalation, the cap
-//   adaptive_congruence.cpp    obstructed pairs congruent to an earlier one, which take its value
+//   adaptive_congruence.cpp    pairs congruent to an earlier one (obstructed, or taking the closed form)
 //   adaptive_row_repair.cpp    recomputation of the pairs of rows off 1
 //   adaptive_pair_store.cpp    the pairs' values and bounds, dense or by sparse rows
 #pragma once
@@ -431,6 +431,9 @@ struct CongruentPairs {
 // With `enabled` false (or withBlockers and no culler) every pair is its own representative.
 CongruentPairs congruentPairs(const PairContext& ctx, std::span<const ObstructedPair> pairs, bool withBlockers,
                               int threads, bool enabled);
+// Each pair of `pairs` that is not its own representative takes its representative's value and bound in
+// `store`; returns how many did.
+size_t copyFromRepresentatives(const CongruentPairs& classes, std::span<const ObstructedPair> pairs, PairStore& store);
 
 // ---- Row repair (adaptive_row_repair.cpp)
 
