@@ -137,9 +137,13 @@ int runFull(char** argv) {
 
 }  // namespace
 
+// mapCode runs from .preinit_array, before the static constructors (the locale's facets, iostreams,
+// CLI11's validators), whose code would otherwise fault in page by page first: a k=4 cube room's run
+// takes 114 faults instead of 121, test4.vs3's 67 instead of 77 (start to exit ~0.1 ms less).
+__attribute__((used, section(".preinit_array"))) static void (*const kMapCodeFirst)() = mapCode;
+
 int main(int argc, char** argv) {
     tuneMalloc();
-    mapCode();
     if (!fitsLight(argc, argv)) exitNow(runFull(argv));
     try {
         exitNow(ff::cli::run(argc, argv));
