@@ -178,7 +178,9 @@ void writeBinary(const View3DFile& f, Sink&& sink) {
     std::string out = header(f);  // at most kHeaderWidth characters (writeView3DFile checks)
     out += "\r\n";
     const size_t headerSize = out.size();
-    out.resize(kTextChunk);
+    // No more room than the file takes: the buffer's pages are first touched here (a small model's
+    // file is a few KiB).
+    out.resize(std::min(kTextChunk, headerSize + 4 * (f.area.size() + f.f.values.size() + f.emissivity.size())));
     size_t used = headerSize;
     auto put = [&](std::span<const double> values) {
         for (double v : values) {
