@@ -75,6 +75,9 @@ constexpr double kNestedCrossShare = 0.33;
 // Highest Gauss order a settled parallelogram takes before the closed form: 9 point factors cost ~1.2 µs,
 // the closed form of a small element far from q ~7 µs.
 constexpr int kSettledRuleOrder = 3;
+// Elements a thread's refinement has room for from its first pair (28 KiB; gunter1.vs3's pairs at 1e-4
+// hold up to 64 at once).
+constexpr size_t kFirstHeapCapacity = 64;
 
 // Range of the values seen over an element, and whether one convex set hid q from every point.
 struct Range {
@@ -548,6 +551,9 @@ void pushElement(Refinement& r, const Element& e, int maxDepth) {
 void startRefinement(const std::vector<std::vector<Vec3>>& roots, int order, int maxDepth, const ShadowPair& pair,
                      Scratch& s, ObstructedTally& tally, Refinement& r, double acceptBelow, bool lazyCorners) {
     r.clear();
+    // Room for the first pairs' elements at once (the refinement is reused per thread): growing by
+    // doubling from one element would touch 3.5, 7 and 14 KiB blocks that later stay unused.
+    if (r.heap.capacity() == 0) r.heap.reserve(kFirstHeapCapacity);
     r.settleTarget = kSettledRuleShare * acceptBelow;
     for (const auto& root : roots) {
         Element e;
