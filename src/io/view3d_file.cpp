@@ -2,6 +2,7 @@
 // (shortest round-trip decimals instead of %g / %.6f / %.3f, see the header).
 #include "io/view3d_file.h"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <charconv>
