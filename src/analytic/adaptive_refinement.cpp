@@ -141,10 +141,18 @@ void fillCorners(Element& e, const ShadowPair& pair, std::span<const uint32_t> a
 // (a shadow or a window the rules cannot have integrated), and for elements hidden at every point 0
 // or infinity (below).
 // The element's blockers, filtered from `from` (copied first: r.active grows), into r.active.
+// At odd depths the element keeps its parent's list: the shaft's planes cost about as much as the
+// blockers they drop save at that step (one core, at 1e-4: gunter1.vs3 9.09 -> 8.66 ms, the zone
+// classroom 16.4 -> 15.6 ms, the 8x8 cube room with a box 59.6 -> 54.3 ms, with 1-5% more visible
+// point factors and the same max errors against the 1e-7 references). A blocker outside an element's
+// shaft meets no segment from it to q, so a longer list changes no value.
 void filterBlockers(Element& e, std::span<const uint32_t> from, const ShadowPair& pair, Scratch& s, Refinement& r) {
-    s.parentActive.assign(from.begin(), from.end());
+    s.parentActive.assign(from.begin(), from.end());  // from may point into r.active, which grows
     e.activeBegin = uint32_t(r.active.size());
-    activeBlockers(e.span(), pair, s.parentActive, s, r.active);
+    if (e.depth % 2 == 1)
+        r.active.insert(r.active.end(), s.parentActive.begin(), s.parentActive.end());
+    else
+        activeBlockers(e.span(), pair, s.parentActive, s, r.active);
     e.activeCount = uint32_t(r.active.size() - e.activeBegin);
 }
 
