@@ -627,6 +627,31 @@ TEST_F(View3DFileTest, BinaryRoundTripInFloat) {
     for (size_t k = 0; k < 3; ++k) EXPECT_EQ(g.area[k], double(float(f.area[k])));
 }
 
+// A file past the writer's 64 KiB buffer (150 surfaces: 90,032 bytes of floats) goes out in several
+// writes and reads back whole: every value in its place, nothing twice, nothing left out.
+TEST_F(View3DFileTest, BinaryFileLargerThanOneBufferRoundTrips) {
+    View3DFile f;
+    f.format = 1;
+    const size_t n = 150;
+    f.f = Matrix(n);
+    for (size_t k = 0; k < n * n; ++k) f.f.values[k] = double(k % 977) / 977.0;
+    f.area.resize(n);
+    f.emissivity.resize(n);
+    for (size_t k = 0; k < n; ++k) {
+        f.area[k] = 1.0 + double(k);
+        f.emissivity[k] = 0.5 + double(k) / 1000.0;
+    }
+    writeView3DFile(path("big.bin"), f);
+    EXPECT_EQ(std::filesystem::file_size(path("big.bin")), 32u + 4u * (n * n + 2 * n));
+    const View3DFile g = readView3DFile(path("big.bin"));
+    ASSERT_EQ(g.f.n, n);
+    for (size_t k = 0; k < n * n; ++k) ASSERT_EQ(g.f.values[k], double(float(f.f.values[k]))) << k;
+    for (size_t k = 0; k < n; ++k) {
+        EXPECT_EQ(g.area[k], double(float(f.area[k])));
+        EXPECT_EQ(g.emissivity[k], double(float(f.emissivity[k])));
+    }
+}
+
 TEST_F(View3DFileTest, MalformedFilesNameTheLine) {
     auto errorOf = [&](const std::string& text) -> std::string {
         std::ofstream(path("bad.txt")) << text;
