@@ -33,6 +33,8 @@ PatchBoxTree::PatchBoxTree(const Scene& scene, const std::vector<uint32_t>* subs
     const size_t n = scene.patches.size();
     FF_CHECK(n, <, size_t(UINT32_MAX));
     std::vector<Vec3> centres;
+    boxes_.reserve(n);
+    centres.reserve(n);
     for (const Patch& p : scene.patches) {
         boxes_.push_back(polygonBox(p));
         centres.push_back(0.5 * (boxes_.back().lo + boxes_.back().hi));
@@ -40,6 +42,7 @@ PatchBoxTree::PatchBoxTree(const Scene& scene, const std::vector<uint32_t>* subs
     if (subset) {
         order_ = *subset;
     } else {
+        order_.reserve(n);
         for (size_t k = 0; k < n; ++k) order_.push_back(uint32_t(k));
     }
     if (!order_.empty()) {
