@@ -76,7 +76,7 @@ constexpr double kNestedCrossShare = 0.33;
 // the closed form of a small element far from q ~7 µs.
 constexpr int kSettledRuleOrder = 3;
 // Elements a thread's refinement has room for from its first pair (28 KiB; gunter1.vs3's pairs at 1e-4
-// hold up to 64 at once).
+// grow it to 64).
 constexpr size_t kFirstHeapCapacity = 64;
 
 // Range of the values seen over an element, and whether one convex set hid q from every point.
@@ -147,7 +147,7 @@ void fillCorners(Element& e, const ShadowPair& pair, std::span<const uint32_t> a
 // point factors and the same max errors against the 1e-7 references). A blocker outside an element's
 // shaft meets no segment from it to q, so a longer list changes no value.
 void filterBlockers(Element& e, std::span<const uint32_t> from, const ShadowPair& pair, Scratch& s, Refinement& r) {
-    s.parentActive.assign(from.begin(), from.end());  // from may point into r.active, which grows
+    s.parentActive.assign(from.begin(), from.end());
     e.activeBegin = uint32_t(r.active.size());
     if (e.depth % 2 == 1)
         r.active.insert(r.active.end(), s.parentActive.begin(), s.parentActive.end());

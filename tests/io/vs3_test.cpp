@@ -627,7 +627,7 @@ TEST_F(View3DFileTest, BinaryRoundTripInFloat) {
     for (size_t k = 0; k < 3; ++k) EXPECT_EQ(g.area[k], double(float(f.area[k])));
 }
 
-// A file past the writer's 64 KiB buffer (150 surfaces: 90,032 bytes of floats) goes out in several
+// A file past the writer's 64 KiB buffer (150 surfaces: 91,200 bytes of floats) goes out in several
 // writes and reads back whole: every value in its place, nothing twice, nothing left out.
 TEST_F(View3DFileTest, BinaryFileLargerThanOneBufferRoundTrips) {
     View3DFile f;
