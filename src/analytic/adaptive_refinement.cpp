@@ -134,18 +134,12 @@ void fillCorners(Element& e, const ShadowPair& pair, std::span<const uint32_t> a
         if (!e.corner[k].known) e.corner[k] = cornerAt(e.v[k], centre, pair, active, s, tally);
 }
 
-// Rules and corners over one element; the indicator says how much of the target its error may take:
-// the difference where nothing was hidden (the integrand is smooth there, as far as the points tell),
-// 1/kKinkSafety of it where a shadow boundary crosses (kinks, on which two rules can agree by chance),
-// the element's area times the range of the values seen where a corner sees what no rule point sees
-// (a shadow or a window the rules cannot have integrated), and for elements hidden at every point 0
-// or infinity (below).
 // The element's blockers, filtered from `from` (copied first: r.active grows), into r.active.
 // At odd depths the element keeps its parent's list: the shaft's planes cost about as much as the
 // blockers they drop save at that step (one core, at 1e-4: gunter1.vs3 9.09 -> 8.66 ms, the zone
 // classroom 16.4 -> 15.6 ms, the 8x8 cube room with a box 59.6 -> 54.3 ms, with 1-5% more visible
-// point factors and the same max errors against the 1e-7 references). A blocker outside an element's
-// shaft meets no segment from it to q, so a longer list changes no value.
+// point factors; max errors against the 1e-7 references the same, the classroom's 6.70e-5 -> 6.60e-5).
+// A blocker outside an element's shaft meets no segment from it to q, so a longer list changes no value.
 void filterBlockers(Element& e, std::span<const uint32_t> from, const ShadowPair& pair, Scratch& s, Refinement& r) {
     s.parentActive.assign(from.begin(), from.end());
     e.activeBegin = uint32_t(r.active.size());
@@ -264,6 +258,12 @@ bool touchesTargetPlane(const Element& e, const ShadowPair& pair) {
     return false;
 }
 
+// The indicator of an element's rules and corners says how much of the target its error may take:
+// the difference where nothing was hidden (the integrand is smooth there, as far as the points tell),
+// 1/kKinkSafety of it where a shadow boundary crosses (kinks, on which two rules can agree by chance),
+// the element's area times the range of the values seen where a corner sees what no rule point sees
+// (a shadow or a window the rules cannot have integrated), and for elements hidden at every point 0
+// or infinity (below).
 // e's rules and indicator (its corners and blockers set), unless it settles. At order 1 the nested rule
 // (evaluateNested), except where e touches q's plane; else the Gauss rules of orders order and
 // order + 1. With acceptBelow > 0 (the element test) and order >= 2, the rules of orders order - 1
